@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Installs whatever is missing to build, serve and test planlab, at the versions pinned in
+# scripts/versions.env (npm packages: tests/e2e/package-lock.json). Idempotent: a second run
+# checks versions and installs nothing. Nothing here downloads a prebuilt binary from outside
+# the package registries: trunk and wasm-bindgen-cli are built from crates.io, Chromium comes
+# from Debian, playwright-core and binaryen (wasm-opt) from npm.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+# shellcheck source=versions.env
+source "$root/scripts/versions.env"
+export PATH="$HOME/.cargo/bin:$PATH"
+
+log() { printf '\033[1;34m[setup]\033[0m %s\n' "$*"; }
+
+if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+  log "adding the wasm32-unknown-unknown target"
+  rustup target add wasm32-unknown-unknown
+fi
+
+if ! trunk --version 2>/dev/null | grep -q "trunk $TRUNK_VERSION\$"; then
+  log "building trunk $TRUNK_VERSION from crates.io (about 15 minutes on 2 cores)"
+  # trunk 0.22 declares a newer rustc than it needs; it builds and runs on 1.95.
+  cargo install --locked trunk --version "$TRUNK_VERSION" --ignore-rust-version
+fi
+
+if ! wasm-bindgen --version 2>/dev/null | grep -q "wasm-bindgen $WASM_BINDGEN_VERSION\$"; then
+  log "building wasm-bindgen-cli $WASM_BINDGEN_VERSION from crates.io (about 5 minutes)"
+  # Not --locked: its lock file names a webpki-roots version the registry no longer has.
+  cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
+
+need_apt=()
+command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
+command -v chromedriver >/dev/null 2>&1 || need_apt+=(chromium-driver)
+python3 -c 'import yaml' 2>/dev/null || need_apt+=(python3-yaml)
+if [ ${#need_apt[@]} -gt 0 ]; then
+  log "installing Debian packages: ${need_apt[*]}"
+  sudo_cmd=(); [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${need_apt[@]}"
+fi
+
+if [ -f "$root/tests/e2e/package-lock.json" ]; then
+  if ! (cd "$root/tests/e2e" && npm ls --silent >/dev/null 2>&1); then
+    log "installing the end-to-end test's npm packages"
+    (cd "$root/tests/e2e" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+fi
+log "tools ready"
