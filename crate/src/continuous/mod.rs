@@ -1,0 +1,372 @@
+//! Continuous-space planning: the workspace made from the grid, RRT and RRT* (one tree per
+//! stage of a robot's task), CBS with them as the low level, per-stage planner choice
+//! (hybrid), the exact visibility-graph shortest path, and the planner comparator.
+//!
+//! [`plan`] is the entry point for the command line: it turns a scenario into a continuous
+//! [`Plan`] whose waypoints are at whole time steps, one per step, and whose linear
+//! interpolation is exactly the motion that was checked.
+
+pub mod geometry;
+pub mod motion;
+pub mod rrt;
+pub mod rrt_star;
+pub mod spatial;
+pub mod task;
+pub mod tree;
+pub mod workspace;
+
+use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
+use crate::scenario::{Problem, Scenario};
+use geometry::Point;
+use serde::Serialize;
+use std::fmt;
+use std::sync::Arc;
+use task::{StageFailure, TaskSearch};
+use tree::{derive_seed, TreeAlgo, TreeParams};
+use workspace::Workspace;
+
+use crate::stepper::Stepper;
+
+/// Which continuous planner to run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ContinuousAlgo {
+    /// RRT per robot, robots planned independently (refused if they would collide).
+    Rrt,
+    /// RRT* per robot, robots planned independently (refused if they would collide).
+    RrtStar,
+}
+
+impl ContinuousAlgo {
+    /// The names the command line uses.
+    pub fn parse(name: &str) -> Option<ContinuousAlgo> {
+        Some(match name {
+            "rrt" => ContinuousAlgo::Rrt,
+            "rrt-star" => ContinuousAlgo::RrtStar,
+            _ => return None,
+        })
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            ContinuousAlgo::Rrt => "rrt",
+            ContinuousAlgo::RrtStar => "rrt-star",
+        }
+    }
+}
+
+/// Every setting of the continuous planners, with the lab's defaults.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Params {
+    /// Robot radius in cells (0 < r < 0.5).
+    pub radius: f64,
+    /// Longest tree edge.
+    pub step: f64,
+    /// Probability of sampling the stage's goal.
+    pub goal_bias: f64,
+    /// RRT*'s γ; `None` takes γ* = 2 (1 + ½)^½ (free area / π)^½ from the map.
+    pub gamma: Option<f64>,
+    /// Samples per stage tree.
+    pub samples: u32,
+    /// Nominal speed in cells per time step.
+    pub speed: f64,
+    /// Most CBS high-level nodes before giving up.
+    pub cbs_node_limit: u32,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            radius: 0.2,
+            step: 1.0,
+            goal_bias: 0.05,
+            gamma: None,
+            samples: 10_000,
+            speed: 0.5,
+            cbs_node_limit: 200,
+        }
+    }
+}
+
+/// Most samples one stage may take: keeps a typo from freezing the browser for minutes.
+pub const MAX_SAMPLES: u32 = 1_000_000;
+
+impl Params {
+    /// Every out-of-range setting, named.
+    pub fn check(&self) -> Vec<Problem> {
+        let mut problems = Vec::new();
+        let mut need = |ok: bool, at: &str, msg: String| {
+            if !ok {
+                problems.push(Problem::new(at, msg));
+            }
+        };
+        let r = self.radius;
+        need(
+            r > 0.0 && r < 0.5,
+            "radius",
+            format!("robot radius {r} must be above 0 and below 0.5 cell"),
+        );
+        let s = self.step;
+        need(
+            s.is_finite() && s > 0.0,
+            "step",
+            format!("step size {s} must be a positive number"),
+        );
+        let b = self.goal_bias;
+        need(
+            b > 0.0 && b <= 1.0,
+            "goal_bias",
+            format!("goal bias {b} must be above 0 and at most 1"),
+        );
+        if let Some(g) = self.gamma {
+            need(
+                g.is_finite() && g > 0.0,
+                "gamma",
+                format!("γ {g} must be a positive number"),
+            );
+        }
+        let n = self.samples;
+        need(
+            (1..=MAX_SAMPLES).contains(&n),
+            "samples",
+            format!("{n} samples is outside 1..={MAX_SAMPLES}"),
+        );
+        let v = self.speed;
+        need(
+            v > 0.0 && v <= 1.0,
+            "speed",
+            format!("speed {v} must be above 0 and at most 1 cell per time step"),
+        );
+        need(
+            self.cbs_node_limit >= 1,
+            "cbs_node_limit",
+            "the CBS node limit must be at least 1".into(),
+        );
+        problems
+    }
+
+    /// The tree planners' settings for this workspace (γ resolved).
+    pub fn tree_params(&self, ws: &Workspace) -> TreeParams {
+        TreeParams {
+            step: self.step,
+            goal_bias: self.goal_bias,
+            gamma: self.gamma.unwrap_or_else(|| default_gamma(ws)),
+            samples: self.samples,
+        }
+    }
+}
+
+/// γ* for a 2-D space: 2 (1 + 1/d)^(1/d) (μ(free) / ζ_d)^(1/d) with d = 2, ζ_2 = π, the
+/// smallest γ for which RRT* is asymptotically optimal (Karaman & Frazzoli 2011).
+pub fn default_gamma(ws: &Workspace) -> f64 {
+    2.0 * 1.5f64.sqrt() * (ws.free_area() / std::f64::consts::PI).sqrt()
+}
+
+/// The edges of one stage's tree, for plots.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TreeSnapshot {
+    pub agent: usize,
+    pub stage: usize,
+    pub edges: Vec<(Point, Point)>,
+}
+
+/// What a planning run cost and produced, besides the plan.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Stats {
+    /// Samples drawn over all trees.
+    pub samples: u64,
+    /// Nodes over all trees.
+    pub nodes: u64,
+    /// Sum over robots of path length (waits add nothing).
+    pub path_length: f64,
+    /// Sum over robots of total turning angle, radians.
+    pub turning: f64,
+    /// CBS high-level nodes expanded (0 without CBS).
+    pub cbs_nodes: u32,
+    /// The final tree of every stage of every robot.
+    pub trees: Vec<TreeSnapshot>,
+}
+
+/// Why there is no plan.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanFailure {
+    /// The scenario or the settings are unusable.
+    Invalid(Vec<Problem>),
+    /// A stage's tree found no path within its samples.
+    NoPath {
+        agent: String,
+        failure: StageFailure,
+    },
+    /// Independently planned robots would collide.
+    Collision {
+        a: String,
+        b: String,
+        t: usize,
+        distance: f64,
+        algo: &'static str,
+    },
+}
+
+impl fmt::Display for PlanFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlanFailure::Invalid(problems) => {
+                let text: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+                write!(f, "cannot plan: {}", text.join("; "))
+            }
+            PlanFailure::NoPath { agent, failure } => write!(
+                f,
+                "robot {agent}: no path found for stage {} from ({:.2}, {:.2}) to ({:.2}, {:.2}) \
+                 after {} samples ({} tree nodes); try more samples or a larger step",
+                failure.stage,
+                failure.from.x,
+                failure.from.y,
+                failure.to.x,
+                failure.to.y,
+                failure.samples,
+                failure.nodes
+            ),
+            PlanFailure::Collision {
+                a,
+                b,
+                t,
+                distance,
+                algo,
+            } => write!(
+                f,
+                "{algo} plans each robot on its own, and robots {a} and {b} come within \
+                 {distance:.3} of each other between t = {t} and t = {}; use cbs-{algo} or \
+                 hybrid to plan them together",
+                t + 1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PlanFailure {}
+
+/// Plans every robot of `scenario` with `algo`. Same inputs and seed, same plan, on every
+/// platform.
+pub fn plan(
+    scenario: &Scenario,
+    algo: &ContinuousAlgo,
+    params: &Params,
+    seed: u64,
+) -> Result<(Plan, Stats), PlanFailure> {
+    let mut problems = scenario.validate();
+    problems.extend(params.check());
+    if !problems.is_empty() {
+        return Err(PlanFailure::Invalid(problems));
+    }
+    let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
+    let tree_algo = match algo {
+        ContinuousAlgo::Rrt => TreeAlgo::Rrt,
+        ContinuousAlgo::RrtStar => TreeAlgo::RrtStar,
+    };
+    plan_independently(scenario, &ws, tree_algo, params, seed, algo.name())
+}
+
+/// The stops of agent `i` as points: start, fetch points, goal.
+pub fn agent_stops(scenario: &Scenario, i: usize) -> Vec<Point> {
+    scenario.agents[i]
+        .stops()
+        .map(Workspace::cell_centre)
+        .collect()
+}
+
+fn plan_independently(
+    scenario: &Scenario,
+    ws: &Arc<Workspace>,
+    algo: TreeAlgo,
+    params: &Params,
+    seed: u64,
+    name: &'static str,
+) -> Result<(Plan, Stats), PlanFailure> {
+    let tree_params = params.tree_params(ws);
+    let mut stats = Stats::default();
+    let mut motions = Vec::new();
+    for (i, agent) in scenario.agents.iter().enumerate() {
+        let stops = agent_stops(scenario, i);
+        let mut search = TaskSearch::new(
+            ws.clone(),
+            algo,
+            tree_params,
+            &stops,
+            derive_seed(seed, &[i as u64]),
+        );
+        let outcome = search.run_to_end();
+        for (k, s) in search.stages().iter().enumerate() {
+            stats.samples += s.samples_done() as u64;
+            stats.nodes += s.tree().len() as u64;
+            stats.trees.push(TreeSnapshot {
+                agent: i,
+                stage: k,
+                edges: s.tree().edges().collect(),
+            });
+        }
+        let paths = outcome.map_err(|failure| PlanFailure::NoPath {
+            agent: agent.name.to_string(),
+            failure,
+        })?;
+        let path = join_stages(&paths);
+        stats.path_length += geometry::polyline_length(&path);
+        stats.turning += geometry::total_turning(&path);
+        motions.push(motion::timed_positions(&path, params.speed));
+    }
+    let min_dist = 2.0 * params.radius;
+    for a in 0..motions.len() {
+        for b in a + 1..motions.len() {
+            if let Some((t, distance)) =
+                motion::first_close_approach(&motions[a], &motions[b], min_dist)
+            {
+                return Err(PlanFailure::Collision {
+                    a: scenario.agents[a].name.to_string(),
+                    b: scenario.agents[b].name.to_string(),
+                    t,
+                    distance,
+                    algo: name,
+                });
+            }
+        }
+    }
+    Ok((plan_from_motions(scenario, &motions), stats))
+}
+
+/// One polyline through all stages (each stage starts where the previous one ended).
+pub fn join_stages(stages: &[Vec<Point>]) -> Vec<Point> {
+    let mut path: Vec<Point> = Vec::new();
+    for s in stages {
+        let skip = usize::from(!path.is_empty());
+        path.extend(s.iter().skip(skip));
+    }
+    path
+}
+
+/// A continuous plan with one waypoint per time step per robot.
+pub fn plan_from_motions(scenario: &Scenario, motions: &[Vec<Point>]) -> Plan {
+    let agents = scenario
+        .agents
+        .iter()
+        .zip(motions)
+        .map(|(a, m)| AgentPlan {
+            name: a.name.clone(),
+            waypoints: m
+                .iter()
+                .enumerate()
+                .map(|(t, p)| Waypoint {
+                    t: t as u32,
+                    x: p.x,
+                    y: p.y,
+                })
+                .collect(),
+        })
+        .collect();
+    Plan {
+        coords: Coords::Continuous,
+        agents,
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_support;
+#[cfg(test)]
+mod tests;

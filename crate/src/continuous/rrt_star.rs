@@ -1,0 +1,76 @@
+//! RRT*: like RRT, but the new node hangs under the cheapest collision-free parent among the
+//! nodes near it, and then every near node that is cheaper to reach through the new node is
+//! rewired under it (costs of all its descendants follow). The near radius shrinks as
+//! γ (ln n / n)^½ and never exceeds the step size.
+
+use super::geometry::Point;
+use super::tree::{Extension, Rejection, Rewire, StageSearch};
+
+/// Rewire only for a real gain, so rounding never flips an edge back and forth.
+const MIN_GAIN: f64 = 1e-9;
+
+/// The near radius for a tree of `n` nodes.
+pub fn near_radius(gamma: f64, step: f64, n: usize) -> f64 {
+    let n = n.max(2) as f64;
+    (gamma * (n.ln() / n).sqrt()).min(step)
+}
+
+/// Adds one sample; returns the nearest node, what happened and the rewired edges.
+pub fn extend(s: &mut StageSearch, sample: Point) -> (u32, Extension, Vec<Rewire>) {
+    let nearest = s.tree.nearest(sample);
+    let from = s.tree.node(nearest).point;
+    let point = s.steer(from, sample);
+    if point == from {
+        let why = Rejection::AlreadyInTree;
+        return (nearest, Extension::Rejected { point, why }, Vec::new());
+    }
+    if !s.ws.point_free(point) {
+        let why = Rejection::PointBlocked;
+        return (nearest, Extension::Rejected { point, why }, Vec::new());
+    }
+    let radius = near_radius(s.params.gamma, s.params.step, s.tree.len());
+    let mut near = std::mem::take(&mut s.near);
+    s.tree.within(point, radius, &mut near);
+    if !near.contains(&nearest) {
+        near.push(nearest);
+    }
+    // Cheapest parent first; ids break ties so the order never depends on the platform.
+    let mut candidates: Vec<(f64, u32)> = near
+        .iter()
+        .map(|&j| {
+            let n = s.tree.node(j);
+            (n.cost + n.point.dist(point), j)
+        })
+        .collect();
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let parent = candidates
+        .iter()
+        .find(|&&(_, j)| s.ws.segment_free(s.tree.node(j).point, point))
+        .copied();
+    let Some((cost, parent)) = parent else {
+        s.near = near;
+        let why = Rejection::EdgeBlocked;
+        return (nearest, Extension::Rejected { point, why }, Vec::new());
+    };
+    let id = s.add_node(point, parent, cost);
+    let mut rewired = Vec::new();
+    for &j in &near {
+        if j == parent {
+            continue;
+        }
+        let n = *s.tree.node(j);
+        let through_new = cost + point.dist(n.point);
+        if through_new + MIN_GAIN < n.cost && s.ws.segment_free(point, n.point) {
+            // Only the root has no parent, and nothing is cheaper than the root.
+            let Some(old_parent) = n.parent else { continue };
+            s.tree.reparent(j, id, through_new);
+            rewired.push(Rewire {
+                node: j,
+                old_parent,
+                new_parent: id,
+            });
+        }
+    }
+    s.near = near;
+    (nearest, Extension::Added { id, point, parent }, rewired)
+}

@@ -1,0 +1,157 @@
+//! A bucket grid over the arena for the trees' nearest-node and near-radius queries: each
+//! query looks at a few buckets instead of every node, so 20 000 samples stay fast. Results
+//! are deterministic (buckets and their contents are visited in a fixed order, ties go to the
+//! lower id), so the same seed grows the same tree everywhere.
+
+use super::geometry::{Aabb, Point};
+
+#[derive(Clone, Debug)]
+pub struct BucketGrid {
+    origin: Point,
+    bucket: f64,
+    cols: usize,
+    rows: usize,
+    /// Node ids per bucket, row-major.
+    buckets: Vec<Vec<u32>>,
+    points: Vec<Point>,
+}
+
+impl BucketGrid {
+    /// `bucket` is the side of one bucket; about the near radius is a good size.
+    pub fn new(bounds: Aabb, bucket: f64) -> Self {
+        let cols = (((bounds.max.x - bounds.min.x) / bucket).ceil() as usize).max(1);
+        let rows = (((bounds.max.y - bounds.min.y) / bucket).ceil() as usize).max(1);
+        BucketGrid {
+            origin: bounds.min,
+            bucket,
+            cols,
+            rows,
+            buckets: vec![Vec::new(); cols * rows],
+            points: Vec::new(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    fn bucket_of(&self, p: Point) -> (usize, usize) {
+        let c = ((p.x - self.origin.x) / self.bucket).floor();
+        let r = ((p.y - self.origin.y) / self.bucket).floor();
+        (
+            (c.max(0.0) as usize).min(self.cols - 1),
+            (r.max(0.0) as usize).min(self.rows - 1),
+        )
+    }
+
+    /// Adds a point; its id is the number of points added before it.
+    pub fn insert(&mut self, p: Point) -> u32 {
+        let id = self.points.len() as u32;
+        let (c, r) = self.bucket_of(p);
+        self.buckets[r * self.cols + c].push(id);
+        self.points.push(p);
+        id
+    }
+
+    /// The id of the point closest to `q` (the lowest id among equals); `None` when empty.
+    pub fn nearest(&self, q: Point) -> Option<u32> {
+        if self.points.is_empty() {
+            return None;
+        }
+        let (qc, qr) = self.bucket_of(q);
+        let mut best: Option<(f64, u32)> = None;
+        let max_ring = self.cols.max(self.rows);
+        for ring in 0..=max_ring {
+            // Every point in ring k is at least (k − 1) buckets away from q.
+            if let Some((d2, _)) = best {
+                let reach = (ring as f64 - 1.0).max(0.0) * self.bucket;
+                if reach * reach > d2 {
+                    break;
+                }
+            }
+            self.for_ring(qc, qr, ring, |ids| {
+                for &id in ids {
+                    let d2 = self.points[id as usize].dist2(q);
+                    if best.is_none_or(|(bd, bid)| d2 < bd || (d2 == bd && id < bid)) {
+                        best = Some((d2, id));
+                    }
+                }
+            });
+        }
+        best.map(|(_, id)| id)
+    }
+
+    /// Ids of every point within `radius` of `q` (inclusive), in increasing id order.
+    pub fn within(&self, q: Point, radius: f64, out: &mut Vec<u32>) {
+        out.clear();
+        let lo = self.bucket_of(Point::new(q.x - radius, q.y - radius));
+        let hi = self.bucket_of(Point::new(q.x + radius, q.y + radius));
+        let r2 = radius * radius;
+        for row in lo.1..=hi.1 {
+            for col in lo.0..=hi.0 {
+                for &id in &self.buckets[row * self.cols + col] {
+                    if self.points[id as usize].dist2(q) <= r2 {
+                        out.push(id);
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+    }
+
+    /// Calls `f` with the contents of every bucket on the square ring `ring` buckets away
+    /// from (qc, qr).
+    fn for_ring(&self, qc: usize, qr: usize, ring: usize, mut f: impl FnMut(&[u32])) {
+        let (qc, qr, k) = (qc as isize, qr as isize, ring as isize);
+        for row in (qr - k)..=(qr + k) {
+            if row < 0 || row >= self.rows as isize {
+                continue;
+            }
+            let on_edge = row == qr - k || row == qr + k;
+            let step = if on_edge { 1 } else { (2 * k).max(1) as usize };
+            for col in ((qc - k)..=(qc + k)).step_by(step) {
+                if col >= 0 && col < self.cols as isize {
+                    f(&self.buckets[row as usize * self.cols + col as usize]);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn queries_match_brute_force() {
+        let bounds = Aabb {
+            min: Point::new(-0.5, -0.5),
+            max: Point::new(9.5, 9.5),
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut grid = BucketGrid::new(bounds, 0.4);
+        let mut pts = Vec::new();
+        let mut out = Vec::new();
+        for _ in 0..500 {
+            let p = Point::new(rng.random_range(-0.5..9.5), rng.random_range(-0.5..9.5));
+            pts.push(p);
+            grid.insert(p);
+            let q = Point::new(rng.random_range(-0.5..9.5), rng.random_range(-0.5..9.5));
+            let brute = (0..pts.len())
+                .min_by(|&a, &b| pts[a].dist2(q).total_cmp(&pts[b].dist2(q)))
+                .unwrap() as u32;
+            assert_eq!(grid.nearest(q), Some(brute));
+            grid.within(q, 0.9, &mut out);
+            let brute: Vec<u32> = (0..pts.len() as u32)
+                .filter(|&i| pts[i as usize].dist2(q) <= 0.81)
+                .collect();
+            assert_eq!(out, brute);
+        }
+    }
+}

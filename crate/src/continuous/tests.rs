@@ -1,0 +1,162 @@
+//! Tests of the tree planners against independent geometric predicates.
+
+use super::test_support::{brute_segment_clear, lab_grid};
+use super::tree::{StageSearch, TreeAlgo, TreeParams};
+use super::workspace::Workspace;
+use super::*;
+use crate::grid::Cell;
+use crate::scenario::Agent;
+
+fn params(samples: u32, ws: &Workspace) -> TreeParams {
+    Params {
+        samples,
+        ..Params::default()
+    }
+    .tree_params(ws)
+}
+
+fn lab_search(algo: TreeAlgo, samples: u32, seed: u64) -> StageSearch {
+    let ws = Arc::new(Workspace::new(&lab_grid(), 0.2));
+    let p = params(samples, &ws);
+    StageSearch::new(
+        ws,
+        algo,
+        p,
+        Point::new(9.0, 9.0),
+        Point::new(6.0, 0.0),
+        seed,
+    )
+}
+
+#[test]
+fn no_tree_edge_touches_an_inflated_obstacle() {
+    let grid = lab_grid();
+    for algo in [TreeAlgo::Rrt, TreeAlgo::RrtStar] {
+        for seed in 0..3 {
+            let mut s = lab_search(algo, 3000, seed);
+            while !s.is_done() {
+                s.step();
+            }
+            assert!(s.tree().len() > 50, "{algo:?} grew a tree");
+            for (a, b) in s.tree().edges() {
+                assert!(
+                    brute_segment_clear(&grid, 0.2, a, b),
+                    "{algo:?} seed {seed}: edge {a:?} -> {b:?} touches a wall"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn rrt_star_best_cost_never_increases_and_costs_match_paths() {
+    let mut s = lab_search(TreeAlgo::RrtStar, 4000, 11);
+    let mut best = f64::INFINITY;
+    let mut improvements = 0;
+    while !s.is_done() {
+        let e = s.step();
+        if let Some(c) = s.best_cost() {
+            assert!(c <= best + 1e-12, "best cost rose from {best} to {c}");
+            if e.improved_best.is_some() {
+                improvements += 1;
+            }
+            best = c;
+        }
+    }
+    assert!(
+        improvements >= 2,
+        "RRT* kept improving after its first path"
+    );
+    // Every node's stored cost is the length of its tree path (descendants were updated).
+    for (id, n) in s.tree().nodes().iter().enumerate() {
+        let len = geometry::polyline_length(&s.tree().path_to(id as u32));
+        assert!(
+            (n.cost - len).abs() < 1e-9,
+            "node {id}: cost {} vs {len}",
+            n.cost
+        );
+    }
+}
+
+#[test]
+fn the_same_seed_grows_the_same_tree() {
+    let grow = |seed| {
+        let mut s = lab_search(TreeAlgo::RrtStar, 1500, seed);
+        while !s.is_done() {
+            s.step();
+        }
+        s.tree().nodes().to_vec()
+    };
+    assert_eq!(grow(5), grow(5));
+    assert_ne!(grow(5), grow(6));
+}
+
+#[test]
+fn plans_pass_through_every_stop_at_whole_time_steps() {
+    let scenario = Scenario::new(
+        lab_grid(),
+        vec![Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)])],
+    );
+    for algo in [ContinuousAlgo::Rrt, ContinuousAlgo::RrtStar] {
+        let p = Params {
+            samples: 2000,
+            ..Params::default()
+        };
+        let (plan, stats) = plan(&scenario, &algo, &p, 3).unwrap();
+        let wps = &plan.agents[0].waypoints;
+        let at = |w: &Waypoint| Point::new(w.x, w.y);
+        assert_eq!(at(&wps[0]), Point::new(9.0, 9.0));
+        assert!(wps.iter().any(|w| at(w) == Point::new(9.0, 6.0)));
+        assert_eq!(at(wps.last().unwrap()), Point::new(6.0, 0.0));
+        for (k, w) in wps.windows(2).enumerate() {
+            assert_eq!(w[0].t as usize, k);
+            assert_eq!(w[1].t, w[0].t + 1);
+            assert!(at(&w[0]).dist(at(&w[1])) <= p.speed + 1e-9);
+            assert!(brute_segment_clear(
+                &scenario.grid,
+                0.2,
+                at(&w[0]),
+                at(&w[1])
+            ));
+        }
+        assert!(stats.path_length > 9.0);
+    }
+}
+
+#[test]
+fn bad_settings_are_named() {
+    let scenario = Scenario::new(
+        lab_grid(),
+        vec![Agent::new(1, Cell::new(9, 9), Cell::new(6, 0))],
+    );
+    let p = Params {
+        radius: 0.7,
+        samples: 0,
+        ..Params::default()
+    };
+    let Err(PlanFailure::Invalid(problems)) = plan(&scenario, &ContinuousAlgo::Rrt, &p, 0) else {
+        panic!("bad settings were accepted");
+    };
+    let at: Vec<&str> = problems.iter().map(|p| p.at.as_str()).collect();
+    assert_eq!(at, ["radius", "samples"]);
+}
+
+#[test]
+fn an_unreachable_goal_is_a_clear_failure() {
+    let mut g = lab_grid();
+    // Wall the goal (6, 0) in.
+    for c in [Cell::new(5, 0), Cell::new(7, 0), Cell::new(6, 1)] {
+        g.set_blocked(c, true);
+    }
+    let scenario = Scenario::new(g, vec![Agent::new(1, Cell::new(9, 9), Cell::new(6, 0))]);
+    let p = Params {
+        samples: 500,
+        ..Params::default()
+    };
+    let err = plan(&scenario, &ContinuousAlgo::RrtStar, &p, 0).unwrap_err();
+    assert!(matches!(err, PlanFailure::NoPath { .. }), "{err}");
+    assert!(
+        err.to_string().contains("no path found for stage 0"),
+        "{err}"
+    );
+}
