@@ -25,7 +25,8 @@ impl Point {
     }
 
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        // Not `hypot`: it is several times slower, and coordinates here are small.
+        self.dot(self).sqrt()
     }
 
     pub fn dist(self, o: Point) -> f64 {
@@ -80,7 +81,7 @@ impl Aabb {
     pub fn distance_to_point(&self, p: Point) -> f64 {
         let dx = (self.min.x - p.x).max(0.0).max(p.x - self.max.x);
         let dy = (self.min.y - p.y).max(0.0).max(p.y - self.max.y);
-        dx.hypot(dy)
+        (dx * dx + dy * dy).sqrt()
     }
 
     pub fn corners(&self) -> [Point; 4] {

@@ -6,6 +6,7 @@
 //! [`Plan`] whose waypoints are at whole time steps, one per step, and whose linear
 //! interpolation is exactly the motion that was checked.
 
+pub mod bench;
 pub mod geometry;
 pub mod motion;
 pub mod rrt;
@@ -13,6 +14,7 @@ pub mod rrt_star;
 pub mod spatial;
 pub mod task;
 pub mod tree;
+pub mod visibility;
 pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};

@@ -42,11 +42,21 @@ pub fn extend(s: &mut StageSearch, sample: Point) -> (u32, Extension, Vec<Rewire
             (n.cost + n.point.dist(point), j)
         })
         .collect();
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let parent = candidates
-        .iter()
-        .find(|&&(_, j)| s.ws.segment_free(s.tree.node(j).point, point))
-        .copied();
+    let order = |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    let free_from = |j: u32| s.ws.segment_free(s.tree.node(j).point, point);
+    // The cheapest one is usually free, so sort only when it is not.
+    let cheapest = candidates.iter().copied().min_by(order);
+    let parent = match cheapest {
+        Some(c) if free_from(c.1) => Some(c),
+        _ => {
+            candidates.sort_unstable_by(order);
+            candidates
+                .iter()
+                .skip(1)
+                .find(|&&(_, j)| free_from(j))
+                .copied()
+        }
+    };
     let Some((cost, parent)) = parent else {
         s.near = near;
         let why = Rejection::EdgeBlocked;

@@ -85,7 +85,8 @@ impl BucketGrid {
         best.map(|(_, id)| id)
     }
 
-    /// Ids of every point within `radius` of `q` (inclusive), in increasing id order.
+    /// Ids of every point within `radius` of `q` (inclusive), in a fixed order (bucket by
+    /// bucket, then by id).
     pub fn within(&self, q: Point, radius: f64, out: &mut Vec<u32>) {
         out.clear();
         let lo = self.bucket_of(Point::new(q.x - radius, q.y - radius));
@@ -100,7 +101,6 @@ impl BucketGrid {
                 }
             }
         }
-        out.sort_unstable();
     }
 
     /// Calls `f` with the contents of every bucket on the square ring `ring` buckets away
@@ -148,6 +148,7 @@ mod tests {
                 .unwrap() as u32;
             assert_eq!(grid.nearest(q), Some(brute));
             grid.within(q, 0.9, &mut out);
+            out.sort_unstable();
             let brute: Vec<u32> = (0..pts.len() as u32)
                 .filter(|&i| pts[i as usize].dist2(q) <= 0.81)
                 .collect();

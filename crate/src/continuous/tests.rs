@@ -160,3 +160,48 @@ fn an_unreachable_goal_is_a_clear_failure() {
         "{err}"
     );
 }
+
+#[test]
+#[ignore = "measurement; run in release: cargo test --release -p planlab measure_bench -- --ignored --nocapture"]
+fn measure_bench() {
+    let scenario = Scenario::new(
+        lab_grid(),
+        vec![
+            Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)]),
+            Agent::new(2, Cell::new(0, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(0, 6)]),
+        ],
+    );
+    let start = std::time::Instant::now();
+    let mut clock = || start.elapsed().as_secs_f64() * 1000.0;
+    let r = bench::rrt_star_quality(&scenario, &Params::default(), 20, &mut clock).unwrap();
+    println!("{r:#?}");
+}
+
+#[test]
+fn rrt_star_is_never_shorter_than_the_exact_shortest_path() {
+    let ws = Arc::new(Workspace::new(&lab_grid(), 0.2));
+    let (from, to) = (Point::new(9.0, 9.0), Point::new(6.0, 0.0));
+    let (optimal, _) = visibility::shortest_path(&ws, from, to).unwrap();
+    for seed in 0..3 {
+        let mut s = StageSearch::new(
+            ws.clone(),
+            TreeAlgo::RrtStar,
+            params(3000, &ws),
+            from,
+            to,
+            seed,
+        );
+        while !s.is_done() {
+            s.step();
+        }
+        let len = s.best_cost().unwrap();
+        assert!(
+            len >= optimal - 1e-9,
+            "seed {seed}: {len} < optimum {optimal}"
+        );
+        assert!(
+            len < optimal * 1.25,
+            "seed {seed}: {len} far above optimum {optimal}"
+        );
+    }
+}

@@ -200,8 +200,11 @@ impl StageSearch {
         goal: Point,
         seed: u64,
     ) -> Self {
-        // Buckets about one step wide keep both query kinds to a few buckets.
-        let tree = Tree::new(start, &ws, params.step.max(0.1));
+        // Quarter-cell buckets hold a few nodes each at 10 000 samples on the lab's map; on
+        // large maps they grow so that there are never more than about 4096 of them.
+        let b = ws.bounds();
+        let area = (b.max.x - b.min.x) * (b.max.y - b.min.y);
+        let tree = Tree::new(start, &ws, (area / 4096.0).sqrt().max(0.25));
         let mut s = StageSearch {
             ws,
             tree,
