@@ -64,7 +64,7 @@ pub fn rrt_star_quality(
                 TreeAlgo::RrtStar,
                 tree_params,
                 &stops,
-                derive_seed(seed, &[i as u64]),
+                derive_seed(seed, &[i as u64, 0]),
             );
             let started = now_ms();
             let outcome = search.run_to_end();

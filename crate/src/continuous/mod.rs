@@ -7,7 +7,9 @@
 //! interpolation is exactly the motion that was checked.
 
 pub mod bench;
+pub mod cbs_continuous;
 pub mod geometry;
+pub mod hybrid;
 pub mod motion;
 pub mod rrt;
 pub mod rrt_star;
@@ -19,7 +21,9 @@ pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
 use crate::scenario::{Problem, Scenario};
+use cbs_continuous::{CbsContinuous, CbsFailure};
 use geometry::Point;
+use hybrid::{StageChoice, StagePlanner};
 use serde::Serialize;
 use std::fmt;
 use std::sync::Arc;
@@ -36,6 +40,12 @@ pub enum ContinuousAlgo {
     Rrt,
     /// RRT* per robot, robots planned independently (refused if they would collide).
     RrtStar,
+    /// CBS in continuous time with RRT for every stage.
+    CbsRrt,
+    /// CBS in continuous time with RRT* for every stage.
+    CbsRrtStar,
+    /// CBS in continuous time with a chosen planner per stage.
+    Hybrid(StageChoice),
 }
 
 impl ContinuousAlgo {
@@ -44,6 +54,9 @@ impl ContinuousAlgo {
         Some(match name {
             "rrt" => ContinuousAlgo::Rrt,
             "rrt-star" => ContinuousAlgo::RrtStar,
+            "cbs-rrt" => ContinuousAlgo::CbsRrt,
+            "cbs-rrt-star" => ContinuousAlgo::CbsRrtStar,
+            "hybrid" => ContinuousAlgo::Hybrid(StageChoice::AStarThenRrtStar),
             _ => return None,
         })
     }
@@ -52,6 +65,9 @@ impl ContinuousAlgo {
         match self {
             ContinuousAlgo::Rrt => "rrt",
             ContinuousAlgo::RrtStar => "rrt-star",
+            ContinuousAlgo::CbsRrt => "cbs-rrt",
+            ContinuousAlgo::CbsRrtStar => "cbs-rrt-star",
+            ContinuousAlgo::Hybrid(_) => "hybrid",
         }
     }
 }
@@ -198,6 +214,12 @@ pub enum PlanFailure {
         agent: String,
         failure: StageFailure,
     },
+    /// CBS gave up: its node budget ran out, or no branch could be resolved.
+    Cbs {
+        failure: CbsFailure,
+        /// Robot names in scenario order, for the message.
+        names: Vec<String>,
+    },
     /// Independently planned robots would collide.
     Collision {
         a: String,
@@ -227,6 +249,36 @@ impl fmt::Display for PlanFailure {
                 failure.samples,
                 failure.nodes
             ),
+            PlanFailure::Cbs { failure, names } => match failure {
+                CbsFailure::NoPath { agent, failure } => {
+                    let agent = names[*agent].clone();
+                    let failure = failure.clone();
+                    PlanFailure::NoPath { agent, failure }.fmt(f)
+                }
+                CbsFailure::NodeLimit { nodes, conflict } => {
+                    write!(
+                        f,
+                        "CBS gave up after {nodes} high-level nodes (the node limit)"
+                    )?;
+                    if let Some(c) = conflict {
+                        write!(
+                            f,
+                            "; robots {} and {} still come within {:.3} between t = {} and {}",
+                            names[c.a],
+                            names[c.b],
+                            c.distance,
+                            c.t,
+                            c.t + 1
+                        )?;
+                    }
+                    write!(f, "; raise the node limit or give the robots more room")
+                }
+                CbsFailure::Exhausted { nodes } => write!(
+                    f,
+                    "CBS found no way to separate the robots: every branch failed after \
+                     {nodes} high-level nodes (a robot could neither wait nor detour)"
+                ),
+            },
             PlanFailure::Collision {
                 a,
                 b,
@@ -260,11 +312,47 @@ pub fn plan(
         return Err(PlanFailure::Invalid(problems));
     }
     let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
-    let tree_algo = match algo {
-        ContinuousAlgo::Rrt => TreeAlgo::Rrt,
-        ContinuousAlgo::RrtStar => TreeAlgo::RrtStar,
+    let choice = match algo {
+        ContinuousAlgo::Rrt => {
+            return plan_independently(scenario, &ws, TreeAlgo::Rrt, params, seed, algo.name())
+        }
+        ContinuousAlgo::RrtStar => {
+            return plan_independently(scenario, &ws, TreeAlgo::RrtStar, params, seed, algo.name())
+        }
+        ContinuousAlgo::CbsRrt => StageChoice::All(StagePlanner::Rrt),
+        ContinuousAlgo::CbsRrtStar => StageChoice::All(StagePlanner::RrtStar),
+        ContinuousAlgo::Hybrid(choice) => choice.clone(),
     };
-    plan_independently(scenario, &ws, tree_algo, params, seed, algo.name())
+    let planners = choice
+        .resolve(scenario)
+        .map_err(|m| PlanFailure::Invalid(vec![Problem::new("stages", m)]))?;
+    let stops = (0..scenario.agents.len())
+        .map(|i| agent_stops(scenario, i))
+        .collect();
+    let mut cbs = CbsContinuous::new(
+        ws.clone(),
+        stops,
+        planners,
+        params.tree_params(&ws),
+        params.speed,
+        seed,
+        params.cbs_node_limit,
+    );
+    let outcome = cbs.run_to_end();
+    let names = scenario.agents.iter().map(|a| a.name.to_string()).collect();
+    let solution = outcome.map_err(|failure| PlanFailure::Cbs { failure, names })?;
+    let mut stats = Stats {
+        samples: cbs.totals().samples,
+        nodes: cbs.totals().nodes,
+        cbs_nodes: cbs.nodes().len() as u32,
+        trees: cbs.trees_of(solution.node),
+        ..Stats::default()
+    };
+    for p in &solution.paths {
+        stats.path_length += geometry::polyline_length(p);
+        stats.turning += geometry::total_turning(p);
+    }
+    Ok((plan_from_motions(scenario, &solution.motions), stats))
 }
 
 /// The stops of agent `i` as points: start, fetch points, goal.
@@ -293,7 +381,7 @@ fn plan_independently(
             algo,
             tree_params,
             &stops,
-            derive_seed(seed, &[i as u64]),
+            derive_seed(seed, &[i as u64, 0]),
         );
         let outcome = search.run_to_end();
         for (k, s) in search.stages().iter().enumerate() {

@@ -205,3 +205,118 @@ fn rrt_star_is_never_shorter_than_the_exact_shortest_path() {
         );
     }
 }
+
+/// The student's fetch task: env_2.yaml's robots, with env_2.yaml's goals as fetch points
+/// and env_2_stage.yaml's goals as goals.
+fn lab_fetch_scenario() -> Scenario {
+    Scenario::new(
+        lab_grid(),
+        vec![
+            Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)]),
+            Agent::new(2, Cell::new(0, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(0, 6)]),
+        ],
+    )
+}
+
+fn motions_of(plan: &Plan) -> Vec<Vec<Point>> {
+    plan.agents
+        .iter()
+        .map(|a| a.waypoints.iter().map(|w| Point::new(w.x, w.y)).collect())
+        .collect()
+}
+
+/// Independent checks of a multi-robot plan: separation over continuous time, walls, stops.
+fn assert_plan_is_safe(scenario: &Scenario, plan: &Plan, r: f64) {
+    let motions = motions_of(plan);
+    let sep = test_support::min_separation(&motions);
+    assert!(sep >= 2.0 * r - 1e-9, "robots come within {sep}");
+    for (agent, m) in scenario.agents.iter().zip(&motions) {
+        for w in m.windows(2) {
+            assert!(
+                brute_segment_clear(&scenario.grid, r, w[0], w[1]),
+                "robot {} hits a wall",
+                agent.name
+            );
+        }
+        let mut at = 0;
+        for stop in agent.stops() {
+            let p = Workspace::cell_centre(stop);
+            at += m[at..]
+                .iter()
+                .position(|&q| q == p)
+                .expect("passes every stop in order");
+        }
+        assert_eq!(*m.last().unwrap(), Workspace::cell_centre(agent.goal));
+    }
+}
+
+#[test]
+fn cbs_plans_on_the_lab_fetch_task_keep_robots_apart() {
+    let scenario = lab_fetch_scenario();
+    for algo in [
+        ContinuousAlgo::CbsRrt,
+        ContinuousAlgo::CbsRrtStar,
+        ContinuousAlgo::Hybrid(StageChoice::AStarThenRrtStar),
+    ] {
+        let p = Params {
+            samples: 1500,
+            ..Params::default()
+        };
+        let (plan, stats) =
+            plan(&scenario, &algo, &p, 1).unwrap_or_else(|e| panic!("{algo:?}: {e}"));
+        assert_plan_is_safe(&scenario, &plan, p.radius);
+        assert!(stats.cbs_nodes >= 1);
+    }
+}
+
+#[test]
+fn crossing_robots_are_separated_by_waiting() {
+    let scenario = Scenario::new(
+        crate::grid::Grid::new(5, 5).unwrap(),
+        vec![
+            Agent::new(1, Cell::new(0, 2), Cell::new(4, 2)),
+            Agent::new(2, Cell::new(2, 0), Cell::new(2, 4)),
+        ],
+    );
+    let p = Params {
+        samples: 800,
+        ..Params::default()
+    };
+    // Alone, both would be at the centre at the same time.
+    let err = plan(&scenario, &ContinuousAlgo::RrtStar, &p, 0).unwrap_err();
+    assert!(matches!(err, PlanFailure::Collision { .. }), "{err}");
+    for algo in [
+        ContinuousAlgo::CbsRrtStar,
+        ContinuousAlgo::Hybrid(StageChoice::All(StagePlanner::GridAStar)),
+    ] {
+        let (plan, stats) = plan(&scenario, &algo, &p, 0).unwrap();
+        assert_plan_is_safe(&scenario, &plan, p.radius);
+        // The root is the independent plan, which collides.
+        assert!(stats.cbs_nodes > 1, "{algo:?} had a conflict to resolve");
+    }
+}
+
+#[test]
+fn an_impossible_swap_is_a_clear_cbs_failure() {
+    // A one-cell-wide corridor: the robots can never pass each other.
+    let scenario = Scenario::new(
+        crate::grid::Grid::new(5, 1).unwrap(),
+        vec![
+            Agent::new(1, Cell::new(0, 0), Cell::new(4, 0)),
+            Agent::new(2, Cell::new(4, 0), Cell::new(0, 0)),
+        ],
+    );
+    let p = Params {
+        samples: 300,
+        cbs_node_limit: 20,
+        ..Params::default()
+    };
+    let algo = ContinuousAlgo::Hybrid(StageChoice::All(StagePlanner::GridAStar));
+    let err = plan(&scenario, &algo, &p, 0).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("CBS gave up after 20 high-level nodes")
+            || text.contains("every branch failed"),
+        "{text}"
+    );
+}
