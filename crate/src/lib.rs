@@ -4,6 +4,7 @@
 //! Data flows one way: [`scenario::Scenario`] → a planner (a [`stepper::Stepper`]) →
 //! [`plan::Plan`] → checks, rollouts → views and export.
 
+pub mod check;
 pub mod grid;
 pub mod plan;
 pub mod scenario;
