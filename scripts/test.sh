@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Runs every test: native (unit, integration, property, reference costs), in-browser
+# (wasm-bindgen-test in headless Chromium) and end-to-end (headless Chromium clicking through
+# the built site). Installs any missing tool first (scripts/setup.sh). Exits non-zero on the
+# first failing stage.
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+"$root/scripts/setup.sh"
+cd "$root"
+
+stage() {
+  local name="$1"; shift
+  printf '\n\033[1;34m==> %s\033[0m\n' "$name"
+  local started=$SECONDS
+  "$@"
+  printf '\033[1;34m<== %s: %ss\033[0m\n' "$name" "$((SECONDS - started))"
+}
+
+export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
+export CHROMEDRIVER=/usr/bin/chromedriver
+
+stage "native tests" cargo test --workspace --exclude planlab-web
+stage "reference costs (release)" cargo test --release -p planlab --test reference_costs
+stage "core in the browser" \
+  cargo test -p planlab --target wasm32-unknown-unknown --no-default-features --test 'wasm_*'
+stage "front end in the browser" cargo test -p planlab-web --target wasm32-unknown-unknown
+stage "end to end" tests/e2e/run.sh
