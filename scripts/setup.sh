@@ -3,7 +3,7 @@
 # scripts/versions.env (npm packages: tests/e2e/package-lock.json). Idempotent: a second run
 # checks versions and installs nothing. Nothing here downloads a prebuilt binary from outside
 # the package registries: trunk and wasm-bindgen-cli are built from crates.io, Chromium comes
-# from Debian, playwright-core and binaryen (wasm-opt) from npm.
+# from Debian, PyYAML from PyPI, playwright-core and binaryen (wasm-opt) from npm.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 # shellcheck source=versions.env
@@ -32,7 +32,6 @@ fi
 need_apt=()
 command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
 command -v chromedriver >/dev/null 2>&1 || need_apt+=(chromium-driver)
-python3 -c 'import yaml' 2>/dev/null || need_apt+=(python3-yaml)
 if [ ${#need_apt[@]} -gt 0 ]; then
   log "installing Debian packages: ${need_apt[*]}"
   sudo_cmd=(); [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
@@ -40,10 +39,18 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${need_apt[@]}"
 fi
 
-if [ -f "$root/tests/e2e/package-lock.json" ]; then
-  if ! (cd "$root/tests/e2e" && npm ls --silent >/dev/null 2>&1); then
-    log "installing the end-to-end test's npm packages"
-    (cd "$root/tests/e2e" && npm ci --no-audit --no-fund --loglevel=error)
+# PyYAML: the tests load what we write with the lab's own loader.
+if ! python3 -c "import yaml; assert yaml.__version__ == '$PYYAML_VERSION'" 2>/dev/null; then
+  log "installing PyYAML $PYYAML_VERSION from PyPI"
+  python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore "pyyaml==$PYYAML_VERSION"
+fi
+
+# playwright-core (drives /usr/bin/chromium; no browser download) and binaryen (wasm-opt),
+# pinned in package-lock.json.
+if [ -f "$root/package-lock.json" ]; then
+  if ! (cd "$root" && npm ls --silent >/dev/null 2>&1); then
+    log "installing npm packages (playwright-core, binaryen)"
+    (cd "$root" && npm ci --no-audit --no-fund --loglevel=error)
   fi
 fi
 log "tools ready"
