@@ -120,6 +120,7 @@ fn plans_pass_through_every_stop_at_whole_time_steps() {
             ));
         }
         assert!(stats.path_length > 9.0);
+        assert_plan_is_safe(&scenario, &plan, p.radius);
     }
 }
 
@@ -225,8 +226,11 @@ fn motions_of(plan: &Plan) -> Vec<Vec<Point>> {
         .collect()
 }
 
-/// Independent checks of a multi-robot plan: separation over continuous time, walls, stops.
+/// Independent checks of a multi-robot plan: separation over continuous time, walls, stops;
+/// by the project's checker and by this file's own brute force.
 fn assert_plan_is_safe(scenario: &Scenario, plan: &Plan, r: f64) {
+    let violations = crate::check::check_continuous_plan(scenario, plan, r);
+    assert!(violations.is_empty(), "{violations:?}");
     let motions = motions_of(plan);
     let sep = test_support::min_separation(&motions);
     assert!(sep >= 2.0 * r - 1e-9, "robots come within {sep}");
