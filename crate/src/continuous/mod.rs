@@ -8,6 +8,7 @@
 
 pub mod bench;
 pub mod cbs_continuous;
+pub mod compare;
 pub mod geometry;
 pub mod hybrid;
 pub mod motion;

@@ -1,0 +1,273 @@
+//! The planner comparator: runs several continuous planners on one scenario with one seed
+//! and lays the results side by side: a table (path length, planning time, tree nodes,
+//! smoothness as total turning angle) and an SVG with one panel per planner (obstacles,
+//! starts, fetch points, goals, paths, trees). The clock is passed in, since library code
+//! never reads one (`Instant` natively, `performance.now()` in the browser).
+
+use super::geometry::Point;
+use super::{plan, ContinuousAlgo, Params, Stats};
+use crate::plan::Plan;
+use crate::scenario::Scenario;
+use std::fmt::Write;
+
+/// One planner's result.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    pub algo: ContinuousAlgo,
+    pub millis: f64,
+    /// The plan and its figures, or why there is none.
+    pub result: Result<(Plan, Stats), String>,
+}
+
+/// Runs each of `algos` on `scenario`; `now_ms` reads a clock in milliseconds.
+pub fn compare(
+    scenario: &Scenario,
+    algos: &[ContinuousAlgo],
+    params: &Params,
+    seed: u64,
+    now_ms: &mut dyn FnMut() -> f64,
+) -> Vec<Entry> {
+    algos
+        .iter()
+        .map(|algo| {
+            let started = now_ms();
+            let result = plan(scenario, algo, params, seed).map_err(|e| e.to_string());
+            Entry {
+                algo: algo.clone(),
+                millis: now_ms() - started,
+                result,
+            }
+        })
+        .collect()
+}
+
+/// A plain-text table, one row per planner.
+pub fn table(entries: &[Entry]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:<14} {:>10} {:>10} {:>8} {:>9} {:>12} {:>9}",
+        "planner", "length", "time ms", "nodes", "samples", "turning deg", "CBS nodes"
+    );
+    for e in entries {
+        match &e.result {
+            Ok((_, s)) => {
+                let _ = writeln!(
+                    out,
+                    "{:<14} {:>10.3} {:>10.1} {:>8} {:>9} {:>12.1} {:>9}",
+                    e.algo.name(),
+                    s.path_length,
+                    e.millis,
+                    s.nodes,
+                    s.samples,
+                    s.turning.to_degrees(),
+                    s.cbs_nodes
+                );
+            }
+            Err(why) => {
+                let _ = writeln!(out, "{:<14} failed: {why}", e.algo.name());
+            }
+        }
+    }
+    out
+}
+
+/// Pixels per panel side.
+const PANEL: f64 = 320.0;
+const MARGIN: f64 = 12.0;
+const TITLE: f64 = 36.0;
+const COLOURS: [&str; 6] = [
+    "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+];
+
+/// Side-by-side plots, one panel per planner.
+pub fn svg(scenario: &Scenario, entries: &[Entry]) -> String {
+    let (w, h) = (scenario.grid.width() as f64, scenario.grid.height() as f64);
+    let cell = (PANEL - 2.0 * MARGIN) / w.max(h);
+    let panel_w = w * cell + 2.0 * MARGIN;
+    let panel_h = h * cell + 2.0 * MARGIN + TITLE;
+    let total_w = panel_w * entries.len().max(1) as f64;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{panel_h:.0}" viewBox="0 0 {total_w:.1} {panel_h:.1}" font-family="sans-serif">"#
+    );
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    for (k, e) in entries.iter().enumerate() {
+        let ox = k as f64 * panel_w + MARGIN;
+        let oy = TITLE + MARGIN;
+        // Cell (x, y) centre → pixels; y up in the arena, down in SVG.
+        let px = |p: Point| (ox + (p.x + 0.5) * cell, oy + (h - 0.5 - p.y) * cell);
+        let _ = writeln!(out, r#"<g id="panel-{}">"#, e.algo.name());
+        let title = match &e.result {
+            Ok((_, s)) => format!(
+                "{}: length {:.2}, {:.0} ms, {} nodes, turning {:.0}°",
+                e.algo.name(),
+                s.path_length,
+                e.millis,
+                s.nodes,
+                s.turning.to_degrees()
+            ),
+            Err(_) => format!("{}: failed", e.algo.name()),
+        };
+        let _ = writeln!(
+            out,
+            r#"<text x="{ox:.1}" y="{:.1}" font-size="11">{}</text>"#,
+            TITLE - 12.0,
+            xml_escape(&title)
+        );
+        let _ = writeln!(
+            out,
+            r##"<rect x="{ox:.1}" y="{oy:.1}" width="{:.1}" height="{:.1}" fill="#fafafa" stroke="black"/>"##,
+            w * cell,
+            h * cell
+        );
+        for c in scenario.grid.obstacles() {
+            let (x, y) = px(Point::new(c.x as f64 - 0.5, c.y as f64 + 0.5));
+            let _ = writeln!(
+                out,
+                r##"<rect x="{x:.1}" y="{y:.1}" width="{cell:.1}" height="{cell:.1}" fill="#444"/>"##
+            );
+        }
+        match &e.result {
+            Ok((plan, stats)) => {
+                let mut d = String::new();
+                for t in &stats.trees {
+                    for &(a, b) in &t.edges {
+                        let ((x0, y0), (x1, y1)) = (px(a), px(b));
+                        let _ = write!(d, "M{x0:.1} {y0:.1}L{x1:.1} {y1:.1}");
+                    }
+                }
+                if !d.is_empty() {
+                    let _ = writeln!(
+                        out,
+                        r##"<path d="{d}" stroke="#9ab" stroke-width="0.4" fill="none"/>"##
+                    );
+                }
+                for (i, a) in plan.agents.iter().enumerate() {
+                    let colour = COLOURS[i % COLOURS.len()];
+                    let pts: Vec<String> = a
+                        .waypoints
+                        .iter()
+                        .map(|wp| {
+                            let (x, y) = px(Point::new(wp.x, wp.y));
+                            format!("{x:.1},{y:.1}")
+                        })
+                        .collect();
+                    let _ = writeln!(
+                        out,
+                        r#"<polyline points="{}" stroke="{colour}" stroke-width="2.5" fill="none"/>"#,
+                        pts.join(" ")
+                    );
+                }
+            }
+            Err(why) => {
+                let _ = writeln!(
+                    out,
+                    r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#b00">{}</text>"##,
+                    ox + 4.0,
+                    oy + 14.0,
+                    xml_escape(&truncate(why, 60))
+                );
+            }
+        }
+        for (i, agent) in scenario.agents.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            let centre = |c: crate::grid::Cell| px(Point::new(c.x as f64, c.y as f64));
+            let (sx, sy) = centre(agent.start);
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{sx:.1}" cy="{sy:.1}" r="{:.1}" fill="{colour}"/>"#,
+                cell * 0.25
+            );
+            for &f in &agent.fetch {
+                let (fx, fy) = centre(f);
+                let s = cell * 0.22;
+                let _ = writeln!(
+                    out,
+                    r#"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="{colour}" stroke-width="2" transform="rotate(45 {fx:.1} {fy:.1})"/>"#,
+                    fx - s,
+                    fy - s,
+                    2.0 * s,
+                    2.0 * s
+                );
+            }
+            let (gx, gy) = centre(agent.goal);
+            let s = cell * 0.25;
+            let _ = writeln!(
+                out,
+                r#"<path d="M{:.1} {:.1}L{:.1} {:.1}M{:.1} {:.1}L{:.1} {:.1}" stroke="{colour}" stroke-width="2.5"/>"#,
+                gx - s,
+                gy - s,
+                gx + s,
+                gy + s,
+                gx - s,
+                gy + s,
+                gx + s,
+                gy - s
+            );
+        }
+        let _ = writeln!(out, "</g>");
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+fn truncate(s: &str, n: usize) -> String {
+    if s.chars().count() <= n {
+        s.to_owned()
+    } else {
+        s.chars().take(n).chain("…".chars()).collect()
+    }
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::continuous::test_support::lab_grid;
+    use crate::grid::Cell;
+    use crate::scenario::Agent;
+
+    #[test]
+    fn compares_planners_in_a_table_and_side_by_side() {
+        let scenario = Scenario::new(
+            lab_grid(),
+            vec![Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)])],
+        );
+        let params = Params {
+            samples: 800,
+            ..Params::default()
+        };
+        let algos = [ContinuousAlgo::Rrt, ContinuousAlgo::RrtStar];
+        let mut tick = 0.0;
+        let mut clock = || {
+            tick += 1.0;
+            tick
+        };
+        let entries = compare(&scenario, &algos, &params, 2, &mut clock);
+        let t = table(&entries);
+        assert_eq!(t.lines().count(), 3, "{t}");
+        assert!(t.lines().nth(2).unwrap().starts_with("rrt-star"), "{t}");
+        let (Ok((_, rrt)), Ok((_, star))) = (&entries[0].result, &entries[1].result) else {
+            panic!("both planners found a path: {t}");
+        };
+        assert!(
+            star.path_length < rrt.path_length,
+            "RRT* shortens RRT's path"
+        );
+        let s = svg(&scenario, &entries);
+        assert_eq!(s.matches("<g id=\"panel-").count(), 2);
+        assert_eq!(s.matches("<polyline").count(), 2);
+        assert_eq!(
+            s.matches("fill=\"#444\"").count(),
+            2 * scenario.grid.obstacle_count()
+        );
+    }
+}
