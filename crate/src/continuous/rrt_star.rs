@@ -12,7 +12,26 @@ const MIN_GAIN: f64 = 1e-9;
 /// The near radius for a tree of `n` nodes.
 pub fn near_radius(gamma: f64, step: f64, n: usize) -> f64 {
     let n = n.max(2) as f64;
-    (gamma * (n.ln() / n).sqrt()).min(step)
+    (gamma * (portable_ln(n) / n).sqrt()).min(step)
+}
+
+/// Natural logarithm of x ≥ 1 from basic arithmetic only. `f64::ln` comes from the platform's
+/// maths library, which may differ in the last bit between glibc and the browser build; a
+/// different radius would grow a different tree from the same seed.
+fn portable_ln(x: f64) -> f64 {
+    // x = m · 2^e with m in [1, 2), read from the bits (x is a normal number here).
+    let bits = x.to_bits();
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    // ln m = 2 atanh(s) = 2 (s + s³/3 + s⁵/5 + …), s = (m − 1)/(m + 1) ≤ 1/3.
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    let (mut term, mut sum) = (s, 0.0);
+    for k in 0..16 {
+        sum += term / (2 * k + 1) as f64;
+        term *= s2;
+    }
+    e as f64 * std::f64::consts::LN_2 + 2.0 * sum
 }
 
 /// Adds one sample; returns the nearest node, what happened and the rewired edges.
@@ -83,4 +102,15 @@ pub fn extend(s: &mut StageSearch, sample: Point) -> (u32, Extension, Vec<Rewire
     }
     s.near = near;
     (nearest, Extension::Added { id, point, parent }, rewired)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn portable_ln_matches_the_library_closely() {
+        for n in [1.0, 2.0, 3.0, 10.0, 1234.0, 20_000.0, 1e6] {
+            let d: f64 = super::portable_ln(n) - f64::ln(n);
+            assert!(d.abs() < 1e-12, "ln {n}: off by {d}");
+        }
+    }
 }
