@@ -165,13 +165,7 @@ fn an_unreachable_goal_is_a_clear_failure() {
 #[test]
 #[ignore = "measurement; run in release: cargo test --release -p planlab measure_bench -- --ignored --nocapture"]
 fn measure_bench() {
-    let scenario = Scenario::new(
-        lab_grid(),
-        vec![
-            Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)]),
-            Agent::new(2, Cell::new(0, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(0, 6)]),
-        ],
-    );
+    let scenario = lab_fetch_scenario();
     let start = std::time::Instant::now();
     let mut clock = || start.elapsed().as_secs_f64() * 1000.0;
     let r = bench::rrt_star_quality(&scenario, &Params::default(), 20, &mut clock).unwrap();
@@ -213,8 +207,8 @@ fn lab_fetch_scenario() -> Scenario {
     Scenario::new(
         lab_grid(),
         vec![
-            Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)]),
-            Agent::new(2, Cell::new(0, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(0, 6)]),
+            Agent::new(1, Cell::new(9, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(9, 6)]),
+            Agent::new(2, Cell::new(0, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(0, 6)]),
         ],
     )
 }

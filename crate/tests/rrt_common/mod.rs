@@ -63,8 +63,8 @@ fn plan_line(algo: ContinuousAlgo, seed: u64) -> String {
     let scenario = Scenario::new(
         lab_grid(),
         vec![
-            Agent::new(1, Cell::new(9, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(9, 6)]),
-            Agent::new(2, Cell::new(0, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(0, 6)]),
+            Agent::new(1, Cell::new(9, 9), Cell::new(3, 0)).with_fetch(vec![Cell::new(9, 6)]),
+            Agent::new(2, Cell::new(0, 9), Cell::new(6, 0)).with_fetch(vec![Cell::new(0, 6)]),
         ],
     );
     let params = Params {
