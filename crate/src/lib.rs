@@ -5,6 +5,7 @@
 //! [`plan::Plan`] → checks, rollouts → views and export.
 
 pub mod grid;
+pub mod io;
 pub mod plan;
 pub mod scenario;
 pub mod stepper;

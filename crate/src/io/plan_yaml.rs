@@ -1,0 +1,141 @@
+//! The lab's schedule files (`cbs_output.yaml`): `cost` and
+//! `schedule: {name: [{t, x, y}, ...]}`. CBS writes integer coordinates, the RRT variants
+//! floats (sometimes an integer start followed by floats); any float makes the plan
+//! continuous. `cost` and other keys (`statistics`, ...) are not read: the cost is
+//! recomputed from the schedule when written.
+
+use super::{emit, node, LoadError};
+use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
+use serde_yaml::{Mapping, Value};
+use std::fmt::Write as _;
+
+pub fn read_plan(text: &str) -> Result<Plan, LoadError> {
+    plan_from(&node::parse(text)?)
+}
+
+pub(crate) fn plan_from(root: &Value) -> Result<Plan, LoadError> {
+    let top = node::mapping(root, "", "a mapping with `schedule`")?;
+    let schedule = node::required(top, "schedule", "")?;
+    let entries = node::mapping(
+        schedule,
+        "schedule",
+        "a mapping from agent name to a list of {t, x, y}",
+    )?;
+    if entries.is_empty() {
+        return Err(LoadError::shape("schedule", "there are no agents"));
+    }
+    let mut any_float = false;
+    let mut agents = Vec::with_capacity(entries.len());
+    for (key, list) in entries {
+        let name = node::agent_name(key, "schedule")?;
+        let at = format!("schedule.{name}");
+        let items = node::sequence(list, &at, "a list of {t, x, y}")?;
+        if items.is_empty() {
+            return Err(LoadError::shape(at, "no waypoints"));
+        }
+        let mut waypoints = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let at = format!("{at}[{i}]");
+            let w = node::mapping(item, &at, "a waypoint {t, x, y}")?;
+            let t = time(node::required(w, "t", &at)?, &node::join(&at, "t"))?;
+            if let Some(prev) = waypoints.last().map(|p: &Waypoint| p.t) {
+                if t <= prev {
+                    return Err(LoadError::shape(
+                        node::join(&at, "t"),
+                        format!("t = {t} does not come after the previous t = {prev}"),
+                    ));
+                }
+            }
+            let x = coordinate(w, "x", &at, &mut any_float)?;
+            let y = coordinate(w, "y", &at, &mut any_float)?;
+            waypoints.push(Waypoint { t, x, y });
+        }
+        agents.push(AgentPlan { name, waypoints });
+    }
+    let coords = if any_float {
+        Coords::Continuous
+    } else {
+        Coords::Grid
+    };
+    Ok(Plan { coords, agents })
+}
+
+fn time(v: &Value, at: &str) -> Result<u32, LoadError> {
+    node::unsigned(v)
+        .and_then(|t| u32::try_from(t).ok())
+        .ok_or_else(|| {
+            LoadError::shape(
+                at,
+                format!(
+                    "expected a time step (a whole number up to {}), found {}",
+                    u32::MAX,
+                    node::describe(v)
+                ),
+            )
+        })
+}
+
+fn coordinate(w: &Mapping, key: &str, at: &str, any_float: &mut bool) -> Result<f64, LoadError> {
+    let v = node::required(w, key, at)?;
+    let at = node::join(at, key);
+    let Value::Number(n) = v else {
+        return Err(LoadError::shape(
+            at,
+            format!("expected a number, found {}", node::describe(v)),
+        ));
+    };
+    if n.is_f64() {
+        *any_float = true;
+    }
+    match n.as_f64() {
+        Some(f) if f.is_finite() => Ok(f),
+        _ => Err(LoadError::shape(
+            at,
+            format!("expected a finite number, found {n}"),
+        )),
+    }
+}
+
+/// The plan as the lab's `cbs_output.yaml`: `cost: <lab cost>`, then
+/// `schedule: {name: [{t, x, y}]}` with integer coordinates for grid plans and floats for
+/// continuous ones, then `extra` entries (such as `statistics`) in the order given. An extra
+/// entry named `cost` or `schedule` is left out, so the file has one of each and the lab
+/// script reads ours.
+pub fn write_plan(plan: &Plan, extra: &[(&str, Value)]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "cost: {}", plan.lab_cost());
+    if plan.agents.is_empty() {
+        out.push_str("schedule: {}\n");
+    } else {
+        out.push_str("schedule:\n");
+    }
+    let coord = |v: f64| match plan.coords {
+        Coords::Grid => emit::grid_coord(v),
+        Coords::Continuous => emit::float(v),
+    };
+    for agent in &plan.agents {
+        let name = emit::name(&agent.name);
+        if agent.waypoints.is_empty() {
+            let _ = writeln!(out, "  {name}: []");
+            continue;
+        }
+        let _ = writeln!(out, "  {name}:");
+        for w in &agent.waypoints {
+            let _ = writeln!(out, "  - t: {}", w.t);
+            let _ = writeln!(out, "    x: {}", coord(w.x));
+            let _ = writeln!(out, "    y: {}", coord(w.y));
+        }
+    }
+    let mut rest = Mapping::new();
+    for (key, value) in extra {
+        if *key != "cost" && *key != "schedule" {
+            rest.insert(Value::String((*key).to_owned()), value.clone());
+        }
+    }
+    if !rest.is_empty() {
+        // A mapping of plain values always serialises; an empty string would only drop the
+        // extras, never corrupt the schedule above.
+        out.push_str(&serde_yaml::to_string(&rest).unwrap_or_default());
+    }
+    out
+}
