@@ -29,6 +29,17 @@ use crate::grid::Grid;
 use crate::plan::Plan;
 use crate::scenario::{Agent, Scenario};
 
+/// File bytes as text, for the readers. Lab files are ASCII; anything that is not UTF-8 is
+/// refused with the line where the first bad byte is (a binary file, or a Windows-1252 export).
+pub fn decode(bytes: &[u8]) -> Result<&str, LoadError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let good = &bytes[..e.valid_up_to()];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = good.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        LoadError::syntax(line, Some(column), "not UTF-8 text (a binary file?)")
+    })
+}
+
 /// What an imported file turned out to be. The browser shows a scenario or a plan at once
 /// and keeps half-documents (a map, agents, a MovingAI map or scenario list) until their
 /// other half arrives.

@@ -158,7 +158,7 @@ pub fn read_movingai_map(text: &str) -> Result<Grid, LoadError> {
     }
     if row < h {
         return Err(LoadError::syntax(
-            last_line + row,
+            last_line + row + 1,
             None,
             format!("the map has {row} rows; its header gives height {h}"),
         ));
