@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod convert;
+mod files;
 mod validate;
 
 #[derive(Parser)]
@@ -19,12 +21,14 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    Convert(convert::Args),
 }
 
 impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Convert(args) => convert::run(args),
         }
     }
 }
