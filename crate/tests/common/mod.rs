@@ -58,3 +58,25 @@ fn agent_line(a: &Agent) -> String {
     };
     format!("{name}: {} {:?} {}\n", a.start, a.fetch, a.goal)
 }
+
+/// The first place two digests differ, named by fixture and line, or `None` if equal.
+pub fn first_difference(expected: &str, actual: &str) -> Option<String> {
+    let mut fixture = "";
+    let (mut e, mut a) = (expected.lines(), actual.lines());
+    for n in 1.. {
+        match (e.next(), a.next()) {
+            (None, None) => return None,
+            (want, got) => {
+                if let Some(path) = want.and_then(|l| l.strip_prefix("== ")) {
+                    fixture = path;
+                }
+                if want != got {
+                    return Some(format!(
+                        "line {n} (in {fixture}): expected {want:?}, got {got:?}"
+                    ));
+                }
+            }
+        }
+    }
+    None
+}
