@@ -148,6 +148,11 @@ fn pyyaml_reads_our_env_and_cbs_output_with_the_same_values_and_types() {
             Agent::new("agent0", Cell::new(0, 0), Cell::new(1, 0)),
             Agent::new("1", Cell::new(0, 1), Cell::new(1, 1)),
             Agent::new("on", Cell::new(0, 2), Cell::new(1, 2)),
+            Agent::new(
+                "tab\tq\"\u{85}\u{2028}é\u{7f}: #x",
+                Cell::new(0, 3),
+                Cell::new(1, 3),
+            ),
         ],
     );
     let grid_plan = Plan::from_cell_paths(

@@ -28,10 +28,35 @@ pub(crate) fn name(n: &AgentName) -> String {
     }
 }
 
-/// A double-quoted YAML string. JSON's escapes (`\"`, `\\`, `\n`, `\u0001`) are a subset of
-/// YAML's, so a JSON string literal is a valid YAML double-quoted scalar.
+/// A double-quoted YAML string. Characters YAML does not allow raw in a file (controls,
+/// DEL, U+FFFE, U+FFFF), and those it would treat as line breaks or a byte
+/// order mark (NEL, U+2028, U+2029, U+FEFF), are written as escapes, so both libyaml and
+/// PyYAML read the exact text back.
 pub(crate) fn quoted(s: &str) -> String {
-    serde_json::to_string(s).unwrap_or_else(|_| format!("{s:?}"))
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if raw_is_safe(c) => out.push(c),
+            c if (c as u32) <= 0xFF => out.push_str(&format!("\\x{:02X}", c as u32)),
+            c if (c as u32) <= 0xFFFF => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push_str(&format!("\\U{:08X}", c as u32)),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// YAML's printable set, less the characters that are line breaks or a byte order mark.
+fn raw_is_safe(c: char) -> bool {
+    matches!(c,
+        '\u{20}'..='\u{7E}' | '\u{A0}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..='\u{10FFFF}')
+        && !matches!(c, '\u{2028}' | '\u{2029}' | '\u{FEFF}')
 }
 
 pub(crate) fn cell(c: Cell) -> String {
@@ -91,6 +116,12 @@ mod tests {
         assert_eq!(name(&AgentName::Str("Yes".into())), "\"Yes\"");
         assert_eq!(name(&AgentName::Str("a b".into())), "\"a b\"");
         assert_eq!(name(&AgentName::Str("x\"\n".into())), "\"x\\\"\\n\"");
+        assert_eq!(
+            name(&AgentName::Str(
+                "\u{7f}\u{85}é\u{2028}\u{1F600}\u{FFFE}".into()
+            )),
+            "\"\\x7F\\x85é\\u2028\u{1F600}\\uFFFE\""
+        );
     }
 
     #[test]
