@@ -532,6 +532,10 @@ fn shape_errors_name_the_node() {
         err(&lab("student/cbs/env.yaml")),
         "agents: missing; this is a map-only file (like env.yaml): load it together with an agents file"
     );
+    assert_eq!(
+        err("cost: 3\n"),
+        "expected a mapping with `agents` and `map`, found the keys \"cost\""
+    );
     let many: String = (0..1001)
         .map(|i| format!("- {{name: {i}, start: [0, 0], goal: [0, 0]}}\n"))
         .collect();

@@ -41,27 +41,31 @@ pub fn combine(map: Grid, agents: Vec<Agent>) -> Scenario {
 
 pub(crate) fn scenario_from(root: &Value) -> Result<Scenario, LoadError> {
     let top = node::mapping(root, "", SCENARIO_SHAPE)?;
-    let map = match node::get(top, "map") {
-        Some(m) if !m.is_null() => m,
-        found => {
-            let what = if found.is_some() { "empty" } else { "missing" };
-            return Err(LoadError::shape(
-                "map",
-                format!(
-                    "{what}; this is an agents-only file (like actors.yaml): \
-                     load it together with a map file"
-                ),
-            ));
-        }
-    };
-    let Some(agents) = node::get(top, "agents") else {
-        return Err(LoadError::shape(
+    let map_key = node::get(top, "map");
+    match (map_key.filter(|m| !m.is_null()), node::get(top, "agents")) {
+        (Some(map), Some(agents)) => Ok(Scenario::new(grid(map, "map")?, agent_list(agents)?)),
+        (None, Some(_)) => Err(LoadError::shape(
+            "map",
+            format!(
+                "{}; this is an agents-only file (like actors.yaml): \
+                 load it together with a map file",
+                if map_key.is_some() {
+                    "empty"
+                } else {
+                    "missing"
+                }
+            ),
+        )),
+        (Some(_), None) => Err(LoadError::shape(
             "agents",
             "missing; this is a map-only file (like env.yaml): \
              load it together with an agents file",
-        ));
-    };
-    Ok(Scenario::new(grid(map, "map")?, agent_list(agents)?))
+        )),
+        (None, None) => Err(LoadError::shape(
+            "",
+            format!("expected {SCENARIO_SHAPE}, found {}", node::key_list(top)),
+        )),
+    }
 }
 
 pub(crate) fn map_from(root: &Value) -> Result<Grid, LoadError> {
