@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs whatever is missing to build, serve and test planlab, at the versions pinned in
-# scripts/versions.env (npm packages: tests/e2e/package-lock.json). Idempotent: a second run
+# scripts/versions.env (npm packages: package-lock.json). Idempotent: a second run
 # checks versions and installs nothing. Nothing here downloads a prebuilt binary from outside
 # the package registries: trunk and wasm-bindgen-cli are built from crates.io, Chromium comes
 # from Debian, PyYAML from PyPI, playwright-core and binaryen (wasm-opt) from npm.

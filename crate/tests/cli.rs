@@ -215,3 +215,49 @@ fn convert_movingai_and_split_a_plan_into_stage_files() {
     assert!(dir.join("cbs_output_fetch_2.yaml").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn check_accepts_the_courses_own_cbs_output() {
+    let dir = "course/turtlebot_simulation_pybullet/final_challenge";
+    let o = planlab(&[
+        "check",
+        &lab(&format!("{dir}/env.yaml")),
+        &lab(&format!("{dir}/cbs_output.yaml")),
+        "--agents",
+        &lab(&format!("{dir}/actors.yaml")),
+        "--radius",
+        "0.2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).ends_with("ok: 2 robots, makespan 22, cost 46, clear at radius 0.2\n"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn check_names_every_violation_and_fails() {
+    let dir = "course/turtlebot_simulation_pybullet/final_challenge";
+    let text = std::fs::read_to_string(lab(&format!("{dir}/cbs_output.yaml"))).unwrap();
+    let mut plan = io::read_plan(&text).unwrap();
+    // Teleport robot 1 from its start two cells away.
+    plan.agents[0].waypoints[1].x -= 1.0;
+    let out = temp_dir("check").join("broken.yaml");
+    std::fs::write(&out, io::write_plan(&plan, &[])).unwrap();
+    let o = planlab(&[
+        "check",
+        &lab(&format!("{dir}/env.yaml")),
+        out.to_str().unwrap(),
+        "--agents",
+        &lab(&format!("{dir}/actors.yaml")),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("broken.yaml: robot 1, t = 1: jumps from (9, 9) to (7, 9), not a single step"),
+        "{err}"
+    );
+    // Waiting at (7, 9) afterwards is legal, so that is the only violation.
+    assert!(err.ends_with("\n1 problem\n"), "{err}");
+}

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod check;
 mod convert;
 mod files;
 mod validate;
@@ -22,6 +23,7 @@ pub struct Cli {
 enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
+    Check(check::Args),
 }
 
 impl Cli {
@@ -29,6 +31,7 @@ impl Cli {
         match self.command {
             Command::Validate(args) => validate::run(args),
             Command::Convert(args) => convert::run(args),
+            Command::Check(args) => check::run(args),
         }
     }
 }
