@@ -7,6 +7,7 @@
 pub mod check;
 pub mod continuous;
 pub mod grid;
+pub mod io;
 pub mod plan;
 pub mod scenario;
 pub mod stepper;

@@ -3,6 +3,9 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod check;
+mod convert;
+mod files;
 mod validate;
 
 #[derive(Parser)]
@@ -19,12 +22,16 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    Convert(convert::Args),
+    Check(check::Args),
 }
 
 impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Convert(args) => convert::run(args),
+            Command::Check(args) => check::run(args),
         }
     }
 }
