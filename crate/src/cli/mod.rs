@@ -3,7 +3,10 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench_rrt;
 mod check;
+mod compare;
+mod continuous_args;
 mod convert;
 mod files;
 mod validate;
@@ -24,6 +27,8 @@ enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
     Check(check::Args),
+    Compare(compare::Args),
+    BenchRrt(bench_rrt::Args),
 }
 
 impl Cli {
@@ -32,6 +37,8 @@ impl Cli {
             Command::Validate(args) => validate::run(args),
             Command::Convert(args) => convert::run(args),
             Command::Check(args) => check::run(args),
+            Command::Compare(args) => compare::run(args),
+            Command::BenchRrt(args) => bench_rrt::run(args),
         }
     }
 }

@@ -199,7 +199,7 @@ pub struct Stats {
     pub path_length: f64,
     /// Sum over robots of total turning angle, radians.
     pub turning: f64,
-    /// CBS high-level nodes expanded (0 without CBS).
+    /// CBS high-level nodes generated (0 without CBS).
     pub cbs_nodes: u32,
     /// The final tree of every stage of every robot.
     pub trees: Vec<TreeSnapshot>,

@@ -1,0 +1,58 @@
+//! The continuous planners' settings as command-line options, shared by `compare`,
+//! `bench-rrt` (and `plan` for the RRT family).
+
+use planlab::continuous::Params;
+
+#[derive(clap::Args, Clone, Debug)]
+pub struct ContinuousArgs {
+    /// Robot radius in cells (0 < R < 0.5).
+    #[arg(long, value_name = "R", default_value_t = Params::default().radius)]
+    pub radius: f64,
+    /// Longest tree edge, in cells.
+    #[arg(long, default_value_t = Params::default().step)]
+    pub step: f64,
+    /// Probability that a sample is the stage's goal (0 < B ≤ 1).
+    #[arg(long, value_name = "B", default_value_t = Params::default().goal_bias)]
+    pub goal_bias: f64,
+    /// RRT*'s γ in the near radius γ (ln n / n)^½ (capped by the step); default: γ* from the
+    /// map's free area.
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// Samples per stage tree (RRT stops earlier, at its first path).
+    #[arg(long, value_name = "N", default_value_t = Params::default().samples)]
+    pub samples: u32,
+    /// Nominal speed in cells per time step (one waypoint per step).
+    #[arg(long, value_name = "V", default_value_t = Params::default().speed)]
+    pub speed: f64,
+    /// Most CBS high-level nodes before giving up (cbs-rrt, cbs-rrt-star, hybrid).
+    #[arg(long, value_name = "N", default_value_t = Params::default().cbs_node_limit)]
+    pub cbs_nodes: u32,
+}
+
+impl ContinuousArgs {
+    pub fn params(&self) -> Params {
+        Params {
+            radius: self.radius,
+            step: self.step,
+            goal_bias: self.goal_bias,
+            gamma: self.gamma,
+            samples: self.samples,
+            speed: self.speed,
+            cbs_node_limit: self.cbs_nodes,
+        }
+    }
+
+    /// The settings, or every problem with them, as `--option: message` lines.
+    pub fn checked_params(&self) -> Result<Params, Vec<String>> {
+        let p = self.params();
+        let problems = p.check();
+        if problems.is_empty() {
+            Ok(p)
+        } else {
+            Err(problems
+                .iter()
+                .map(|p| format!("--{}: {}", p.at.replace('_', "-"), p.message))
+                .collect())
+        }
+    }
+}
