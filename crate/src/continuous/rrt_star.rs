@@ -54,14 +54,16 @@ pub fn extend(s: &mut StageSearch, sample: Point) -> (u32, Extension, Vec<Rewire
         near.push(nearest);
     }
     // Cheapest parent first; ids break ties so the order never depends on the platform.
-    let mut candidates: Vec<(f64, u32)> = near
+    // (cost through j, j, distance to j); distances are kept for the rewiring below.
+    let mut candidates: Vec<(f64, u32, f64)> = near
         .iter()
         .map(|&j| {
             let n = s.tree.node(j);
-            (n.cost + n.point.dist(point), j)
+            let d = n.point.dist(point);
+            (n.cost + d, j, d)
         })
         .collect();
-    let order = |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+    let order = |a: &(f64, u32, f64), b: &(f64, u32, f64)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
     let free_from = |j: u32| s.ws.segment_free(s.tree.node(j).point, point);
     // The cheapest one is usually free, so sort only when it is not.
     let cheapest = candidates.iter().copied().min_by(order);
@@ -72,23 +74,23 @@ pub fn extend(s: &mut StageSearch, sample: Point) -> (u32, Extension, Vec<Rewire
             candidates
                 .iter()
                 .skip(1)
-                .find(|&&(_, j)| free_from(j))
+                .find(|&&(_, j, _)| free_from(j))
                 .copied()
         }
     };
-    let Some((cost, parent)) = parent else {
+    let Some((cost, parent, _)) = parent else {
         s.near = near;
         let why = Rejection::EdgeBlocked;
         return (nearest, Extension::Rejected { point, why }, Vec::new());
     };
     let id = s.add_node(point, parent, cost);
     let mut rewired = Vec::new();
-    for &j in &near {
+    for &(_, j, d) in &candidates {
         if j == parent {
             continue;
         }
         let n = *s.tree.node(j);
-        let through_new = cost + point.dist(n.point);
+        let through_new = cost + d;
         if through_new + MIN_GAIN < n.cost && s.ws.segment_free(point, n.point) {
             // Only the root has no parent, and nothing is cheaper than the root.
             let Some(old_parent) = n.parent else { continue };

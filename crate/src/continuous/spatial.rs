@@ -11,9 +11,10 @@ pub struct BucketGrid {
     bucket: f64,
     cols: usize,
     rows: usize,
-    /// Node ids per bucket, row-major.
-    buckets: Vec<Vec<u32>>,
-    points: Vec<Point>,
+    /// Points and their ids per bucket, row-major. Stored inline (not as ids into one
+    /// array) so that a query reads memory in order.
+    buckets: Vec<Vec<(Point, u32)>>,
+    len: usize,
 }
 
 impl BucketGrid {
@@ -27,16 +28,16 @@ impl BucketGrid {
             cols,
             rows,
             buckets: vec![Vec::new(); cols * rows],
-            points: Vec::new(),
+            len: 0,
         }
     }
 
     pub fn len(&self) -> usize {
-        self.points.len()
+        self.len
     }
 
     pub fn is_empty(&self) -> bool {
-        self.points.is_empty()
+        self.len == 0
     }
 
     fn bucket_of(&self, p: Point) -> (usize, usize) {
@@ -50,32 +51,46 @@ impl BucketGrid {
 
     /// Adds a point; its id is the number of points added before it.
     pub fn insert(&mut self, p: Point) -> u32 {
-        let id = self.points.len() as u32;
+        let id = self.len as u32;
         let (c, r) = self.bucket_of(p);
-        self.buckets[r * self.cols + c].push(id);
-        self.points.push(p);
+        self.buckets[r * self.cols + c].push((p, id));
+        self.len += 1;
         id
     }
 
     /// The id of the point closest to `q` (the lowest id among equals); `None` when empty.
     pub fn nearest(&self, q: Point) -> Option<u32> {
-        if self.points.is_empty() {
+        if self.is_empty() {
             return None;
         }
         let (qc, qr) = self.bucket_of(q);
+        // How far q is from the nearest side of its own bucket: every point in ring k
+        // (k ≥ 1) is at least that plus (k − 1) buckets away.
+        let (bx, by) = (
+            self.origin.x + qc as f64 * self.bucket,
+            self.origin.y + qr as f64 * self.bucket,
+        );
+        let inset = (q.x - bx)
+            .min(bx + self.bucket - q.x)
+            .min(q.y - by)
+            .min(by + self.bucket - q.y)
+            .max(0.0);
         let mut best: Option<(f64, u32)> = None;
         let max_ring = self.cols.max(self.rows);
         for ring in 0..=max_ring {
-            // Every point in ring k is at least (k − 1) buckets away from q.
             if let Some((d2, _)) = best {
-                let reach = (ring as f64 - 1.0).max(0.0) * self.bucket;
+                let reach = if ring == 0 {
+                    0.0
+                } else {
+                    inset + (ring - 1) as f64 * self.bucket
+                };
                 if reach * reach > d2 {
                     break;
                 }
             }
-            self.for_ring(qc, qr, ring, |ids| {
-                for &id in ids {
-                    let d2 = self.points[id as usize].dist2(q);
+            self.for_ring(qc, qr, ring, |entries| {
+                for &(p, id) in entries {
+                    let d2 = p.dist2(q);
                     if best.is_none_or(|(bd, bid)| d2 < bd || (d2 == bd && id < bid)) {
                         best = Some((d2, id));
                     }
@@ -94,8 +109,8 @@ impl BucketGrid {
         let r2 = radius * radius;
         for row in lo.1..=hi.1 {
             for col in lo.0..=hi.0 {
-                for &id in &self.buckets[row * self.cols + col] {
-                    if self.points[id as usize].dist2(q) <= r2 {
+                for &(p, id) in &self.buckets[row * self.cols + col] {
+                    if p.dist2(q) <= r2 {
                         out.push(id);
                     }
                 }
@@ -105,7 +120,7 @@ impl BucketGrid {
 
     /// Calls `f` with the contents of every bucket on the square ring `ring` buckets away
     /// from (qc, qr).
-    fn for_ring(&self, qc: usize, qr: usize, ring: usize, mut f: impl FnMut(&[u32])) {
+    fn for_ring(&self, qc: usize, qr: usize, ring: usize, mut f: impl FnMut(&[(Point, u32)])) {
         let (qc, qr, k) = (qc as isize, qr as isize, ring as isize);
         for row in (qr - k)..=(qr + k) {
             if row < 0 || row >= self.rows as isize {
