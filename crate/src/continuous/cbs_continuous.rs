@@ -1,24 +1,27 @@
 //! Conflict-Based Search in continuous space and time, with RRT, RRT* or grid A* per stage
 //! as the low level.
 //!
-//! Robots move along their polylines at no more than the nominal speed, one waypoint per
-//! time step, and may wait on any waypoint. A conflict is two robots closer than 2r at some
-//! moment (found exactly, step by step). Resolving it at step [t, t + 1] between robots a
-//! and b makes two children: in one, a must keep out of the disk that holds every point
-//! within 2r of b's motion during that step; in the other, the same with a and b swapped.
-//! A robot obeys its constraints first by waiting (a time search over its waypoints), and
-//! when waiting cannot help, by a detour: its path is replanned with the constraint disks as
-//! obstacles. When the conflicting robot is already parked on its goal, the constraint
-//! holds from t on, since the parked robot stays there in this branch; this prunes some
-//! plans in which the other robot could have passed later (a known incompleteness).
+//! Robots move along the edges of their roadmaps (each stage's RRT / RRT* tree, or the grid
+//! for grid-A* stages) at no more than the nominal speed, one waypoint per time step, and
+//! may wait on any roadmap node. A conflict is two robots closer than 2r at some moment
+//! (found exactly, step by step). Resolving it at step [t, t + 1] between robots a and b
+//! makes two children: in one, a must keep out of the disk that holds every point within 2r
+//! of b's motion during that step; in the other, the same with a and b swapped. The low
+//! level (`roadmap::plan_in_time`) obeys constraints by waiting or by detouring along other
+//! roadmap edges; if the trees hold no way round, they are grown again with the constraint
+//! disks as obstacles. When the conflicting robot is already parked on its goal, the
+//! constraint holds from t on, since the parked robot stays there in this branch; this
+//! prunes some plans in which the other robot could have passed later (a known
+//! incompleteness).
 
 use super::geometry::{point_segment_distance, Point};
 use super::hybrid::{grid_astar, StagePlanner};
-use super::motion::{first_close_approach, position_at, timed_positions};
+use super::motion::{first_close_approach, position_at};
+use super::roadmap::{plan_in_time, Roadmap};
 use super::task::StageFailure;
 use super::tree::{derive_seed, StageSearch, TreeAlgo, TreeParams};
 use super::workspace::{Disk, Workspace};
-use super::{join_stages, TreeSnapshot};
+use super::TreeSnapshot;
 use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
 use serde::Serialize;
@@ -38,11 +41,11 @@ pub struct Constraint {
 }
 
 impl Constraint {
-    fn active_at(&self, t: usize) -> bool {
+    pub(crate) fn active_at(&self, t: usize) -> bool {
         t >= self.from_t && self.until_t.is_none_or(|u| t <= u)
     }
 
-    fn clear_of(&self, a: Point, b: Point) -> bool {
+    pub(crate) fn clear_of(&self, a: Point, b: Point) -> bool {
         point_segment_distance(self.centre, a, b) > self.radius
     }
 }
@@ -64,8 +67,6 @@ pub struct CbsNode {
     /// The constraint this node added to its parent's (none at the root).
     pub added: Option<Constraint>,
     pub constraints: Vec<Constraint>,
-    /// Each robot's path (polyline through its stops).
-    pub paths: Vec<Vec<Point>>,
     /// Each robot's position at t = 0, 1, ….
     pub motions: Vec<Vec<Point>>,
     /// Sum over robots of the step at which each reaches its goal for good.
@@ -106,8 +107,14 @@ pub enum CbsFailure {
 pub struct CbsSolution {
     pub node: u32,
     pub motions: Vec<Vec<Point>>,
-    pub paths: Vec<Vec<Point>>,
 }
+
+/// A robot's roadmaps, one per stage; shared between CBS nodes, since most children keep
+/// most robots' roadmaps.
+type AgentMaps = Arc<Vec<Arc<Roadmap>>>;
+
+/// Most states one low-level search may expand.
+const LOW_LEVEL_EXPANSIONS: usize = 200_000;
 
 /// Tree-search totals over every low-level call.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -127,8 +134,8 @@ pub struct CbsContinuous {
     node_limit: u32,
     nodes: Vec<CbsNode>,
     open: BinaryHeap<Reverse<(u64, u32)>>,
-    /// Trees of the spatial planning behind each robot's path, per node and robot (shared
-    /// between nodes, since most children keep most paths).
+    /// The roadmaps and the trees they came from, per node and robot.
+    maps: Vec<Vec<AgentMaps>>,
     trees: Vec<Vec<Arc<Vec<TreeSnapshot>>>>,
     totals: LowLevelTotals,
     expanded: u32,
@@ -159,6 +166,7 @@ impl CbsContinuous {
             node_limit,
             nodes: Vec::new(),
             open: BinaryHeap::new(),
+            maps: Vec::new(),
             trees: Vec::new(),
             totals: LowLevelTotals::default(),
             expanded: 0,
@@ -182,35 +190,43 @@ impl CbsContinuous {
             .unwrap_or_default()
     }
 
-    /// Plans robot `agent`'s path through its stops, each stage with its planner, avoiding
-    /// `disks`; the attempt's seed is derived from `attempt`.
-    fn plan_path(
+    /// Builds robot `agent`'s roadmap for each stage: its grid, or a tree grown by its
+    /// planner round `disks`; the attempt's seed is derived from `attempt`.
+    fn plan_roadmaps(
         &mut self,
         agent: usize,
         disks: &[Disk],
         attempt: u64,
-    ) -> Result<(Vec<Point>, Vec<TreeSnapshot>), StageFailure> {
+    ) -> Result<(Vec<Arc<Roadmap>>, Vec<TreeSnapshot>), StageFailure> {
         let ws = if disks.is_empty() {
             self.ws.clone()
         } else {
             Arc::new(self.ws.with_disks(disks))
         };
         let stops = self.stops[agent].clone();
-        let mut stage_paths = Vec::new();
+        let mut maps = Vec::new();
         let mut trees = Vec::new();
         for (k, w) in stops.windows(2).enumerate() {
             let (from, to) = (w[0], w[1]);
+            let unreachable = |samples, nodes| StageFailure {
+                stage: k,
+                from,
+                to,
+                samples,
+                nodes,
+            };
             let algo = match self.planners[agent][k] {
                 StagePlanner::GridAStar => {
+                    // The grid needs no detour round disks: waiting and moving on it already
+                    // reach every cell.
                     let cell = |p: Point| Cell::new(p.x as i32, p.y as i32);
-                    let path = grid_astar(&ws, cell(from), cell(to)).ok_or(StageFailure {
-                        stage: k,
-                        from,
-                        to,
-                        samples: 0,
-                        nodes: 0,
-                    })?;
-                    stage_paths.push(path);
+                    grid_astar(&self.ws, cell(from), cell(to)).ok_or(unreachable(0, 0))?;
+                    maps.push(Arc::new(Roadmap::grid(
+                        self.ws.clone(),
+                        cell(from),
+                        cell(to),
+                        self.speed,
+                    )));
                     continue;
                 }
                 StagePlanner::Rrt => TreeAlgo::Rrt,
@@ -231,95 +247,50 @@ impl CbsContinuous {
                 stage: k,
                 edges: stage.tree().edges().collect(),
             });
-            let path = stage.best_path().ok_or(StageFailure {
-                stage: k,
-                from,
-                to,
-                samples: stage.samples_done(),
-                nodes: stage.tree().len(),
-            })?;
-            stage_paths.push(path);
+            let goal = stage
+                .goal_node()
+                .ok_or(unreachable(stage.samples_done(), stage.tree().len()))?;
+            maps.push(Arc::new(Roadmap::from_tree(stage.tree(), goal, self.speed)));
         }
-        Ok((join_stages(&stage_paths), trees))
+        Ok((maps, trees))
     }
 
-    /// The earliest timing of `path` (waiting on waypoints where needed) that obeys every
-    /// constraint on `agent`; `None` if waiting alone cannot do it.
-    fn schedule(
-        &self,
-        agent: usize,
-        path: &[Point],
-        constraints: &[Constraint],
-    ) -> Option<Vec<Point>> {
-        let mine: Vec<&Constraint> = constraints.iter().filter(|c| c.agent == agent).collect();
-        let w = timed_positions(path, self.speed);
-        let last = w.len() - 1;
-        // After the last constraint starts or ends, nothing changes with time, so the goal is
-        // reachable by then plus one pass along the path, or never.
-        let settle = mine
-            .iter()
-            .map(|c| c.until_t.unwrap_or(c.from_t))
-            .max()
-            .unwrap_or(0);
-        let horizon = settle + w.len() + 1;
-        let step_ok =
-            |t: usize, a: Point, b: Point| mine.iter().all(|c| !c.active_at(t) || c.clear_of(a, b));
-        let parked_ok = |t: usize| {
-            mine.iter()
-                .all(|c| c.until_t.is_some_and(|u| u < t) || c.clear_of(w[last], w[last]))
-        };
-        // reach[t][k]: the robot can be at waypoint k at time t.
-        let mut reach = vec![vec![false; w.len()]];
-        reach[0][0] = true;
-        for t in 0..=horizon {
-            if reach[t][last] && parked_ok(t) {
-                return Some(trace_back(&reach, &w, t, &step_ok));
-            }
-            let mut next = vec![false; w.len()];
-            let mut any = false;
-            for k in (0..w.len()).filter(|&k| reach[t][k]) {
-                if step_ok(t, w[k], w[k]) {
-                    next[k] = true;
-                    any = true;
-                }
-                if k < last && step_ok(t, w[k], w[k + 1]) {
-                    next[k + 1] = true;
-                    any = true;
-                }
-            }
-            if !any {
-                return None;
-            }
-            reach.push(next);
-        }
-        None
-    }
-
-    /// A path and motion for `agent` that obey `constraints`: the current path retimed if
-    /// possible, else a detour round the constraint disks that do not cover one of its stops.
+    /// A motion for `agent` that obeys `constraints` on its current roadmaps, or else on
+    /// trees grown again round the constraint disks that do not cover one of its stops.
     fn replan(
         &mut self,
         agent: usize,
-        current: &[Point],
+        current: &AgentMaps,
         constraints: &[Constraint],
         attempt: u64,
     ) -> Option<Replanned> {
-        if let Some(m) = self.schedule(agent, current, constraints) {
-            return Some((current.to_vec(), m, None));
-        }
-        let stops = &self.stops[agent];
-        let disks: Vec<Disk> = constraints
+        let mine: Vec<Constraint> = constraints
             .iter()
             .filter(|c| c.agent == agent)
+            .copied()
+            .collect();
+        if let Some(m) = plan_in_time(current, &mine, LOW_LEVEL_EXPANSIONS) {
+            return Some((m, None));
+        }
+        if self.planners[agent]
+            .iter()
+            .all(|&p| p == StagePlanner::GridAStar)
+        {
+            return None;
+        }
+        let stops = &self.stops[agent];
+        let disks: Vec<Disk> = mine
+            .iter()
             .filter(|c| stops.iter().all(|&s| s.dist(c.centre) > c.radius))
             .map(|c| Disk {
                 centre: c.centre,
                 radius: c.radius,
             })
             .collect();
-        let (path, trees) = self.plan_path(agent, &disks, attempt).ok()?;
-        let m = self.schedule(agent, &path, constraints)?;
-        Some((path, m, Some(trees)))
+        let (maps, trees) = self.plan_roadmaps(agent, &disks, attempt).ok()?;
+        let maps = Arc::new(maps);
+        let m = plan_in_time(&maps, &mine, LOW_LEVEL_EXPANSIONS)?;
+        Some((m, Some((maps, trees))))
     }
 
     fn earliest_conflict(&self, motions: &[Vec<Point>]) -> Option<Conflict> {
@@ -338,26 +309,42 @@ impl CbsContinuous {
         best
     }
 
-    fn push_node(&mut self, mut node: CbsNode, trees: Vec<Arc<Vec<TreeSnapshot>>>) -> u32 {
+    fn push_node(
+        &mut self,
+        mut node: CbsNode,
+        maps: Vec<AgentMaps>,
+        trees: Vec<Arc<Vec<TreeSnapshot>>>,
+    ) -> u32 {
         node.cost = node.motions.iter().map(|m| m.len() as u64 - 1).sum();
         node.conflict = self.earliest_conflict(&node.motions);
         let id = node.id;
         self.open.push(Reverse((node.cost, id)));
         self.nodes.push(node);
+        self.maps.push(maps);
         self.trees.push(trees);
         id
     }
 
     fn root(&mut self) -> Result<u64, CbsFailure> {
-        let mut paths = Vec::new();
         let mut motions = Vec::new();
+        let mut maps = Vec::new();
         let mut trees = Vec::new();
         for agent in 0..self.stops.len() {
-            let (path, t) = self
-                .plan_path(agent, &[], 0)
+            let (m, t) = self
+                .plan_roadmaps(agent, &[], 0)
                 .map_err(|failure| CbsFailure::NoPath { agent, failure })?;
-            motions.push(timed_positions(&path, self.speed));
-            paths.push(path);
+            let motion = plan_in_time(&m, &[], LOW_LEVEL_EXPANSIONS).ok_or(CbsFailure::NoPath {
+                agent,
+                failure: StageFailure {
+                    stage: 0,
+                    from: self.stops[agent][0],
+                    to: self.stops[agent][self.stops[agent].len() - 1],
+                    samples: 0,
+                    nodes: 0,
+                },
+            })?;
+            motions.push(motion);
+            maps.push(Arc::new(m));
             trees.push(Arc::new(t));
         }
         let node = CbsNode {
@@ -365,12 +352,11 @@ impl CbsContinuous {
             parent: None,
             added: None,
             constraints: Vec::new(),
-            paths,
             motions,
             cost: 0,
             conflict: None,
         };
-        let id = self.push_node(node, trees);
+        let id = self.push_node(node, maps, trees);
         Ok(self.nodes[id as usize].cost)
     }
 
@@ -395,17 +381,18 @@ impl CbsContinuous {
             let mut constraints = parent.constraints.clone();
             constraints.push(c);
             let child_id = self.nodes.len() as u32;
-            let Some((path, motion, new_trees)) =
-                self.replan(agent, &parent.paths[agent], &constraints, child_id as u64)
+            let current = self.maps[id as usize][agent].clone();
+            let Some((motion, regrown)) =
+                self.replan(agent, &current, &constraints, child_id as u64)
             else {
                 continue;
             };
-            let mut paths = parent.paths.clone();
             let mut motions = parent.motions.clone();
-            paths[agent] = path;
             motions[agent] = motion;
+            let mut maps = self.maps[id as usize].clone();
             let mut trees = self.trees[id as usize].clone();
-            if let Some(t) = new_trees {
+            if let Some((m, t)) = regrown {
+                maps[agent] = m;
                 trees[agent] = Arc::new(t);
             }
             let node = CbsNode {
@@ -413,40 +400,19 @@ impl CbsContinuous {
                 parent: Some(id),
                 added: Some(c),
                 constraints,
-                paths,
                 motions,
                 cost: 0,
                 conflict: None,
             };
-            children.push(self.push_node(node, trees));
+            children.push(self.push_node(node, maps, trees));
         }
         children
     }
 }
 
-/// A robot's new path, its timing, and the trees of the detour (`None`: the old path,
-/// retimed).
-type Replanned = (Vec<Point>, Vec<Point>, Option<Vec<TreeSnapshot>>);
-
-/// Walks back from (t, last waypoint) through reachable states to recover one timing.
-fn trace_back(
-    reach: &[Vec<bool>],
-    w: &[Point],
-    t_end: usize,
-    step_ok: &dyn Fn(usize, Point, Point) -> bool,
-) -> Vec<Point> {
-    let mut k = w.len() - 1;
-    let mut out = vec![w[k]];
-    for t in (0..t_end).rev() {
-        // Prefer having moved (arrive as late as the waits allow, wait as early as needed).
-        if k > 0 && reach[t][k - 1] && step_ok(t, w[k - 1], w[k]) {
-            k -= 1;
-        }
-        out.push(w[k]);
-    }
-    out.reverse();
-    out
-}
+/// A robot's new motion, and the roadmaps and trees it was grown again on (`None`: the old
+/// ones sufficed).
+type Replanned = (Vec<Point>, Option<(AgentMaps, Vec<TreeSnapshot>)>);
 
 impl Stepper for CbsContinuous {
     type Event = CbsEvent;
@@ -477,7 +443,6 @@ impl Stepper for CbsContinuous {
             let solution = CbsSolution {
                 node: id,
                 motions: node.motions.clone(),
-                paths: node.paths.clone(),
             };
             self.outcome = Some(Ok(solution.clone()));
             return Step::Finished(Ok(solution));

@@ -12,6 +12,7 @@ pub mod compare;
 pub mod geometry;
 pub mod hybrid;
 pub mod motion;
+pub mod roadmap;
 pub mod rrt;
 pub mod rrt_star;
 pub mod spatial;
@@ -349,9 +350,9 @@ pub fn plan(
         trees: cbs.trees_of(solution.node),
         ..Stats::default()
     };
-    for p in &solution.paths {
-        stats.path_length += geometry::polyline_length(p);
-        stats.turning += geometry::total_turning(p);
+    for m in &solution.motions {
+        stats.path_length += geometry::polyline_length(m);
+        stats.turning += geometry::total_turning(m);
     }
     Ok((plan_from_motions(scenario, &solution.motions), stats))
 }

@@ -15,14 +15,23 @@ pub fn timed_positions(path: &[Point], speed: f64) -> Vec<Point> {
         if len == 0.0 {
             continue;
         }
-        // The small allowance keeps 1.0 / 0.5 from becoming 3 steps through rounding.
-        let steps = ((len / speed) - 1e-9).ceil().max(1.0) as usize;
-        for i in 1..steps {
-            out.push(a.lerp(b, i as f64 / steps as f64));
-        }
-        out.push(b);
+        push_segment(&mut out, a, b, steps_for(len, speed));
     }
     out
+}
+
+/// Whole time steps a segment of length `len` takes at no more than `speed` per step.
+pub fn steps_for(len: f64, speed: f64) -> usize {
+    // The small allowance keeps 1.0 / 0.5 from becoming 3 steps through rounding.
+    ((len / speed) - 1e-9).ceil().max(1.0) as usize
+}
+
+/// Appends the positions after each of `steps` equal steps from `a` to `b` (ending on `b`).
+pub fn push_segment(out: &mut Vec<Point>, a: Point, b: Point, steps: usize) {
+    for i in 1..steps {
+        out.push(a.lerp(b, i as f64 / steps as f64));
+    }
+    out.push(b);
 }
 
 /// The position at time `t` of a motion that stays at its last position once finished.

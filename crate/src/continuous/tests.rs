@@ -318,3 +318,28 @@ fn an_impossible_swap_is_a_clear_cbs_failure() {
         "{text}"
     );
 }
+
+#[test]
+fn a_robot_detours_round_one_parked_in_its_way() {
+    // Robot 2 never moves; robot 1's straight line runs through it.
+    let scenario = Scenario::new(
+        crate::grid::Grid::new(5, 3).unwrap(),
+        vec![
+            Agent::new(1, Cell::new(0, 1), Cell::new(4, 1)),
+            Agent::new(2, Cell::new(2, 1), Cell::new(2, 1)),
+        ],
+    );
+    let p = Params {
+        samples: 1500,
+        ..Params::default()
+    };
+    for algo in [
+        ContinuousAlgo::CbsRrtStar,
+        ContinuousAlgo::Hybrid(StageChoice::All(StagePlanner::GridAStar)),
+    ] {
+        let (plan, stats) =
+            plan(&scenario, &algo, &p, 4).unwrap_or_else(|e| panic!("{algo:?}: {e}"));
+        assert_plan_is_safe(&scenario, &plan, p.radius);
+        assert!(stats.path_length > 4.0, "{algo:?} went round");
+    }
+}

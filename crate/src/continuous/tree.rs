@@ -241,6 +241,11 @@ impl StageSearch {
         self.samples_done
     }
 
+    /// The node at the stage's goal, once reached.
+    pub fn goal_node(&self) -> Option<u32> {
+        self.goal_node
+    }
+
     /// Length of the best path found so far.
     pub fn best_cost(&self) -> Option<f64> {
         self.goal_node.map(|g| self.tree.node(g).cost)
