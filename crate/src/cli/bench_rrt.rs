@@ -53,25 +53,27 @@ pub fn run(args: Args) -> ExitCode {
         report.samples_per_stage, report.seeds
     );
     println!(
-        "{:<8} {:>10} {:>10} {:>10} {:>8} {:>10}",
-        "robot", "shortest", "mean", "worst", "excess", "ms/10k"
+        "{:<8} {:>10} {:>10} {:>10} {:>8} {:>10} {:>12}",
+        "robot", "shortest", "mean", "worst", "excess", "ms/10k", "fastest ms"
     );
     let mut pass = true;
     for r in &report.rows {
         println!(
-            "{:<8} {:>10.4} {:>10.4} {:>10.4} {:>7.2}% {:>10.2}",
+            "{:<8} {:>10.4} {:>10.4} {:>10.4} {:>7.2}% {:>10.2} {:>12.2}",
             r.agent,
             r.optimal,
             r.mean,
             r.worst,
             r.excess * 100.0,
-            r.ms_per_10k
+            r.ms_per_10k,
+            r.fastest_ms_per_10k
         );
         pass &= r.excess <= LENGTH_FLOOR && r.ms_per_10k < TIME_FLOOR_MS;
     }
     println!(
-        "floors: mean length within {:.0}% of the shortest, under {TIME_FLOOR_MS} ms per 10 000 \
-         samples: {}",
+        "floors: mean length within {:.0}% of the shortest, mean under {TIME_FLOOR_MS} ms per \
+         10 000 samples: {} (ms/10k is wall-clock: other load on the machine inflates it; \
+         'fastest ms' is the quickest seed)",
         LENGTH_FLOOR * 100.0,
         if pass { "met" } else { "NOT met" }
     );

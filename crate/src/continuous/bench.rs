@@ -25,6 +25,9 @@ pub struct BenchRow {
     pub excess: f64,
     /// Mean wall-clock milliseconds per 10 000 samples.
     pub ms_per_10k: f64,
+    /// The fastest seed's milliseconds per 10 000 samples: the speed without interference
+    /// from other work on the machine.
+    pub fastest_ms_per_10k: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -58,6 +61,7 @@ pub fn rrt_star_quality(
             .sum::<Option<f64>>()
             .unwrap_or(f64::INFINITY);
         let (mut total, mut worst, mut ms, mut samples) = (0.0, 0.0f64, 0.0, 0u64);
+        let mut fastest = f64::INFINITY;
         for seed in 0..seeds {
             let mut search = TaskSearch::new(
                 ws.clone(),
@@ -90,6 +94,7 @@ pub fn rrt_star_quality(
             worst,
             excess: mean / optimal - 1.0,
             ms_per_10k: ms * 10_000.0 / samples.max(1) as f64,
+            fastest_ms_per_10k: fastest,
         });
     }
     Ok(BenchReport {
