@@ -72,12 +72,15 @@ pub fn rrt_star_quality(
             );
             let started = now_ms();
             let outcome = search.run_to_end();
-            ms += now_ms() - started;
-            samples += search
+            let run_ms = now_ms() - started;
+            let run_samples: u64 = search
                 .stages()
                 .iter()
                 .map(|s| s.samples_done() as u64)
-                .sum::<u64>();
+                .sum();
+            ms += run_ms;
+            samples += run_samples;
+            fastest = fastest.min(run_ms * 10_000.0 / run_samples.max(1) as f64);
             let paths = outcome.map_err(|failure| PlanFailure::NoPath {
                 agent: agent.name.to_string(),
                 failure,
