@@ -257,10 +257,12 @@ impl StageSearch {
     }
 
     /// Whether the stage has no more work: RRT once it has a path, RRT* (and RRT without a
-    /// path) when the sample budget is spent.
+    /// path) when the sample budget is spent, either at once when it starts on its goal.
     pub fn is_done(&self) -> bool {
         self.samples_done >= self.params.samples
             || (self.algo == TreeAlgo::Rrt && self.goal_node.is_some())
+            // A stage that starts on its goal (a fetch point on the start) has nothing to do.
+            || self.start == self.goal
     }
 
     fn sample(&mut self) -> Point {
