@@ -6,5 +6,6 @@
 
 pub mod grid;
 pub mod plan;
+pub mod robot;
 pub mod scenario;
 pub mod stepper;

@@ -1,0 +1,432 @@
+//! Where robots may be: the world (walls as cell squares plus the border) and continuous
+//! collision detection for disk-shaped robots, robot–wall and robot–robot, one report per
+//! contact episode. Shared by every rollout (the P+D follower, NMPC).
+//!
+//! Geometry is in metres: cell (x, y) is the square of side `cell_size_m` centred on
+//! (x·s, y·s), and everything outside the grid's rectangle is wall. Over one tick each robot
+//! is taken to move along the straight chord of its arc (at 0.22 m/s and 20 Hz the chord is
+//! within 0.1 mm of the arc), and contact is checked over the whole chord, not only at its
+//! ends, so a fast robot cannot tunnel through a corner.
+
+use crate::grid::{Cell, Grid};
+use crate::scenario::AgentName;
+use serde::Serialize;
+
+pub type Point = (f64, f64);
+
+/// A contact must clear by this much (m) before the next contact counts as a new episode;
+/// without it a robot grazing a wall would be counted again on every tick.
+pub const RELEASE_MARGIN_M: f64 = 0.005;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct World {
+    grid: Grid,
+    cell_size_m: f64,
+}
+
+impl World {
+    pub fn new(grid: Grid, cell_size_m: f64) -> Result<World, String> {
+        if !(cell_size_m.is_finite() && cell_size_m > 0.0) {
+            return Err(format!(
+                "cell size must be a positive number of metres, got {cell_size_m}"
+            ));
+        }
+        Ok(World { grid, cell_size_m })
+    }
+
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    pub fn cell_size_m(&self) -> f64 {
+        self.cell_size_m
+    }
+
+    /// A plan's grid coordinates in metres.
+    pub fn to_metres(&self, p: Point) -> Point {
+        (p.0 * self.cell_size_m, p.1 * self.cell_size_m)
+    }
+
+    /// Metres back to the plan's grid coordinates (for reports and views).
+    pub fn to_grid_units(&self, p: Point) -> Point {
+        (p.0 / self.cell_size_m, p.1 / self.cell_size_m)
+    }
+
+    /// The cell containing a point given in metres.
+    pub fn cell_at(&self, p: Point) -> Cell {
+        let (gx, gy) = self.to_grid_units(p);
+        Cell::new(gx.round() as i32, gy.round() as i32)
+    }
+
+    /// The closest any point of the segment `a → b` comes to a wall, and the wall point
+    /// where that happens. Distance 0 means the segment touches or enters a wall.
+    pub fn wall_clearance(&self, a: Point, b: Point) -> (f64, Point) {
+        let s = self.cell_size_m;
+        let (lo_x, lo_y) = (-0.5 * s, -0.5 * s);
+        let hi_x = (self.grid.width() as f64 - 0.5) * s;
+        let hi_y = (self.grid.height() as f64 - 0.5) * s;
+        // Distance to each border line is linear along the segment, so its minimum is at an
+        // end; a negative value means that end is outside the arena.
+        let mut best = (f64::INFINITY, a);
+        for p in [a, b] {
+            for (d, wall_point) in [
+                (p.0 - lo_x, (lo_x, p.1)),
+                (hi_x - p.0, (hi_x, p.1)),
+                (p.1 - lo_y, (p.0, lo_y)),
+                (hi_y - p.1, (p.0, hi_y)),
+            ] {
+                if d.max(0.0) < best.0 {
+                    best = (d.max(0.0), wall_point);
+                }
+            }
+        }
+        // Only blocked cells near the segment can be closer than the border already is.
+        let reach = best.0.min(2.0 * s);
+        let cell_range = |u0: f64, u1: f64| {
+            let lo = ((u0.min(u1) - reach) / s).round() as i64 - 1;
+            let hi = ((u0.max(u1) + reach) / s).round() as i64 + 1;
+            lo..=hi
+        };
+        for cy in cell_range(a.1, b.1) {
+            for cx in cell_range(a.0, b.0) {
+                let (Ok(x), Ok(y)) = (i32::try_from(cx), i32::try_from(cy)) else {
+                    continue;
+                };
+                if !self.grid.is_blocked(Cell::new(x, y)) {
+                    continue;
+                }
+                let centre = (cx as f64 * s, cy as f64 * s);
+                let lo = (centre.0 - s / 2.0, centre.1 - s / 2.0);
+                let hi = (centre.0 + s / 2.0, centre.1 + s / 2.0);
+                let found = segment_box_distance(a, b, lo, hi);
+                if found.0 < best.0 {
+                    best = found;
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Distance from the segment `a → b` to the box [lo, hi], and the nearest box point.
+fn segment_box_distance(a: Point, b: Point, lo: Point, hi: Point) -> (f64, Point) {
+    if let Some(entry) = segment_enters_box(a, b, lo, hi) {
+        return (0.0, entry);
+    }
+    // Disjoint convex shapes in the plane: the closest pair has a vertex of one of them.
+    let clamp = |p: Point| (p.0.clamp(lo.0, hi.0), p.1.clamp(lo.1, hi.1));
+    let mut best = (f64::INFINITY, a);
+    for end in [a, b] {
+        let q = clamp(end);
+        let d = dist(end, q);
+        if d < best.0 {
+            best = (d, q);
+        }
+    }
+    for corner in [lo, (hi.0, lo.1), hi, (lo.0, hi.1)] {
+        let d = dist(corner, closest_on_segment(a, b, corner));
+        if d < best.0 {
+            best = (d, corner);
+        }
+    }
+    best
+}
+
+/// The first point of the segment inside the closed box, by slab clipping.
+fn segment_enters_box(a: Point, b: Point, lo: Point, hi: Point) -> Option<Point> {
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (start, delta, min, max) in [(a.0, b.0 - a.0, lo.0, hi.0), (a.1, b.1 - a.1, lo.1, hi.1)] {
+        if delta == 0.0 {
+            if start < min || start > max {
+                return None;
+            }
+        } else {
+            let (mut u, mut v) = ((min - start) / delta, (max - start) / delta);
+            if u > v {
+                std::mem::swap(&mut u, &mut v);
+            }
+            t0 = t0.max(u);
+            t1 = t1.min(v);
+            if t0 > t1 {
+                return None;
+            }
+        }
+    }
+    Some(lerp(a, b, t0))
+}
+
+fn closest_on_segment(a: Point, b: Point, p: Point) -> Point {
+    let d = (b.0 - a.0, b.1 - a.1);
+    let len2 = d.0 * d.0 + d.1 * d.1;
+    if len2 == 0.0 {
+        return a;
+    }
+    let t = (((p.0 - a.0) * d.0 + (p.1 - a.1) * d.1) / len2).clamp(0.0, 1.0);
+    lerp(a, b, t)
+}
+
+fn lerp(a: Point, b: Point, t: f64) -> Point {
+    (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t)
+}
+
+fn dist(a: Point, b: Point) -> f64 {
+    (a.0 - b.0).hypot(a.1 - b.1)
+}
+
+/// The first fraction s ∈ [0, 1] of the tick at which two points moving linearly from
+/// `a0`/`b0` to `a1`/`b1` come within `reach` of each other, if they do.
+pub fn first_approach(a0: Point, a1: Point, b0: Point, b1: Point, reach: f64) -> Option<f64> {
+    // Relative position r(s) = r0 + s·dr; solve |r(s)|² = reach² for the first root.
+    let r0 = (b0.0 - a0.0, b0.1 - a0.1);
+    let dr = ((b1.0 - a1.0) - r0.0, (b1.1 - a1.1) - r0.1);
+    let c = r0.0 * r0.0 + r0.1 * r0.1 - reach * reach;
+    if c <= 0.0 {
+        return Some(0.0);
+    }
+    let a = dr.0 * dr.0 + dr.1 * dr.1;
+    let b = 2.0 * (r0.0 * dr.0 + r0.1 * dr.1);
+    let disc = b * b - 4.0 * a * c;
+    if a == 0.0 || disc < 0.0 || b >= 0.0 {
+        return None;
+    }
+    let s = (-b - disc.sqrt()) / (2.0 * a);
+    (s <= 1.0).then_some(s.max(0.0))
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CollisionKind {
+    Wall,
+    Robot,
+}
+
+/// One contact episode: when it began, where (grid units, the plan's frame) and who.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Collision {
+    pub kind: CollisionKind,
+    pub who: Vec<AgentName>,
+    /// The robots' indices in the rollout, in the order of `who`.
+    #[serde(skip)]
+    pub robots: Vec<usize>,
+    pub time_s: f64,
+    /// For a wall: the wall point touched; for two robots: the midpoint of their centres.
+    pub x: f64,
+    pub y: f64,
+}
+
+/// Watches robots tick by tick and reports each contact episode once, when it begins.
+#[derive(Clone, Debug)]
+pub struct CollisionMonitor {
+    radius_m: f64,
+    robots: usize,
+    touching_wall: Vec<bool>,
+    /// Upper triangle of the pair matrix, row-major.
+    touching_pair: Vec<bool>,
+}
+
+impl CollisionMonitor {
+    pub fn new(robots: usize, radius_m: f64) -> Self {
+        CollisionMonitor {
+            radius_m,
+            robots,
+            touching_wall: vec![false; robots],
+            touching_pair: vec![false; robots * robots],
+        }
+    }
+
+    /// Checks the tick from `t0` to `t0 + dt` in which robot i moved from `from[i]` to
+    /// `to[i]` (metres). Returns the episodes that began during it.
+    pub fn observe(
+        &mut self,
+        world: &World,
+        names: &[AgentName],
+        t0: f64,
+        dt: f64,
+        from: &[Point],
+        to: &[Point],
+    ) -> Vec<Collision> {
+        let r = self.radius_m;
+        let mut begun = Vec::new();
+        for i in 0..self.robots {
+            let (a, b) = (from[i], to[i]);
+            if self.touching_wall[i] {
+                if world.wall_clearance(b, b).0 > r + RELEASE_MARGIN_M {
+                    self.touching_wall[i] = false;
+                }
+                continue;
+            }
+            if world.wall_clearance(a, b).0 > r {
+                continue;
+            }
+            // Clearance over a growing prefix of the segment only falls, so bisection finds
+            // the first moment of contact.
+            let touches = |s: f64| world.wall_clearance(a, lerp(a, b, s)).0 <= r;
+            let s = if touches(0.0) {
+                0.0
+            } else {
+                let (mut lo, mut hi) = (0.0, 1.0);
+                for _ in 0..40 {
+                    let mid = (lo + hi) / 2.0;
+                    if touches(mid) {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                hi
+            };
+            let centre = lerp(a, b, s);
+            let (_, wall_point) = world.wall_clearance(centre, centre);
+            let place = world.to_grid_units(wall_point);
+            self.touching_wall[i] = true;
+            begun.push(Collision {
+                kind: CollisionKind::Wall,
+                who: vec![names[i].clone()],
+                robots: vec![i],
+                time_s: t0 + s * dt,
+                x: place.0,
+                y: place.1,
+            });
+        }
+        for i in 0..self.robots {
+            for j in i + 1..self.robots {
+                let pair = i * self.robots + j;
+                if self.touching_pair[pair] {
+                    if dist(to[i], to[j]) > 2.0 * r + RELEASE_MARGIN_M {
+                        self.touching_pair[pair] = false;
+                    }
+                    continue;
+                }
+                let Some(s) = first_approach(from[i], to[i], from[j], to[j], 2.0 * r) else {
+                    continue;
+                };
+                let (pi, pj) = (lerp(from[i], to[i], s), lerp(from[j], to[j], s));
+                let place = world.to_grid_units(((pi.0 + pj.0) / 2.0, (pi.1 + pj.1) / 2.0));
+                self.touching_pair[pair] = true;
+                begun.push(Collision {
+                    kind: CollisionKind::Robot,
+                    who: vec![names[i].clone(), names[j].clone()],
+                    robots: vec![i, j],
+                    time_s: t0 + s * dt,
+                    x: place.0,
+                    y: place.1,
+                });
+            }
+        }
+        begun
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn world() -> World {
+        // 3 × 3 with the centre blocked.
+        let mut g = Grid::new(3, 3).unwrap();
+        g.set_blocked(Cell::new(1, 1), true);
+        World::new(g, 1.0).unwrap()
+    }
+
+    #[test]
+    fn clearance_to_cells_and_border() {
+        let w = world();
+        // At the centre of cell (0, 0): 0.5 m from the border on two sides and from (1, 1).
+        let (d, _) = w.wall_clearance((0.0, 0.0), (0.0, 0.0));
+        assert!((d - 0.5).abs() < 1e-12);
+        // Near the corner of the blocked cell (0.5, 0.5): diagonal distance.
+        let (d, p) = w.wall_clearance((0.3, 0.3), (0.3, 0.3));
+        assert!((d - (0.08f64).sqrt()).abs() < 1e-12);
+        assert_eq!(p, (0.5, 0.5));
+        // A segment passing through the blocked square touches it.
+        let (d, p) = w.wall_clearance((0.0, 1.0), (2.0, 1.0));
+        assert_eq!(d, 0.0);
+        assert_eq!(p, (0.5, 1.0));
+        // Outside the arena is wall.
+        assert_eq!(w.wall_clearance((-0.6, 0.0), (-0.6, 0.0)).0, 0.0);
+        assert_eq!(
+            World::new(Grid::new(1, 1).unwrap(), 0.0).unwrap_err(),
+            "cell size must be a positive number of metres, got 0"
+        );
+    }
+
+    #[test]
+    fn a_corner_cut_between_ticks_is_caught() {
+        let w = world();
+        // Both ends are 0.5 m clear of the blocked square, but the chord x + y = 0.9 passes
+        // 0.071 m from its corner (0.5, 0.5).
+        let (d_end_a, _) = w.wall_clearance((0.0, 0.9), (0.0, 0.9));
+        let (d_end_b, _) = w.wall_clearance((0.9, 0.0), (0.9, 0.0));
+        assert!(d_end_a > 0.105 && d_end_b > 0.105);
+        let mut m = CollisionMonitor::new(1, 0.105);
+        let names = [AgentName::Int(1)];
+        let hits = m.observe(&w, &names, 2.0, 0.1, &[(0.0, 0.9)], &[(0.9, 0.0)]);
+        assert_eq!(hits.len(), 1);
+        assert_eq!(hits[0].kind, CollisionKind::Wall);
+        assert!(hits[0].time_s > 2.0 && hits[0].time_s < 2.1);
+    }
+
+    #[test]
+    fn first_approach_solves_for_the_contact_time() {
+        // Head-on at 1 m/s each, starting 2 m apart, contact at 0.2 m: s = 0.9.
+        let s = first_approach((0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (1.0, 0.0), 0.2).unwrap();
+        assert!((s - 0.9).abs() < 1e-12);
+        // Parallel, never closer than 1 m.
+        assert_eq!(
+            first_approach((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), 0.2),
+            None
+        );
+        // Moving apart.
+        assert_eq!(
+            first_approach((0.0, 0.0), (-1.0, 0.0), (0.5, 0.0), (1.0, 0.0), 0.2),
+            None
+        );
+        // Already touching.
+        assert_eq!(
+            first_approach((0.0, 0.0), (0.0, 0.0), (0.1, 0.0), (0.1, 0.0), 0.2),
+            Some(0.0)
+        );
+    }
+
+    #[test]
+    fn one_report_per_contact_episode() {
+        let w = World::new(Grid::new(10, 1).unwrap(), 1.0).unwrap();
+        let names = [AgentName::Int(1), AgentName::Int(2)];
+        let mut m = CollisionMonitor::new(2, 0.105);
+        let mut all = Vec::new();
+        // Robot 2 sits at x = 5; robot 1 drives through it and out the other side, then
+        // comes back: two episodes.
+        let path: Vec<f64> = (0..=60)
+            .map(|k| 4.0 + k as f64 * 0.05)
+            .chain((0..=60).map(|k| 7.0 - k as f64 * 0.05))
+            .collect();
+        for (k, pair) in path.windows(2).enumerate() {
+            all.extend(m.observe(
+                &w,
+                &names,
+                k as f64 * 0.1,
+                0.1,
+                &[(pair[0], 0.0), (5.0, 0.0)],
+                &[(pair[1], 0.0), (5.0, 0.0)],
+            ));
+        }
+        let robot_hits: Vec<_> = all
+            .iter()
+            .filter(|c| c.kind == CollisionKind::Robot)
+            .collect();
+        assert_eq!(robot_hits.len(), 2, "{all:?}");
+        // First contact when the centres are 0.21 m apart: x = 4.79, 15.8 ticks in.
+        assert!(
+            (robot_hits[0].time_s - 1.58).abs() < 1e-9,
+            "{:?}",
+            robot_hits[0]
+        );
+        assert!((robot_hits[0].x - 4.895).abs() < 1e-9);
+        assert_eq!(
+            robot_hits[0].who,
+            vec![AgentName::Int(1), AgentName::Int(2)]
+        );
+        // The corridor is one cell high: both robots are 0.5 m from the walls, no wall hits.
+        assert!(all.iter().all(|c| c.kind == CollisionKind::Robot));
+    }
+}

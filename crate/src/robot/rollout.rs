@@ -1,0 +1,947 @@
+//! A rollout: every robot drives its part of a plan with the waypoint follower, one control
+//! tick for all robots per [`Stepper::step`], while collisions are watched and the challenge
+//! score is kept. Three execution modes decide when a robot may head for its next waypoint:
+//!
+//! - [`Mode::Async`]: as soon as it reached the current one (the lab's script ignores `t`);
+//! - [`Mode::Timed`]: not before the schedule's time of the current one (`t` × seconds per
+//!   step), so the plan's waits are kept;
+//! - [`Mode::Dependency`]: only when every robot the plan put in the next waypoint's cell
+//!   earlier has left that cell (an action-dependency graph built from the plan), which keeps
+//!   the plan's order of passage whatever the robots' speeds.
+//!
+//! Holds (from [`crate::robot::fix`] or the user) add a pause at a named waypoint; a pause
+//! at waypoint 0 is a start delay.
+
+use crate::grid::{Cell, Grid};
+use crate::plan::{Coords, Plan, Waypoint};
+use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
+use crate::robot::controller::{ControllerConfig, Follower};
+use crate::robot::model::{Pose, RobotModel, Twist};
+use crate::robot::score::Score;
+use crate::scenario::AgentName;
+use crate::stepper::{Step, Stepper};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum Mode {
+    Async,
+    Timed { seconds_per_step: f64 },
+    Dependency,
+}
+
+impl Mode {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Async => "async",
+            Mode::Timed { .. } => "timed",
+            Mode::Dependency => "dependency",
+        }
+    }
+}
+
+/// A pause of `seconds` after `robot` reaches waypoint `waypoint` (index into its
+/// waypoints; 0 = before it starts).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Hold {
+    pub robot: AgentName,
+    pub waypoint: usize,
+    pub seconds: f64,
+}
+
+impl fmt::Display for Hold {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.waypoint == 0 {
+            write!(
+                f,
+                "robot {}: wait {:.1} s before starting",
+                self.robot, self.seconds
+            )
+        } else {
+            write!(
+                f,
+                "robot {}: wait {:.1} s at waypoint {}",
+                self.robot, self.seconds, self.waypoint
+            )
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RolloutConfig {
+    pub mode: Mode,
+    pub robot: RobotModel,
+    pub controller: ControllerConfig,
+    /// Control tick (s); the robot is integrated exactly over it.
+    pub dt: f64,
+    /// Simulated time after which the rollout stops (robots not at their goal then count as
+    /// unfinished). `None`: a generous bound from the plan's length.
+    pub time_limit_s: Option<f64>,
+    /// Heading at the start (rad); `None` faces each robot toward its first move.
+    pub initial_heading: Option<f64>,
+    pub holds: Vec<Hold>,
+    /// Keep per-tick samples for plots (costs memory; searches turn it off).
+    pub record_trace: bool,
+}
+
+impl Default for RolloutConfig {
+    fn default() -> Self {
+        RolloutConfig {
+            mode: Mode::Async,
+            robot: RobotModel::default(),
+            controller: ControllerConfig::default(),
+            dt: 0.05,
+            time_limit_s: None,
+            initial_heading: None,
+            holds: Vec::new(),
+            record_trace: false,
+        }
+    }
+}
+
+impl RolloutConfig {
+    /// The default seconds per plan step for timed mode: the time a cell takes at the
+    /// controller's speed cap, plus a quarter for turning.
+    pub fn default_seconds_per_step(&self, cell_size_m: f64) -> f64 {
+        1.25 * cell_size_m / self.controller.max_linear
+    }
+}
+
+/// One robot at one tick, for plots.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sample {
+    pub time_s: f64,
+    pub pose: Pose,
+    pub twist: Twist,
+    pub heading_error: f64,
+    pub distance_m: f64,
+    pub target: usize,
+}
+
+/// A robot as the views see it now.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotStatus {
+    pub name: AgentName,
+    pub pose: Pose,
+    /// The twist the wheels applied over the last tick.
+    pub twist: Twist,
+    /// Index of the waypoint it is heading for (or holding at).
+    pub target: usize,
+    /// Held by the mode or a hold, not by the controller.
+    pub waiting: bool,
+    pub finish_time_s: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotOutcome {
+    pub name: AgentName,
+    pub finished: bool,
+    pub finish_time_s: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RolloutReport {
+    pub mode: &'static str,
+    pub robots: Vec<RobotOutcome>,
+    pub collisions: Vec<Collision>,
+    pub score: Score,
+    /// Simulated time when the rollout ended.
+    pub end_time_s: f64,
+    /// True if it ended at the time limit with a robot short of its goal.
+    pub timed_out: bool,
+}
+
+/// What one tick did, for the views.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tick {
+    pub time_s: f64,
+    pub new_collisions: Vec<Collision>,
+}
+
+/// Why a rollout cannot be set up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RolloutError(pub String);
+
+impl fmt::Display for RolloutError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for RolloutError {}
+
+/// Robot `robot` must have reached its waypoint `reached` (so it has left a cell).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Dependency {
+    robot: usize,
+    reached: usize,
+}
+
+#[derive(Clone, Debug)]
+struct RobotRun {
+    name: AgentName,
+    /// Waypoints in metres.
+    path: Vec<Point>,
+    /// Per waypoint: the earliest time it may be left (timed mode), else 0.
+    not_before_s: Vec<f64>,
+    /// Per waypoint: robots that must have left its cell first (dependency mode).
+    wait_for: Vec<Vec<Dependency>>,
+    /// Per waypoint: extra pause after arriving (holds).
+    pause_s: Vec<f64>,
+    pose: Pose,
+    twist: Twist,
+    follower: Follower,
+    target: usize,
+    /// Highest waypoint index reached so far.
+    reached: usize,
+    arrived_at_target_s: Option<f64>,
+    at_goal: bool,
+    waiting: bool,
+    finish_time_s: Option<f64>,
+}
+
+pub struct Rollout {
+    world: World,
+    config: RolloutConfig,
+    names: Vec<AgentName>,
+    robots: Vec<RobotRun>,
+    monitor: CollisionMonitor,
+    collisions: Vec<Collision>,
+    time_s: f64,
+    time_limit_s: f64,
+    trace: Vec<Vec<Sample>>,
+    outcome: Option<RolloutReport>,
+}
+
+impl Rollout {
+    pub fn new(world: World, plan: &Plan, config: RolloutConfig) -> Result<Rollout, RolloutError> {
+        let problem = |m: String| Err(RolloutError(m));
+        if !(config.dt.is_finite() && config.dt > 0.0 && config.dt <= 1.0) {
+            return problem(format!(
+                "control tick must be in (0, 1] s, got {}",
+                config.dt
+            ));
+        }
+        if let Some(p) = config.controller.problems().into_iter().next() {
+            return problem(format!("controller: {p}"));
+        }
+        let r = config.robot;
+        for (name, v) in [
+            ("robot radius", r.radius_m),
+            ("robot top speed", r.max_linear),
+            ("robot top turn rate", r.max_angular),
+            ("wheel separation", r.wheel_separation_m),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return problem(format!("{name} must be a positive number, got {v}"));
+            }
+        }
+        if let Mode::Timed { seconds_per_step } = config.mode {
+            if !(seconds_per_step.is_finite() && seconds_per_step > 0.0) {
+                return problem(format!(
+                    "seconds per step must be a positive number, got {seconds_per_step}"
+                ));
+            }
+        }
+        if let Some(limit) = config.time_limit_s {
+            if !(limit.is_finite() && limit > 0.0) {
+                return problem(format!("time limit must be a positive number, got {limit}"));
+            }
+        }
+        if plan.agents.is_empty() {
+            return problem("the plan has no robots".into());
+        }
+        for (i, agent) in plan.agents.iter().enumerate() {
+            if agent.waypoints.is_empty() {
+                return problem(format!("robot {} has no waypoints in the plan", agent.name));
+            }
+            if plan.agents[..i].iter().any(|a| a.name == agent.name) {
+                return problem(format!("robot {} appears twice in the plan", agent.name));
+            }
+            if let Some(w) = agent
+                .waypoints
+                .iter()
+                .find(|w| !(w.x.is_finite() && w.y.is_finite()))
+            {
+                return problem(format!(
+                    "robot {}: waypoint at t = {} is not a finite point",
+                    agent.name, w.t
+                ));
+            }
+        }
+        let mut pause_s: Vec<Vec<f64>> = plan
+            .agents
+            .iter()
+            .map(|a| vec![0.0; a.waypoints.len()])
+            .collect();
+        for hold in &config.holds {
+            let Some(i) = plan.agents.iter().position(|a| a.name == hold.robot) else {
+                return problem(format!(
+                    "hold for robot {}: no such robot in the plan",
+                    hold.robot
+                ));
+            };
+            let Some(slot) = pause_s[i].get_mut(hold.waypoint) else {
+                return problem(format!(
+                    "hold for robot {}: waypoint {} does not exist (it has {})",
+                    hold.robot,
+                    hold.waypoint,
+                    plan.agents[i].waypoints.len()
+                ));
+            };
+            if !(hold.seconds.is_finite() && hold.seconds >= 0.0) {
+                return problem(format!(
+                    "hold for robot {}: {} s is not a duration",
+                    hold.robot, hold.seconds
+                ));
+            }
+            *slot += hold.seconds;
+        }
+
+        let cells: Vec<Vec<Cell>> = plan
+            .agents
+            .iter()
+            .map(|a| a.waypoints.iter().map(|w| cell_of(w)).collect())
+            .collect();
+        let wait_for = match config.mode {
+            Mode::Dependency => dependencies(plan, &cells),
+            _ => plan
+                .agents
+                .iter()
+                .map(|a| vec![Vec::new(); a.waypoints.len()])
+                .collect(),
+        };
+        let names: Vec<AgentName> = plan.agents.iter().map(|a| a.name.clone()).collect();
+        let robots = plan
+            .agents
+            .iter()
+            .zip(wait_for)
+            .zip(pause_s)
+            .enumerate()
+            .map(|(i, ((agent, wait_for), pause_s))| {
+                let path: Vec<Point> = agent
+                    .waypoints
+                    .iter()
+                    .map(|w| world.to_metres((w.x, w.y)))
+                    .collect();
+                let not_before_s = agent
+                    .waypoints
+                    .iter()
+                    .map(|w| match config.mode {
+                        Mode::Timed { seconds_per_step } => w.t as f64 * seconds_per_step,
+                        _ => 0.0,
+                    })
+                    .collect();
+                let heading = config.initial_heading.unwrap_or_else(|| {
+                    path.iter()
+                        .find(|p| **p != path[0])
+                        .map_or(0.0, |p| (p.1 - path[0].1).atan2(p.0 - path[0].0))
+                });
+                RobotRun {
+                    name: agent.name.clone(),
+                    pose: Pose {
+                        x: path[0].0,
+                        y: path[0].1,
+                        heading,
+                    },
+                    path,
+                    not_before_s,
+                    wait_for,
+                    pause_s,
+                    twist: Twist::default(),
+                    follower: Follower::new(config.controller, i, config.dt),
+                    target: 0,
+                    reached: 0,
+                    arrived_at_target_s: None,
+                    at_goal: false,
+                    waiting: false,
+                    finish_time_s: None,
+                }
+            })
+            .collect::<Vec<_>>();
+        let time_limit_s = config
+            .time_limit_s
+            .unwrap_or_else(|| generous_time_limit(&robots, &config, plan.makespan()));
+        Ok(Rollout {
+            monitor: CollisionMonitor::new(robots.len(), config.robot.radius_m),
+            trace: vec![Vec::new(); robots.len()],
+            world,
+            config,
+            names,
+            robots,
+            collisions: Vec::new(),
+            time_s: 0.0,
+            time_limit_s,
+            outcome: None,
+        })
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn config(&self) -> &RolloutConfig {
+        &self.config
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    pub fn time_limit_s(&self) -> f64 {
+        self.time_limit_s
+    }
+
+    pub fn collisions(&self) -> &[Collision] {
+        &self.collisions
+    }
+
+    /// Per robot, every tick so far (empty unless `record_trace`).
+    pub fn trace(&self) -> &[Vec<Sample>] {
+        &self.trace
+    }
+
+    pub fn robots(&self) -> Vec<RobotStatus> {
+        self.robots
+            .iter()
+            .map(|r| RobotStatus {
+                name: r.name.clone(),
+                pose: r.pose,
+                twist: r.twist,
+                target: r.target,
+                waiting: r.waiting,
+                finish_time_s: r.finish_time_s,
+            })
+            .collect()
+    }
+
+    fn report(&self) -> RolloutReport {
+        let finish: Vec<Option<f64>> = self.robots.iter().map(|r| r.finish_time_s).collect();
+        RolloutReport {
+            mode: self.config.mode.name(),
+            robots: self
+                .robots
+                .iter()
+                .map(|r| RobotOutcome {
+                    name: r.name.clone(),
+                    finished: r.finish_time_s.is_some(),
+                    finish_time_s: r.finish_time_s,
+                })
+                .collect(),
+            score: Score::new(&finish, &self.collisions),
+            collisions: self.collisions.clone(),
+            end_time_s: self.time_s,
+            timed_out: finish.iter().any(Option::is_none),
+        }
+    }
+
+    /// Moves the robot's target on past every waypoint it may leave now; returns whether
+    /// it must stay where it is (held, waiting for its time or for another robot, or done).
+    fn advance_targets(&mut self, i: usize, seen: Pose) -> bool {
+        let now = self.time_s;
+        loop {
+            let robot = &self.robots[i];
+            let k = robot.target;
+            if !robot.follower.reached(seen, robot.path[k]) {
+                return false;
+            }
+            let arrived = *self.robots[i].arrived_at_target_s.get_or_insert(now);
+            let robot = &mut self.robots[i];
+            robot.reached = robot.reached.max(k);
+            if k + 1 == robot.path.len() {
+                robot.at_goal = true;
+                return true;
+            }
+            let robot = &self.robots[i];
+            let released = now >= arrived + robot.pause_s[k] && now >= robot.not_before_s[k];
+            let next_clear = robot.wait_for[k + 1]
+                .iter()
+                .all(|d| self.robots[d.robot].reached >= d.reached);
+            if !(released && next_clear) {
+                return true;
+            }
+            let robot = &mut self.robots[i];
+            robot.target = k + 1;
+            robot.arrived_at_target_s = None;
+            robot.follower.new_waypoint();
+        }
+    }
+}
+
+impl Stepper for Rollout {
+    type Event = Tick;
+    type Outcome = RolloutReport;
+
+    fn step(&mut self) -> Step<Tick, RolloutReport> {
+        if let Some(done) = &self.outcome {
+            return Step::Finished(done.clone());
+        }
+        let dt = self.config.dt;
+        let from: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        for i in 0..self.robots.len() {
+            let truth = self.robots[i].pose;
+            let seen = self.robots[i].follower.sense(truth);
+            let stay = self.advance_targets(i, seen);
+            let robot = &mut self.robots[i];
+            let target = robot.path[robot.target];
+            let decision = robot.follower.decide(seen, target, dt);
+            let decided = if stay {
+                Twist::default()
+            } else {
+                decision.command
+            };
+            robot.waiting = stay && !robot.at_goal;
+            if robot.at_goal
+                && robot.finish_time_s.is_none()
+                && !robot.follower.has_commands_in_flight()
+            {
+                robot.finish_time_s = Some(self.time_s);
+            }
+            let applied = self.config.robot.saturate(robot.follower.actuate(decided));
+            robot.twist = applied;
+            robot.pose = self.config.robot.advance(robot.pose, applied, dt);
+            if self.config.record_trace {
+                self.trace[i].push(Sample {
+                    time_s: self.time_s,
+                    pose: robot.pose,
+                    twist: applied,
+                    heading_error: decision.heading_error,
+                    distance_m: decision.distance_m,
+                    target: robot.target,
+                });
+            }
+        }
+        let to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        let new_collisions =
+            self.monitor
+                .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
+        self.collisions.extend(new_collisions.iter().cloned());
+        self.time_s += dt;
+        let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
+        if all_done || self.time_s >= self.time_limit_s {
+            self.outcome = Some(self.report());
+        }
+        Step::Working(Tick {
+            time_s: self.time_s,
+            new_collisions,
+        })
+    }
+}
+
+/// The cell a waypoint lies in (continuous plans: the nearest cell centre).
+fn cell_of(w: &Waypoint) -> Cell {
+    Cell::new(w.x.round() as i32, w.y.round() as i32)
+}
+
+/// The action-dependency graph: for each robot's waypoint that enters a new cell, the
+/// robots that the plan put in that cell earlier, and the waypoint each must have reached
+/// (the first one after it left the cell) before this robot may head in.
+fn dependencies(plan: &Plan, cells: &[Vec<Cell>]) -> Vec<Vec<Vec<Dependency>>> {
+    /// A robot's stay in one cell: from the time it arrives to the waypoint after it left.
+    struct Visit {
+        robot: usize,
+        arrive_t: u32,
+        left_at: Option<usize>,
+    }
+    let mut visits: HashMap<Cell, Vec<Visit>> = HashMap::new();
+    for (j, agent) in plan.agents.iter().enumerate() {
+        let mut m = 0;
+        while m < agent.waypoints.len() {
+            let mut end = m;
+            while end + 1 < agent.waypoints.len() && cells[j][end + 1] == cells[j][m] {
+                end += 1;
+            }
+            let left_at = (end + 1 < agent.waypoints.len()).then_some(end + 1);
+            visits.entry(cells[j][m]).or_default().push(Visit {
+                robot: j,
+                arrive_t: agent.waypoints[m].t,
+                left_at,
+            });
+            m = end + 1;
+        }
+    }
+    plan.agents
+        .iter()
+        .enumerate()
+        .map(|(i, agent)| {
+            (0..agent.waypoints.len())
+                .map(|k| {
+                    if k == 0 || cells[i][k] == cells[i][k - 1] {
+                        return Vec::new();
+                    }
+                    let t = agent.waypoints[k].t;
+                    visits
+                        .get(&cells[i][k])
+                        .into_iter()
+                        .flatten()
+                        .filter(|v| v.robot != i && v.arrive_t < t)
+                        // A robot that stays for good (its goal) is never waited for: a
+                        // valid plan never enters a cell after its owner settled there.
+                        .filter_map(|v| {
+                            v.left_at.map(|reached| Dependency {
+                                robot: v.robot,
+                                reached,
+                            })
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Long enough for any reasonable run: three times the slowest robot's drive at the speed
+/// cap with a quarter turn per waypoint, plus the schedule in timed mode, holds, a minute.
+fn generous_time_limit(robots: &[RobotRun], config: &RolloutConfig, makespan: u32) -> f64 {
+    let c = &config.controller;
+    let drive = robots
+        .iter()
+        .map(|r| {
+            let length: f64 = r
+                .path
+                .windows(2)
+                .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+                .sum();
+            let turns = r.path.len() as f64 * std::f64::consts::FRAC_PI_2 / c.max_angular;
+            length / c.max_linear + turns + r.pause_s.iter().sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    let schedule = match config.mode {
+        Mode::Timed { seconds_per_step } => makespan as f64 * seconds_per_step,
+        _ => 0.0,
+    };
+    3.0 * drive + schedule + 60.0
+}
+
+/// Joins plans made in stages (start → fetch point, fetch point → goal) into one, as the
+/// lab's robot script appends them. Each later stage's times are shifted by the stages
+/// before it, so that in timed mode every robot begins stage k + 1 when the slowest has
+/// finished stage k, as the separately planned schedules assume.
+pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
+    let Some(first) = stages.first() else {
+        return Err(RolloutError("no plan given".into()));
+    };
+    let mut joined = first.clone();
+    let mut offset = first.makespan();
+    for (s, stage) in stages.iter().enumerate().skip(1) {
+        if stage.coords == Coords::Continuous {
+            joined.coords = Coords::Continuous;
+        }
+        for agent in &joined.agents {
+            if stage.agent(&agent.name).is_none() {
+                return Err(RolloutError(format!(
+                    "plan {} has no robot {} (plan 1 has)",
+                    s + 1,
+                    agent.name
+                )));
+            }
+        }
+        for agent in &stage.agents {
+            let Some(target) = joined.agents.iter_mut().find(|a| a.name == agent.name) else {
+                return Err(RolloutError(format!(
+                    "plan {} has robot {}, which plan 1 does not",
+                    s + 1,
+                    agent.name
+                )));
+            };
+            target
+                .waypoints
+                .extend(agent.waypoints.iter().map(|w| Waypoint {
+                    t: w.t + offset,
+                    ..*w
+                }));
+        }
+        offset += stage.makespan();
+    }
+    Ok(joined)
+}
+
+/// The world a plan on this grid is driven in.
+pub fn world_for(grid: &Grid, cell_size_m: f64) -> Result<World, RolloutError> {
+    World::new(grid.clone(), cell_size_m).map_err(RolloutError)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::collision::CollisionKind;
+    use crate::robot::controller::FollowerLaw;
+
+    fn corridor(len: u32) -> World {
+        World::new(Grid::new(len as u64, 1).unwrap(), 1.0).unwrap()
+    }
+
+    fn plan(paths: &[(i64, &[(i32, i32)])]) -> Plan {
+        let names: Vec<AgentName> = paths.iter().map(|(n, _)| AgentName::Int(*n)).collect();
+        let cells: Vec<Vec<Cell>> = paths
+            .iter()
+            .map(|(_, p)| p.iter().map(|&(x, y)| Cell::new(x, y)).collect())
+            .collect();
+        Plan::from_cell_paths(&names, &cells)
+    }
+
+    fn run(world: World, plan: &Plan, config: RolloutConfig) -> RolloutReport {
+        Rollout::new(world, plan, config).unwrap().run_to_end()
+    }
+
+    #[test]
+    fn a_straight_corridor_takes_the_time_the_speed_cap_allows() {
+        let p = plan(&[(1, &[(0, 0), (1, 0), (2, 0), (3, 0), (4, 0)])]);
+        let report = run(corridor(5), &p, RolloutConfig::default());
+        let t = report.robots[0].finish_time_s.unwrap();
+        // 4 m at 0.2 m/s is 20 s; it may stop up to the 5 cm tolerance early.
+        assert!(
+            t <= 20.0 + 1e-9 && t >= (4.0 - 0.05) / 0.2 - 0.05,
+            "took {t} s"
+        );
+        assert!(report.collisions.is_empty());
+        assert_eq!(report.score.total_s, Some(t));
+        assert_eq!(report.mode, "async");
+    }
+
+    #[test]
+    fn the_real_variant_stops_within_tolerance_of_every_waypoint() {
+        let mut g = Grid::new(4, 4).unwrap();
+        g.set_blocked(Cell::new(1, 1), true);
+        let world = World::new(g, 1.0).unwrap();
+        let p = plan(&[(1, &[(0, 0), (1, 0), (2, 0), (2, 1), (2, 2), (1, 2), (0, 2)])]);
+        let config = RolloutConfig {
+            controller: ControllerConfig {
+                law: FollowerLaw::real(),
+                ..ControllerConfig::default()
+            },
+            record_trace: true,
+            ..RolloutConfig::default()
+        };
+        let mut rollout = Rollout::new(world, &p, config).unwrap();
+        let report = rollout.run_to_end();
+        assert!(report.robots[0].finished, "{report:?}");
+        assert!(report.collisions.is_empty(), "{:?}", report.collisions);
+        // Each waypoint is the target until the robot is within 5 cm of it: look at the
+        // pose on the tick where the target moved on.
+        let samples = &rollout.trace()[0];
+        let mut closest = vec![f64::INFINITY; p.agents[0].waypoints.len()];
+        for s in samples {
+            let w = p.agents[0].waypoints[s.target];
+            let d = (s.pose.x - w.x).hypot(s.pose.y - w.y);
+            closest[s.target] = closest[s.target].min(d);
+        }
+        for (k, d) in closest.iter().enumerate().skip(1) {
+            assert!(
+                *d <= 0.05 + 0.2 * 0.05,
+                "waypoint {k}: came only within {d} m"
+            );
+        }
+        // It slows into waypoints: no tick in the last 2 cm before a waypoint above 0.05 m/s.
+        assert!(samples
+            .iter()
+            .filter(|s| s.distance_m < 0.1)
+            .all(|s| s.twist.linear <= 0.5 * 0.1 + 1e-9));
+        let last = samples.last().unwrap().pose;
+        assert!((last.x - 0.0).hypot(last.y - 2.0) <= 0.05 + 1e-9);
+    }
+
+    /// Two robots meeting at a junction: the plan lets robot 1 cross first while robot 2
+    /// waits two steps; ignoring the waits, both arrive at the junction together.
+    fn crossing() -> (World, Plan) {
+        // A plus-shaped junction at (2, 2) in a 5 × 5 grid with the corners blocked.
+        let mut g = Grid::new(5, 5).unwrap();
+        for c in [
+            (0, 0),
+            (1, 0),
+            (0, 1),
+            (1, 1),
+            (3, 0),
+            (4, 0),
+            (3, 1),
+            (4, 1),
+            (0, 3),
+            (1, 3),
+            (0, 4),
+            (1, 4),
+            (3, 3),
+            (4, 3),
+            (3, 4),
+            (4, 4),
+        ] {
+            g.set_blocked(Cell::new(c.0, c.1), true);
+        }
+        let p = plan(&[
+            (1, &[(0, 2), (1, 2), (2, 2), (3, 2), (4, 2)]),
+            (2, &[(2, 4), (2, 4), (2, 4), (2, 3), (2, 2), (2, 1), (2, 0)]),
+        ]);
+        (World::new(g, 1.0).unwrap(), p)
+    }
+
+    #[test]
+    fn async_ignores_waits_and_collides_timed_and_dependency_do_not() {
+        let (world, p) = crossing();
+        let asynchronous = run(world.clone(), &p, RolloutConfig::default());
+        let robot_hits = |r: &RolloutReport| {
+            r.collisions
+                .iter()
+                .filter(|c| c.kind == CollisionKind::Robot)
+                .count()
+        };
+        assert!(robot_hits(&asynchronous) >= 1, "{asynchronous:?}");
+        assert_eq!(
+            asynchronous.score.robot_collisions,
+            robot_hits(&asynchronous)
+        );
+        let timed = run(
+            world.clone(),
+            &p,
+            RolloutConfig {
+                mode: Mode::Timed {
+                    seconds_per_step: 6.0,
+                },
+                ..RolloutConfig::default()
+            },
+        );
+        assert_eq!(timed.collisions, vec![], "{timed:?}");
+        // Robot 2 may not leave its last waypoint before the goal before t = 5 steps = 30 s.
+        assert!(timed.robots[1].finish_time_s.unwrap() >= 30.0 + 4.0);
+        let dependency = run(
+            world,
+            &p,
+            RolloutConfig {
+                mode: Mode::Dependency,
+                ..RolloutConfig::default()
+            },
+        );
+        assert_eq!(dependency.collisions, vec![], "{dependency:?}");
+        assert!(dependency.robots.iter().all(|r| r.finished));
+        // Dependency mode waits only as long as needed, so it beats the timed schedule.
+        assert!(dependency.score.total_s < timed.score.total_s);
+    }
+
+    #[test]
+    fn the_dependency_graph_orders_entries_to_a_shared_cell() {
+        let (_, p) = crossing();
+        let cells: Vec<Vec<Cell>> = p
+            .agents
+            .iter()
+            .map(|a| a.waypoints.iter().map(cell_of).collect())
+            .collect();
+        let deps = dependencies(&p, &cells);
+        // Robot 2 enters (2, 2) at its waypoint 4 (t = 4) after robot 1 was there at t = 2:
+        // it must wait until robot 1 reached its waypoint 3.
+        assert_eq!(
+            deps[1][4],
+            vec![Dependency {
+                robot: 0,
+                reached: 3
+            }]
+        );
+        // Robot 1 enters (2, 2) first and waits for nobody.
+        assert!(deps[0].iter().all(Vec::is_empty));
+        // Waiting in place is not entering.
+        assert!(deps[1][1].is_empty());
+    }
+
+    #[test]
+    fn a_start_delay_is_a_hold_at_waypoint_zero() {
+        let p = plan(&[(1, &[(0, 0), (1, 0)])]);
+        let plain = run(corridor(2), &p, RolloutConfig::default());
+        let held = run(
+            corridor(2),
+            &p,
+            RolloutConfig {
+                holds: vec![Hold {
+                    robot: AgentName::Int(1),
+                    waypoint: 0,
+                    seconds: 2.5,
+                }],
+                ..RolloutConfig::default()
+            },
+        );
+        let (a, b) = (plain.score.total_s.unwrap(), held.score.total_s.unwrap());
+        assert!((b - a - 2.5).abs() < 0.051, "{a} then {b}");
+        assert_eq!(
+            Hold {
+                robot: AgentName::Int(2),
+                waypoint: 13,
+                seconds: 3.42
+            }
+            .to_string(),
+            "robot 2: wait 3.4 s at waypoint 13"
+        );
+    }
+
+    #[test]
+    fn bad_setups_are_refused_with_a_reason() {
+        let p = plan(&[(1, &[(0, 0), (1, 0)])]);
+        let err = |config: RolloutConfig| {
+            Rollout::new(corridor(2), &p, config)
+                .err()
+                .unwrap()
+                .to_string()
+        };
+        assert_eq!(
+            err(RolloutConfig {
+                holds: vec![Hold {
+                    robot: AgentName::Int(9),
+                    waypoint: 0,
+                    seconds: 1.0
+                }],
+                ..RolloutConfig::default()
+            }),
+            "hold for robot 9: no such robot in the plan"
+        );
+        assert_eq!(
+            err(RolloutConfig {
+                holds: vec![Hold {
+                    robot: AgentName::Int(1),
+                    waypoint: 2,
+                    seconds: 1.0
+                }],
+                ..RolloutConfig::default()
+            }),
+            "hold for robot 1: waypoint 2 does not exist (it has 2)"
+        );
+        assert_eq!(
+            err(RolloutConfig {
+                dt: 0.0,
+                ..RolloutConfig::default()
+            }),
+            "control tick must be in (0, 1] s, got 0"
+        );
+    }
+
+    #[test]
+    fn a_robot_that_cannot_reach_its_goal_is_unfinished_at_the_limit() {
+        // Timed mode: the plan waits at the start until step 1 = 100 s, past the limit.
+        let p = plan(&[(1, &[(0, 0), (0, 0), (1, 0)])]);
+        let report = run(
+            corridor(2),
+            &p,
+            RolloutConfig {
+                mode: Mode::Timed {
+                    seconds_per_step: 100.0,
+                },
+                time_limit_s: Some(10.0),
+                ..RolloutConfig::default()
+            },
+        );
+        assert!(report.timed_out);
+        assert!(!report.robots[0].finished);
+        assert_eq!(report.score.total_s, None);
+    }
+
+    #[test]
+    fn stages_join_with_shifted_times() {
+        let s1 = plan(&[(1, &[(0, 0), (1, 0)]), (2, &[(3, 0), (3, 0), (2, 0)])]);
+        let s2 = plan(&[(2, &[(2, 0), (3, 0)]), (1, &[(1, 0), (0, 0)])]);
+        let joined = join_stages(&[s1, s2.clone()]).unwrap();
+        let ts: Vec<u32> = joined.agents[0].waypoints.iter().map(|w| w.t).collect();
+        assert_eq!(ts, vec![0, 1, 2, 3]);
+        assert_eq!(joined.agents[1].waypoints.len(), 5);
+        let lonely = plan(&[(1, &[(0, 0)])]);
+        assert_eq!(
+            join_stages(&[lonely, s2]).unwrap_err().to_string(),
+            "plan 2 has robot 2, which plan 1 does not"
+        );
+    }
+}
