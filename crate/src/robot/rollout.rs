@@ -303,7 +303,7 @@ impl Rollout {
         let cells: Vec<Vec<Cell>> = plan
             .agents
             .iter()
-            .map(|a| a.waypoints.iter().map(|w| cell_of(w)).collect())
+            .map(|a| a.waypoints.iter().map(cell_of).collect())
             .collect();
         let wait_for = match config.mode {
             Mode::Dependency => dependencies(plan, &cells),
@@ -693,7 +693,7 @@ mod tests {
         let t = report.robots[0].finish_time_s.unwrap();
         // 4 m at 0.2 m/s is 20 s; it may stop up to the 5 cm tolerance early.
         assert!(
-            t <= 20.0 + 1e-9 && t >= (4.0 - 0.05) / 0.2 - 0.05,
+            ((4.0 - 0.05) / 0.2 - 0.05..=20.0 + 1e-9).contains(&t),
             "took {t} s"
         );
         assert!(report.collisions.is_empty());
