@@ -1,1 +1,455 @@
+//! The fix: the smallest holds (a start delay, or a pause at a named waypoint, per robot)
+//! that make the asynchronous rollout free of robot–robot collisions, found by search and
+//! verified by running the rollout again.
+//!
+//! The search is greedy and repeats: roll out, take the first robot–robot collision, and try
+//! holding either robot of it — before it starts, or at one of the last waypoints it reached
+//! before the contact — for 1 s, 2 s, … until some hold makes the run have fewer robot
+//! collisions with the first one later. The shortest such hold (refined to 0.1 s) is kept.
+//! When none are left, each hold is shortened as far as the run stays collision-free. While
+//! searching, robots count as touching `margin_m` before their disks meet, so the fix keeps
+//! a gap a real robot's wobble will not close; the final check uses the true footprint.
+//! Wall contacts are not the fix's business (holds cannot move a path off a wall).
 
+use crate::plan::Plan;
+use crate::robot::collision::{CollisionKind, World};
+use crate::robot::rollout::{Hold, Mode, Rollout, RolloutConfig, RolloutError, RolloutReport};
+use crate::stepper::Stepper;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FixOptions {
+    /// Extra gap (m) kept between robots during the search.
+    pub margin_m: f64,
+    /// Hold lengths tried first, in this step (s).
+    pub coarse_step_s: f64,
+    /// Holds are refined to this (s).
+    pub resolution_s: f64,
+    /// Longest single hold tried (s).
+    pub max_hold_s: f64,
+    /// How many of the waypoints reached before a collision are tried as pause places
+    /// (besides the start).
+    pub waypoints_back: usize,
+    /// Upper bound on rollouts for the whole search.
+    pub max_rollouts: usize,
+}
+
+impl Default for FixOptions {
+    fn default() -> Self {
+        FixOptions {
+            margin_m: 0.05,
+            coarse_step_s: 1.0,
+            resolution_s: 0.1,
+            max_hold_s: 30.0,
+            waypoints_back: 3,
+            max_rollouts: 3000,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fix {
+    /// Holds to add (beyond any the configuration already had), one per robot and place.
+    pub holds: Vec<Hold>,
+    /// The asynchronous rollout with every hold, re-run with the true footprint.
+    pub verified: RolloutReport,
+    pub rollouts: usize,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum FixError {
+    Setup(RolloutError),
+    /// No hold within the limits removed this collision.
+    NotFound(String),
+}
+
+impl fmt::Display for FixError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FixError::Setup(e) => write!(f, "{e}"),
+            FixError::NotFound(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for FixError {}
+
+impl From<RolloutError> for FixError {
+    fn from(e: RolloutError) -> Self {
+        FixError::Setup(e)
+    }
+}
+
+/// What a trial run says about robot–robot contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Contacts {
+    count: usize,
+    first_s: f64,
+}
+
+impl Contacts {
+    fn of(report: &RolloutReport) -> Contacts {
+        let robot = report
+            .collisions
+            .iter()
+            .filter(|c| c.kind == CollisionKind::Robot);
+        Contacts {
+            count: robot.clone().count(),
+            first_s: robot.map(|c| c.time_s).fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    fn better_than(self, other: Contacts) -> bool {
+        self.count < other.count && self.first_s > other.first_s
+    }
+}
+
+struct Search<'a> {
+    world: &'a World,
+    plan: &'a Plan,
+    /// Async, inflated footprint, no trace.
+    config: RolloutConfig,
+    rollouts: usize,
+    max_rollouts: usize,
+}
+
+impl Search<'_> {
+    fn run(&mut self, holds: &[Hold], trace: bool) -> Result<(RolloutReport, Rollout), FixError> {
+        if self.rollouts >= self.max_rollouts {
+            return Err(FixError::NotFound(format!(
+                "gave up after {} rollouts without a collision-free set of holds",
+                self.rollouts
+            )));
+        }
+        self.rollouts += 1;
+        let mut config = self.config.clone();
+        config.holds = holds.to_vec();
+        config.record_trace = trace;
+        let mut rollout = Rollout::new(self.world.clone(), self.plan, config)?;
+        let report = rollout.run_to_end();
+        Ok((report, rollout))
+    }
+
+    fn contacts(&mut self, holds: &[Hold]) -> Result<Contacts, FixError> {
+        Ok(Contacts::of(&self.run(holds, false)?.0))
+    }
+}
+
+fn with_hold(holds: &[Hold], extra: &Hold) -> Vec<Hold> {
+    let mut out = holds.to_vec();
+    match out
+        .iter_mut()
+        .find(|h| h.robot == extra.robot && h.waypoint == extra.waypoint)
+    {
+        Some(h) => h.seconds += extra.seconds,
+        None => out.push(extra.clone()),
+    }
+    out
+}
+
+/// Finds holds that make the asynchronous rollout of `plan` free of robot–robot collisions.
+/// `config` gives the robot, controller and tick; its mode is ignored (the fix is for the
+/// lab's asynchronous script) and its holds are kept and built on.
+pub fn find_holds(
+    world: &World,
+    plan: &Plan,
+    config: &RolloutConfig,
+    options: &FixOptions,
+) -> Result<Fix, FixError> {
+    let mut search_config = config.clone();
+    search_config.mode = Mode::Async;
+    search_config.robot.radius_m += options.margin_m / 2.0;
+    let mut search = Search {
+        world,
+        plan,
+        config: search_config,
+        rollouts: 0,
+        max_rollouts: options.max_rollouts,
+    };
+    let given = config.holds.clone();
+    let mut holds = given.clone();
+    loop {
+        let (report, traced) = search.run(&holds, true)?;
+        let now = Contacts::of(&report);
+        let Some(first) = report
+            .collisions
+            .iter()
+            .find(|c| c.kind == CollisionKind::Robot)
+        else {
+            break;
+        };
+        // Places to pause: the start, and the last few waypoints each robot of the pair had
+        // reached before the contact.
+        let mut candidates: Vec<Hold> = Vec::new();
+        for &r in &first.robots {
+            let heading_for = traced.trace()[r]
+                .iter()
+                .take_while(|s| s.time_s <= first.time_s)
+                .last()
+                .map_or(0, |s| s.target);
+            let name = &plan.agents[r].name;
+            let earliest = heading_for.saturating_sub(options.waypoints_back).max(1);
+            let mut places: Vec<usize> = (earliest..heading_for).rev().collect();
+            places.push(0);
+            for w in places {
+                candidates.push(Hold {
+                    robot: name.clone(),
+                    waypoint: w,
+                    seconds: 0.0,
+                });
+            }
+        }
+        // Try every candidate at 1 s, then every one at 2 s, …: the first length that works
+        // for any of them is the shortest coarse hold.
+        let mut chosen: Option<Hold> = None;
+        let mut seconds = options.coarse_step_s;
+        'lengths: while seconds <= options.max_hold_s + 1e-9 {
+            for c in &candidates {
+                let trial = Hold {
+                    seconds,
+                    ..c.clone()
+                };
+                if search
+                    .contacts(&with_hold(&holds, &trial))?
+                    .better_than(now)
+                {
+                    chosen = Some(trial);
+                    break 'lengths;
+                }
+            }
+            seconds += options.coarse_step_s;
+        }
+        let Some(mut hold) = chosen else {
+            return Err(FixError::NotFound(format!(
+                "no hold of up to {} s for robot {} or {} removes their collision at {:.1} s",
+                options.max_hold_s, first.who[0], first.who[1], first.time_s
+            )));
+        };
+        // Refine between the last length that failed and the one that worked.
+        let (mut lo, mut hi) = (
+            (hold.seconds - options.coarse_step_s).max(0.0),
+            hold.seconds,
+        );
+        while hi - lo > options.resolution_s {
+            let mid = (lo + hi) / 2.0;
+            let trial = Hold {
+                seconds: mid,
+                ..hold.clone()
+            };
+            if search
+                .contacts(&with_hold(&holds, &trial))?
+                .better_than(now)
+            {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hold.seconds = round_up(hi, options.resolution_s);
+        holds = with_hold(&holds, &hold);
+    }
+    // Shorten each hold the search added as far as the whole run stays collision-free.
+    for i in given.len()..holds.len() {
+        let (mut lo, mut hi) = (0.0, holds[i].seconds);
+        while hi - lo > options.resolution_s {
+            let mid = (lo + hi) / 2.0;
+            let mut trial = holds.clone();
+            trial[i].seconds = mid;
+            if search.contacts(&trial)?.count == 0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        holds[i].seconds = round_up(hi, options.resolution_s);
+    }
+    holds.retain(|h| h.seconds > 0.0);
+    // The independent check: the true footprint, the caller's configuration, async.
+    let mut check = config.clone();
+    check.mode = Mode::Async;
+    check.holds = holds.clone();
+    let verified = Rollout::new(world.clone(), plan, check)?.run_to_end();
+    if Contacts::of(&verified).count > 0 {
+        return Err(FixError::NotFound(
+            "the holds found do not survive the final check".into(),
+        ));
+    }
+    let added = holds.into_iter().filter(|h| !given.contains(h)).collect();
+    Ok(Fix {
+        holds: added,
+        verified,
+        rollouts: search.rollouts,
+    })
+}
+
+/// The key under which holds are written into a `cbs_output.yaml`; the lab's scripts read
+/// only `schedule` and ignore it.
+pub const HOLDS_KEY: &str = "holds";
+
+/// Holds as the YAML value written under [`HOLDS_KEY`]: a list of
+/// `{robot, waypoint, seconds, advice}` (the robot's name keeps its YAML type).
+pub fn holds_to_yaml(holds: &[Hold]) -> serde_yaml::Value {
+    let list = holds
+        .iter()
+        .map(|h| {
+            let mut m = serde_yaml::Mapping::new();
+            let robot = serde_yaml::to_value(&h.robot).unwrap_or(serde_yaml::Value::Null);
+            m.insert("robot".into(), robot);
+            m.insert("waypoint".into(), (h.waypoint as u64).into());
+            m.insert("seconds".into(), h.seconds.into());
+            m.insert("advice".into(), h.to_string().into());
+            serde_yaml::Value::Mapping(m)
+        })
+        .collect();
+    serde_yaml::Value::Sequence(list)
+}
+
+/// The holds written into a schedule file, if it has any (other keys are ignored).
+pub fn holds_from_yaml(text: &str) -> Result<Vec<Hold>, String> {
+    #[derive(Deserialize)]
+    struct WithHolds {
+        #[serde(default)]
+        holds: Vec<Hold>,
+    }
+    serde_yaml::from_str::<WithHolds>(text)
+        .map(|w| w.holds)
+        .map_err(|e| format!("{HOLDS_KEY}: {e}"))
+}
+
+/// Rounds up to a multiple of `step` (so the hold printed is never shorter than found).
+fn round_up(seconds: f64, step: f64) -> f64 {
+    ((seconds / step) - 1e-9).ceil() * step
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Cell, Grid};
+    use crate::scenario::AgentName;
+
+    /// A junction both robots reach at the same moment when they ignore the plan's waits.
+    fn crossing() -> (World, Plan) {
+        let mut g = Grid::new(5, 5).unwrap();
+        for (x, y) in [
+            (0, 0),
+            (1, 0),
+            (0, 1),
+            (1, 1),
+            (3, 0),
+            (4, 0),
+            (3, 1),
+            (4, 1),
+        ] {
+            g.set_blocked(Cell::new(x, y), true);
+            g.set_blocked(Cell::new(x, y + 3), true);
+        }
+        let path = |p: &[(i32, i32)]| p.iter().map(|&(x, y)| Cell::new(x, y)).collect();
+        let plan = Plan::from_cell_paths(
+            &[AgentName::Int(1), AgentName::Int(2)],
+            &[
+                path(&[(0, 2), (1, 2), (2, 2), (3, 2), (4, 2)]),
+                path(&[(2, 4), (2, 4), (2, 4), (2, 3), (2, 2), (2, 1), (2, 0)]),
+            ],
+        );
+        (World::new(g, 1.0).unwrap(), plan)
+    }
+
+    #[test]
+    fn holds_remove_the_collision_and_the_rerun_confirms_it() {
+        let (world, plan) = crossing();
+        let before = Rollout::new(world.clone(), &plan, RolloutConfig::default())
+            .unwrap()
+            .run_to_end();
+        assert!(before.score.robot_collisions > 0);
+        let fix = find_holds(
+            &world,
+            &plan,
+            &RolloutConfig::default(),
+            &FixOptions::default(),
+        )
+        .unwrap();
+        assert!(!fix.holds.is_empty());
+        assert!(fix
+            .holds
+            .iter()
+            .all(|h| h.seconds > 0.0 && h.seconds <= 30.0));
+        // Re-checked here without the fix's own machinery: a fresh rollout with the holds.
+        let again = Rollout::new(
+            world,
+            &plan,
+            RolloutConfig {
+                holds: fix.holds.clone(),
+                ..RolloutConfig::default()
+            },
+        )
+        .unwrap()
+        .run_to_end();
+        assert_eq!(again.score.robot_collisions, 0, "{again:?}");
+        assert_eq!(again, fix.verified);
+        assert!(again.robots.iter().all(|r| r.finished));
+    }
+
+    #[test]
+    fn nothing_to_fix_gives_no_holds() {
+        let world = World::new(Grid::new(3, 1).unwrap(), 1.0).unwrap();
+        let plan = Plan::from_cell_paths(
+            &[AgentName::Int(1)],
+            &[vec![Cell::new(0, 0), Cell::new(2, 0)]],
+        );
+        let fix = find_holds(
+            &world,
+            &plan,
+            &RolloutConfig::default(),
+            &FixOptions::default(),
+        )
+        .unwrap();
+        assert!(fix.holds.is_empty());
+        assert_eq!(fix.rollouts, 1);
+    }
+
+    #[test]
+    fn an_unavoidable_collision_is_reported_not_hidden() {
+        // Two robots swapping ends of a one-cell-wide corridor: no wait helps.
+        let world = World::new(Grid::new(4, 1).unwrap(), 1.0).unwrap();
+        let plan = Plan::from_cell_paths(
+            &[AgentName::Int(1), AgentName::Int(2)],
+            &[
+                vec![Cell::new(0, 0), Cell::new(3, 0)],
+                vec![Cell::new(3, 0), Cell::new(0, 0)],
+            ],
+        );
+        let options = FixOptions {
+            max_hold_s: 3.0,
+            ..FixOptions::default()
+        };
+        let err = find_holds(&world, &plan, &RolloutConfig::default(), &options).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("no hold of up to 3 s for robot 1 or 2"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn holds_round_trip_through_the_schedule_file() {
+        let holds = vec![Hold {
+            robot: AgentName::Int(2),
+            waypoint: 13,
+            seconds: 3.4,
+        }];
+        let mut doc = serde_yaml::Mapping::new();
+        doc.insert("cost".into(), 3.into());
+        doc.insert(HOLDS_KEY.into(), holds_to_yaml(&holds));
+        let text = serde_yaml::to_string(&doc).unwrap();
+        assert!(
+            text.contains("advice: 'robot 2: wait 3.4 s at waypoint 13'"),
+            "{text}"
+        );
+        assert_eq!(holds_from_yaml(&text).unwrap(), holds);
+        assert_eq!(holds_from_yaml("cost: 3\n").unwrap(), vec![]);
+        assert!(holds_from_yaml("holds: [{robot: 1}]")
+            .unwrap_err()
+            .starts_with("holds: "));
+    }
+}
