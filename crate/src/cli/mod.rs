@@ -3,6 +3,8 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod export_real;
+mod simulate;
 mod validate;
 
 #[derive(Parser)]
@@ -19,12 +21,18 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
+    Simulate(Box<simulate::Args>),
+    /// Export the plan's waypoints in the real arena's frame from the corner markers.
+    ExportReal(export_real::Args),
 }
 
 impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Simulate(args) => simulate::run(*args),
+            Command::ExportReal(args) => export_real::run(args),
         }
     }
 }

@@ -319,6 +319,8 @@ fn corners_from_pose_lines(text: &str) -> Result<[Point; 4], String> {
 }
 
 #[cfg(test)]
+// The OpenCV reference values are pasted digit for digit as numpy printed them.
+#[allow(clippy::excessive_precision)]
 mod tests {
     use super::*;
 

@@ -319,7 +319,9 @@ pub fn holds_from_yaml(text: &str) -> Result<Vec<Hold>, String> {
 
 /// Rounds up to a multiple of `step` (so the hold printed is never shorter than found).
 fn round_up(seconds: f64, step: f64) -> f64 {
-    ((seconds / step) - 1e-9).ceil() * step
+    let up = ((seconds / step) - 1e-9).ceil() * step;
+    // Drop the binary noise of the multiplication (2.9000000000000004) for the files.
+    (up * 1e6).round() / 1e6
 }
 
 #[cfg(test)]

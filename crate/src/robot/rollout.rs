@@ -209,6 +209,8 @@ pub struct Rollout {
     robots: Vec<RobotRun>,
     monitor: CollisionMonitor,
     collisions: Vec<Collision>,
+    /// Ticks done; time is ticks × dt, so it does not drift by summing dt.
+    ticks: u64,
     time_s: f64,
     time_limit_s: f64,
     trace: Vec<Vec<Sample>>,
@@ -372,6 +374,7 @@ impl Rollout {
             names,
             robots,
             collisions: Vec::new(),
+            ticks: 0,
             time_s: 0.0,
             time_limit_s,
             outcome: None,
@@ -518,7 +521,8 @@ impl Stepper for Rollout {
             self.monitor
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
         self.collisions.extend(new_collisions.iter().cloned());
-        self.time_s += dt;
+        self.ticks += 1;
+        self.time_s = self.ticks as f64 * dt;
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
         if all_done || self.time_s >= self.time_limit_s {
             self.outcome = Some(self.report());
@@ -618,7 +622,9 @@ fn generous_time_limit(robots: &[RobotRun], config: &RolloutConfig, makespan: u3
 /// Joins plans made in stages (start → fetch point, fetch point → goal) into one, as the
 /// lab's robot script appends them. Each later stage's times are shifted by the stages
 /// before it, so that in timed mode every robot begins stage k + 1 when the slowest has
-/// finished stage k, as the separately planned schedules assume.
+/// finished stage k, as the separately planned schedules assume. A stage's first waypoint
+/// is dropped when it repeats the previous stage's last one, so times strictly increase
+/// and the joined plan can be written as a schedule file.
 pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
     let Some(first) = stages.first() else {
         return Err(RolloutError("no plan given".into()));
@@ -646,12 +652,21 @@ pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
                     agent.name
                 )));
             };
-            target
-                .waypoints
-                .extend(agent.waypoints.iter().map(|w| Waypoint {
-                    t: w.t + offset,
+            let mut rest = agent.waypoints.as_slice();
+            if let (Some(last), Some(first)) = (target.waypoints.last(), rest.first()) {
+                // A stage starts where the last one ended: the same point twice says nothing.
+                if (last.x, last.y) == (first.x, first.y) {
+                    rest = &rest[1..];
+                }
+            }
+            for w in rest {
+                // Times stay strictly increasing even where a stage starts elsewhere.
+                let after = target.waypoints.last().map_or(0, |l| l.t + 1);
+                target.waypoints.push(Waypoint {
+                    t: (w.t + offset).max(after),
                     ..*w
-                }));
+                });
+            }
         }
         offset += stage.makespan();
     }
@@ -936,8 +951,19 @@ mod tests {
         let s2 = plan(&[(2, &[(2, 0), (3, 0)]), (1, &[(1, 0), (0, 0)])]);
         let joined = join_stages(&[s1, s2.clone()]).unwrap();
         let ts: Vec<u32> = joined.agents[0].waypoints.iter().map(|w| w.t).collect();
-        assert_eq!(ts, vec![0, 1, 2, 3]);
-        assert_eq!(joined.agents[1].waypoints.len(), 5);
+        assert_eq!(ts, vec![0, 1, 3]);
+        assert_eq!(joined.agents[0].waypoints[2].x, 0.0);
+        assert_eq!(joined.agents[1].waypoints.len(), 4);
+        // A stage that starts elsewhere keeps its first waypoint, with a later time.
+        let s1 = plan(&[(1, &[(0, 0), (1, 0), (2, 0)]), (2, &[(3, 0), (2, 0)])]);
+        let away = plan(&[(1, &[(5, 0), (6, 0)]), (2, &[(2, 0), (1, 0)])]);
+        let joined = join_stages(&[s1, away]).unwrap();
+        let ts: Vec<(u32, f64)> = joined.agents[0]
+            .waypoints
+            .iter()
+            .map(|w| (w.t, w.x))
+            .collect();
+        assert_eq!(ts, vec![(0, 0.0), (1, 1.0), (2, 2.0), (3, 5.0), (4, 6.0)]);
         let lonely = plan(&[(1, &[(0, 0)])]);
         assert_eq!(
             join_stages(&[lonely, s2]).unwrap_err().to_string(),

@@ -1,0 +1,331 @@
+//! `planlab simulate`: drive a plan with the lab's waypoint follower and report what the
+//! robots would really do — finish times, collisions, the challenge score — and with `--fix`
+//! the holds that remove robot–robot collisions.
+
+use planlab::io;
+use planlab::plan::Plan;
+use planlab::robot::arena::{parse_markers, Arena};
+use planlab::robot::collision::{Collision, CollisionKind, World};
+use planlab::robot::controller::{ControllerConfig, Disturbance, FollowerLaw, PidGains};
+use planlab::robot::fix::{self, FixOptions};
+use planlab::robot::rollout::{join_stages, Hold, Mode, Rollout, RolloutConfig, RolloutReport};
+use planlab::stepper::Stepper;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModeArg {
+    /// Each robot follows its waypoints ignoring t (what the lab's script does).
+    Async,
+    /// A robot does not leave waypoint k before t_k × --step-seconds.
+    Timed,
+    /// A robot enters a cell only after every robot planned there earlier has left it.
+    Dependency,
+    /// All three, one after the other.
+    All,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerArg {
+    /// linear = K1·cos θ, angular = K2·θ (the PyBullet script).
+    Sim,
+    /// linear = k·d·cos θ, angular = k_θ·θ (the real-robot script).
+    Real,
+    /// PID on distance and heading error (I = 0 gives the report's P+D).
+    Pid,
+}
+
+/// Roll a plan out with the lab's P+D waypoint follower and score it like the challenge.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario or map file (env.yaml); only its map is used.
+    pub env: PathBuf,
+    /// Schedule file(s) (cbs_output.yaml). Several are joined per robot as stages, as the
+    /// lab's script appends cbs_output_fetch_1.yaml and cbs_output_fetch_2.yaml. Holds
+    /// written by --fix (key `holds`) are applied.
+    #[arg(required = true, num_args = 1..)]
+    pub plan: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "async")]
+    pub mode: ModeArg,
+    /// Seconds per plan step in timed mode [default: 1.25 × cell size / linear cap].
+    #[arg(long)]
+    pub step_seconds: Option<f64>,
+    #[arg(long, value_enum, default_value = "sim")]
+    pub controller: ControllerArg,
+    /// Sim controller's K1 (m/s) and K2 (1/s).
+    #[arg(long, default_value_t = 0.2)]
+    pub k1: f64,
+    #[arg(long, default_value_t = 2.0)]
+    pub k2: f64,
+    /// Real controller's k (1/s, linear = k·d·cos θ) and k_θ (1/s).
+    #[arg(long, default_value_t = 0.5)]
+    pub k_linear: f64,
+    #[arg(long, default_value_t = 2.0)]
+    pub k_angular: f64,
+    /// PID gains on the distance, as KP,KI,KD.
+    #[arg(long, value_parser = parse_gains, default_value = "0.5,0,0.1")]
+    pub pid_linear: PidGains,
+    /// PID gains on the heading error, as KP,KI,KD.
+    #[arg(long, value_parser = parse_gains, default_value = "2,0,0.2")]
+    pub pid_angular: PidGains,
+    /// Controller caps (m/s, rad/s) and waypoint tolerance (m).
+    #[arg(long, default_value_t = 0.2)]
+    pub max_linear: f64,
+    #[arg(long, default_value_t = 1.0)]
+    pub max_angular: f64,
+    #[arg(long, default_value_t = 0.05)]
+    pub tolerance: f64,
+    /// Robot footprint radius (m).
+    #[arg(long, default_value_t = 0.105)]
+    pub radius: f64,
+    /// Metres per cell [default: 1.0, or from --markers].
+    #[arg(long)]
+    pub cell_size: Option<f64>,
+    /// Corner-marker file: run at the real arena's scale (cell size from the markers).
+    #[arg(long)]
+    pub markers: Option<PathBuf>,
+    /// Control tick (s).
+    #[arg(long, default_value_t = 0.05)]
+    pub dt: f64,
+    /// Stop after this much simulated time (s) [default: generous, from the plan].
+    #[arg(long)]
+    pub time_limit: Option<f64>,
+    /// Noise on the sensed position (m, standard deviation) and heading (rad).
+    #[arg(long, default_value_t = 0.0)]
+    pub noise_position: f64,
+    #[arg(long, default_value_t = 0.0)]
+    pub noise_heading: f64,
+    /// Delay between deciding and applying a command (s).
+    #[arg(long, default_value_t = 0.0)]
+    pub latency: f64,
+    /// Seed for the noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Search the shortest holds that make the async rollout free of robot–robot
+    /// collisions, print them as advice and (with -o) write them.
+    #[arg(long)]
+    pub fix: bool,
+    /// With --fix: write the (joined) plan with the holds under the extra key `holds`.
+    #[arg(short, long, requires = "fix")]
+    pub output: Option<PathBuf>,
+    /// Print one JSON object per mode instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_gains(text: &str) -> Result<PidGains, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [kp, ki, kd] = parts[..] else {
+        return Err(format!("expected KP,KI,KD (three numbers), got {text:?}"));
+    };
+    let num = |s: &str| {
+        s.parse::<f64>()
+            .map_err(|_| format!("{s:?} in {text:?} is not a number"))
+    };
+    Ok(PidGains {
+        kp: num(kp)?,
+        ki: num(ki)?,
+        kd: num(kd)?,
+    })
+}
+
+pub(crate) fn read(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The map, the joined plan and the holds already written into the plan files.
+pub(crate) fn load(
+    env: &Path,
+    plans: &[PathBuf],
+) -> Result<(planlab::grid::Grid, Plan, Vec<Hold>), String> {
+    let grid = io::read_map(&read(env)?).map_err(|e| format!("{}: {e}", env.display()))?;
+    let mut stages = Vec::new();
+    let mut holds = Vec::new();
+    for path in plans {
+        let text = read(path)?;
+        stages.push(io::read_plan(&text).map_err(|e| format!("{}: {e}", path.display()))?);
+        holds.extend(fix::holds_from_yaml(&text).map_err(|e| format!("{}: {e}", path.display()))?);
+    }
+    let plan = join_stages(&stages).map_err(|e| e.to_string())?;
+    Ok((grid, plan, holds))
+}
+
+pub(crate) fn cell_size(explicit: Option<f64>, markers: Option<&Path>) -> Result<f64, String> {
+    match (explicit, markers) {
+        (Some(s), _) => Ok(s),
+        (None, Some(path)) => {
+            let (real, sim) =
+                parse_markers(&read(path)?).map_err(|e| format!("{}: {e}", path.display()))?;
+            let arena = Arena::new(real, sim).map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok(arena.cell_size_m())
+        }
+        (None, None) => Ok(1.0),
+    }
+}
+
+fn config(args: &Args, cell_size_m: f64, holds: Vec<Hold>) -> RolloutConfig {
+    let law = match args.controller {
+        ControllerArg::Sim => FollowerLaw::Sim {
+            k1: args.k1,
+            k2: args.k2,
+        },
+        ControllerArg::Real => FollowerLaw::Real {
+            k_linear: args.k_linear,
+            k_angular: args.k_angular,
+        },
+        ControllerArg::Pid => FollowerLaw::Pid {
+            linear: args.pid_linear,
+            angular: args.pid_angular,
+        },
+    };
+    let mut c = RolloutConfig {
+        controller: ControllerConfig {
+            law,
+            max_linear: args.max_linear,
+            max_angular: args.max_angular,
+            tolerance_m: args.tolerance,
+            disturbance: Disturbance {
+                position_sigma_m: args.noise_position,
+                heading_sigma_rad: args.noise_heading,
+                latency_s: args.latency,
+                seed: args.seed,
+            },
+        },
+        dt: args.dt,
+        time_limit_s: args.time_limit,
+        holds,
+        ..RolloutConfig::default()
+    };
+    c.robot.radius_m = args.radius;
+    let step = args
+        .step_seconds
+        .unwrap_or_else(|| c.default_seconds_per_step(cell_size_m));
+    c.mode = Mode::Timed {
+        seconds_per_step: step,
+    };
+    c
+}
+
+fn modes(arg: ModeArg, timed: Mode) -> Vec<Mode> {
+    match arg {
+        ModeArg::Async => vec![Mode::Async],
+        ModeArg::Timed => vec![timed],
+        ModeArg::Dependency => vec![Mode::Dependency],
+        ModeArg::All => vec![Mode::Async, timed, Mode::Dependency],
+    }
+}
+
+pub fn run(args: Args) -> ExitCode {
+    match simulate(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("planlab simulate: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn simulate(args: &Args) -> Result<(), String> {
+    let (grid, plan, holds) = load(&args.env, &args.plan)?;
+    let cell_size_m = cell_size(args.cell_size, args.markers.as_deref())?;
+    let world = World::new(grid, cell_size_m)?;
+    let base = config(args, cell_size_m, holds);
+    let timed = base.mode;
+    for mode in modes(args.mode, timed) {
+        let report = Rollout::new(
+            world.clone(),
+            &plan,
+            RolloutConfig {
+                mode,
+                ..base.clone()
+            },
+        )
+        .map_err(|e| e.to_string())?
+        .run_to_end();
+        print_report(args.json, &report, &base.holds, mode);
+    }
+    if !args.fix {
+        return Ok(());
+    }
+    let found = fix::find_holds(&world, &plan, &base, &FixOptions::default())
+        .map_err(|e| format!("fix: {e}"))?;
+    let mut all_holds = base.holds.clone();
+    all_holds.extend(found.holds.iter().cloned());
+    if !args.json {
+        println!();
+        if found.holds.is_empty() {
+            println!("fix: no holds needed, the async rollout has no robot–robot collision");
+        } else {
+            println!("fix ({} rollouts searched):", found.rollouts);
+            for h in &found.holds {
+                println!("  {h}");
+            }
+            println!("with the fix, re-run from scratch:");
+        }
+    }
+    print_report(args.json, &found.verified, &all_holds, Mode::Async);
+    if let Some(out) = &args.output {
+        let text = io::write_plan(&plan, &[(fix::HOLDS_KEY, fix::holds_to_yaml(&all_holds))]);
+        std::fs::write(out, text).map_err(|e| format!("{}: {e}", out.display()))?;
+        if !args.json {
+            println!(
+                "wrote {} (the plan with key `{}`)",
+                out.display(),
+                fix::HOLDS_KEY
+            );
+        }
+    }
+    Ok(())
+}
+
+fn print_report(json: bool, report: &RolloutReport, holds: &[Hold], mode: Mode) {
+    if json {
+        let value = serde_json::json!({
+            "mode": report.mode,
+            "score_s": report.score.total_s,
+            "robots": report.robots,
+            "collisions": report.collisions,
+            "holds": holds,
+        });
+        println!("{value}");
+        return;
+    }
+    let mode_text = match mode {
+        Mode::Timed { seconds_per_step } => format!("timed ({seconds_per_step:.2} s per step)"),
+        other => other.name().to_string(),
+    };
+    println!("mode {mode_text}:");
+    for r in &report.robots {
+        let own: Vec<&Collision> = report
+            .collisions
+            .iter()
+            .filter(|c| c.who.contains(&r.name))
+            .collect();
+        let finish = match r.finish_time_s {
+            Some(t) => format!("at its goal at {t:.1} s"),
+            None => format!("NOT at its goal after {:.1} s", report.end_time_s),
+        };
+        println!("  robot {}: {finish}, {} collision(s)", r.name, own.len());
+    }
+    for c in &report.collisions {
+        let what = match c.kind {
+            CollisionKind::Wall => format!("robot {} hits a wall", c.who[0]),
+            CollisionKind::Robot => format!("robots {} and {} collide", c.who[0], c.who[1]),
+        };
+        println!("  {:7.1} s  {what} at ({:.2}, {:.2})", c.time_s, c.x, c.y);
+    }
+    let s = &report.score;
+    match (s.finish_time_s, s.total_s) {
+        (Some(t), Some(total)) => println!(
+            "  score: {t:.1} s + {} × 10 s + {} × 20 s = {total:.1} s",
+            s.wall_collisions, s.robot_collisions
+        ),
+        _ => println!(
+            "  score: none (not every robot reached its goal); {} wall and {} robot collision(s)",
+            s.wall_collisions, s.robot_collisions
+        ),
+    }
+    for h in holds {
+        println!("  hold applied: {h}");
+    }
+}
