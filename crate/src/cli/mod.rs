@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench_rollout;
 mod export_real;
 mod simulate;
 mod validate;
@@ -25,6 +26,8 @@ enum Command {
     Simulate(Box<simulate::Args>),
     /// Export the plan's waypoints in the real arena's frame from the corner markers.
     ExportReal(export_real::Args),
+    /// Time rollouts in each mode and the fix search (native).
+    BenchRollout(bench_rollout::Args),
 }
 
 impl Cli {
@@ -33,6 +36,7 @@ impl Cli {
             Command::Validate(args) => validate::run(args),
             Command::Simulate(args) => simulate::run(*args),
             Command::ExportReal(args) => export_real::run(args),
+            Command::BenchRollout(args) => bench_rollout::run(args),
         }
     }
 }

@@ -522,7 +522,8 @@ impl Stepper for Rollout {
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
         self.collisions.extend(new_collisions.iter().cloned());
         self.ticks += 1;
-        self.time_s = self.ticks as f64 * dt;
+        // Rounded to nanoseconds so reports read 226.6, not 226.60000000000002.
+        self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
         if all_done || self.time_s >= self.time_limit_s {
             self.outcome = Some(self.report());
@@ -969,5 +970,27 @@ mod tests {
             join_stages(&[lonely, s2]).unwrap_err().to_string(),
             "plan 2 has robot 2, which plan 1 does not"
         );
+    }
+
+    #[test]
+    fn noisy_runs_repeat_with_the_seed_and_differ_without_it() {
+        use crate::robot::controller::Disturbance;
+        let (world, p) = crossing();
+        let noisy = |seed| {
+            let mut config = RolloutConfig::default();
+            config.controller.disturbance = Disturbance {
+                position_sigma_m: 0.02,
+                heading_sigma_rad: 0.05,
+                latency_s: 0.1,
+                seed,
+            };
+            run(world.clone(), &p, config)
+        };
+        let (a, b, c) = (noisy(1), noisy(1), noisy(2));
+        assert_eq!(a, b);
+        assert_ne!(a.robots, c.robots);
+        let ideal = run(world.clone(), &p, RolloutConfig::default());
+        assert_ne!(a.robots, ideal.robots);
+        assert!(a.robots.iter().all(|r| r.finished));
     }
 }

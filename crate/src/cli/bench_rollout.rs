@@ -1,0 +1,97 @@
+//! `planlab bench-rollout`: how fast rollouts and the fix search run on this machine
+//! (native), in ticks per second and simulated seconds per wall-clock second.
+
+use super::simulate::{load, ControllerArg};
+use planlab::robot::collision::World;
+use planlab::robot::controller::{ControllerConfig, FollowerLaw};
+use planlab::robot::fix::{find_holds, FixOptions};
+use planlab::robot::rollout::{Mode, Rollout, RolloutConfig};
+use planlab::stepper::Stepper;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Time rollouts of a plan in each mode, and the fix search, with default settings.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Scenario or map file (env.yaml).
+    pub env: PathBuf,
+    /// Schedule file(s), joined as stages.
+    #[arg(required = true, num_args = 1..)]
+    pub plan: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "sim")]
+    pub controller: ControllerArg,
+    /// Rollouts per mode.
+    #[arg(long, default_value_t = 20)]
+    pub repeat: u32,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    match bench(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("planlab bench-rollout: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn bench(args: &Args) -> Result<(), String> {
+    let (grid, plan, _) = load(&args.env, &args.plan)?;
+    let world = World::new(grid, 1.0)?;
+    let law = match args.controller {
+        ControllerArg::Sim => FollowerLaw::sim(),
+        ControllerArg::Real => FollowerLaw::real(),
+        ControllerArg::Pid => FollowerLaw::pid(),
+    };
+    let base = RolloutConfig {
+        controller: ControllerConfig {
+            law,
+            ..ControllerConfig::default()
+        },
+        ..RolloutConfig::default()
+    };
+    let timed = Mode::Timed {
+        seconds_per_step: base.default_seconds_per_step(1.0),
+    };
+    println!(
+        "{} robots, {} rollouts per mode, tick {} s",
+        plan.agents.len(),
+        args.repeat,
+        base.dt
+    );
+    for mode in [Mode::Async, timed, Mode::Dependency] {
+        let config = RolloutConfig {
+            mode,
+            ..base.clone()
+        };
+        let mut ticks = 0u64;
+        let mut simulated = 0.0;
+        let start = Instant::now();
+        for _ in 0..args.repeat.max(1) {
+            let mut rollout =
+                Rollout::new(world.clone(), &plan, config.clone()).map_err(|e| e.to_string())?;
+            let report = rollout.run_to_end();
+            simulated += report.end_time_s;
+            ticks += (report.end_time_s / config.dt).round() as u64;
+        }
+        let wall = start.elapsed().as_secs_f64();
+        println!(
+            "  {:<10} {:8.2} ms per rollout, {:9.0} ticks/s, {:7.0}× real time",
+            mode.name(),
+            1e3 * wall / args.repeat.max(1) as f64,
+            ticks as f64 / wall,
+            simulated / wall
+        );
+    }
+    let start = Instant::now();
+    let fix =
+        find_holds(&world, &plan, &base, &FixOptions::default()).map_err(|e| e.to_string())?;
+    println!(
+        "  fix search {:8.1} ms, {} rollouts, {} hold(s)",
+        1e3 * start.elapsed().as_secs_f64(),
+        fix.rollouts,
+        fix.holds.len()
+    );
+    Ok(())
+}
