@@ -52,14 +52,16 @@ pub struct Args {
     pub step_seconds: Option<f64>,
     #[arg(long, value_enum, default_value = "sim")]
     pub controller: ControllerArg,
-    /// Sim controller's K1 (m/s) and K2 (1/s).
+    /// Sim controller: K1 in linear = K1·cos θ (m/s).
     #[arg(long, default_value_t = 0.2)]
     pub k1: f64,
+    /// Sim controller: K2 in angular = K2·θ (1/s).
     #[arg(long, default_value_t = 2.0)]
     pub k2: f64,
-    /// Real controller's k (1/s, linear = k·d·cos θ) and k_θ (1/s).
+    /// Real controller: k in linear = k·d·cos θ (1/s).
     #[arg(long, default_value_t = 0.5)]
     pub k_linear: f64,
+    /// Real controller: k_θ in angular = k_θ·θ (1/s).
     #[arg(long, default_value_t = 2.0)]
     pub k_angular: f64,
     /// PID gains on the distance, as KP,KI,KD.
@@ -68,11 +70,13 @@ pub struct Args {
     /// PID gains on the heading error, as KP,KI,KD.
     #[arg(long, value_parser = parse_gains, default_value = "2,0,0.2")]
     pub pid_angular: PidGains,
-    /// Controller caps (m/s, rad/s) and waypoint tolerance (m).
+    /// Cap on the commanded forward speed (m/s).
     #[arg(long, default_value_t = 0.2)]
     pub max_linear: f64,
+    /// Cap on the commanded turn rate (rad/s).
     #[arg(long, default_value_t = 1.0)]
     pub max_angular: f64,
+    /// A waypoint counts as reached within this distance (m).
     #[arg(long, default_value_t = 0.05)]
     pub tolerance: f64,
     /// Robot footprint radius (m).
@@ -90,9 +94,10 @@ pub struct Args {
     /// Stop after this much simulated time (s) [default: generous, from the plan].
     #[arg(long)]
     pub time_limit: Option<f64>,
-    /// Noise on the sensed position (m, standard deviation) and heading (rad).
+    /// Noise on the sensed position (m, standard deviation per axis).
     #[arg(long, default_value_t = 0.0)]
     pub noise_position: f64,
+    /// Noise on the sensed heading (rad, standard deviation).
     #[arg(long, default_value_t = 0.0)]
     pub noise_heading: f64,
     /// Delay between deciding and applying a command (s).
@@ -258,7 +263,11 @@ fn simulate(args: &Args) -> Result<(), String> {
         } else {
             println!("fix ({} rollouts searched):", found.rollouts);
             for h in &found.holds {
-                println!("  {h}");
+                let at = plan
+                    .agent(&h.robot)
+                    .and_then(|a| a.waypoints.get(h.waypoint))
+                    .map_or(String::new(), |w| format!(" ({:.2}, {:.2})", w.x, w.y));
+                println!("  {h}{at}");
             }
             println!("with the fix, re-run from scratch:");
         }
