@@ -1,7 +1,8 @@
 //! `planlab export-real`: the plan's waypoints in the real arena's camera frame, through the
 //! perspective transform from the four corner markers, as cbs_output.yaml files (floats).
 
-use super::simulate::{load, read};
+use super::files::{read_text as read, write_text};
+use super::simulate::load;
 use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
@@ -70,13 +71,13 @@ fn export(args: &Args) -> Result<(), String> {
         vec![(fix::HOLDS_KEY, fix::holds_to_yaml(&holds))]
     };
     let mut written = vec![args.output.clone()];
-    write(
+    write_text(
         &args.output,
         &io::write_plan(&arena.plan_to_real(&plan), &extra),
     )?;
     for (k, stage) in stages.iter().enumerate() {
         let path = stage_path(&args.output, k + 1);
-        write(&path, &io::write_plan(&arena.plan_to_real(stage), &[]))?;
+        write_text(&path, &io::write_plan(&arena.plan_to_real(stage), &[]))?;
         written.push(path);
     }
     let h = arena.sim_to_real_matrix();
@@ -94,8 +95,4 @@ fn export(args: &Args) -> Result<(), String> {
         println!("wrote {}", p.display());
     }
     Ok(())
-}
-
-fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }

@@ -4,7 +4,9 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod bench_rollout;
+mod convert;
 mod export_real;
+mod files;
 mod simulate;
 mod validate;
 
@@ -22,6 +24,7 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    Convert(convert::Args),
     /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
     Simulate(Box<simulate::Args>),
     /// Export the plan's waypoints in the real arena's frame from the corner markers.
@@ -34,6 +37,7 @@ impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Convert(args) => convert::run(args),
             Command::Simulate(args) => simulate::run(*args),
             Command::ExportReal(args) => export_real::run(args),
             Command::BenchRollout(args) => bench_rollout::run(args),

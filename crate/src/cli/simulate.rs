@@ -2,6 +2,7 @@
 //! robots would really do — finish times, collisions, the challenge score — and with `--fix`
 //! the holds that remove robot–robot collisions.
 
+use super::files::{read_text as read, write_text};
 use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
@@ -132,10 +133,6 @@ fn parse_gains(text: &str) -> Result<PidGains, String> {
         ki: num(ki)?,
         kd: num(kd)?,
     })
-}
-
-pub(crate) fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// The map, the joined plan and the holds already written into the plan files.
@@ -275,7 +272,7 @@ fn simulate(args: &Args) -> Result<(), String> {
     print_report(args.json, &found.verified, &all_holds, Mode::Async);
     if let Some(out) = &args.output {
         let text = io::write_plan(&plan, &[(fix::HOLDS_KEY, fix::holds_to_yaml(&all_holds))]);
-        std::fs::write(out, text).map_err(|e| format!("{}: {e}", out.display()))?;
+        write_text(out, &text)?;
         if !args.json {
             println!(
                 "wrote {} (the plan with key `{}`)",
