@@ -320,6 +320,18 @@ fn print_report(json: bool, report: &RolloutReport, holds: &[Hold], mode: Mode) 
         };
         println!("  {:7.1} s  {what} at ({:.2}, {:.2})", c.time_s, c.x, c.y);
     }
+    if !report.deadlock.is_empty() {
+        let waits: Vec<String> = report
+            .deadlock
+            .iter()
+            .map(|(who, whom)| format!("robot {who} waits for robot {whom}"))
+            .collect();
+        println!(
+            "  deadlock at {:.1} s: {}",
+            report.end_time_s,
+            waits.join(", ")
+        );
+    }
     let s = &report.score;
     match (s.finish_time_s, s.total_s) {
         (Some(t), Some(total)) => println!(

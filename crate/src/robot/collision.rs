@@ -52,12 +52,6 @@ impl World {
         (p.0 / self.cell_size_m, p.1 / self.cell_size_m)
     }
 
-    /// The cell containing a point given in metres.
-    pub fn cell_at(&self, p: Point) -> Cell {
-        let (gx, gy) = self.to_grid_units(p);
-        Cell::new(gx.round() as i32, gy.round() as i32)
-    }
-
     /// The closest any point of the segment `a → b` comes to a wall, and the wall point
     /// where that happens. Distance 0 means the segment touches or enters a wall.
     pub fn wall_clearance(&self, a: Point, b: Point) -> (f64, Point) {
@@ -428,5 +422,67 @@ mod tests {
         );
         // The corridor is one cell high: both robots are 0.5 m from the walls, no wall hits.
         assert!(all.iter().all(|c| c.kind == CollisionKind::Robot));
+    }
+
+    /// Distance from a point to the walls by brute force: every blocked square and the four
+    /// border half-planes.
+    fn point_clearance(w: &World, p: Point) -> f64 {
+        let g = w.grid();
+        let (wd, ht) = (g.width() as f64, g.height() as f64);
+        let mut best = (p.0 + 0.5)
+            .min(wd - 0.5 - p.0)
+            .min(p.1 + 0.5)
+            .min(ht - 0.5 - p.1)
+            .max(0.0);
+        for c in g.obstacles() {
+            let (cx, cy) = (c.x as f64, c.y as f64);
+            let dx = ((p.0 - cx).abs() - 0.5).max(0.0);
+            let dy = ((p.1 - cy).abs() - 0.5).max(0.0);
+            best = best.min(dx.hypot(dy));
+        }
+        best
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    proptest::proptest! {
+        #[test]
+        fn clearance_of_a_segment_is_the_least_over_its_points(
+            blocked in proptest::collection::vec((0i32..6, 0i32..6), 0..10),
+            a in (-0.4f64..5.4, -0.4f64..5.4),
+            b in (-0.4f64..5.4, -0.4f64..5.4),
+        ) {
+            let mut g = Grid::new(6, 6).unwrap();
+            for (x, y) in blocked {
+                g.set_blocked(Cell::new(x, y), true);
+            }
+            let w = World::new(g, 1.0).unwrap();
+            let (d, _) = w.wall_clearance(a, b);
+            let sampled = (0..=2000)
+                .map(|k| point_clearance(&w, lerp(a, b, k as f64 / 2000.0)))
+                .fold(f64::INFINITY, f64::min);
+            // Sampling can only overestimate, by at most half a sample spacing.
+            let spacing = dist(a, b) / 2000.0;
+            proptest::prop_assert!(d <= sampled + 1e-9, "{} > {}", d, sampled);
+            proptest::prop_assert!(d >= sampled - spacing - 1e-9, "{} < {}", d, sampled);
+        }
+
+        #[test]
+        fn first_approach_agrees_with_sampling(
+            a0 in (-2.0f64..2.0, -2.0f64..2.0), a1 in (-2.0f64..2.0, -2.0f64..2.0),
+            b0 in (-2.0f64..2.0, -2.0f64..2.0), b1 in (-2.0f64..2.0, -2.0f64..2.0),
+        ) {
+            let reach = 0.21;
+            let gap = |s: f64| dist(lerp(a0, a1, s), lerp(b0, b1, s));
+            let sampled = (0..=4000).map(|k| k as f64 / 4000.0).find(|&s| gap(s) <= reach);
+            match first_approach(a0, a1, b0, b1, reach) {
+                Some(s) => {
+                    proptest::prop_assert!(gap(s) <= reach + 1e-9);
+                    if let Some(t) = sampled {
+                        proptest::prop_assert!(s <= t + 1e-9);
+                    }
+                }
+                None => proptest::prop_assert!(sampled.is_none(), "missed contact at {:?}", sampled),
+            }
+        }
     }
 }

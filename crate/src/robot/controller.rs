@@ -222,10 +222,6 @@ impl Follower {
         }
     }
 
-    pub fn config(&self) -> &ControllerConfig {
-        &self.config
-    }
-
     /// The pose as the controller's sensor reports it (the true pose plus noise).
     pub fn sense(&mut self, truth: Pose) -> Pose {
         let d = self.config.disturbance;

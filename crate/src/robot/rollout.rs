@@ -12,7 +12,7 @@
 //! Holds (from [`crate::robot::fix`] or the user) add a pause at a named waypoint; a pause
 //! at waypoint 0 is a start delay.
 
-use crate::grid::{Cell, Grid};
+use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
 use crate::robot::controller::{ControllerConfig, Follower};
@@ -149,8 +149,11 @@ pub struct RolloutReport {
     pub score: Score,
     /// Simulated time when the rollout ended.
     pub end_time_s: f64,
-    /// True if it ended at the time limit with a robot short of its goal.
+    /// True if it ended with a robot short of its goal.
     pub timed_out: bool,
+    /// Dependency mode only: if every unfinished robot ended up waiting for another
+    /// (a cycle the plan's order cannot break), who waited for whom.
+    pub deadlock: Vec<(AgentName, AgentName)>,
 }
 
 /// What one tick did, for the views.
@@ -199,6 +202,8 @@ struct RobotRun {
     arrived_at_target_s: Option<f64>,
     at_goal: bool,
     waiting: bool,
+    /// The robot it waits for this tick (dependency mode), to see deadlocks.
+    blocked_by: Option<usize>,
     finish_time_s: Option<f64>,
 }
 
@@ -359,6 +364,7 @@ impl Rollout {
                     arrived_at_target_s: None,
                     at_goal: false,
                     waiting: false,
+                    blocked_by: None,
                     finish_time_s: None,
                 }
             })
@@ -437,7 +443,27 @@ impl Rollout {
             collisions: self.collisions.clone(),
             end_time_s: self.time_s,
             timed_out: finish.iter().any(Option::is_none),
+            deadlock: if self.deadlocked() {
+                self.robots
+                    .iter()
+                    .filter_map(|r| {
+                        r.blocked_by
+                            .map(|b| (r.name.clone(), self.robots[b].name.clone()))
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            },
         }
+    }
+
+    /// Every robot still on its way waits for another: nobody will ever move again.
+    fn deadlocked(&self) -> bool {
+        self.robots.iter().any(|r| r.finish_time_s.is_none())
+            && self
+                .robots
+                .iter()
+                .all(|r| r.finish_time_s.is_some() || r.blocked_by.is_some())
     }
 
     /// Moves the robot's target on past every waypoint it may leave now; returns whether
@@ -459,10 +485,15 @@ impl Rollout {
             }
             let robot = &self.robots[i];
             let released = now >= arrived + robot.pause_s[k] && now >= robot.not_before_s[k];
-            let next_clear = robot.wait_for[k + 1]
+            if !released {
+                return true;
+            }
+            if let Some(d) = robot.wait_for[k + 1]
                 .iter()
-                .all(|d| self.robots[d.robot].reached >= d.reached);
-            if !(released && next_clear) {
+                .find(|d| self.robots[d.robot].reached < d.reached)
+            {
+                let blocker = d.robot;
+                self.robots[i].blocked_by = Some(blocker);
                 return true;
             }
             let robot = &mut self.robots[i];
@@ -486,6 +517,7 @@ impl Stepper for Rollout {
         for i in 0..self.robots.len() {
             let truth = self.robots[i].pose;
             let seen = self.robots[i].follower.sense(truth);
+            self.robots[i].blocked_by = None;
             let stay = self.advance_targets(i, seen);
             let robot = &mut self.robots[i];
             let target = robot.path[robot.target];
@@ -525,7 +557,7 @@ impl Stepper for Rollout {
         // Rounded to nanoseconds so reports read 226.6, not 226.60000000000002.
         self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
-        if all_done || self.time_s >= self.time_limit_s {
+        if all_done || self.deadlocked() || self.time_s >= self.time_limit_s {
             self.outcome = Some(self.report());
         }
         Step::Working(Tick {
@@ -674,14 +706,10 @@ pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
     Ok(joined)
 }
 
-/// The world a plan on this grid is driven in.
-pub fn world_for(grid: &Grid, cell_size_m: f64) -> Result<World, RolloutError> {
-    World::new(grid.clone(), cell_size_m).map_err(RolloutError)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::grid::Grid;
     use crate::robot::collision::CollisionKind;
     use crate::robot::controller::FollowerLaw;
 
@@ -992,5 +1020,43 @@ mod tests {
         let ideal = run(world.clone(), &p, RolloutConfig::default());
         assert_ne!(a.robots, ideal.robots);
         assert!(a.robots.iter().all(|r| r.finished));
+    }
+
+    #[test]
+    fn a_rotation_deadlocks_dependency_mode_and_is_reported() {
+        // Four robots rotating round a 2 × 2 block in one step: no vertex or swap conflict,
+        // but each must wait until the one ahead has left its cell.
+        let world = World::new(Grid::new(2, 2).unwrap(), 1.0).unwrap();
+        let p = plan(&[
+            (1, &[(0, 0), (1, 0)]),
+            (2, &[(1, 0), (1, 1)]),
+            (3, &[(1, 1), (0, 1)]),
+            (4, &[(0, 1), (0, 0)]),
+        ]);
+        let stuck = run(
+            world.clone(),
+            &p,
+            RolloutConfig {
+                mode: Mode::Dependency,
+                ..RolloutConfig::default()
+            },
+        );
+        assert!(stuck.timed_out);
+        assert!(stuck.end_time_s < 1.0, "stopped at once, not at the limit");
+        let name = |n| AgentName::Int(n);
+        assert_eq!(
+            stuck.deadlock,
+            vec![
+                (name(1), name(2)),
+                (name(2), name(3)),
+                (name(3), name(4)),
+                (name(4), name(1))
+            ]
+        );
+        // Asynchronously they simply drive round together.
+        let free = run(world, &p, RolloutConfig::default());
+        assert!(free.robots.iter().all(|r| r.finished));
+        assert!(free.deadlock.is_empty());
+        assert_eq!(free.collisions, vec![]);
     }
 }
