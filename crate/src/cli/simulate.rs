@@ -280,6 +280,12 @@ fn simulate(args: &Args) -> Result<(), String> {
                 fix::HOLDS_KEY
             );
         }
+    } else if !args.json && !all_holds.is_empty() {
+        // No file asked for: show the key to paste into the schedule file.
+        let mut key = serde_yaml::Mapping::new();
+        key.insert(fix::HOLDS_KEY.into(), fix::holds_to_yaml(&all_holds));
+        let yaml = serde_yaml::to_string(&key).map_err(|e| e.to_string())?;
+        println!("add to the schedule file (or use -o FILE to write it):\n{yaml}");
     }
     Ok(())
 }
