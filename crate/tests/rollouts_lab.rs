@@ -5,7 +5,7 @@ use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::collision::{CollisionKind, World};
 use planlab::robot::controller::{ControllerConfig, FollowerLaw};
-use planlab::robot::fix::{find_holds, FixOptions};
+use planlab::robot::fix::{find_holds, FixGoal, FixOptions};
 use planlab::robot::rollout::{join_stages, Mode, Rollout, RolloutConfig, RolloutReport};
 use planlab::scenario::AgentName;
 use planlab::stepper::Stepper;
@@ -160,6 +160,31 @@ fn the_plan_driven_on_the_day_collides_after_the_fetch_point_and_the_fix_removes
     assert!(after.robots.iter().all(|r| r.finished));
     // The holds cost time but less than the 20 s penalty they remove.
     assert!(after.score.total_s.unwrap() < before.score.total_s.unwrap());
+
+    // Asked for the earliest finish instead, the search may make the other robot wait
+    // longer, as long as the last robot home is home sooner.
+    let soonest = find_holds(
+        &world,
+        &plan,
+        &real_controller(),
+        &FixOptions {
+            goal: FixGoal::EarliestFinish,
+            ..FixOptions::default()
+        },
+    )
+    .unwrap();
+    let rerun = roll(
+        &world,
+        &plan,
+        RolloutConfig {
+            holds: soonest.holds.clone(),
+            ..real_controller()
+        },
+    );
+    assert_eq!(robot_collisions(&rerun), 0, "{rerun:?}");
+    assert!(rerun.score.total_s.unwrap() <= after.score.total_s.unwrap());
+    // Here it costs no time at all: the robot that waits is home before the other anyway.
+    assert!(rerun.score.finish_time_s.unwrap() <= before.score.finish_time_s.unwrap() + 0.05);
 }
 
 #[test]

@@ -8,7 +8,7 @@ use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
 use planlab::robot::collision::{Collision, CollisionKind, World};
 use planlab::robot::controller::{ControllerConfig, Disturbance, FollowerLaw, PidGains};
-use planlab::robot::fix::{self, FixOptions};
+use planlab::robot::fix::{self, FixGoal, FixOptions};
 use planlab::robot::rollout::{join_stages, Hold, Mode, Rollout, RolloutConfig, RolloutReport};
 use planlab::stepper::Stepper;
 use std::path::{Path, PathBuf};
@@ -34,6 +34,14 @@ pub enum ControllerArg {
     Real,
     /// PID on distance and heading error (I = 0 gives the report's P+D).
     Pid,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FixGoalArg {
+    /// The shortest hold that removes each collision.
+    Shortest,
+    /// The hold after which the last robot reaches its goal soonest.
+    EarliestFinish,
 }
 
 /// Roll a plan out with the lab's P+D waypoint follower and score it like the challenge.
@@ -111,6 +119,9 @@ pub struct Args {
     /// collisions, print them as advice and (with -o) write them.
     #[arg(long)]
     pub fix: bool,
+    /// With --fix: which holds count as smallest.
+    #[arg(long, value_enum, default_value = "shortest")]
+    pub fix_goal: FixGoalArg,
     /// With --fix: write the (joined) plan with the holds under the extra key `holds`.
     #[arg(short, long, requires = "fix")]
     pub output: Option<PathBuf>,
@@ -249,8 +260,14 @@ fn simulate(args: &Args) -> Result<(), String> {
     if !args.fix {
         return Ok(());
     }
-    let found = fix::find_holds(&world, &plan, &base, &FixOptions::default())
-        .map_err(|e| format!("fix: {e}"))?;
+    let options = FixOptions {
+        goal: match args.fix_goal {
+            FixGoalArg::Shortest => FixGoal::ShortestHolds,
+            FixGoalArg::EarliestFinish => FixGoal::EarliestFinish,
+        },
+        ..FixOptions::default()
+    };
+    let found = fix::find_holds(&world, &plan, &base, &options).map_err(|e| format!("fix: {e}"))?;
     let mut all_holds = base.holds.clone();
     all_holds.extend(found.holds.iter().cloned());
     if !args.json {

@@ -5,7 +5,9 @@
 //! The search is greedy and repeats: roll out, take the first robot–robot collision, and try
 //! holding either robot of it — before it starts, or at one of the last waypoints it reached
 //! before the contact — for 1 s, 2 s, … until some hold makes the run have fewer robot
-//! collisions with the first one later. The shortest such hold (refined to 0.1 s) is kept.
+//! collisions with the first one later. The shortest such hold (refined to 0.1 s) is kept
+//! ([`FixGoal::ShortestHolds`]), or the one after which the last robot finishes soonest
+//! ([`FixGoal::EarliestFinish`]).
 //! When none are left, each hold is shortened as far as the run stays collision-free. While
 //! searching, robots count as touching `margin_m` before their disks meet, so the fix keeps
 //! a gap a real robot's wobble will not close; the final check uses the true footprint.
@@ -18,8 +20,20 @@ use crate::stepper::Stepper;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+/// What "smallest" means when several holds would do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FixGoal {
+    /// The shortest hold that removes each collision.
+    ShortestHolds,
+    /// Of the holds that remove each collision, the one after which the last robot reaches
+    /// its goal soonest: often a longer wait for the robot that finishes first anyway.
+    EarliestFinish,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FixOptions {
+    pub goal: FixGoal,
     /// Extra gap (m) kept between robots during the search.
     pub margin_m: f64,
     /// Hold lengths tried first, in this step (s).
@@ -38,6 +52,7 @@ pub struct FixOptions {
 impl Default for FixOptions {
     fn default() -> Self {
         FixOptions {
+            goal: FixGoal::ShortestHolds,
             margin_m: 0.05,
             coarse_step_s: 1.0,
             resolution_s: 0.1,
@@ -200,53 +215,20 @@ pub fn find_holds(
                 });
             }
         }
-        // Try every candidate at 1 s, then every one at 2 s, …: the first length that works
-        // for any of them is the shortest coarse hold.
-        let mut chosen: Option<Hold> = None;
-        let mut seconds = options.coarse_step_s;
-        'lengths: while seconds <= options.max_hold_s + 1e-9 {
-            for c in &candidates {
-                let trial = Hold {
-                    seconds,
-                    ..c.clone()
-                };
-                if search
-                    .contacts(&with_hold(&holds, &trial))?
-                    .better_than(now)
-                {
-                    chosen = Some(trial);
-                    break 'lengths;
-                }
+        let chosen = match options.goal {
+            FixGoal::ShortestHolds => {
+                shortest_hold(&mut search, &holds, &candidates, now, options)?
             }
-            seconds += options.coarse_step_s;
-        }
-        let Some(mut hold) = chosen else {
+            FixGoal::EarliestFinish => {
+                earliest_finish(&mut search, &holds, &candidates, now, options)?
+            }
+        };
+        let Some(hold) = chosen else {
             return Err(FixError::NotFound(format!(
                 "no hold of up to {} s for robot {} or {} removes their collision at {:.1} s",
                 options.max_hold_s, first.who[0], first.who[1], first.time_s
             )));
         };
-        // Refine between the last length that failed and the one that worked.
-        let (mut lo, mut hi) = (
-            (hold.seconds - options.coarse_step_s).max(0.0),
-            hold.seconds,
-        );
-        while hi - lo > options.resolution_s {
-            let mid = (lo + hi) / 2.0;
-            let trial = Hold {
-                seconds: mid,
-                ..hold.clone()
-            };
-            if search
-                .contacts(&with_hold(&holds, &trial))?
-                .better_than(now)
-            {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        hold.seconds = round_up(hi, options.resolution_s);
         holds = with_hold(&holds, &hold);
     }
     // Shorten each hold the search added as far as the whole run stays collision-free.
@@ -281,6 +263,94 @@ pub fn find_holds(
         verified,
         rollouts: search.rollouts,
     })
+}
+
+/// Tries every candidate at 1 s, then every one at 2 s, …: the first length that works for
+/// any of them is the shortest coarse hold; then refines it.
+fn shortest_hold(
+    search: &mut Search,
+    holds: &[Hold],
+    candidates: &[Hold],
+    now: Contacts,
+    options: &FixOptions,
+) -> Result<Option<Hold>, FixError> {
+    let mut seconds = options.coarse_step_s;
+    while seconds <= options.max_hold_s + 1e-9 {
+        for c in candidates {
+            let trial = Hold {
+                seconds,
+                ..c.clone()
+            };
+            if search.contacts(&with_hold(holds, &trial))?.better_than(now) {
+                return refine(search, holds, trial, now, options).map(Some);
+            }
+        }
+        seconds += options.coarse_step_s;
+    }
+    Ok(None)
+}
+
+/// For each candidate its shortest working hold; keeps the one after which the last robot
+/// reaches its goal soonest (then the shorter).
+fn earliest_finish(
+    search: &mut Search,
+    holds: &[Hold],
+    candidates: &[Hold],
+    now: Contacts,
+    options: &FixOptions,
+) -> Result<Option<Hold>, FixError> {
+    let mut best: Option<(f64, Hold)> = None;
+    for c in candidates {
+        let mut seconds = options.coarse_step_s;
+        while seconds <= options.max_hold_s + 1e-9 {
+            let trial = Hold {
+                seconds,
+                ..c.clone()
+            };
+            if search.contacts(&with_hold(holds, &trial))?.better_than(now) {
+                let hold = refine(search, holds, trial, now, options)?;
+                let (report, _) = search.run(&with_hold(holds, &hold), false)?;
+                let finish = report.score.finish_time_s.unwrap_or(f64::INFINITY);
+                let better = best.as_ref().is_none_or(|(f, b)| {
+                    finish < f - 1e-9 || (finish <= f + 1e-9 && hold.seconds < b.seconds)
+                });
+                if better {
+                    best = Some((finish, hold));
+                }
+                break;
+            }
+            seconds += options.coarse_step_s;
+        }
+    }
+    Ok(best.map(|(_, h)| h))
+}
+
+/// Bisects between the last coarse length that failed and the one that worked.
+fn refine(
+    search: &mut Search,
+    holds: &[Hold],
+    mut hold: Hold,
+    now: Contacts,
+    options: &FixOptions,
+) -> Result<Hold, FixError> {
+    let (mut lo, mut hi) = (
+        (hold.seconds - options.coarse_step_s).max(0.0),
+        hold.seconds,
+    );
+    while hi - lo > options.resolution_s {
+        let mid = (lo + hi) / 2.0;
+        let trial = Hold {
+            seconds: mid,
+            ..hold.clone()
+        };
+        if search.contacts(&with_hold(holds, &trial))?.better_than(now) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hold.seconds = round_up(hi, options.resolution_s);
+    Ok(hold)
 }
 
 /// The key under which holds are written into a `cbs_output.yaml`; the lab's scripts read
