@@ -112,11 +112,16 @@ impl RolloutConfig {
 /// One robot at one tick, for plots.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Sample {
+    /// When the tick began.
     pub time_s: f64,
+    /// Where the tick left the robot.
     pub pose: Pose,
+    /// What the wheels did during the tick.
     pub twist: Twist,
+    /// What the controller saw at the start of the tick (rad, m).
     pub heading_error: f64,
     pub distance_m: f64,
+    /// The waypoint it was heading for (or holding at).
     pub target: usize,
 }
 
