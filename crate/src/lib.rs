@@ -8,5 +8,6 @@ pub mod check;
 pub mod grid;
 pub mod io;
 pub mod plan;
+pub mod robot;
 pub mod scenario;
 pub mod stepper;
