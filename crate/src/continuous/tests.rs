@@ -163,16 +163,6 @@ fn an_unreachable_goal_is_a_clear_failure() {
 }
 
 #[test]
-#[ignore = "measurement; run in release: cargo test --release -p planlab measure_bench -- --ignored --nocapture"]
-fn measure_bench() {
-    let scenario = lab_fetch_scenario();
-    let start = std::time::Instant::now();
-    let mut clock = || start.elapsed().as_secs_f64() * 1000.0;
-    let r = bench::rrt_star_quality(&scenario, &Params::default(), 20, &mut clock).unwrap();
-    println!("{r:#?}");
-}
-
-#[test]
 fn rrt_star_is_never_shorter_than_the_exact_shortest_path() {
     let ws = Arc::new(Workspace::new(&lab_grid(), 0.2));
     let (from, to) = (Point::new(9.0, 9.0), Point::new(6.0, 0.0));
