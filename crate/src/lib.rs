@@ -7,4 +7,5 @@
 pub mod grid;
 pub mod plan;
 pub mod scenario;
+pub mod search;
 pub mod stepper;

@@ -1,0 +1,7 @@
+//! Grid search: single-robot A*, space-time A* and conflict-based search for many robots.
+
+pub mod constraints;
+pub mod distance;
+pub mod heuristic;
+pub mod mdd;
+pub mod space_time_astar;

@@ -1,0 +1,321 @@
+//! Space-time A* for one robot: states are (cell, time, stage), moves are the four
+//! neighbours or a wait, each costing one step. The stage counts the fetch points done, and
+//! the heuristic is the exact remaining distance through the remaining fetch points, so one
+//! search plans start → fetch points → goal optimally under the high level's constraints.
+//!
+//! A robot may only finish at time t if no later constraint bans its goal, since finished
+//! robots stay on their goal (this is what keeps CBS complete). Among shortest paths the
+//! search prefers the one with the fewest conflicts with the other robots' paths.
+//!
+//! Past the last time anything is constrained or recorded, an earlier arrival at a (cell,
+//! stage) dominates a later one, so times are capped there for duplicate detection: the
+//! state space is finite and a robot that cannot finish is reported, not searched forever.
+
+use super::constraints::{Constraint, ConflictTable, ConstraintTable};
+use super::distance::{AgentTask, SearchGrid, NONE};
+use crate::grid::Cell;
+use crate::stepper::{Step, Stepper};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    cell: u32,
+    t: u32,
+    stage: u32,
+    conflicts: u32,
+    parent: u32,
+}
+
+/// A state put on the open list by an expansion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Opened {
+    pub cell: u32,
+    pub t: u32,
+    pub stage: u32,
+}
+
+/// What one expansion did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Expansion {
+    /// Expanded the state `(cell, t, stage)`.
+    Expanded { cell: u32, t: u32, stage: u32 },
+    /// Found the path (one cell per time step, ending where the robot stays).
+    Found(Vec<u32>),
+    /// The open list ran dry: no path satisfies the constraints.
+    Exhausted,
+}
+
+/// The reusable workspace of space-time A*: tables and lists keep their memory between
+/// searches, and a generation stamp clears the per-state tables in O(1).
+#[derive(Debug, Default)]
+pub struct SpaceTimeSearch {
+    constraints: ConstraintTable,
+    avoid: ConflictTable,
+    nodes: Vec<Node>,
+    /// Min f, then fewest conflicts, then latest time (deepest first).
+    open: BinaryHeap<(Reverse<(u32, u32)>, u32, u32)>,
+    closed: Vec<u32>,
+    seen: Vec<u32>,
+    seen_conflicts: Vec<u32>,
+    generation: u32,
+    time_cap: u32,
+    expanded: u64,
+}
+
+impl SpaceTimeSearch {
+    /// Starts a search for `task` under `constraints`, avoiding `others` where it is free to.
+    pub fn begin<'a>(
+        &mut self,
+        grid: &SearchGrid,
+        task: &AgentTask,
+        constraints: &[Constraint],
+        others: impl Iterator<Item = &'a [u32]> + Clone,
+    ) {
+        self.constraints.rebuild(grid, task.goal(), constraints.iter());
+        self.avoid.rebuild(grid, others);
+        self.time_cap = self.constraints.horizon().max(self.avoid.horizon());
+        let slots = grid.cell_count() * (self.time_cap as usize + 1) * task.stage_count() as usize;
+        if self.closed.len() < slots {
+            self.closed.resize(slots, 0);
+            self.seen.resize(slots, 0);
+            self.seen_conflicts.resize(slots, 0);
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.closed.iter_mut().for_each(|g| *g = 0);
+            self.seen.iter_mut().for_each(|g| *g = 0);
+            self.generation = 1;
+        }
+        self.nodes.clear();
+        self.open.clear();
+        self.expanded = 0;
+        let stage = task.start_stage();
+        let h = task.remaining(task.start, stage);
+        if h != NONE && !self.constraints.vertex_banned(task.start, 0) {
+            self.push(grid, task.start, 0, stage, 0, NONE, h);
+        }
+    }
+
+    fn key(&self, grid: &SearchGrid, cell: u32, t: u32, stage: u32) -> usize {
+        let slots_t = self.time_cap as usize + 1;
+        (stage as usize * slots_t + t.min(self.time_cap) as usize) * grid.cell_count()
+            + cell as usize
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push(&mut self, grid: &SearchGrid, cell: u32, t: u32, stage: u32, conflicts: u32, parent: u32, h: u32) -> bool {
+        let k = self.key(grid, cell, t, stage);
+        if self.closed[k] == self.generation
+            || (self.seen[k] == self.generation && self.seen_conflicts[k] <= conflicts)
+        {
+            return false;
+        }
+        self.seen[k] = self.generation;
+        self.seen_conflicts[k] = conflicts;
+        let id = self.nodes.len() as u32;
+        self.nodes.push(Node { cell, t, stage, conflicts, parent });
+        self.open.push((Reverse((t + h, conflicts)), t, id));
+        true
+    }
+
+    /// Expands one state of the search `begin` started for `task`. `opened` (if given)
+    /// receives the states it put on the open list.
+    pub fn expand(
+        &mut self,
+        grid: &SearchGrid,
+        task: &AgentTask,
+        mut opened: Option<&mut Vec<Opened>>,
+    ) -> Expansion {
+        loop {
+            let Some((_, _, id)) = self.open.pop() else {
+                break Expansion::Exhausted;
+            };
+            let node = self.nodes[id as usize];
+            let k = self.key(grid, node.cell, node.t, node.stage);
+            if self.closed[k] == self.generation {
+                continue;
+            }
+            self.closed[k] = self.generation;
+            self.expanded += 1;
+            if node.stage == task.final_stage()
+                && node.cell == task.goal()
+                && self.constraints.may_finish_at(node.t)
+            {
+                break Expansion::Found(self.path_to(id));
+            }
+            let t = node.t + 1;
+            let moves = grid.neighbours[node.cell as usize];
+            let candidates = std::iter::once((node.cell, None))
+                .chain(moves.iter().enumerate().filter(|(_, &n)| n != NONE).map(|(d, &n)| (n, Some(d))));
+            for (to, d) in candidates {
+                if self.constraints.vertex_banned(to, t)
+                    || d.is_some_and(|d| self.constraints.edge_banned(node.cell, d, t))
+                {
+                    continue;
+                }
+                let stage = task.advance(to, node.stage);
+                let h = task.remaining(to, stage);
+                if h == NONE {
+                    continue;
+                }
+                let mut conflicts = node.conflicts + self.avoid.conflicts(to, d, t);
+                if stage == task.final_stage() && to == task.goal() && !self.avoid.is_empty() {
+                    conflicts += self.avoid.conflicts_after(to, t);
+                }
+                if self.push(grid, to, t, stage, conflicts, id, h) {
+                    if let Some(list) = opened.as_deref_mut() {
+                        list.push(Opened { cell: to, t, stage });
+                    }
+                }
+            }
+            break Expansion::Expanded { cell: node.cell, t: node.t, stage: node.stage };
+        }
+    }
+
+    fn path_to(&self, mut id: u32) -> Vec<u32> {
+        let mut path = vec![0; self.nodes[id as usize].t as usize + 1];
+        while id != NONE {
+            let n = self.nodes[id as usize];
+            path[n.t as usize] = n.cell;
+            id = n.parent;
+        }
+        path
+    }
+
+    /// Runs a whole search: the shortest path (fewest conflicts among those), or `None`.
+    pub fn plan<'a>(
+        &mut self,
+        grid: &SearchGrid,
+        task: &AgentTask,
+        constraints: &[Constraint],
+        others: impl Iterator<Item = &'a [u32]> + Clone,
+    ) -> Option<Vec<u32>> {
+        self.begin(grid, task, constraints, others);
+        loop {
+            match self.expand(grid, task, None) {
+                Expansion::Expanded { .. } => {}
+                Expansion::Found(path) => return Some(path),
+                Expansion::Exhausted => return None,
+            }
+        }
+    }
+
+    /// States expanded by the current (or last) search.
+    pub fn expanded(&self) -> u64 {
+        self.expanded
+    }
+}
+
+/// One expansion of [`SpaceTimeAstar`], for the views.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SpaceTimeEvent {
+    pub cell: Cell,
+    pub t: u32,
+    /// Fetch points done when in this state.
+    pub stage: u32,
+    /// States newly put on the open list, as (cell, time, stage).
+    pub opened: Vec<(Cell, u32, u32)>,
+}
+
+/// Space-time A* for one robot as a stepper (one expansion per step), for watching it.
+pub struct SpaceTimeAstar {
+    grid: SearchGrid,
+    task: AgentTask,
+    search: SpaceTimeSearch,
+    outcome: Option<Option<Vec<Cell>>>,
+}
+
+impl SpaceTimeAstar {
+    pub fn new(grid: SearchGrid, task: &AgentTask, constraints: &[Constraint]) -> Self {
+        let mut search = SpaceTimeSearch::default();
+        search.begin(&grid, task, constraints, std::iter::empty());
+        SpaceTimeAstar { grid, task: task.clone(), search, outcome: None }
+    }
+}
+
+impl Stepper for SpaceTimeAstar {
+    type Event = SpaceTimeEvent;
+    /// The path, or `None` if the constraints leave none.
+    type Outcome = Option<Vec<Cell>>;
+
+    fn step(&mut self) -> Step<SpaceTimeEvent, Option<Vec<Cell>>> {
+        if let Some(done) = &self.outcome {
+            return Step::Finished(done.clone());
+        }
+        let mut opened = Vec::new();
+        match self.search.expand(&self.grid, &self.task, Some(&mut opened)) {
+            Expansion::Expanded { cell, t, stage } => Step::Working(SpaceTimeEvent {
+                cell: self.grid.cell(cell),
+                t,
+                stage,
+                opened: opened.iter().map(|o| (self.grid.cell(o.cell), o.t, o.stage)).collect(),
+            }),
+            Expansion::Found(path) => {
+                let cells = path.iter().map(|&c| self.grid.cell(c)).collect();
+                self.outcome = Some(Some(cells));
+                self.step()
+            }
+            Expansion::Exhausted => {
+                self.outcome = Some(None);
+                self.step()
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+    use crate::scenario::Agent;
+
+    fn corridor() -> (SearchGrid, AgentTask) {
+        // 5 × 1 corridor, robot from (0,0) to (4,0).
+        let g = Grid::new(5, 1).unwrap();
+        let sg = SearchGrid::new(&g);
+        let task = AgentTask::new(&sg, &Agent::new(1, Cell::new(0, 0), Cell::new(4, 0))).unwrap();
+        (sg, task)
+    }
+
+    #[test]
+    fn a_vertex_ban_makes_the_robot_wait() {
+        let (g, task) = corridor();
+        let mut s = SpaceTimeSearch::default();
+        let path = s.plan(&g, &task, &[Constraint::Vertex { cell: 2, t: 2 }], std::iter::empty()).unwrap();
+        assert_eq!(path.len(), 6);
+        assert_ne!(path[2], 2);
+        assert_eq!(*path.last().unwrap(), 4);
+    }
+
+    #[test]
+    fn a_robot_does_not_finish_while_its_goal_is_banned_later() {
+        let (g, task) = corridor();
+        let mut s = SpaceTimeSearch::default();
+        let path = s.plan(&g, &task, &[Constraint::Vertex { cell: 4, t: 7 }], std::iter::empty()).unwrap();
+        // It must be off the goal at t = 7 and finish at 8.
+        assert_eq!(path.len(), 9);
+        assert_ne!(path[7], 4);
+    }
+
+    #[test]
+    fn a_banned_only_way_is_reported_as_no_path() {
+        // A 1 × 1 grid: the robot can only stay, and is banned from its own cell at t = 3.
+        let sg = SearchGrid::new(&Grid::new(1, 1).unwrap());
+        let task = AgentTask::new(&sg, &Agent::new(1, Cell::new(0, 0), Cell::new(0, 0))).unwrap();
+        let mut s = SpaceTimeSearch::default();
+        assert_eq!(s.plan(&sg, &task, &[Constraint::Vertex { cell: 0, t: 3 }], std::iter::empty()), None);
+    }
+
+    #[test]
+    fn the_stepper_reports_each_expansion_and_the_path() {
+        let (g, task) = corridor();
+        let mut st = SpaceTimeAstar::new(g, &task, &[]);
+        let Step::Working(first) = st.step() else { panic!("first step must expand") };
+        assert_eq!(first.cell, Cell::new(0, 0));
+        assert_eq!(first.t, 0);
+        assert!(first.opened.contains(&(Cell::new(1, 0), 1, 0)));
+        let path = st.run_to_end().unwrap();
+        assert_eq!(path, (0..5).map(|x| Cell::new(x, 0)).collect::<Vec<_>>());
+    }
+}
