@@ -3,7 +3,7 @@
 //! robots and whose edges say "these two cannot both keep their current cost".
 //!
 //! - CG: an edge per cardinal conflict (weight 1); h = minimum vertex cover.
-//! - WDG: an edge per conflicting pair, weighted by the exact extra cost of solving that pair
+//! - WDG: an edge per pair with a cardinal conflict, weighted by the exact extra cost of solving that pair
 //!   alone (a two-robot CBS); h = minimum edge-weighted vertex cover, i.e. the least total
 //!   extra cost x_i ≥ 0 with x_i + x_j ≥ w_ij on every edge.
 //!

@@ -1,0 +1,72 @@
+//! What every planner ends with: a plan with its statistics, or why there is none.
+
+use super::distance::SearchInstance;
+use crate::grid::Cell;
+use crate::plan::Plan;
+use serde::Serialize;
+
+/// Counts that say how hard the search worked and how good the plan is.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct Statistics {
+    /// Σ over robots of the time it last arrives at its goal.
+    pub sum_of_costs: u64,
+    /// The lab's `cost`: Σ of path lengths counting the start state.
+    pub lab_cost: u64,
+    /// The time the last robot arrives.
+    pub makespan: u32,
+    /// High-level nodes expanded (CBS nodes; robots planned for prioritised planning).
+    pub high_level_expanded: u64,
+    /// High-level nodes generated.
+    pub high_level_generated: u64,
+    /// States expanded by all low-level (single-robot) searches.
+    pub low_level_expanded: u64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solution {
+    /// One cell per time step per robot, in the scenario's order; each ends where the robot
+    /// stays.
+    pub paths: Vec<Vec<Cell>>,
+    pub plan: Plan,
+    pub statistics: Statistics,
+}
+
+impl Solution {
+    /// A solution from search paths (cell indices) and the work counters.
+    pub fn new(instance: &SearchInstance, paths: &[Vec<u32>], mut statistics: Statistics) -> Solution {
+        let paths: Vec<Vec<Cell>> = paths.iter().map(|p| instance.cells(p)).collect();
+        let plan = Plan::from_cell_paths(&instance.names, &paths);
+        statistics.sum_of_costs = paths.iter().map(|p| p.len() as u64 - 1).sum();
+        statistics.lab_cost = plan.lab_cost();
+        statistics.makespan = plan.makespan();
+        Solution { paths, plan, statistics }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    Solved(Solution),
+    /// No plan exists at all; the message names the robot and what it cannot do.
+    Unsolvable(String),
+    /// The budget ran out first ("no solution within N nodes"); a plan may exist, and
+    /// none costs less than `lower_bound` (sum of costs).
+    BudgetExhausted { message: String, lower_bound: u64 },
+}
+
+impl Outcome {
+    /// The outcome in one line, for people.
+    pub fn describe(&self) -> String {
+        match self {
+            Outcome::Solved(s) => format!("solved, sum of costs {}", s.statistics.sum_of_costs),
+            Outcome::Unsolvable(m) => format!("unsolvable: {m}"),
+            Outcome::BudgetExhausted { message, .. } => message.clone(),
+        }
+    }
+
+    pub fn solution(&self) -> Option<&Solution> {
+        match self {
+            Outcome::Solved(s) => Some(s),
+            _ => None,
+        }
+    }
+}

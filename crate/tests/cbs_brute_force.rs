@@ -1,0 +1,201 @@
+//! CBS's sum of costs equals a brute-force joint search's optimum on random tiny instances,
+//! with every combination of its improvements.
+
+mod common;
+
+use planlab::grid::{Cell, Grid};
+use planlab::scenario::{Agent, Scenario};
+use planlab::search::cbs::{Cbs, CbsOptions};
+use planlab::search::distance::SearchInstance;
+use planlab::search::heuristic::Heuristic;
+use planlab::search::outcome::Outcome;
+use planlab::stepper::Stepper;
+use proptest::prelude::*;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+use std::rc::Rc;
+
+/// Dijkstra over joint states (position, fetch stage, finished) of every robot. Each step
+/// costs one per robot not yet finished; a robot on its goal with all fetch points done may
+/// finish (free, and it stays there for good). Returns the optimal sum of costs.
+fn joint_optimum(s: &Scenario) -> Option<u64> {
+    let g = &s.grid;
+    let n = s.agents.len();
+    let w = g.width() as usize;
+    // Robot state packed in 10 bits: cell (6), stage (2), finished (1).
+    let pack = |cell: Cell, stage: usize, done: bool| -> u64 {
+        (cell.y as u64 * w as u64 + cell.x as u64) | (stage as u64) << 6 | (done as u64) << 8
+    };
+    let cell_of = |r: u64| Cell::new(((r & 63) as usize % w) as i32, ((r & 63) as usize / w) as i32);
+    let get = |state: u64, i: usize| state >> (10 * i) & 1023;
+    let set = |state: u64, i: usize, r: u64| state & !(1023 << (10 * i)) | r << (10 * i);
+    let advance = |i: usize, c: Cell, mut st: usize| {
+        while st < s.agents[i].fetch.len() && s.agents[i].fetch[st] == c {
+            st += 1;
+        }
+        st
+    };
+    let mut start = 0;
+    for (i, a) in s.agents.iter().enumerate() {
+        start = set(start, i, pack(a.start, advance(i, a.start, 0), false));
+    }
+    let mut dist: HashMap<u64, u64> = HashMap::new();
+    let mut heap = BinaryHeap::new();
+    dist.insert(start, 0);
+    heap.push(Reverse((0u64, start)));
+    let mut relax = |next: u64, cost: u64, heap: &mut BinaryHeap<Reverse<(u64, u64)>>| {
+        if dist.get(&next).is_none_or(|&b| cost < b) {
+            dist.insert(next, cost);
+            heap.push(Reverse((cost, next)));
+        }
+    };
+    while let Some(Reverse((d, state))) = heap.pop() {
+        let done = |i: usize| get(state, i) >> 8 & 1 == 1;
+        if (0..n).all(done) {
+            return Some(d);
+        }
+        // Finishing a robot takes no time.
+        for (i, a) in s.agents.iter().enumerate() {
+            let r = get(state, i);
+            if !done(i) && cell_of(r) == a.goal && (r >> 6 & 3) as usize == a.fetch.len() {
+                relax(set(state, i, r | 1 << 8), d, &mut heap);
+            }
+        }
+        // One time step: every unfinished robot waits or moves.
+        let active: Vec<usize> = (0..n).filter(|&i| !done(i)).collect();
+        let options: Vec<Vec<Cell>> = active
+            .iter()
+            .map(|&i| {
+                let p = cell_of(get(state, i));
+                std::iter::once(p).chain(g.free_neighbours(p)).collect()
+            })
+            .collect();
+        let mut choice = vec![0usize; active.len()];
+        'combos: loop {
+            let mut next = state;
+            for (k, &i) in active.iter().enumerate() {
+                let c = options[k][choice[k]];
+                let stage = advance(i, c, (get(state, i) >> 6 & 3) as usize);
+                next = set(next, i, pack(c, stage, false));
+            }
+            let ok = (0..n).all(|i| {
+                (i + 1..n).all(|j| {
+                    let (ni, nj) = (cell_of(get(next, i)), cell_of(get(next, j)));
+                    ni != nj && !(ni == cell_of(get(state, j)) && nj == cell_of(get(state, i)))
+                })
+            });
+            if ok {
+                relax(next, d + active.len() as u64, &mut heap);
+            }
+            let mut k = 0;
+            loop {
+                if k == active.len() {
+                    break 'combos;
+                }
+                choice[k] += 1;
+                if choice[k] < options[k].len() {
+                    break;
+                }
+                choice[k] = 0;
+                k += 1;
+            }
+        }
+    }
+    None
+}
+
+fn scenario_strategy() -> impl Strategy<Value = Scenario> {
+    (2u32..=6, 2u32..=6, 1usize..=3, any::<u64>()).prop_map(|(w, h, robots, seed)| {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut grid = Grid::new(w as u64, h as u64).unwrap();
+        for y in 0..h as i32 {
+            for x in 0..w as i32 {
+                if rng.random_bool(0.2) {
+                    grid.set_blocked(Cell::new(x, y), true);
+                }
+            }
+        }
+        let mut free: Vec<Cell> = (0..h as i32)
+            .flat_map(|y| (0..w as i32).map(move |x| Cell::new(x, y)))
+            .filter(|&c| grid.is_free(c))
+            .collect();
+        let pick = |rng: &mut rand_chacha::ChaCha8Rng, free: &mut Vec<Cell>| {
+            let k = rng.random_range(0..free.len());
+            free.swap_remove(k)
+        };
+        // Three robots only on small grids: the joint search grows with cells³.
+        let robots = robots.min(free.len() / 2).min(if w * h <= 24 { 3 } else { 2 });
+        let all_free = free.clone();
+        let mut goals_free = free.clone();
+        let mut agents = Vec::new();
+        for i in 0..robots {
+            let start = pick(&mut rng, &mut free);
+            let goal = pick(&mut rng, &mut goals_free);
+            let fetch_count = rng.random_range(0..=2usize);
+            let fetch = (0..fetch_count).map(|_| all_free[rng.random_range(0..all_free.len())]).collect();
+            agents.push(Agent::new(i as i64, start, goal).with_fetch(fetch));
+        }
+        Scenario::new(grid, agents)
+    })
+}
+
+fn strongest() -> CbsOptions {
+    CbsOptions { prioritize_conflicts: true, bypass: true, heuristic: Heuristic::Wdg, max_nodes: 5_000 }
+}
+
+fn all_options() -> Vec<CbsOptions> {
+    let mut v = Vec::new();
+    for pc in [false, true] {
+        for bypass in [false, true] {
+            for heuristic in [Heuristic::None, Heuristic::Cg, Heuristic::Wdg] {
+                v.push(CbsOptions { prioritize_conflicts: pc, bypass, heuristic, max_nodes: 5_000 });
+            }
+        }
+    }
+    v
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(2026),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+    #[test]
+    fn cbs_sum_of_costs_is_the_joint_optimum(s in scenario_strategy()) {
+        prop_assume!(!s.agents.is_empty() && s.validate().is_empty());
+        let optimum = joint_optimum(&s);
+        let instance = match SearchInstance::new(&s) {
+            Ok(i) => Rc::new(i),
+            Err(_) => {
+                // A robot cut off from a stop: the joint search agrees nothing works.
+                prop_assert_eq!(optimum, None);
+                return Ok(());
+            }
+        };
+        // Unsolvable instances make CBS grow its tree without end: a small budget shows it
+        // never claims a plan.
+        let max_nodes = if optimum.is_some() { 5_000 } else { 30 };
+        for options in all_options() {
+            let options = CbsOptions { max_nodes, ..options };
+            let outcome = Cbs::new(Rc::clone(&instance), options).run_to_end();
+            match (&outcome, optimum) {
+                (Outcome::Solved(sol), Some(best)) => {
+                    prop_assert_eq!(common::violations(&s, &sol.paths), Vec::<String>::new());
+                    prop_assert_eq!(sol.statistics.sum_of_costs, best, "options {:?}", options);
+                    prop_assert_eq!(common::sum_of_costs(&sol.paths), best);
+                }
+                (Outcome::Solved(_), None) => prop_assert!(false, "CBS solved an unsolvable instance"),
+                // Plain CBS may run out of nodes on a hard tiny instance; its bound must still
+                // be sound, and the full set of improvements must not need that excuse.
+                (Outcome::BudgetExhausted { lower_bound, .. }, Some(best)) if options != strongest() => {
+                    prop_assert!(*lower_bound <= best, "bound {} above optimum {}", lower_bound, best);
+                }
+                (_, Some(best)) => prop_assert!(false, "CBS gave {:?}, optimum {}", outcome, best),
+                (_, None) => {}
+            }
+        }
+    }
+}
