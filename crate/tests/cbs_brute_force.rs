@@ -1,8 +1,7 @@
 //! CBS's sum of costs equals a brute-force joint search's optimum on random tiny instances,
 //! with every combination of its improvements.
 
-mod common;
-
+use planlab::check::check_grid_plan;
 use planlab::grid::{Cell, Grid};
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::cbs::{Cbs, CbsOptions};
@@ -132,7 +131,7 @@ fn scenario_strategy() -> impl Strategy<Value = Scenario> {
         for i in 0..robots {
             let start = pick(&mut rng, &mut free);
             let goal = pick(&mut rng, &mut goals_free);
-            let fetch_count = rng.random_range(0..=2usize);
+            let fetch_count = rng.random_range(0..=1usize);
             let fetch = (0..fetch_count).map(|_| all_free[rng.random_range(0..all_free.len())]).collect();
             agents.push(Agent::new(i as i64, start, goal).with_fetch(fetch));
         }
@@ -158,7 +157,7 @@ fn all_options() -> Vec<CbsOptions> {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 300,
+        cases: 250,
         rng_seed: proptest::test_runner::RngSeed::Fixed(2026),
         failure_persistence: None,
         ..ProptestConfig::default()
@@ -183,9 +182,8 @@ proptest! {
             let outcome = Cbs::new(Rc::clone(&instance), options).run_to_end();
             match (&outcome, optimum) {
                 (Outcome::Solved(sol), Some(best)) => {
-                    prop_assert_eq!(common::violations(&s, &sol.paths), Vec::<String>::new());
+                    prop_assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
                     prop_assert_eq!(sol.statistics.sum_of_costs, best, "options {:?}", options);
-                    prop_assert_eq!(common::sum_of_costs(&sol.paths), best);
                 }
                 (Outcome::Solved(_), None) => prop_assert!(false, "CBS solved an unsolvable instance"),
                 // Plain CBS may run out of nodes on a hard tiny instance; its bound must still

@@ -3,6 +3,12 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench_rollout;
+mod check;
+mod convert;
+mod export_real;
+mod files;
+mod simulate;
 mod validate;
 
 #[derive(Parser)]
@@ -19,12 +25,25 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    Convert(convert::Args),
+    Check(check::Args),
+    /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
+    Simulate(Box<simulate::Args>),
+    /// Export the plan's waypoints in the real arena's frame from the corner markers.
+    ExportReal(export_real::Args),
+    /// Time rollouts in each mode and the fix search (native).
+    BenchRollout(bench_rollout::Args),
 }
 
 impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Convert(args) => convert::run(args),
+            Command::Check(args) => check::run(args),
+            Command::Simulate(args) => simulate::run(*args),
+            Command::ExportReal(args) => export_real::run(args),
+            Command::BenchRollout(args) => bench_rollout::run(args),
         }
     }
 }

@@ -42,7 +42,7 @@ impl Default for CbsOptions {
 
 /// Nodes a two-robot search for one WDG edge weight may expand before settling for its
 /// lower bound.
-const PAIR_SEARCH_NODES: u64 = 32;
+const PAIR_SEARCH_NODES: u64 = 16;
 
 /// The WDG weight of a pair that has no joint plan: larger than any real extra cost, small
 /// enough that sums over a thousand robots cannot overflow.

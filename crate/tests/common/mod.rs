@@ -1,65 +1,82 @@
-//! Helpers shared by the integration tests.
-#![allow(dead_code)]
+//! Shared by the native and the wasm fixture tests: a canonical text of what each lab file
+//! parses to, so both targets can be compared with one golden file.
 
-use planlab::grid::Cell;
-use planlab::scenario::Scenario;
+#![allow(dead_code)] // each test binary uses its own part of this module
 
-/// Checks a plan against the scenario without sharing code with the planners: starts,
-/// unit moves on free cells, fetch points in order, goals reached and kept, no vertex or swap
-/// conflicts with finished robots parked. Returns every violation.
-pub fn violations(s: &Scenario, paths: &[Vec<Cell>]) -> Vec<String> {
-    let mut out = Vec::new();
-    if paths.len() != s.agents.len() {
-        out.push(format!("{} paths for {} robots", paths.len(), s.agents.len()));
-        return out;
-    }
-    for (i, (a, p)) in s.agents.iter().zip(paths).enumerate() {
-        if p.first() != Some(&a.start) {
-            out.push(format!("robot {i} does not start at {}", a.start));
-        }
-        if p.last() != Some(&a.goal) {
-            out.push(format!("robot {i} does not end at {}", a.goal));
-        }
-        for (t, w) in p.windows(2).enumerate() {
-            if w[0].manhattan(w[1]) > 1 {
-                out.push(format!("robot {i} jumps at t={}", t + 1));
-            }
-        }
-        for (t, c) in p.iter().enumerate() {
-            if !s.grid.is_free(*c) {
-                out.push(format!("robot {i} on a wall at t={t}"));
-            }
-        }
-        let mut next = 0;
-        for c in p {
-            while next < a.fetch.len() && *c == a.fetch[next] {
-                next += 1;
-            }
-        }
-        if next < a.fetch.len() {
-            out.push(format!("robot {i} misses fetch point {}", next + 1));
-        }
-    }
-    let at = |p: &Vec<Cell>, t: usize| p[t.min(p.len() - 1)];
-    let end = paths.iter().map(|p| p.len()).max().unwrap_or(0);
-    for t in 0..end {
-        for i in 0..paths.len() {
-            for j in i + 1..paths.len() {
-                if at(&paths[i], t) == at(&paths[j], t) {
-                    out.push(format!("robots {i} and {j} meet at t={t}"));
-                }
-                if t > 0
-                    && at(&paths[i], t) == at(&paths[j], t - 1)
-                    && at(&paths[j], t) == at(&paths[i], t - 1)
-                {
-                    out.push(format!("robots {i} and {j} swap at t={t}"));
-                }
+use planlab::io::{self, Document};
+use planlab::scenario::{Agent, AgentName, Scenario};
+use std::fmt::Write as _;
+
+pub mod fixture_list;
+
+/// Every lab fixture's digest, in path order, as in `tests/golden/lab_fixtures.digest`.
+pub fn digest_all() -> String {
+    let mut out = String::new();
+    for (path, text) in fixture_list::LAB_FIXTURES {
+        let _ = writeln!(out, "== {path}");
+        match io::detect(path, text) {
+            Ok(doc) => out.push_str(&digest(&doc)),
+            Err(e) => {
+                let _ = writeln!(out, "error: {e}");
             }
         }
     }
     out
 }
 
-pub fn sum_of_costs(paths: &[Vec<Cell>]) -> u64 {
-    paths.iter().map(|p| p.len() as u64 - 1).sum()
+/// What a document holds, written with our own writers (floats in shortest round-trip
+/// form, so any difference in parsing shows up).
+pub fn digest(doc: &Document) -> String {
+    let mut out = format!("kind: {}\n", doc.kind());
+    match doc {
+        Document::Scenario(s) => out.push_str(&io::write_scenario(s)),
+        Document::Map(g) | Document::MovingAiMap(g) => {
+            out.push_str(&io::write_scenario(&Scenario::new(g.clone(), vec![])))
+        }
+        Document::Agents(agents) | Document::SimulationScene(agents) => {
+            for a in agents {
+                out.push_str(&agent_line(a));
+            }
+        }
+        Document::Plan(p) => {
+            let _ = writeln!(out, "coords: {:?}", p.coords);
+            out.push_str(&io::write_plan(p, &[]));
+        }
+        Document::MovingAiScen(tasks) => {
+            for t in tasks {
+                let _ = writeln!(out, "{t:?}");
+            }
+        }
+    }
+    out
+}
+
+fn agent_line(a: &Agent) -> String {
+    let name = match &a.name {
+        AgentName::Int(i) => format!("int {i}"),
+        AgentName::Str(s) => format!("str {s:?}"),
+    };
+    format!("{name}: {} {:?} {}\n", a.start, a.fetch, a.goal)
+}
+
+/// The first place two digests differ, named by fixture and line, or `None` if equal.
+pub fn first_difference(expected: &str, actual: &str) -> Option<String> {
+    let mut fixture = "";
+    let (mut e, mut a) = (expected.lines(), actual.lines());
+    for n in 1.. {
+        match (e.next(), a.next()) {
+            (None, None) => return None,
+            (want, got) => {
+                if let Some(path) = want.and_then(|l| l.strip_prefix("== ")) {
+                    fixture = path;
+                }
+                if want != got {
+                    return Some(format!(
+                        "line {n} (in {fixture}): expected {want:?}, got {got:?}"
+                    ));
+                }
+            }
+        }
+    }
+    None
 }
