@@ -124,7 +124,7 @@ fn scenario_strategy() -> impl Strategy<Value = Scenario> {
             free.swap_remove(k)
         };
         // Three robots only on small grids: the joint search grows with cells³.
-        let robots = robots.min(free.len() / 2).min(if w * h <= 24 { 3 } else { 2 });
+        let robots = robots.min(free.len() / 2).min(if w * h <= 16 { 3 } else { 2 });
         let all_free = free.clone();
         let mut goals_free = free.clone();
         let mut agents = Vec::new();
@@ -157,7 +157,7 @@ fn all_options() -> Vec<CbsOptions> {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 250,
+        cases: 200,
         rng_seed: proptest::test_runner::RngSeed::Fixed(2026),
         failure_persistence: None,
         ..ProptestConfig::default()

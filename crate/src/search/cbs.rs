@@ -471,6 +471,8 @@ impl CbsCore {
 pub enum BanView {
     Vertex { cell: Cell, t: u32 },
     Edge { from: Cell, to: Cell, t: u32 },
+    /// From `t` on, for good.
+    From { cell: Cell, t: u32 },
 }
 
 /// A conflict as the views show it (robots by scenario index).
@@ -556,6 +558,7 @@ impl Cbs {
         match c {
             Constraint::Vertex { cell, t } => BanView::Vertex { cell: g.cell(cell), t },
             Constraint::Edge { from, to, t } => BanView::Edge { from: g.cell(from), to: g.cell(to), t },
+            Constraint::From { cell, t } => BanView::From { cell: g.cell(cell), t },
         }
     }
 

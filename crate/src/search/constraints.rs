@@ -13,12 +13,14 @@ use super::distance::{SearchGrid, NONE};
 pub enum Constraint {
     Vertex { cell: u32, t: u32 },
     Edge { from: u32, to: u32, t: u32 },
+    /// Banned from `cell` at `t` and every time after (another robot parks there).
+    From { cell: u32, t: u32 },
 }
 
 impl Constraint {
     pub fn time(&self) -> u32 {
         match *self {
-            Constraint::Vertex { t, .. } | Constraint::Edge { t, .. } => t,
+            Constraint::Vertex { t, .. } | Constraint::Edge { t, .. } | Constraint::From { t, .. } => t,
         }
     }
 }
@@ -44,6 +46,8 @@ pub struct ConstraintTable {
     edge: Vec<u64>,
     /// The latest time the robot's goal is banned, if ever: it may only finish after that.
     goal_banned_until: Option<u32>,
+    /// Per cell, the time from which it is banned for good ([`NONE`] if never).
+    banned_from: Vec<u32>,
 }
 
 fn set_bit(bits: &mut [u64], i: usize) {
@@ -69,6 +73,8 @@ impl ConstraintTable {
         self.edge.clear();
         self.edge.resize((slots * 4).div_ceil(64), 0);
         self.goal_banned_until = None;
+        self.banned_from.clear();
+        self.banned_from.resize(self.cells, NONE);
         for c in constraints {
             match *c {
                 Constraint::Vertex { cell, t } => {
@@ -82,6 +88,13 @@ impl ConstraintTable {
                         set_bit(&mut self.edge, (t as usize * self.cells + from as usize) * 4 + d);
                     }
                 }
+                Constraint::From { cell, t } => {
+                    let slot = &mut self.banned_from[cell as usize];
+                    *slot = (*slot).min(t);
+                    if cell == goal {
+                        self.goal_banned_until = Some(u32::MAX);
+                    }
+                }
             }
         }
     }
@@ -91,7 +104,8 @@ impl ConstraintTable {
     }
 
     pub fn vertex_banned(&self, cell: u32, t: u32) -> bool {
-        t < self.horizon && get_bit(&self.vertex, t as usize * self.cells + cell as usize)
+        t >= self.banned_from[cell as usize]
+            || (t < self.horizon && get_bit(&self.vertex, t as usize * self.cells + cell as usize))
     }
 
     /// Is the move out of `from` in direction `d`, arriving at `t`, banned?
@@ -101,7 +115,7 @@ impl ConstraintTable {
 
     /// May the robot arrive at its goal at `t` and stay there for good?
     pub fn may_finish_at(&self, t: u32) -> bool {
-        self.goal_banned_until.is_none_or(|g| t > g)
+        self.goal_banned_until.is_none_or(|g| g != u32::MAX && t > g)
     }
 }
 

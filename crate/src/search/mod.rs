@@ -6,4 +6,5 @@ pub mod distance;
 pub mod heuristic;
 pub mod mdd;
 pub mod outcome;
+pub mod prioritised;
 pub mod space_time_astar;
