@@ -3,11 +3,14 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench;
 mod bench_rollout;
 mod check;
 mod convert;
 mod export_real;
 mod files;
+mod plan;
+mod planning;
 mod simulate;
 mod validate;
 
@@ -25,6 +28,10 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    /// Plan the robots (A*, CBS, staged CBS, prioritised) and write cbs_output.yaml.
+    Plan(plan::Args),
+    /// Run a planner on every instance of a folder: per instance and per bucket.
+    Bench(bench::Args),
     Convert(convert::Args),
     Check(check::Args),
     /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
@@ -39,6 +46,8 @@ impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Plan(args) => plan::run(args),
+            Command::Bench(args) => bench::run(args),
             Command::Convert(args) => convert::run(args),
             Command::Check(args) => check::run(args),
             Command::Simulate(args) => simulate::run(*args),

@@ -1,0 +1,136 @@
+//! `planlab bench`: run a planner on every instance in a folder and summarise.
+
+use super::files::{load_scenario, read_text};
+use super::planning::PlanningArgs;
+use planlab::check::check_grid_plan;
+use planlab::search::outcome::Outcome;
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Plan every scenario (*.yaml) under DIR (recursively) and print, per instance, whether it
+/// was solved, its sum of costs, time and expansions, and per (folder, robot count) the solved
+/// count and median time. Costs are compared with DIR/reference_costs.csv when present.
+#[derive(clap::Args)]
+#[command(after_help = "Example:\n  \
+    planlab bench ../shared/fixtures/benchmark --algo cbs --time-limit 30")]
+pub struct Args {
+    pub dir: PathBuf,
+    #[command(flatten)]
+    pub planning: PlanningArgs,
+    /// Only instances whose path contains this text.
+    #[arg(long)]
+    pub filter: Option<String>,
+}
+
+fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut entries: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            yaml_files(&p, out);
+        } else if p.extension().is_some_and(|e| e == "yaml" || e == "yml") {
+            out.push(p);
+        }
+    }
+}
+
+/// reference_costs.csv: file → sum of costs.
+fn references(dir: &Path) -> HashMap<String, u64> {
+    let Ok(text) = read_text(&dir.join("reference_costs.csv")) else { return HashMap::new() };
+    text.lines()
+        .skip(1)
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            Some((f.first()?.to_string(), f.get(2)?.parse().ok()?))
+        })
+        .collect()
+}
+
+/// Instance files sort by their example number, not as text (ex10 after ex9).
+fn natural_key(p: &Path) -> (String, u64, u64) {
+    let s = p.to_string_lossy().to_string();
+    let num = |tag: &str| -> u64 {
+        s.find(tag)
+            .map(|i| s[i + tag.len()..].chars().take_while(|c| c.is_ascii_digit()).collect::<String>())
+            .and_then(|d| d.parse().ok())
+            .unwrap_or(0)
+    };
+    let stem = s.split("_agents").next().unwrap_or(&s).to_string();
+    (stem, num("_agents"), num("_ex"))
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let mut files = Vec::new();
+    yaml_files(&args.dir, &mut files);
+    files.retain(|f| args.filter.as_ref().is_none_or(|t| f.to_string_lossy().contains(t.as_str())));
+    files.sort_by_key(|f| natural_key(f));
+    let refs = references(&args.dir);
+    // (folder, robots) → (solved, total, times of solved).
+    let mut buckets: BTreeMap<(String, usize), (usize, usize, Vec<f64>)> = BTreeMap::new();
+    let mut failures = 0;
+    println!("{:<55} {:>7} {:>6} {:>6} {:>9} {:>9} {:>10}", "instance", "result", "soc", "ref", "time_s", "hl_exp", "ll_exp");
+    for file in &files {
+        let rel = file.strip_prefix(&args.dir).unwrap_or(file).to_string_lossy().to_string();
+        let scenario = match load_scenario(file, None) {
+            Ok(s) => s,
+            Err(_) => continue, // not a scenario (a plan, a README's sibling): skip it
+        };
+        let folder = Path::new(&rel).parent().map(|p| p.to_string_lossy().to_string()).unwrap_or_default();
+        let bucket = buckets.entry((folder, scenario.agents.len())).or_default();
+        bucket.1 += 1;
+        let (outcome, took) = match args.planning.run(&scenario) {
+            Ok(r) => r,
+            Err(p) => {
+                println!("{rel:<55} invalid: {}", p.join("; "));
+                continue;
+            }
+        };
+        let reference = refs.get(&rel).copied();
+        let ref_text = reference.map_or("-".to_string(), |r| r.to_string());
+        match &outcome {
+            Outcome::Solved(sol) => {
+                let st = &sol.statistics;
+                let mut note = String::new();
+                let violations = check_grid_plan(&scenario, &sol.plan);
+                if !violations.is_empty() {
+                    note = format!("  INVALID: {}", violations[0]);
+                    failures += 1;
+                }
+                if let Some(r) = reference {
+                    if st.sum_of_costs < r {
+                        note.push_str("  BELOW REFERENCE");
+                        failures += 1;
+                    } else if st.sum_of_costs > r {
+                        note.push_str(&format!("  +{:.1}%", 100.0 * (st.sum_of_costs - r) as f64 / r as f64));
+                    }
+                }
+                bucket.0 += 1;
+                bucket.2.push(took.as_secs_f64());
+                println!(
+                    "{rel:<55} {:>7} {:>6} {:>6} {:>9.3} {:>9} {:>10}{note}",
+                    "solved",
+                    st.sum_of_costs,
+                    ref_text,
+                    took.as_secs_f64(),
+                    st.high_level_expanded,
+                    st.low_level_expanded
+                );
+            }
+            other => println!("{rel:<55} {:>7} {:>6} {:>6} {:>9.3}  {}", "failed", "-", ref_text, took.as_secs_f64(), other.describe()),
+        }
+    }
+    println!("\n{:<20} {:>6} {:>8} {:>14}", "bucket", "robots", "solved", "median_time_s");
+    for ((folder, robots), (solved, total, mut times)) in buckets {
+        times.sort_by(f64::total_cmp);
+        let median = if times.is_empty() { "-".to_string() } else { format!("{:.3}", times[times.len() / 2]) };
+        println!("{folder:<20} {robots:>6} {:>8} {median:>14}", format!("{solved}/{total}"));
+    }
+    if failures > 0 {
+        eprintln!("{failures} plans were invalid or cheaper than the reference optimum");
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}

@@ -1,0 +1,114 @@
+//! The front door for the CLI and the browser: pick an algorithm and its options, get one
+//! boxed stepper with one event and one outcome type.
+
+use super::astar::{Astar, AstarEvent};
+use super::cbs::{Cbs, CbsEvent, CbsOptions};
+use super::distance::SearchInstance;
+use super::outcome::Outcome;
+use super::prioritised::{Prioritised, PrioritisedEvent, PrioritisedOptions};
+use super::staged::{StagedCbs, StagedEvent};
+use crate::scenario::{Problem, Scenario};
+use crate::stepper::{Step, Stepper};
+use std::rc::Rc;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Algorithm {
+    /// Each robot alone by grid A*; robots ignore each other.
+    Astar,
+    /// Optimal CBS, all fetch stages planned jointly.
+    Cbs,
+    /// The lab's two-stage way: CBS per stage, concatenated.
+    CbsStaged,
+    /// Prioritised planning: fast, suboptimal.
+    Prioritised,
+}
+
+impl Algorithm {
+    pub const ALL: [Algorithm; 4] = [Algorithm::Astar, Algorithm::Cbs, Algorithm::CbsStaged, Algorithm::Prioritised];
+
+    /// The name used on the command line and in the page.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Astar => "astar",
+            Algorithm::Cbs => "cbs",
+            Algorithm::CbsStaged => "cbs-staged",
+            Algorithm::Prioritised => "prioritised",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Algorithm> {
+        Algorithm::ALL.into_iter().find(|a| a.name() == name)
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PlannerOptions {
+    /// For `cbs` and `cbs-staged`.
+    pub cbs: CbsOptions,
+    pub prioritised: PrioritisedOptions,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PlanEvent {
+    Astar(AstarEvent),
+    Cbs(CbsEvent),
+    Staged(StagedEvent),
+    Prioritised(PrioritisedEvent),
+}
+
+pub type Planner = Box<dyn Stepper<Event = PlanEvent, Outcome = Outcome>>;
+
+/// Wraps a stepper so its events become [`PlanEvent`]s.
+struct Wrap<S, F> {
+    inner: S,
+    event: F,
+}
+
+impl<S: Stepper<Outcome = Outcome>, F: Fn(S::Event) -> PlanEvent> Stepper for Wrap<S, F> {
+    type Event = PlanEvent;
+    type Outcome = Outcome;
+
+    fn step(&mut self) -> Step<PlanEvent, Outcome> {
+        match self.inner.step() {
+            Step::Working(e) => Step::Working((self.event)(e)),
+            Step::Finished(o) => Step::Finished(o),
+        }
+    }
+}
+
+/// A planner that knew its outcome before doing any work (a robot cut off from a stop).
+struct Decided(Outcome);
+
+impl Stepper for Decided {
+    type Event = PlanEvent;
+    type Outcome = Outcome;
+
+    fn step(&mut self) -> Step<PlanEvent, Outcome> {
+        Step::Finished(self.0.clone())
+    }
+}
+
+/// A stepper for `algorithm` on `scenario`. A scenario with problems is refused (every
+/// problem listed); a robot that cannot reach a stop makes a planner whose first step says
+/// so, naming the robot and the stop.
+pub fn planner(scenario: &Scenario, algorithm: Algorithm, options: PlannerOptions) -> Result<Planner, Vec<Problem>> {
+    let problems = scenario.validate();
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    let instance = match SearchInstance::new(scenario) {
+        Ok(i) => Rc::new(i),
+        Err(e) => return Ok(Box::new(Decided(Outcome::Unsolvable(e.to_string())))),
+    };
+    Ok(match algorithm {
+        Algorithm::Astar => Box::new(Wrap { inner: Astar::new(instance), event: PlanEvent::Astar }),
+        Algorithm::Cbs => Box::new(Wrap { inner: Cbs::new(instance, options.cbs), event: PlanEvent::Cbs }),
+        Algorithm::CbsStaged => {
+            Box::new(Wrap { inner: StagedCbs::new(scenario, options.cbs), event: PlanEvent::Staged })
+        }
+        Algorithm::Prioritised => Box::new(Wrap {
+            inner: Prioritised::new(instance, options.prioritised),
+            event: PlanEvent::Prioritised,
+        }),
+    })
+}
