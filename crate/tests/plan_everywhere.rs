@@ -13,8 +13,9 @@ use planlab::scenario::{Agent, Scenario};
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
 
-const BENCH: &str =
-    include_str!("../../../shared/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml");
+const BENCH: &str = include_str!(
+    "../../../shared/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml"
+);
 const LAB_ENV: &str = include_str!("../../../shared/fixtures/lab/student/env_2.yaml");
 const GOLDEN: &str = include_str!("golden/cbs_plans.yaml");
 
@@ -32,7 +33,10 @@ fn lab() -> Scenario {
 fn plans() -> String {
     let mut out = String::new();
     for s in [io::read_scenario(BENCH).unwrap(), lab()] {
-        match planner(&s, Algorithm::Cbs, PlannerOptions::default()).unwrap().run_to_end() {
+        match planner(&s, Algorithm::Cbs, PlannerOptions::default())
+            .unwrap()
+            .run_to_end()
+        {
             Outcome::Solved(sol) => out.push_str(&io::write_plan(&sol.plan, &[])),
             other => panic!("not solved: {}", other.describe()),
         }

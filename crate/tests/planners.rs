@@ -13,7 +13,11 @@ use planlab::stepper::Step;
 /// The lab's fetch-and-delivery challenge: env_2.yaml's walls, robot 1 (9,9) → (9,6) →
 /// (3,0), robot 2 (0,9) → (0,6) → (6,0).
 fn lab_scenario() -> Scenario {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/lab/student/env_2.yaml")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/fixtures/lab/student/env_2.yaml"
+    ))
+    .unwrap();
     let grid = io::read_scenario(&text).unwrap().grid;
     Scenario::new(
         grid,
@@ -50,8 +54,14 @@ fn the_lab_scenario_is_planned_jointly_conflict_free_and_the_same_every_time() {
 #[test]
 fn every_algorithm_plans_the_lab_scenario_and_joint_cbs_is_cheapest_of_the_valid_ones() {
     let s = lab_scenario();
-    let joint = solved(run(&s, Algorithm::Cbs, PlannerOptions::default())).statistics.sum_of_costs;
-    for algo in [Algorithm::Astar, Algorithm::CbsStaged, Algorithm::Prioritised] {
+    let joint = solved(run(&s, Algorithm::Cbs, PlannerOptions::default()))
+        .statistics
+        .sum_of_costs;
+    for algo in [
+        Algorithm::Astar,
+        Algorithm::CbsStaged,
+        Algorithm::Prioritised,
+    ] {
         let sol = solved(run(&s, algo, PlannerOptions::default()));
         // A* alone is a lower bound (robots ignore each other); the others are valid plans.
         if algo == Algorithm::Astar {
@@ -96,7 +106,10 @@ fn a_walled_off_fetch_point_is_unsolvable_at_once_naming_the_robot() {
     let mut p = planner(&s, Algorithm::Cbs, PlannerOptions::default()).unwrap();
     match p.step() {
         Step::Finished(Outcome::Unsolvable(m)) => {
-            assert_eq!(m, "robot 2 cannot reach its fetch point 2 (9, 9) from (0, 9): walls cut it off")
+            assert_eq!(
+                m,
+                "robot 2 cannot reach its fetch point 2 (9, 9) from (0, 9): walls cut it off"
+            )
         }
         other => panic!("expected unsolvable at once, got {other:?}"),
     }
@@ -111,11 +124,23 @@ fn running_out_of_nodes_says_so_and_is_not_unsolvable() {
     }
     let s = Scenario::new(
         grid,
-        vec![Agent::new(1, Cell::new(0, 0), Cell::new(4, 0)), Agent::new(2, Cell::new(4, 0), Cell::new(0, 0))],
+        vec![
+            Agent::new(1, Cell::new(0, 0), Cell::new(4, 0)),
+            Agent::new(2, Cell::new(4, 0), Cell::new(0, 0)),
+        ],
     );
-    let options = PlannerOptions { cbs: CbsOptions { max_nodes: 1, ..CbsOptions::default() }, ..Default::default() };
+    let options = PlannerOptions {
+        cbs: CbsOptions {
+            max_nodes: 1,
+            ..CbsOptions::default()
+        },
+        ..Default::default()
+    };
     match run(&s, Algorithm::Cbs, options) {
-        Outcome::BudgetExhausted { message, .. } => assert!(message.starts_with("no solution within 1 nodes"), "{message}"),
+        Outcome::BudgetExhausted { message, .. } => assert!(
+            message.starts_with("no solution within 1 nodes"),
+            "{message}"
+        ),
         other => panic!("expected budget exhausted, got {}", other.describe()),
     }
     let sol = solved(run(&s, Algorithm::Cbs, PlannerOptions::default()));
@@ -136,14 +161,21 @@ fn an_invalid_scenario_is_refused_with_its_problems() {
 fn cbs_steps_report_the_root_then_nodes_with_their_children() {
     let s = lab_scenario();
     let mut p = planner(&s, Algorithm::Cbs, PlannerOptions::default()).unwrap();
-    let Step::Working(PlanEvent::Cbs(first)) = p.step() else { panic!("the root comes first") };
-    assert!(matches!(first, planlab::search::cbs::CbsEvent::Root(ref n) if n.id == 0 && n.parent.is_none()));
+    let Step::Working(PlanEvent::Cbs(first)) = p.step() else {
+        panic!("the root comes first")
+    };
+    assert!(
+        matches!(first, planlab::search::cbs::CbsEvent::Root(ref n) if n.id == 0 && n.parent.is_none())
+    );
 }
 
 #[test]
 fn prioritised_planning_solves_a_benchmark_instance_validly() {
-    let text =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex0.yaml")).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex0.yaml"
+    ))
+    .unwrap();
     let s = io::read_scenario(&text).unwrap();
     let sol = solved(run(&s, Algorithm::Prioritised, PlannerOptions::default()));
     assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);

@@ -11,7 +11,10 @@ use planlab::stepper::run_with_time_limit;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-const BENCHMARK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/benchmark");
+const BENCHMARK: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/fixtures/benchmark"
+);
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
@@ -35,14 +38,23 @@ fn every_reference_instance_gets_its_optimal_cost() {
                     failures.push(format!("{file}: invalid plan: {}", violations[0]));
                 }
                 if sol.statistics.sum_of_costs != reference {
-                    failures.push(format!("{file}: cost {} != reference {reference}", sol.statistics.sum_of_costs));
+                    failures.push(format!(
+                        "{file}: cost {} != reference {reference}",
+                        sol.statistics.sum_of_costs
+                    ));
                 }
             }
-            other => failures.push(format!("{file}: not solved: {:?}", other.map(|o| o.describe()))),
+            other => failures.push(format!(
+                "{file}: not solved: {:?}",
+                other.map(|o| o.describe())
+            )),
         }
         checked += 1;
     }
-    eprintln!("{checked} reference instances in {:.1} s", clock.elapsed().as_secs_f64());
+    eprintln!(
+        "{checked} reference instances in {:.1} s",
+        clock.elapsed().as_secs_f64()
+    );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert_eq!(checked, 95);
 }

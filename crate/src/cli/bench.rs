@@ -24,7 +24,9 @@ pub struct Args {
 }
 
 fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<PathBuf> = entries.flatten().map(|e| e.path()).collect();
     entries.sort();
     for p in entries {
@@ -38,7 +40,9 @@ fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// reference_costs.csv: file → sum of costs.
 fn references(dir: &Path) -> HashMap<String, u64> {
-    let Ok(text) = read_text(&dir.join("reference_costs.csv")) else { return HashMap::new() };
+    let Ok(text) = read_text(&dir.join("reference_costs.csv")) else {
+        return HashMap::new();
+    };
     text.lines()
         .skip(1)
         .filter_map(|l| {
@@ -53,7 +57,12 @@ fn natural_key(p: &Path) -> (String, u64, u64) {
     let s = p.to_string_lossy().to_string();
     let num = |tag: &str| -> u64 {
         s.find(tag)
-            .map(|i| s[i + tag.len()..].chars().take_while(|c| c.is_ascii_digit()).collect::<String>())
+            .map(|i| {
+                s[i + tag.len()..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_digit())
+                    .collect::<String>()
+            })
             .and_then(|d| d.parse().ok())
             .unwrap_or(0)
     };
@@ -64,20 +73,34 @@ fn natural_key(p: &Path) -> (String, u64, u64) {
 pub fn run(args: Args) -> ExitCode {
     let mut files = Vec::new();
     yaml_files(&args.dir, &mut files);
-    files.retain(|f| args.filter.as_ref().is_none_or(|t| f.to_string_lossy().contains(t.as_str())));
+    files.retain(|f| {
+        args.filter
+            .as_ref()
+            .is_none_or(|t| f.to_string_lossy().contains(t.as_str()))
+    });
     files.sort_by_key(|f| natural_key(f));
     let refs = references(&args.dir);
     // (folder, robots) → (solved, total, times of solved).
     let mut buckets: BTreeMap<(String, usize), (usize, usize, Vec<f64>)> = BTreeMap::new();
     let mut failures = 0;
-    println!("{:<55} {:>7} {:>6} {:>6} {:>9} {:>9} {:>10}", "instance", "result", "soc", "ref", "time_s", "hl_exp", "ll_exp");
+    println!(
+        "{:<55} {:>7} {:>6} {:>6} {:>9} {:>9} {:>10}",
+        "instance", "result", "soc", "ref", "time_s", "hl_exp", "ll_exp"
+    );
     for file in &files {
-        let rel = file.strip_prefix(&args.dir).unwrap_or(file).to_string_lossy().to_string();
+        let rel = file
+            .strip_prefix(&args.dir)
+            .unwrap_or(file)
+            .to_string_lossy()
+            .to_string();
         let scenario = match load_scenario(file, None) {
             Ok(s) => s,
             Err(_) => continue, // not a scenario (a plan, a README's sibling): skip it
         };
-        let folder = Path::new(&rel).parent().map(|p| p.to_string_lossy().to_string()).unwrap_or_default();
+        let folder = Path::new(&rel)
+            .parent()
+            .map(|p| p.to_string_lossy().to_string())
+            .unwrap_or_default();
         let bucket = buckets.entry((folder, scenario.agents.len())).or_default();
         bucket.1 += 1;
         let (outcome, took) = match args.planning.run(&scenario) {
@@ -103,7 +126,10 @@ pub fn run(args: Args) -> ExitCode {
                         note.push_str("  BELOW REFERENCE");
                         failures += 1;
                     } else if st.sum_of_costs > r {
-                        note.push_str(&format!("  +{:.1}%", 100.0 * (st.sum_of_costs - r) as f64 / r as f64));
+                        note.push_str(&format!(
+                            "  +{:.1}%",
+                            100.0 * (st.sum_of_costs - r) as f64 / r as f64
+                        ));
                     }
                 }
                 bucket.0 += 1;
@@ -118,14 +144,31 @@ pub fn run(args: Args) -> ExitCode {
                     st.low_level_expanded
                 );
             }
-            other => println!("{rel:<55} {:>7} {:>6} {:>6} {:>9.3}  {}", "failed", "-", ref_text, took.as_secs_f64(), other.describe()),
+            other => println!(
+                "{rel:<55} {:>7} {:>6} {:>6} {:>9.3}  {}",
+                "failed",
+                "-",
+                ref_text,
+                took.as_secs_f64(),
+                other.describe()
+            ),
         }
     }
-    println!("\n{:<20} {:>6} {:>8} {:>14}", "bucket", "robots", "solved", "median_time_s");
+    println!(
+        "\n{:<20} {:>6} {:>8} {:>14}",
+        "bucket", "robots", "solved", "median_time_s"
+    );
     for ((folder, robots), (solved, total, mut times)) in buckets {
         times.sort_by(f64::total_cmp);
-        let median = if times.is_empty() { "-".to_string() } else { format!("{:.3}", times[times.len() / 2]) };
-        println!("{folder:<20} {robots:>6} {:>8} {median:>14}", format!("{solved}/{total}"));
+        let median = if times.is_empty() {
+            "-".to_string()
+        } else {
+            format!("{:.3}", times[times.len() / 2])
+        };
+        println!(
+            "{folder:<20} {robots:>6} {:>8} {median:>14}",
+            format!("{solved}/{total}")
+        );
     }
     if failures > 0 {
         eprintln!("{failures} plans were invalid or cheaper than the reference optimum");

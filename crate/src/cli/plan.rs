@@ -49,7 +49,10 @@ pub fn run(args: Args) -> ExitCode {
     let mut put = |k: &str, v: Value| {
         stats.insert(Value::String(k.into()), v);
     };
-    put("algorithm", Value::String(args.planning.algorithm().name().into()));
+    put(
+        "algorithm",
+        Value::String(args.planning.algorithm().name().into()),
+    );
     put("sum_of_costs", st.sum_of_costs.into());
     put("lab_cost", st.lab_cost.into());
     put("makespan", st.makespan.into());

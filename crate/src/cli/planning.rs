@@ -79,7 +79,10 @@ impl PlanningArgs {
                 },
                 max_nodes: self.max_nodes,
             },
-            prioritised: PrioritisedOptions { max_restarts: self.restarts, seed: self.seed },
+            prioritised: PrioritisedOptions {
+                max_restarts: self.restarts,
+                seed: self.seed,
+            },
         }
     }
 
@@ -91,9 +94,8 @@ impl PlanningArgs {
         let mut stepper = planner(scenario, self.algorithm(), self.options())
             .map_err(|ps| ps.iter().map(|p| p.to_string()).collect::<Vec<_>>())?;
         let outcome = run_with_time_limit(stepper.as_mut(), limit).unwrap_or_else(|| {
-            let stats = "no solution within the time limit";
             Outcome::BudgetExhausted {
-                message: format!("{stats} of {} s", self.time_limit),
+                message: format!("no solution within the time limit of {} s", self.time_limit),
                 lower_bound: 0,
             }
         });

@@ -68,7 +68,8 @@ impl Astar {
         self.open.clear();
         let s = self.state(task.start, task.start_stage());
         self.g[s as usize] = 0;
-        self.open.push(Reverse((task.lower_bound(), task.lower_bound(), s)));
+        self.open
+            .push(Reverse((task.lower_bound(), task.lower_bound(), s)));
     }
 
     fn state(&self, cell: u32, stage: u32) -> u32 {

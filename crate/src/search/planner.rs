@@ -24,7 +24,12 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
-    pub const ALL: [Algorithm; 4] = [Algorithm::Astar, Algorithm::Cbs, Algorithm::CbsStaged, Algorithm::Prioritised];
+    pub const ALL: [Algorithm; 4] = [
+        Algorithm::Astar,
+        Algorithm::Cbs,
+        Algorithm::CbsStaged,
+        Algorithm::Prioritised,
+    ];
 
     /// The name used on the command line and in the page.
     pub fn name(self) -> &'static str {
@@ -91,7 +96,11 @@ impl Stepper for Decided {
 /// A stepper for `algorithm` on `scenario`. A scenario with problems is refused (every
 /// problem listed); a robot that cannot reach a stop makes a planner whose first step says
 /// so, naming the robot and the stop.
-pub fn planner(scenario: &Scenario, algorithm: Algorithm, options: PlannerOptions) -> Result<Planner, Vec<Problem>> {
+pub fn planner(
+    scenario: &Scenario,
+    algorithm: Algorithm,
+    options: PlannerOptions,
+) -> Result<Planner, Vec<Problem>> {
     let problems = scenario.validate();
     if !problems.is_empty() {
         return Err(problems);
@@ -101,11 +110,18 @@ pub fn planner(scenario: &Scenario, algorithm: Algorithm, options: PlannerOption
         Err(e) => return Ok(Box::new(Decided(Outcome::Unsolvable(e.to_string())))),
     };
     Ok(match algorithm {
-        Algorithm::Astar => Box::new(Wrap { inner: Astar::new(instance), event: PlanEvent::Astar }),
-        Algorithm::Cbs => Box::new(Wrap { inner: Cbs::new(instance, options.cbs), event: PlanEvent::Cbs }),
-        Algorithm::CbsStaged => {
-            Box::new(Wrap { inner: StagedCbs::new(scenario, options.cbs), event: PlanEvent::Staged })
-        }
+        Algorithm::Astar => Box::new(Wrap {
+            inner: Astar::new(instance),
+            event: PlanEvent::Astar,
+        }),
+        Algorithm::Cbs => Box::new(Wrap {
+            inner: Cbs::new(instance, options.cbs),
+            event: PlanEvent::Cbs,
+        }),
+        Algorithm::CbsStaged => Box::new(Wrap {
+            inner: StagedCbs::new(scenario, options.cbs),
+            event: PlanEvent::Staged,
+        }),
         Algorithm::Prioritised => Box::new(Wrap {
             inner: Prioritised::new(instance, options.prioritised),
             event: PlanEvent::Prioritised,

@@ -25,14 +25,21 @@ pub struct PrioritisedOptions {
 
 impl Default for PrioritisedOptions {
     fn default() -> Self {
-        PrioritisedOptions { max_restarts: 200, seed: 1 }
+        PrioritisedOptions {
+            max_restarts: 200,
+            seed: 1,
+        }
     }
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PrioritisedEvent {
     /// Robot `agent` (scenario index) planned, with this path, as number `rank` in the order.
-    Planned { agent: usize, rank: usize, path: Vec<Cell> },
+    Planned {
+        agent: usize,
+        rank: usize,
+        path: Vec<Cell>,
+    },
     /// Robot `agent` found no path around the ones before it: trying order number `attempt`.
     Restart { agent: usize, attempt: u32 },
 }
@@ -78,10 +85,20 @@ impl Prioritised {
     fn reserve(&mut self, path: &[u32]) {
         let last = path.len() - 1;
         for t in 0..last {
-            self.constraints.push(Constraint::Vertex { cell: path[t], t: t as u32 });
-            self.constraints.push(Constraint::Edge { from: path[t + 1], to: path[t], t: t as u32 + 1 });
+            self.constraints.push(Constraint::Vertex {
+                cell: path[t],
+                t: t as u32,
+            });
+            self.constraints.push(Constraint::Edge {
+                from: path[t + 1],
+                to: path[t],
+                t: t as u32 + 1,
+            });
         }
-        self.constraints.push(Constraint::From { cell: path[last], t: last as u32 });
+        self.constraints.push(Constraint::From {
+            cell: path[last],
+            t: last as u32,
+        });
     }
 }
 
@@ -95,14 +112,27 @@ impl Stepper for Prioritised {
         }
         let rank = self.planned();
         if rank == self.order.len() {
-            let paths: Vec<Vec<u32>> = self.paths.iter().map(|p| p.clone().expect("all planned")).collect();
-            let outcome = Outcome::Solved(Solution::new(&self.instance, &paths, self.statistics.clone()));
+            let paths: Vec<Vec<u32>> = self
+                .paths
+                .iter()
+                .map(|p| p.clone().expect("all planned"))
+                .collect();
+            let outcome = Outcome::Solved(Solution::new(
+                &self.instance,
+                &paths,
+                self.statistics.clone(),
+            ));
             self.outcome = Some(outcome.clone());
             return Step::Finished(outcome);
         }
         let agent = self.order[rank];
         let inst = Rc::clone(&self.instance);
-        let found = self.low.plan(&inst.grid, &inst.tasks[agent], &self.constraints, std::iter::empty());
+        let found = self.low.plan(
+            &inst.grid,
+            &inst.tasks[agent],
+            &self.constraints,
+            std::iter::empty(),
+        );
         self.statistics.low_level_expanded += self.low.expanded();
         self.statistics.high_level_expanded += 1;
         match found {
@@ -110,7 +140,11 @@ impl Stepper for Prioritised {
                 self.reserve(&path);
                 let cells = inst.cells(&path);
                 self.paths[agent] = Some(path);
-                Step::Working(PrioritisedEvent::Planned { agent, rank, path: cells })
+                Step::Working(PrioritisedEvent::Planned {
+                    agent,
+                    rank,
+                    path: cells,
+                })
             }
             None if self.attempt < self.options.max_restarts => {
                 self.attempt += 1;
@@ -120,7 +154,10 @@ impl Stepper for Prioritised {
                 self.order.insert(0, agent);
                 self.paths.iter_mut().for_each(|p| *p = None);
                 self.constraints.clear();
-                Step::Working(PrioritisedEvent::Restart { agent, attempt: self.attempt })
+                Step::Working(PrioritisedEvent::Restart {
+                    agent,
+                    attempt: self.attempt,
+                })
             }
             None => {
                 let tries = self.attempt + 1;

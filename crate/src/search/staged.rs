@@ -33,7 +33,13 @@ pub struct StagedCbs {
 
 impl StagedCbs {
     pub fn new(scenario: &Scenario, options: CbsOptions) -> StagedCbs {
-        let stage_count = scenario.agents.iter().map(|a| a.fetch.len()).max().unwrap_or(0) + 1;
+        let stage_count = scenario
+            .agents
+            .iter()
+            .map(|a| a.fetch.len())
+            .max()
+            .unwrap_or(0)
+            + 1;
         StagedCbs {
             scenario: scenario.clone(),
             options,
@@ -56,7 +62,11 @@ impl StagedCbs {
             .zip(&self.paths)
             .map(|(a, p)| {
                 let goal = a.fetch.get(k).copied().unwrap_or(a.goal);
-                Agent::new(a.name.clone(), *p.last().expect("paths start with the start"), goal)
+                Agent::new(
+                    a.name.clone(),
+                    *p.last().expect("paths start with the start"),
+                    goal,
+                )
             })
             .collect();
         Scenario::new(self.scenario.grid.clone(), agents)
@@ -80,7 +90,9 @@ impl Stepper for StagedCbs {
             let s = self.stage_scenario(self.stage);
             if let Some(p) = s.validate().first() {
                 let k = self.stage + 1;
-                return self.finish(Outcome::Unsolvable(format!("stage {k} cannot be planned on its own: {p}")));
+                return self.finish(Outcome::Unsolvable(format!(
+                    "stage {k} cannot be planned on its own: {p}"
+                )));
             }
             match SearchInstance::new(&s) {
                 Ok(inst) => self.current = Some(Cbs::new(Rc::new(inst), self.options)),
@@ -89,7 +101,10 @@ impl Stepper for StagedCbs {
         }
         let cbs = self.current.as_mut().expect("made above");
         match cbs.step() {
-            Step::Working(event) => Step::Working(StagedEvent { stage: self.stage, event }),
+            Step::Working(event) => Step::Working(StagedEvent {
+                stage: self.stage,
+                event,
+            }),
             Step::Finished(Outcome::Solved(sol)) => {
                 for (joined, part) in self.paths.iter_mut().zip(&sol.paths) {
                     joined.extend_from_slice(&part[1..]);
@@ -104,8 +119,11 @@ impl Stepper for StagedCbs {
                     return self.step();
                 }
                 let grid = crate::search::distance::SearchGrid::new(&self.scenario.grid);
-                let paths: Vec<Vec<u32>> =
-                    self.paths.iter().map(|p| p.iter().map(|&c| grid.index(c)).collect()).collect();
+                let paths: Vec<Vec<u32>> = self
+                    .paths
+                    .iter()
+                    .map(|p| p.iter().map(|&c| grid.index(c)).collect())
+                    .collect();
                 let instance = SearchInstance::new(&self.scenario).map_err(|e| e.to_string());
                 match instance {
                     Ok(inst) => {
@@ -119,9 +137,15 @@ impl Stepper for StagedCbs {
                 let k = self.stage + 1;
                 self.finish(Outcome::Unsolvable(format!("stage {k}: {m}")))
             }
-            Step::Finished(Outcome::BudgetExhausted { message, lower_bound }) => {
+            Step::Finished(Outcome::BudgetExhausted {
+                message,
+                lower_bound,
+            }) => {
                 let k = self.stage + 1;
-                self.finish(Outcome::BudgetExhausted { message: format!("stage {k}: {message}"), lower_bound })
+                self.finish(Outcome::BudgetExhausted {
+                    message: format!("stage {k}: {message}"),
+                    lower_bound,
+                })
             }
         }
     }
