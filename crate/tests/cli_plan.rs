@@ -1,0 +1,82 @@
+//! `planlab plan` writes a cbs_output.yaml that `planlab check` accepts, with the statistics
+//! section; failures are reported in words with a failing exit code.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const BENCH: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/fixtures/benchmark"
+);
+
+fn planlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planlab"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("planlab-plan-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn plan_then_check_passes_and_reports_statistics() {
+    let env = format!("{BENCH}/8x8_obst12/map_8by8_obst12_agents8_ex2.yaml");
+    for algo in ["cbs", "prioritised"] {
+        let out = temp(algo).join("cbs_output.yaml");
+        let o = planlab(&["plan", &env, "--algo", algo, "-o", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert!(
+            text.contains("statistics:")
+                && text.contains("sum_of_costs:")
+                && text.contains("runtime_s:")
+        );
+        if algo == "cbs" {
+            // The reference optimum of this instance: 55, so the lab cost is 55 + 8.
+            assert!(text.starts_with("cost: 63\n"), "{text}");
+        }
+        let c = planlab(&["check", &env, out.to_str().unwrap()]);
+        assert!(c.status.success(), "{}", String::from_utf8_lossy(&c.stderr));
+    }
+}
+
+#[test]
+fn a_tiny_node_budget_is_reported_and_fails() {
+    let env = format!("{BENCH}/8x8_obst12/map_8by8_obst12_agents12_ex7.yaml");
+    let out = temp("budget").join("x.yaml");
+    let o = planlab(&[
+        "plan",
+        &env,
+        "--max-nodes",
+        "3",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no solution within 3 nodes"));
+    assert!(!out.exists());
+}
+
+#[test]
+fn bench_summarises_a_folder_against_the_reference() {
+    let o = planlab(&[
+        "bench",
+        BENCH,
+        "--filter",
+        "agents4_ex1.yaml",
+        "--time-limit",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("map_8by8_obst12_agents4_ex1.yaml") && text.contains("solved"));
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("8x8_obst12") && l.contains(" 1/1 ")),
+        "{text}"
+    );
+}
