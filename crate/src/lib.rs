@@ -11,4 +11,5 @@ pub mod io;
 pub mod plan;
 pub mod robot;
 pub mod scenario;
+pub mod search;
 pub mod stepper;

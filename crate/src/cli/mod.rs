@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench;
 mod bench_rollout;
 mod bench_rrt;
 mod check;
@@ -11,6 +12,8 @@ mod continuous_args;
 mod convert;
 mod export_real;
 mod files;
+mod plan;
+mod planning;
 mod simulate;
 mod validate;
 
@@ -28,6 +31,10 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
+    /// Plan the robots (A*, CBS, staged CBS, prioritised) and write cbs_output.yaml.
+    Plan(plan::Args),
+    /// Run a planner on every instance of a folder: per instance and per bucket.
+    Bench(bench::Args),
     Convert(convert::Args),
     Check(check::Args),
     /// Run several continuous planners on one scenario: table and side-by-side SVG.
@@ -46,6 +53,8 @@ impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {
             Command::Validate(args) => validate::run(args),
+            Command::Plan(args) => plan::run(args),
+            Command::Bench(args) => bench::run(args),
             Command::Convert(args) => convert::run(args),
             Command::Check(args) => check::run(args),
             Command::Compare(args) => compare::run(args),
