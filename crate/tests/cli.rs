@@ -261,3 +261,41 @@ fn check_names_every_violation_and_fails() {
     // Waiting at (7, 9) afterwards is legal, so that is the only violation.
     assert!(err.ends_with("\n1 problem\n"), "{err}");
 }
+
+#[test]
+fn plan_writes_continuous_plans_that_check_clears() {
+    let dir = temp_dir("plan-hybrid");
+    let out = dir.join("cbs_output_rrt.yaml");
+    let scenario = format!(
+        "{}/../static/scenarios/final_challenge.yaml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let o = planlab(&[
+        "plan",
+        &scenario,
+        "--algo",
+        "hybrid",
+        "--seed",
+        "3",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("algorithm: hybrid"), "{text}");
+    let plan = io::read_plan(&text).unwrap();
+    assert_eq!(plan.coords, planlab::plan::Coords::Continuous);
+    let o = planlab(&["check", &scenario, out.to_str().unwrap(), "--radius", "0.2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn bench_refuses_a_continuous_planner_at_once() {
+    let o = planlab(&["bench", &lab("."), "--algo", "rrt-star"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("--algo rrt-star: a continuous planner"),
+        "{}",
+        stderr(&o)
+    );
+}

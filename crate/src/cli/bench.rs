@@ -71,6 +71,9 @@ fn natural_key(p: &Path) -> (String, u64, u64) {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    if let Err(problems) = args.planning.grid_algorithm() {
+        return super::files::report_problems(&problems);
+    }
     let mut files = Vec::new();
     yaml_files(&args.dir, &mut files);
     files.retain(|f| {

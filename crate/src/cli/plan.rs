@@ -1,12 +1,17 @@
 //! `planlab plan`: plan a scenario and write cbs_output.yaml.
 
+use super::continuous_args::ContinuousArgs;
 use super::files::{load_scenario, report_problems, write_text};
-use super::planning::PlanningArgs;
+use super::planning::{Choice, PlanningArgs};
+use planlab::continuous::ContinuousAlgo;
 use planlab::io;
+use planlab::plan::Plan;
+use planlab::scenario::Scenario;
 use planlab::search::outcome::Outcome;
 use serde_yaml::{Mapping, Value};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 /// Plan every robot (start → fetch points → goal) and write the schedule the lab scripts read,
 /// with `cost` (Σ path lengths counting the start) and a `statistics` section.
@@ -14,7 +19,8 @@ use std::process::ExitCode;
 #[command(after_help = "Examples:\n  \
     planlab plan env.yaml -o cbs_output.yaml\n  \
     planlab plan map.yaml --agents actors.yaml --algo cbs-staged -o staged.yaml\n  \
-    planlab plan big.yaml --algo prioritised --time-limit 5 -o -")]
+    planlab plan big.yaml --algo prioritised --time-limit 5 -o -\n  \
+    planlab plan env.yaml --algo hybrid --seed 7 --radius 0.2 -o cbs_output_rrt.yaml")]
 pub struct Args {
     /// The scenario (or its map, with --agents).
     pub env: PathBuf,
@@ -23,6 +29,8 @@ pub struct Args {
     pub agents: Option<PathBuf>,
     #[command(flatten)]
     pub planning: PlanningArgs,
+    #[command(flatten)]
+    pub continuous: ContinuousArgs,
     /// Where to write the plan (`-` for standard output).
     #[arg(short, long, default_value = "cbs_output.yaml")]
     pub output: PathBuf,
@@ -33,6 +41,9 @@ pub fn run(args: Args) -> ExitCode {
         Ok(s) => s,
         Err(problems) => return report_problems(&problems),
     };
+    if let Choice::Continuous(algo) = args.planning.choice() {
+        return plan_continuous(&args, &scenario, &algo);
+    }
     let (outcome, took) = match args.planning.run(&scenario) {
         Ok(r) => r,
         Err(problems) => return report_problems(&problems),
@@ -49,10 +60,7 @@ pub fn run(args: Args) -> ExitCode {
     let mut put = |k: &str, v: Value| {
         stats.insert(Value::String(k.into()), v);
     };
-    put(
-        "algorithm",
-        Value::String(args.planning.algorithm().name().into()),
-    );
+    put("algorithm", Value::String(algorithm_name(&args)));
     put("sum_of_costs", st.sum_of_costs.into());
     put("lab_cost", st.lab_cost.into());
     put("makespan", st.makespan.into());
@@ -60,8 +68,7 @@ pub fn run(args: Args) -> ExitCode {
     put("high_level_generated", st.high_level_generated.into());
     put("low_level_expanded", st.low_level_expanded.into());
     put("runtime_s", took.as_secs_f64().into());
-    let text = io::write_plan(&solution.plan, &[("statistics", Value::Mapping(stats))]);
-    if let Err(e) = write_text(&args.output, &text) {
+    if let Err(e) = write(&args, &solution.plan, stats) {
         return report_problems(&[e]);
     }
     if args.output != std::path::Path::new("-") {
@@ -74,6 +81,67 @@ pub fn run(args: Args) -> ExitCode {
             st.high_level_expanded,
             st.low_level_expanded,
             took.as_secs_f64()
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+fn algorithm_name(args: &Args) -> String {
+    use clap::ValueEnum;
+    args.planning
+        .algo
+        .to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_owned())
+}
+
+/// Writes the plan with its statistics section.
+fn write(args: &Args, plan: &Plan, stats: Mapping) -> Result<(), String> {
+    let text = io::write_plan(plan, &[("statistics", Value::Mapping(stats))]);
+    write_text(&args.output, &text)
+}
+
+/// The RRT family: float waypoints, one per time step, robots as disks of `--radius`.
+fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> ExitCode {
+    let params = match args.continuous.checked_params() {
+        Ok(p) => p,
+        Err(problems) => return report_problems(&problems),
+    };
+    let clock = Instant::now();
+    let (plan, st) = match planlab::continuous::plan(scenario, algo, &params, args.planning.seed) {
+        Ok(r) => r,
+        Err(failure) => {
+            eprintln!("{}: {failure}", args.env.display());
+            return ExitCode::FAILURE;
+        }
+    };
+    let took = clock.elapsed().as_secs_f64();
+    let mut stats = Mapping::new();
+    let mut put = |k: &str, v: Value| {
+        stats.insert(Value::String(k.into()), v);
+    };
+    put("algorithm", Value::String(algorithm_name(args)));
+    put("seed", args.planning.seed.into());
+    put("radius", params.radius.into());
+    put("path_length", st.path_length.into());
+    put("turning_rad", st.turning.into());
+    put("lab_cost", plan.lab_cost().into());
+    put("makespan", plan.makespan().into());
+    put("samples", st.samples.into());
+    put("tree_nodes", st.nodes.into());
+    put("cbs_nodes", st.cbs_nodes.into());
+    put("runtime_s", took.into());
+    if let Err(e) = write(args, &plan, stats) {
+        return report_problems(&[e]);
+    }
+    if args.output != std::path::Path::new("-") {
+        eprintln!(
+            "{}: cost {}, path length {:.3}, makespan {}, {} samples, {:.3} s",
+            args.output.display(),
+            plan.lab_cost(),
+            st.path_length,
+            plan.makespan(),
+            st.samples,
+            took
         );
     }
     ExitCode::SUCCESS

@@ -1,6 +1,8 @@
 //! What `plan` and `bench` share: the algorithm and improvement options, and running a
 //! planner under a time limit.
 
+use planlab::continuous::hybrid::StageChoice;
+use planlab::continuous::ContinuousAlgo;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::CbsOptions;
 use planlab::search::heuristic::Heuristic;
@@ -20,6 +22,23 @@ pub enum AlgoArg {
     CbsStaged,
     /// Prioritised planning: fast, suboptimal.
     Prioritised,
+    /// RRT per robot in the continuous workspace (refused if the robots would collide).
+    Rrt,
+    /// RRT* per robot in the continuous workspace (refused if the robots would collide).
+    RrtStar,
+    /// CBS in continuous time with RRT for every stage.
+    CbsRrt,
+    /// CBS in continuous time with RRT* for every stage.
+    CbsRrtStar,
+    /// CBS in continuous time, grid A* to the fetch points and RRT* to the goal.
+    Hybrid,
+}
+
+/// Which family a chosen algorithm belongs to: grid plans (integer cells, one per time step)
+/// or continuous plans (float waypoints, robots as disks).
+pub enum Choice {
+    Grid(Algorithm),
+    Continuous(ContinuousAlgo),
 }
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -52,18 +71,37 @@ pub struct PlanningArgs {
     /// Prioritised planning: robot orders to try after the first fails.
     #[arg(long, default_value_t = 200, value_name = "N")]
     pub restarts: u32,
-    /// Prioritised planning: seed for the later orders.
+    /// Seed for every random choice: prioritised planning's later orders, RRT samples.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
 }
 
 impl PlanningArgs {
-    pub fn algorithm(&self) -> Algorithm {
+    pub fn choice(&self) -> Choice {
         match self.algo {
-            AlgoArg::Astar => Algorithm::Astar,
-            AlgoArg::Cbs => Algorithm::Cbs,
-            AlgoArg::CbsStaged => Algorithm::CbsStaged,
-            AlgoArg::Prioritised => Algorithm::Prioritised,
+            AlgoArg::Astar => Choice::Grid(Algorithm::Astar),
+            AlgoArg::Cbs => Choice::Grid(Algorithm::Cbs),
+            AlgoArg::CbsStaged => Choice::Grid(Algorithm::CbsStaged),
+            AlgoArg::Prioritised => Choice::Grid(Algorithm::Prioritised),
+            AlgoArg::Rrt => Choice::Continuous(ContinuousAlgo::Rrt),
+            AlgoArg::RrtStar => Choice::Continuous(ContinuousAlgo::RrtStar),
+            AlgoArg::CbsRrt => Choice::Continuous(ContinuousAlgo::CbsRrt),
+            AlgoArg::CbsRrtStar => Choice::Continuous(ContinuousAlgo::CbsRrtStar),
+            AlgoArg::Hybrid => {
+                Choice::Continuous(ContinuousAlgo::Hybrid(StageChoice::AStarThenRrtStar))
+            }
+        }
+    }
+
+    /// The grid planner chosen, or why a continuous one cannot be used here.
+    pub fn grid_algorithm(&self) -> Result<Algorithm, Vec<String>> {
+        match self.choice() {
+            Choice::Grid(a) => Ok(a),
+            Choice::Continuous(c) => Err(vec![format!(
+                "--algo {}: a continuous planner; `planlab plan` runs it, and \
+                 `planlab bench-rrt` measures it",
+                c.name()
+            )]),
         }
     }
 
@@ -86,12 +124,13 @@ impl PlanningArgs {
         }
     }
 
-    /// Plans `scenario`; the outcome and the wall time it took. `Err` lists the scenario's
-    /// problems.
+    /// Plans `scenario` with the chosen grid planner; the outcome and the wall time it took.
+    /// `Err` lists the scenario's problems.
     pub fn run(&self, scenario: &Scenario) -> Result<(Outcome, Duration), Vec<String>> {
+        let algorithm = self.grid_algorithm()?;
         let limit = Duration::from_secs_f64(self.time_limit.max(0.0));
         let clock = Instant::now();
-        let mut stepper = planner(scenario, self.algorithm(), self.options())
+        let mut stepper = planner(scenario, algorithm, self.options())
             .map_err(|ps| ps.iter().map(|p| p.to_string()).collect::<Vec<_>>())?;
         let outcome = run_with_time_limit(stepper.as_mut(), limit).unwrap_or_else(|| {
             Outcome::BudgetExhausted {
