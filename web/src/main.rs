@@ -1,10 +1,6 @@
-use yew::prelude::*;
-
-#[function_component]
-fn App() -> Html {
-    html! { <h1>{ "planlab" }</h1> }
-}
+use planlab_web::app::App;
+use planlab_web::startup::initial_props;
 
 fn main() {
-    yew::Renderer::<App>::new().render();
+    yew::Renderer::<App>::with_props(initial_props()).render();
 }

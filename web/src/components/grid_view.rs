@@ -1,0 +1,260 @@
+//! The arena as SVG, y up: floor cells, walls, each robot's route (start → fetch points in
+//! order → goal) and its markers, rings on cells that have a validation problem, and the
+//! keyboard cursor. Presses and drags are turned into cells and handed up; this component
+//! changes nothing itself.
+//!
+//! Colours are SVG attributes rather than CSS classes so that the exported SVG (for slides)
+//! looks the same outside the page.
+
+use crate::components::marker::{fmt, Marker, Role};
+use crate::palette::robot_style;
+use planlab::grid::Cell;
+use planlab::scenario::Scenario;
+use std::cell::Cell as Slot;
+use std::rc::Rc;
+use wasm_bindgen::JsCast;
+use web_sys::{KeyboardEvent, PointerEvent, SvgGraphicsElement};
+use yew::prelude::*;
+
+/// Above this many cells the floor is one rectangle with a line pattern instead of one
+/// rectangle per cell, which keeps a 512 × 512 grid fast to draw.
+const MAX_DRAWN_CELLS: usize = 64 * 64;
+/// Room around the cells for the coordinate labels, in cells.
+const MARGIN: f64 = 0.9;
+
+pub const FLOOR: &str = "#f7f5f0";
+pub const FLOOR_ALT: &str = "#efece4";
+pub const WALL: &str = "#3d4451";
+const GRID_LINE: &str = "#d9d4c7";
+const PROBLEM: &str = "#c62828";
+const AXIS: &str = "#6b6f78";
+
+#[derive(Properties, PartialEq)]
+pub struct GridViewProps {
+    pub scenario: Rc<Scenario>,
+    /// Cells with a validation problem, ringed in red.
+    pub problem_cells: Rc<Vec<Cell>>,
+    /// The robot being edited; its route is drawn stronger.
+    pub selected: usize,
+    pub on_press: Callback<Cell>,
+    pub on_hover: Callback<Cell>,
+    pub on_release: Callback<()>,
+    #[prop_or_default]
+    pub node_ref: NodeRef,
+}
+
+#[function_component]
+pub fn GridView(props: &GridViewProps) -> Html {
+    let scenario = &props.scenario;
+    let (w, h) = (scenario.grid.width(), scenario.grid.height());
+    let cursor = use_state(|| None::<Cell>);
+    // The last cell reported during a drag, so a move within one cell is not re-sent.
+    let last_cell = use_mut_ref(|| Slot::new(None::<Cell>));
+
+    let to_cell = {
+        let node_ref = props.node_ref.clone();
+        move |e: &PointerEvent| -> Option<Cell> {
+            let svg: SvgGraphicsElement = node_ref.cast()?;
+            let m = svg.get_screen_ctm()?.inverse().ok()?;
+            let (px, py) = (e.client_x() as f32, e.client_y() as f32);
+            let ux = m.a() * px + m.c() * py + m.e();
+            let uy = m.b() * px + m.d() * py + m.f();
+            let c = Cell::new(ux.floor() as i32, h as i32 - 1 - uy.floor() as i32);
+            (c.x >= 0 && c.y >= 0 && c.x < w as i32 && c.y < h as i32).then_some(c)
+        }
+    };
+
+    let onpointerdown = {
+        let (to_cell, on_press, last_cell) =
+            (to_cell.clone(), props.on_press.clone(), last_cell.clone());
+        Callback::from(move |e: PointerEvent| {
+            if e.button() != 0 {
+                return;
+            }
+            if let Some(target) = e
+                .current_target()
+                .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+            {
+                // Keep receiving moves when the pointer leaves the grid mid-drag.
+                let _ = target.set_pointer_capture(e.pointer_id());
+            }
+            if let Some(c) = to_cell(&e) {
+                e.prevent_default();
+                last_cell.borrow().set(Some(c));
+                on_press.emit(c);
+            }
+        })
+    };
+    let onpointermove = {
+        let (on_hover, last_cell) = (props.on_hover.clone(), last_cell.clone());
+        Callback::from(move |e: PointerEvent| {
+            if e.buttons() == 0 {
+                return;
+            }
+            if let Some(c) = to_cell(&e) {
+                if last_cell.borrow().replace(Some(c)) != Some(c) {
+                    on_hover.emit(c);
+                }
+            }
+        })
+    };
+    let release = {
+        let on_release = props.on_release.clone();
+        Callback::from(move |_: PointerEvent| {
+            last_cell.borrow().set(None);
+            on_release.emit(());
+        })
+    };
+    let onkeydown = {
+        let (cursor, on_press, on_release) = (
+            cursor.clone(),
+            props.on_press.clone(),
+            props.on_release.clone(),
+        );
+        Callback::from(move |e: KeyboardEvent| {
+            let here = cursor.unwrap_or(Cell::new(0, h as i32 - 1));
+            let moved = match e.key().as_str() {
+                "ArrowLeft" => Cell::new(here.x - 1, here.y),
+                "ArrowRight" => Cell::new(here.x + 1, here.y),
+                "ArrowUp" => Cell::new(here.x, here.y + 1),
+                "ArrowDown" => Cell::new(here.x, here.y - 1),
+                "Enter" | " " => {
+                    e.prevent_default();
+                    on_press.emit(here);
+                    on_release.emit(());
+                    cursor.set(Some(here));
+                    return;
+                }
+                _ => return,
+            };
+            e.prevent_default();
+            let clamped = Cell::new(
+                moved.x.clamp(0, w as i32 - 1),
+                moved.y.clamp(0, h as i32 - 1),
+            );
+            cursor.set(Some(clamped));
+        })
+    };
+    let onblur = {
+        let cursor = cursor.clone();
+        Callback::from(move |_: FocusEvent| cursor.set(None))
+    };
+
+    let top = |y: i32| f64::from(h as i32 - 1 - y);
+    let view_box = format!(
+        "{} {} {} {}",
+        fmt(-MARGIN),
+        fmt(-0.1),
+        fmt(w as f64 + MARGIN + 0.1),
+        fmt(h as f64 + MARGIN + 0.1)
+    );
+
+    html! {
+        <svg ref={props.node_ref.clone()} class="grid-view" viewBox={view_box}
+             xmlns="http://www.w3.org/2000/svg" role="application" tabindex="0"
+             aria-label={format!("{w} by {h} grid. Arrow keys move the cursor, Enter applies the tool.")}
+             data-width={w.to_string()} data-height={h.to_string()}
+             {onpointerdown} {onpointermove} onpointerup={release.clone()}
+             onpointercancel={release} {onkeydown} {onblur}>
+            { floor(scenario, &top) }
+            { axes(w, h) }
+            { for scenario.agents.iter().enumerate().map(|(i, robot)| {
+                let style = robot_style(i);
+                let centre = |c: Cell| (c.x as f64 + 0.5, top(c.y) + 0.5);
+                let route: Vec<String> = robot.stops().map(|c| {
+                    let (x, y) = centre(c);
+                    format!("{},{}", fmt(x), fmt(y))
+                }).collect();
+                let strong = i == props.selected;
+                let (gx, gy) = centre(robot.goal);
+                let (sx, sy) = centre(robot.start);
+                html! {
+                    <g class="robot" data-robot={robot.name.to_string()}>
+                        <polyline class="route" points={route.join(" ")} fill="none"
+                                  stroke={style.colour} stroke-width={if strong { "0.07" } else { "0.045" }}
+                                  stroke-dasharray="0.16 0.12" stroke-linecap="round"
+                                  stroke-linejoin="round" opacity={if strong { "0.9" } else { "0.55" }} />
+                        <Marker style={style} role={Role::Goal} cx={gx} cy={gy}
+                                label={robot.name.to_string()} />
+                        { for robot.fetch.iter().enumerate().map(|(k, &f)| {
+                            let (fx, fy) = centre(f);
+                            html! { <Marker style={style} role={Role::Fetch} cx={fx} cy={fy}
+                                            label={(k + 1).to_string()} /> }
+                        }) }
+                        <Marker style={style} role={Role::Start} cx={sx} cy={sy}
+                                label={robot.name.to_string()} />
+                    </g>
+                }
+            }) }
+            { for props.problem_cells.iter().filter(|c| scenario.grid.in_bounds(**c)).map(|c| html! {
+                <rect class="problem-ring" x={fmt(c.x as f64 + 0.04)} y={fmt(top(c.y) + 0.04)}
+                      width="0.92" height="0.92" rx="0.12" fill="none" stroke={PROBLEM}
+                      stroke-width="0.08" stroke-dasharray="0.14 0.08" pointer-events="none" />
+            }) }
+            { for cursor.iter().map(|c| html! {
+                <rect class="cursor" x={fmt(c.x as f64 + 0.03)} y={fmt(top(c.y) + 0.03)}
+                      width="0.94" height="0.94" rx="0.1" fill="none" stroke="#1a73e8"
+                      stroke-width="0.07" pointer-events="none" />
+            }) }
+        </svg>
+    }
+}
+
+/// Floor and walls. Small grids get one rect per cell (class `cell`, and `wall` when
+/// blocked), with a faint checkerboard like the lab's PyBullet floor.
+fn floor(scenario: &Scenario, top: &dyn Fn(i32) -> f64) -> Html {
+    let grid = &scenario.grid;
+    let (w, h) = (grid.width(), grid.height());
+    if grid.cell_count() <= MAX_DRAWN_CELLS {
+        return html! {
+            <g class="cells">
+                { for (0..grid.cell_count()).map(|i| {
+                    let c = grid.cell_at(i);
+                    let blocked = grid.is_blocked(c);
+                    let fill = if blocked { WALL } else if (c.x + c.y) % 2 == 0 { FLOOR } else { FLOOR_ALT };
+                    html! {
+                        <rect class={classes!("cell", blocked.then_some("wall"))}
+                              data-x={c.x.to_string()} data-y={c.y.to_string()}
+                              x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                              fill={fill} stroke={GRID_LINE} stroke-width="0.02" />
+                    }
+                }) }
+            </g>
+        };
+    }
+    html! {
+        <g class="cells">
+            <rect x="0" y="0" width={w.to_string()} height={h.to_string()} fill={FLOOR} />
+            { for grid.obstacles().map(|c| html! {
+                <rect class="wall" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1" fill={WALL} />
+            }) }
+        </g>
+    }
+}
+
+/// Column numbers below the grid and row numbers to its left, thinned out on big grids.
+fn axes(w: u32, h: u32) -> Html {
+    let every = |n: u32| match n {
+        0..=20 => 1,
+        21..=60 => 5,
+        61..=200 => 10,
+        _ => 50,
+    };
+    let (ex, ey) = (every(w), every(h));
+    let font = if w.max(h) <= 20 {
+        0.38
+    } else {
+        0.38 * w.max(h) as f64 / 20.0
+    };
+    html! {
+        <g class="axes" font-size={fmt(font.min(2.0))} fill={AXIS}
+           font-family="Inter, 'Segoe UI', system-ui, sans-serif" pointer-events="none">
+            { for (0..w).filter(|x| x % ex == 0).map(|x| html! {
+                <text x={fmt(x as f64 + 0.5)} y={fmt(h as f64 + 0.55)} text-anchor="middle">{ x }</text>
+            }) }
+            { for (0..h).filter(|y| y % ey == 0).map(|y| html! {
+                <text x={fmt(-0.3)} y={fmt((h - 1 - y) as f64 + 0.5)} dy="0.35em" text-anchor="end">{ y }</text>
+            }) }
+        </g>
+    }
+}

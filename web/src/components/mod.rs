@@ -1,0 +1,11 @@
+//! The view, one component per file. Components get the slice of state they draw and a
+//! callback to ask for a change; none of them owns scenario state.
+
+pub mod files_panel;
+pub mod grid_view;
+pub mod help_overlay;
+pub mod legend;
+pub mod marker;
+pub mod problems;
+pub mod robot_list;
+pub mod toolbar;

@@ -1,0 +1,452 @@
+//! The playground's editing state: the scenario being edited, the tool in hand, the selected
+//! robot and the undo history. Pure Rust with no browser types, so every edit is a plain
+//! function of (state, action) that the components dispatch and the tests call directly.
+//!
+//! The scenario itself is the core's [`Scenario`]; this module only decides how a click or a
+//! drag changes it. Validation stays in the core ([`Scenario::validate`]).
+
+use planlab::grid::{Cell, Grid, MAX_SIDE};
+use planlab::scenario::{Agent, AgentName, Scenario, MAX_AGENTS};
+use std::rc::Rc;
+use yew::Reducible;
+
+/// How many edits undo remembers. A 10 × 10 scenario is a few hundred bytes, so this is cheap.
+const UNDO_DEPTH: usize = 200;
+
+/// What a press on the grid does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tool {
+    Wall,
+    Erase,
+    Start,
+    Fetch,
+    Goal,
+}
+
+impl Tool {
+    pub const ALL: [Tool; 5] = [
+        Tool::Wall,
+        Tool::Erase,
+        Tool::Start,
+        Tool::Fetch,
+        Tool::Goal,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Tool::Wall => "Wall",
+            Tool::Erase => "Erase",
+            Tool::Start => "Start",
+            Tool::Fetch => "Fetch",
+            Tool::Goal => "Goal",
+        }
+    }
+
+    /// The key that picks the tool (shown in its tooltip and in the "?" overlay).
+    pub fn key(self) -> char {
+        match self {
+            Tool::Wall => 'w',
+            Tool::Erase => 'e',
+            Tool::Start => 's',
+            Tool::Fetch => 'f',
+            Tool::Goal => 'g',
+        }
+    }
+
+    pub fn hint(self) -> &'static str {
+        match self {
+            Tool::Wall => "paint walls: click or drag",
+            Tool::Erase => "erase walls: click or drag",
+            Tool::Start => "place the selected robot's start; drag any marker to move it",
+            Tool::Fetch => "add a fetch point for the selected robot; drag any marker to move it",
+            Tool::Goal => "place the selected robot's goal; drag any marker to move it",
+        }
+    }
+
+    pub fn from_key(key: char) -> Option<Tool> {
+        Tool::ALL.into_iter().find(|t| t.key() == key)
+    }
+}
+
+/// One of a robot's markers on the grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    Start,
+    Fetch(usize),
+    Goal,
+}
+
+/// What the pointer is doing between press and release.
+#[derive(Clone, Debug, PartialEq)]
+enum Gesture {
+    /// Painting (true) or erasing (false) walls cell by cell.
+    Paint(bool),
+    /// Moving one marker of one robot.
+    Drag { agent: usize, marker: Marker },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// Replace the scenario (import, example, restore). Undoable, clears the error.
+    Load {
+        scenario: Scenario,
+        source: String,
+    },
+    /// An import failed: show why, keep the scenario.
+    ImportFailed(String),
+    DismissError,
+    SetTool(Tool),
+    SelectRobot(usize),
+    /// Pointer pressed on a cell: starts a stroke or a drag.
+    Press(Cell),
+    /// Pointer moved onto a cell while pressed.
+    Hover(Cell),
+    /// Pointer released: the whole stroke becomes one undo step.
+    Release,
+    AddRobot,
+    RemoveRobot(usize),
+    RemoveSelectedRobot,
+    RemoveFetch {
+        agent: usize,
+        index: usize,
+    },
+    Resize {
+        width: u32,
+        height: u32,
+    },
+    ClearWalls,
+    Undo,
+    Redo,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Editor {
+    pub scenario: Rc<Scenario>,
+    /// Where the scenario came from ("final challenge", a file name), shown in the header.
+    pub source: String,
+    pub tool: Tool,
+    pub selected: usize,
+    /// The message of the last failed import, shown until dismissed or replaced.
+    pub import_error: Option<String>,
+    undo: Vec<Rc<Scenario>>,
+    redo: Vec<Rc<Scenario>>,
+    gesture: Option<Gesture>,
+    /// The scenario as it was when the current press began, pushed to `undo` on release if
+    /// the stroke changed anything.
+    stroke_base: Option<Rc<Scenario>>,
+}
+
+impl Editor {
+    pub fn new(scenario: Scenario, source: impl Into<String>) -> Self {
+        Editor {
+            scenario: Rc::new(scenario),
+            source: source.into(),
+            tool: Tool::Wall,
+            selected: 0,
+            import_error: None,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            gesture: None,
+            stroke_base: None,
+        }
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// True between a press and its release.
+    pub fn is_pressed(&self) -> bool {
+        self.stroke_base.is_some()
+    }
+
+    /// The state after `action`; `None` when nothing changed, so the view need not redraw.
+    pub fn apply(&self, action: Action) -> Option<Editor> {
+        let mut next = self.clone();
+        match action {
+            Action::Load { scenario, source } => {
+                next.commit(scenario);
+                next.source = source;
+                next.import_error = None;
+                next.selected = 0;
+            }
+            Action::ImportFailed(message) => next.import_error = Some(message),
+            Action::DismissError => next.import_error = None,
+            Action::SetTool(tool) => next.tool = tool,
+            Action::SelectRobot(i) if i < self.scenario.agents.len() => next.selected = i,
+            Action::SelectRobot(_) => return None,
+            Action::Press(cell) => next.press(cell),
+            Action::Hover(cell) => next.hover(cell),
+            Action::Release => next.release(),
+            Action::AddRobot => {
+                let scenario = with_new_robot(&self.scenario)?;
+                next.selected = scenario.agents.len() - 1;
+                next.commit(scenario);
+            }
+            Action::RemoveSelectedRobot => return self.apply(Action::RemoveRobot(self.selected)),
+            Action::RemoveRobot(i) => {
+                if i >= self.scenario.agents.len() {
+                    return None;
+                }
+                let mut scenario = (*self.scenario).clone();
+                scenario.agents.remove(i);
+                next.selected = self.selected.min(scenario.agents.len().saturating_sub(1));
+                next.commit(scenario);
+            }
+            Action::RemoveFetch { agent, index } => {
+                let mut scenario = (*self.scenario).clone();
+                let fetch = &mut scenario.agents.get_mut(agent)?.fetch;
+                if index >= fetch.len() {
+                    return None;
+                }
+                fetch.remove(index);
+                next.commit(scenario);
+            }
+            Action::Resize { width, height } => {
+                next.commit(resized(&self.scenario, width, height)?)
+            }
+            Action::ClearWalls => {
+                let mut scenario = (*self.scenario).clone();
+                scenario.grid =
+                    Grid::new(scenario.grid.width().into(), scenario.grid.height().into())
+                        .expect("the current size is valid");
+                next.commit(scenario);
+            }
+            Action::Undo => {
+                let previous = next.undo.pop()?;
+                next.redo
+                    .push(std::mem::replace(&mut next.scenario, previous));
+                next.clamp_selection();
+            }
+            Action::Redo => {
+                let later = next.redo.pop()?;
+                next.undo.push(std::mem::replace(&mut next.scenario, later));
+                next.clamp_selection();
+            }
+        }
+        (next != *self).then_some(next)
+    }
+
+    /// Makes `scenario` current as one undoable edit (a no-op when it is the same).
+    fn commit(&mut self, scenario: Scenario) {
+        if scenario == *self.scenario {
+            return;
+        }
+        let previous = std::mem::replace(&mut self.scenario, Rc::new(scenario));
+        self.push_undo(previous);
+    }
+
+    fn push_undo(&mut self, previous: Rc<Scenario>) {
+        self.undo.push(previous);
+        if self.undo.len() > UNDO_DEPTH {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+    }
+
+    fn clamp_selection(&mut self) {
+        self.selected = self
+            .selected
+            .min(self.scenario.agents.len().saturating_sub(1));
+    }
+
+    fn press(&mut self, cell: Cell) {
+        if !self.scenario.grid.in_bounds(cell) {
+            return;
+        }
+        self.stroke_base = Some(self.scenario.clone());
+        self.gesture = match self.tool {
+            Tool::Wall => Some(Gesture::Paint(true)),
+            Tool::Erase => Some(Gesture::Paint(false)),
+            Tool::Start | Tool::Fetch | Tool::Goal => match marker_at(&self.scenario, cell) {
+                Some((agent, marker)) => {
+                    self.selected = agent;
+                    Some(Gesture::Drag { agent, marker })
+                }
+                None => self.place_new_marker(cell),
+            },
+        };
+        self.hover(cell);
+    }
+
+    /// Puts the tool's marker for the selected robot on an empty cell and starts dragging it.
+    fn place_new_marker(&mut self, cell: Cell) -> Option<Gesture> {
+        let agent = self.selected;
+        let scenario = Rc::make_mut(&mut self.scenario);
+        let robot = scenario.agents.get_mut(agent)?;
+        let marker = match self.tool {
+            Tool::Start => Marker::Start,
+            Tool::Goal => Marker::Goal,
+            Tool::Fetch => {
+                robot.fetch.push(cell);
+                Marker::Fetch(robot.fetch.len() - 1)
+            }
+            Tool::Wall | Tool::Erase => return None,
+        };
+        Some(Gesture::Drag { agent, marker })
+    }
+
+    fn hover(&mut self, cell: Cell) {
+        if !self.scenario.grid.in_bounds(cell) {
+            return;
+        }
+        match self.gesture {
+            Some(Gesture::Paint(blocked)) if self.scenario.grid.is_blocked(cell) != blocked => {
+                Rc::make_mut(&mut self.scenario)
+                    .grid
+                    .set_blocked(cell, blocked);
+            }
+            Some(Gesture::Drag { agent, marker }) => {
+                let Some(robot) = self.scenario.agents.get(agent) else {
+                    return;
+                };
+                if marker_cell(robot, marker) == Some(cell) {
+                    return;
+                }
+                let robot = &mut Rc::make_mut(&mut self.scenario).agents[agent];
+                match marker {
+                    Marker::Start => robot.start = cell,
+                    Marker::Goal => robot.goal = cell,
+                    Marker::Fetch(k) => robot.fetch[k] = cell,
+                }
+            }
+            Some(Gesture::Paint(_)) | None => {}
+        }
+    }
+
+    fn release(&mut self) {
+        self.gesture = None;
+        if let Some(base) = self.stroke_base.take() {
+            if *base != *self.scenario {
+                self.push_undo(base);
+            }
+        }
+    }
+}
+
+impl Reducible for Editor {
+    type Action = Action;
+
+    fn reduce(self: Rc<Self>, action: Action) -> Rc<Self> {
+        match self.apply(action) {
+            Some(next) => Rc::new(next),
+            // The same Rc tells yew nothing changed, so nothing is redrawn.
+            None => self,
+        }
+    }
+}
+
+fn marker_cell(robot: &Agent, marker: Marker) -> Option<Cell> {
+    match marker {
+        Marker::Start => Some(robot.start),
+        Marker::Goal => Some(robot.goal),
+        Marker::Fetch(k) => robot.fetch.get(k).copied(),
+    }
+}
+
+/// The marker drawn on top at `cell`: later robots are drawn over earlier ones, and within a
+/// robot the start over its fetch points over its goal, so the search runs in that order.
+pub fn marker_at(scenario: &Scenario, cell: Cell) -> Option<(usize, Marker)> {
+    scenario
+        .agents
+        .iter()
+        .enumerate()
+        .rev()
+        .find_map(|(i, robot)| {
+            if robot.start == cell {
+                return Some((i, Marker::Start));
+            }
+            if let Some(k) = robot.fetch.iter().rposition(|&f| f == cell) {
+                return Some((i, Marker::Fetch(k)));
+            }
+            (robot.goal == cell).then_some((i, Marker::Goal))
+        })
+}
+
+/// The scenario with one more robot, named in the style of the others, starting and ending
+/// on free cells nobody else uses (start from the bottom left, goal from the top right).
+/// `None` when the scenario is full or no two such cells exist.
+fn with_new_robot(scenario: &Scenario) -> Option<Scenario> {
+    if scenario.agents.len() >= MAX_AGENTS {
+        return None;
+    }
+    let grid = &scenario.grid;
+    let taken = |c: Cell| {
+        scenario
+            .agents
+            .iter()
+            .any(|a| a.start == c || a.goal == c || a.fetch.contains(&c))
+    };
+    let usable: Vec<Cell> = (0..grid.cell_count())
+        .map(|i| grid.cell_at(i))
+        .filter(|&c| grid.is_free(c) && !taken(c))
+        .collect();
+    let start = *usable.first()?;
+    let goal = *usable.iter().rev().find(|&&c| c != start)?;
+    let mut next = scenario.clone();
+    next.agents
+        .push(Agent::new(next_name(scenario), start, goal));
+    Some(next)
+}
+
+/// Integers when every robot has an integer name (as the lab writes them), else `agentN`.
+fn next_name(scenario: &Scenario) -> AgentName {
+    let ints: Option<Vec<i64>> = scenario
+        .agents
+        .iter()
+        .map(|a| match a.name {
+            AgentName::Int(n) => Some(n),
+            AgentName::Str(_) => None,
+        })
+        .collect();
+    match ints {
+        Some(ints) => AgentName::Int(ints.into_iter().max().map_or(1, |m| m + 1)),
+        None => (0..)
+            .map(|k| AgentName::Str(format!("agent{k}")))
+            .find(|name| scenario.agent_index(name).is_none())
+            .expect("some agentN is free"),
+    }
+}
+
+/// The scenario on a grid of another size: walls inside the new size are kept, robots keep
+/// their cells (any now outside the grid are reported by validation, where they can be seen
+/// and fixed). `None` for a size outside 1..=MAX_SIDE.
+fn resized(scenario: &Scenario, width: u32, height: u32) -> Option<Scenario> {
+    if !(1..=MAX_SIDE).contains(&width) || !(1..=MAX_SIDE).contains(&height) {
+        return None;
+    }
+    let mut grid = Grid::new(width.into(), height.into()).ok()?;
+    for wall in scenario.grid.obstacles() {
+        grid.set_blocked(wall, true);
+    }
+    Some(Scenario::new(grid, scenario.agents.clone()))
+}
+
+/// The robot marker a validation problem is about, read from its path (`agents[1].goal`,
+/// `agents[0].fetch[2]`), so the view can ring the cell where the problem is.
+pub fn problem_marker(at: &str) -> Option<(usize, Marker)> {
+    let rest = at.strip_prefix("agents[")?;
+    let (index, field) = rest.split_once("].")?;
+    let agent = index.parse().ok()?;
+    let marker = match field {
+        "start" => Marker::Start,
+        "goal" => Marker::Goal,
+        _ => Marker::Fetch(
+            field
+                .strip_prefix("fetch[")?
+                .strip_suffix(']')?
+                .parse()
+                .ok()?,
+        ),
+    };
+    Some((agent, marker))
+}
+
+/// The cell of a robot's marker, if the robot and marker exist.
+pub fn marker_position(scenario: &Scenario, agent: usize, marker: Marker) -> Option<Cell> {
+    marker_cell(scenario.agents.get(agent)?, marker)
+}

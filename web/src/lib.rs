@@ -1,0 +1,11 @@
+//! planlab's browser playground: a yew front end over the planning core. The core's types are
+//! the state; this crate draws them and turns clicks and keys into edits.
+
+pub mod app;
+pub mod browser;
+pub mod components;
+pub mod editor;
+pub mod examples;
+pub mod palette;
+pub mod scenario_files;
+pub mod startup;
