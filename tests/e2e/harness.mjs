@@ -81,14 +81,25 @@ export async function launchBrowser() {
   };
 }
 
-/** Opens the playground and waits for the first drawn grid; fails on any page error. */
-export async function openPlayground(context, url) {
+/** Opens the playground and waits for the first drawn grid. Starts from an empty
+ * localStorage unless `keepStorage` is set (the reload tests). Page errors are collected in
+ * `page.pageErrors`. */
+export async function openPlayground(context, url, { keepStorage = false } = {}) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
+    if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) errors.push(m.text());
   });
+  // Failed requests are reported with their address (the console line above has none).
+  page.on('response', (r) => {
+    if (r.status() >= 400 && !r.url().endsWith('/no-such-page')) errors.push(`${r.status()} ${r.url()}`);
+  });
+  if (!keepStorage) {
+    await page.goto(new URL('no-such-page', url).href);
+    await page.evaluate(() => localStorage.clear());
+    errors.length = 0; // the 404 of that blank page is not the playground's
+  }
   await page.goto(url);
   await page.waitForSelector('svg.grid-view rect.cell', { timeout: 20000 });
   page.pageErrors = errors;
@@ -102,4 +113,43 @@ export async function screenshot(page, name) {
 
 export function fixture(relative) {
   return path.join(sharedDir, 'fixtures', relative);
+}
+
+/** The centre of grid cell (x, y) in page pixels. */
+export async function cellCentre(page, x, y) {
+  const box = await page.locator(`rect.cell[data-x="${x}"][data-y="${y}"]`).boundingBox();
+  if (!box) throw new Error(`cell (${x}, ${y}) is not drawn`);
+  return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+}
+
+/** Presses on the first cell, drags through the others in order, releases on the last. */
+export async function dragCells(page, cells) {
+  const [first, ...rest] = cells;
+  let p = await cellCentre(page, ...first);
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  for (const c of rest) {
+    p = await cellCentre(page, ...c);
+    await page.mouse.move(p.x, p.y, { steps: 4 });
+  }
+  await page.mouse.up();
+}
+
+export async function clickCell(page, x, y) {
+  await dragCells(page, [[x, y]]);
+}
+
+/** Walls on the grid as "x,y" strings, sorted. */
+export async function walls(page) {
+  const cells = await page.locator('rect.cell.wall').evaluateAll((rects) =>
+    rects.map((r) => `${r.dataset.x},${r.dataset.y}`),
+  );
+  return cells.sort();
+}
+
+/** What the robot list says about each robot: name and its cells, as shown. */
+export async function robotRows(page) {
+  return page.locator('.robot-row').evaluateAll((rows) =>
+    rows.map((r) => ({ name: r.dataset.robot, cells: r.querySelector('.robot-cells').innerText.replace(/\s+/g, ' ').replace(/ ×/g, '').trim() })),
+  );
 }

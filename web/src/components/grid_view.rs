@@ -171,9 +171,9 @@ pub fn GridView(props: &GridViewProps) -> Html {
                 html! {
                     <g class="robot" data-robot={robot.name.to_string()}>
                         <polyline class="route" points={route.join(" ")} fill="none"
-                                  stroke={style.colour} stroke-width={if strong { "0.07" } else { "0.045" }}
+                                  stroke={style.colour} stroke-width={if strong { "0.055" } else { "0.04" }}
                                   stroke-dasharray="0.16 0.12" stroke-linecap="round"
-                                  stroke-linejoin="round" opacity={if strong { "0.9" } else { "0.55" }} />
+                                  stroke-linejoin="round" opacity={if strong { "0.7" } else { "0.4" }} />
                         <Marker style={style} role={Role::Goal} cx={gx} cy={gy}
                                 label={robot.name.to_string()} />
                         { for robot.fetch.iter().enumerate().map(|(k, &f)| {

@@ -1,0 +1,102 @@
+// Issue 2's front-end checks through the real page: the default scenario is drawn, fixture
+// files import (one file, and a map plus agents pair), and a broken file shows the core's
+// message while the previous scenario stays.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { serveDist, launchBrowser, openPlayground, screenshot, fixture, walls } from './harness.mjs';
+
+let server, browser;
+before(async () => {
+  server = await serveDist();
+  browser = await launchBrowser();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+test('the final challenge is drawn: 10 × 10 cells, walls, two robots with fetch points', async () => {
+  const started = Date.now();
+  const page = await openPlayground(browser.context, server.url);
+  const firstGridMs = await page.evaluate(() => performance.now());
+  console.log(`first grid drawn ${firstGridMs.toFixed(0)} ms after navigation start (test saw ${Date.now() - started} ms)`);
+  const svg = page.locator('svg.grid-view');
+  assert.equal(await svg.getAttribute('data-width'), '10');
+  assert.equal(await svg.getAttribute('data-height'), '10');
+  assert.equal(await page.locator('rect.cell').count(), 100);
+  assert.equal((await walls(page)).length, 26);
+  assert.equal(await page.locator('g.robot').count(), 2);
+  assert.equal(await page.locator('g.robot .marker-start').count(), 2);
+  assert.equal(await page.locator('g.robot .marker-fetch').count(), 2);
+  assert.equal(await page.locator('g.robot .marker-goal').count(), 2);
+  // y is up: row 9 is drawn above row 0.
+  const top = await page.locator('rect.cell[data-x="0"][data-y="9"]').boundingBox();
+  const bottom = await page.locator('rect.cell[data-x="0"][data-y="0"]').boundingBox();
+  assert.ok(top.y < bottom.y, 'row 9 must be above row 0');
+  // Robot 1 starts at (9, 9): its start marker is inside that cell.
+  const cell = await page.locator('rect.cell[data-x="9"][data-y="9"]').boundingBox();
+  const start = await page.locator('g.robot[data-robot="1"] .marker-start').boundingBox();
+  assert.ok(Math.abs(start.x + start.width / 2 - (cell.x + cell.width / 2)) < 2);
+  assert.ok(Math.abs(start.y + start.height / 2 - (cell.y + cell.height / 2)) < 2);
+  assert.match(await page.locator('.problems').innerText(), /valid/);
+  assert.equal(await page.locator('.legend li').count(), 4);
+  await screenshot(page, '01-default-scenario');
+  await page.setViewportSize({ width: 390, height: 844 });
+  await screenshot(page, '01-default-scenario-phone');
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+test('a lab fixture file imports and replaces the scenario', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#file-input', fixture('lab/course/turtlebot_simulation_pybullet/test_cases/input_9.yaml'));
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 81);
+  assert.equal(await page.locator('g.robot').count(), 2);
+  assert.match(await page.locator('.app-header .source').innerText(), /input_9\.yaml · 9 × 9/);
+  assert.equal(await page.locator('.import-error').count(), 0);
+  await screenshot(page, '02-imported-input_9');
+  await page.close();
+});
+
+test('a map-only file and an agents-only file import together', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  const dir = 'lab/course/turtlebot_simulation_pybullet/final_challenge';
+  await page.setInputFiles('#file-input', [fixture(`${dir}/env.yaml`), fixture(`${dir}/actors.yaml`)]);
+  await page.waitForFunction(() => /env\.yaml \+ actors\.yaml/.test(document.querySelector('.source').innerText));
+  assert.equal(await page.locator('rect.cell').count(), 100);
+  assert.ok(await page.locator('g.robot').count() >= 1);
+  await page.close();
+});
+
+test('a broken file shows the core message inline and keeps the previous scenario', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  const before = await walls(page);
+  await page.setInputFiles('#file-input', {
+    name: 'broken.yaml',
+    mimeType: 'application/x-yaml',
+    buffer: Buffer.from('agents:\n- name: 1\n  start: [0, "a"]\n  goal: [1, 1]\nmap:\n  dimensions: [4, 4]\n  obstacles: []\n'),
+  });
+  const error = page.locator('.import-error');
+  await error.waitFor();
+  const message = await error.innerText();
+  assert.match(message, /broken\.yaml/);
+  assert.match(message, /agents\[0\]\.start/);
+  assert.equal(await page.locator('rect.cell').count(), 100, 'the 10 × 10 scenario stays');
+  assert.deepEqual(await walls(page), before);
+  assert.match(await page.locator('.source').innerText(), /Final challenge/);
+  await screenshot(page, '03-broken-import');
+
+  // YAML syntax errors name the line.
+  await page.setInputFiles('#file-input', {
+    name: 'syntax.yaml',
+    mimeType: 'application/x-yaml',
+    buffer: Buffer.from('agents: [\n  - name: 1\nmap: {\n'),
+  });
+  await page.waitForFunction(() => /syntax\.yaml/.test(document.querySelector('.import-error')?.innerText ?? ''));
+  assert.match(await error.innerText(), /line \d+/);
+  assert.equal(await page.locator('rect.cell').count(), 100);
+  // Escape dismisses the message.
+  await page.keyboard.press('Escape');
+  await error.waitFor({ state: 'detached' });
+  await page.close();
+});
