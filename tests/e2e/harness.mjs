@@ -150,6 +150,20 @@ export async function walls(page) {
 /** What the robot list says about each robot: name and its cells, as shown. */
 export async function robotRows(page) {
   return page.locator('.robot-row').evaluateAll((rows) =>
-    rows.map((r) => ({ name: r.dataset.robot, cells: r.querySelector('.robot-cells').innerText.replace(/\s+/g, ' ').replace(/ ×/g, '').trim() })),
+    rows.map((r) => ({ name: r.dataset.robot, cells: r.querySelector('.robot-cells').innerText.replace(/\s+/g, ' ').replace(/×/g, '').trim() })),
   );
+}
+
+/** Retries `check` (which throws while not yet true) for up to `ms`: yew renders in its own
+ * scheduler task, so the DOM may lag a key press or click by a frame. */
+export async function eventually(check, ms = 3000) {
+  const until = Date.now() + ms;
+  for (;;) {
+    try {
+      return await check();
+    } catch (e) {
+      if (Date.now() > until) throw e;
+      await new Promise((r) => setTimeout(r, 30));
+    }
+  }
 }

@@ -13,7 +13,7 @@ use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
 use crate::scenario_files;
-use gloo_events::EventListener;
+use gloo_events::{EventListener, EventListenerOptions};
 use planlab::grid::Cell;
 use planlab::scenario::Scenario;
 use std::rc::Rc;
@@ -73,23 +73,27 @@ pub fn App(props: &AppProps) -> Html {
     {
         let (editor, help) = (editor.dispatcher(), help.dispatcher());
         use_effect_with((), move |_| {
-            let listener = EventListener::new(&browser_window(), "keydown", move |e| {
-                let Some(e) = e.dyn_ref::<KeyboardEvent>() else {
-                    return;
-                };
-                let Some(command) = key_command(e) else {
-                    return;
-                };
-                e.prevent_default();
-                match command {
-                    KeyCommand::Edit(a) => editor.dispatch(a),
-                    KeyCommand::ToggleHelp => help.dispatch(HelpAction::Toggle),
-                    KeyCommand::Escape => {
-                        help.dispatch(HelpAction::Close);
-                        editor.dispatch(Action::DismissError);
+            // Not passive: prevent_default must stop the browser's own undo (which would
+            // undo the last text typed into a field) and page scrolling on space.
+            let options = EventListenerOptions::enable_prevent_default();
+            let listener =
+                EventListener::new_with_options(&browser_window(), "keydown", options, move |e| {
+                    let Some(e) = e.dyn_ref::<KeyboardEvent>() else {
+                        return;
+                    };
+                    let Some(command) = key_command(e) else {
+                        return;
+                    };
+                    e.prevent_default();
+                    match command {
+                        KeyCommand::Edit(a) => editor.dispatch(a),
+                        KeyCommand::ToggleHelp => help.dispatch(HelpAction::Toggle),
+                        KeyCommand::Escape => {
+                            help.dispatch(HelpAction::Close);
+                            editor.dispatch(Action::DismissError);
+                        }
                     }
-                }
-            });
+                });
             move || drop(listener)
         });
     }

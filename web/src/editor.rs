@@ -57,9 +57,13 @@ impl Tool {
         match self {
             Tool::Wall => "paint walls: click or drag",
             Tool::Erase => "erase walls: click or drag",
-            Tool::Start => "place the selected robot's start; drag any marker to move it",
-            Tool::Fetch => "add a fetch point for the selected robot; drag any marker to move it",
-            Tool::Goal => "place the selected robot's goal; drag any marker to move it",
+            Tool::Start => {
+                "click: move the selected robot's start there; drag any start to move it"
+            }
+            Tool::Fetch => {
+                "click: add a fetch point for the selected robot; drag any fetch point to move it"
+            }
+            Tool::Goal => "click: move the selected robot's goal there; drag any goal to move it",
         }
     }
 
@@ -262,13 +266,15 @@ impl Editor {
         self.gesture = match self.tool {
             Tool::Wall => Some(Gesture::Paint(true)),
             Tool::Erase => Some(Gesture::Paint(false)),
-            Tool::Start | Tool::Fetch | Tool::Goal => match marker_at(&self.scenario, cell) {
-                Some((agent, marker)) => {
-                    self.selected = agent;
-                    Some(Gesture::Drag { agent, marker })
+            Tool::Start | Tool::Fetch | Tool::Goal => {
+                match marker_at(&self.scenario, cell, self.tool) {
+                    Some((agent, marker)) => {
+                        self.selected = agent;
+                        Some(Gesture::Drag { agent, marker })
+                    }
+                    None => self.place_new_marker(cell),
                 }
-                None => self.place_new_marker(cell),
-            },
+            }
         };
         self.hover(cell);
     }
@@ -348,22 +354,25 @@ fn marker_cell(robot: &Agent, marker: Marker) -> Option<Cell> {
     }
 }
 
-/// The marker drawn on top at `cell`: later robots are drawn over earlier ones, and within a
-/// robot the start over its fetch points over its goal, so the search runs in that order.
-pub fn marker_at(scenario: &Scenario, cell: Cell) -> Option<(usize, Marker)> {
+/// The marker of the tool's kind at `cell` (a start for the Start tool, and so on), the one
+/// drawn on top if several robots share the cell: later robots are drawn over earlier ones.
+/// Only the tool's kind, so that adding a fetch point on a cell where a goal sits adds it
+/// instead of grabbing the goal.
+pub fn marker_at(scenario: &Scenario, cell: Cell, tool: Tool) -> Option<(usize, Marker)> {
     scenario
         .agents
         .iter()
         .enumerate()
         .rev()
-        .find_map(|(i, robot)| {
-            if robot.start == cell {
-                return Some((i, Marker::Start));
-            }
-            if let Some(k) = robot.fetch.iter().rposition(|&f| f == cell) {
-                return Some((i, Marker::Fetch(k)));
-            }
-            (robot.goal == cell).then_some((i, Marker::Goal))
+        .find_map(|(i, robot)| match tool {
+            Tool::Start => (robot.start == cell).then_some((i, Marker::Start)),
+            Tool::Goal => (robot.goal == cell).then_some((i, Marker::Goal)),
+            Tool::Fetch => robot
+                .fetch
+                .iter()
+                .rposition(|&f| f == cell)
+                .map(|k| (i, Marker::Fetch(k))),
+            Tool::Wall | Tool::Erase => None,
         })
 }
 

@@ -92,8 +92,8 @@ fn markers_are_placed_for_the_selected_robot_and_dragged_by_anyone() {
     let robot = &e.scenario.agents[1];
     assert_eq!(robot.goal, Cell::new(2, 2));
     assert_eq!(robot.fetch, vec![Cell::new(1, 2), Cell::new(3, 2)]);
-    // With any marker tool, pressing robot 1's start drags it and selects robot 1.
-    let e = apply_all(e, stroke(Tool::Goal, &[(0, 0), (0, 1), (1, 1)]));
+    // The Start tool drags robot 1's start (and selects robot 1) without touching its goal.
+    let e = apply_all(e, stroke(Tool::Start, &[(0, 0), (0, 1), (1, 1)]));
     assert_eq!(e.selected, 0);
     assert_eq!(e.scenario.agents[0].start, Cell::new(1, 1));
     assert_eq!(e.scenario.agents[0].goal, Cell::new(4, 3));

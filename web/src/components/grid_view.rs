@@ -65,18 +65,23 @@ pub fn GridView(props: &GridViewProps) -> Html {
     };
 
     let onpointerdown = {
-        let (to_cell, on_press, last_cell) =
-            (to_cell.clone(), props.on_press.clone(), last_cell.clone());
+        let (to_cell, on_press, last_cell, node_ref) = (
+            to_cell.clone(),
+            props.on_press.clone(),
+            last_cell.clone(),
+            props.node_ref.clone(),
+        );
         Callback::from(move |e: PointerEvent| {
             if e.button() != 0 {
                 return;
             }
-            if let Some(target) = e
-                .current_target()
-                .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
-            {
-                // Keep receiving moves when the pointer leaves the grid mid-drag.
-                let _ = target.set_pointer_capture(e.pointer_id());
+            // Keep receiving moves when the pointer leaves the grid mid-drag. (Not on
+            // `current_target`: yew delegates events, so that is the page's root.)
+            if let Some(svg) = node_ref.cast::<SvgGraphicsElement>() {
+                let _ = svg.set_pointer_capture(e.pointer_id());
+                // prevent_default below also stops the browser focusing the grid; focus it
+                // so that keys (undo, tools) go to the playground, not a field left focused.
+                let _ = svg.focus();
             }
             if let Some(c) = to_cell(&e) {
                 e.prevent_default();
@@ -154,6 +159,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
              xmlns="http://www.w3.org/2000/svg" role="application" tabindex="0"
              aria-label={format!("{w} by {h} grid. Arrow keys move the cursor, Enter applies the tool.")}
              data-width={w.to_string()} data-height={h.to_string()}
+             style={format!("--ratio: {:.4}", (w as f64 + MARGIN + 0.1) / (h as f64 + MARGIN + 0.1))}
              {onpointerdown} {onpointermove} onpointerup={release.clone()}
              onpointercancel={release} {onkeydown} {onblur}>
             { floor(scenario, &top) }
