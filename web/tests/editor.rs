@@ -98,9 +98,14 @@ fn markers_are_placed_for_the_selected_robot_and_dragged_by_anyone() {
     assert_eq!(e.scenario.agents[0].start, Cell::new(1, 1));
     assert_eq!(e.scenario.agents[0].goal, Cell::new(4, 3));
     assert_eq!(
-        marker_at(&e.scenario, Cell::new(3, 2)),
+        marker_at(&e.scenario, Cell::new(3, 2), Tool::Fetch),
         Some((1, Marker::Fetch(1)))
     );
+    assert_eq!(marker_at(&e.scenario, Cell::new(3, 2), Tool::Goal), None);
+    // A fetch point added where a goal sits is added, not a grab of the goal.
+    let e = apply_all(e, stroke(Tool::Fetch, &[(4, 3)]));
+    assert_eq!(e.scenario.agents[0].fetch, vec![Cell::new(4, 3)]);
+    assert_eq!(e.scenario.agents[0].goal, Cell::new(4, 3));
     let e = e.apply(Action::RemoveFetch { agent: 1, index: 0 }).unwrap();
     assert_eq!(e.scenario.agents[1].fetch, vec![Cell::new(3, 2)]);
 }

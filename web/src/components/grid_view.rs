@@ -12,7 +12,6 @@ use planlab::grid::Cell;
 use planlab::scenario::Scenario;
 use std::cell::Cell as Slot;
 use std::rc::Rc;
-use wasm_bindgen::JsCast;
 use web_sys::{KeyboardEvent, PointerEvent, SvgGraphicsElement};
 use yew::prelude::*;
 
