@@ -3,7 +3,7 @@
 // message while the previous scenario stays.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { serveDist, launchBrowser, openPlayground, screenshot, fixture, walls } from './harness.mjs';
+import { serveDist, launchBrowser, openPlayground, screenshot, fixture, walls, robotRows } from './harness.mjs';
 
 let server, browser;
 before(async () => {
@@ -98,5 +98,41 @@ test('a broken file shows the core message inline and keeps the previous scenari
   // Escape dismisses the message.
   await page.keyboard.press('Escape');
   await error.waitFor({ state: 'detached' });
+  await page.close();
+});
+
+test('a two-stage pair imports as one scenario with fetch points, in either order', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.click('[data-cmd=clear]');
+  const dir = 'lab/student/turtlebot_simulation_pybullet/final_challenge';
+  await page.setInputFiles('#file-input', [fixture(`${dir}/env_2_stage.yaml`), fixture(`${dir}/env_2.yaml`)]);
+  await page.waitForFunction(() => /env_2_stage\.yaml \+ env_2\.yaml/.test(document.querySelector('.source').innerText));
+  const rows = await robotRows(page);
+  assert.deepEqual(rows.map((r) => r.cells), [
+    'start (9, 9) → fetch 1 (9, 6) → goal (3, 0)',
+    'start (0, 9) → fetch 1 (0, 6) → goal (6, 0)',
+  ]);
+  assert.equal((await walls(page)).length, 26);
+  await page.close();
+});
+
+test('a MovingAI map with its scen, and pasted YAML, import', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  const map = 'type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n';
+  const scen = 'version 1\n0\tt.map\t4\t3\t0\t0\t3\t2\t5\n0\tt.map\t4\t3\t3\t0\t0\t2\t5\n';
+  await page.setInputFiles('#file-input', [
+    { name: 't.map', mimeType: 'text/plain', buffer: Buffer.from(map) },
+    { name: 't.scen', mimeType: 'text/plain', buffer: Buffer.from(scen) },
+  ]);
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 12);
+  // MovingAI row 0 is the top: the walls of row 1 stay in the middle row, y up.
+  assert.deepEqual(await walls(page), ['1,1', '2,1']);
+  assert.equal(await page.locator('g.robot').count(), 2);
+
+  await page.click('.paste summary');
+  await page.fill('.paste textarea', 'agents:\n- name: a\n  start: [0, 0]\n  goal: [2, 0]\nmap:\n  dimensions: [3, 2]\n  obstacles: [[1, 1]]\n');
+  await page.click('[data-cmd=import-paste]');
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 6);
+  assert.deepEqual(await walls(page), ['1,1']);
   await page.close();
 });
