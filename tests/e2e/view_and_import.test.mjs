@@ -136,3 +136,55 @@ test('a MovingAI map with its scen, and pasted YAML, import', async () => {
   assert.deepEqual(await walls(page), ['1,1']);
   await page.close();
 });
+
+test('a cbs_output.yaml plays back on the scenario: play, step, seek, keys, download', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  const planFile = fixture('lab/student/turtlebot_simulation_pybullet/final_challenge/cbs_output.yaml');
+  await page.setInputFiles('#file-input', planFile);
+  await page.locator('.timeline').waitFor();
+  assert.equal(await page.locator('.robot-body').count(), 2);
+  const makespan = Number(await page.locator('[data-stat=makespan]').innerText());
+  assert.ok(makespan > 0);
+  // Robot 1 starts at (9, 9).
+  const body = page.locator('g.robot[data-robot="1"] .robot-body');
+  assert.equal(await body.getAttribute('data-x'), '9.00');
+  assert.equal(await body.getAttribute('data-y'), '9.00');
+  await page.click('[data-cmd=step-forward]');
+  await page.waitForFunction(() => /t = 1\.0 /.test(document.querySelector('.timeline .time').innerText));
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction(() => /t = 2\.0 /.test(document.querySelector('.timeline .time').innerText));
+  await page.keyboard.press('ArrowLeft');
+  await page.waitForFunction(() => /t = 1\.0 /.test(document.querySelector('.timeline .time').innerText));
+  // Play runs on animation frames to the end, then stops.
+  for (let i = 0; i < 4; i++) await page.keyboard.press('ArrowUp'); // 16× speed
+  // Space plays (when no button has the focus: there it presses the button, as everywhere).
+  await page.evaluate(() => document.activeElement.blur());
+  await page.keyboard.press(' ');
+  await page.waitForFunction((end) => document.querySelector('.timeline .time').innerText.startsWith(`t = ${end.toFixed(1)}`), makespan, { timeout: 15000 });
+  assert.match(await page.locator('[data-cmd=play]').innerText(), /Play/);
+  await screenshot(page, '04-plan-played-back');
+  await page.keyboard.press('r');
+  await page.waitForFunction(() => /t = 0\.0 /.test(document.querySelector('.timeline .time').innerText));
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-cmd=export-plan]')]);
+  assert.equal(download.suggestedFilename(), 'cbs_output.yaml');
+  // Editing the scenario hides the plan (it was made for the scenario before the edit); undo brings it back.
+  await page.keyboard.press('w');
+  const cell = await page.locator('rect.cell[data-x="5"][data-y="5"]').boundingBox();
+  await page.mouse.click(cell.x + cell.width / 2, cell.y + cell.height / 2);
+  await page.locator('.timeline').waitFor({ state: 'detached' });
+  await page.keyboard.press('Control+z');
+  await page.locator('.timeline').waitFor();
+  await page.close();
+});
+
+test('a plan for other robots is refused and the scenario stays', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#file-input', {
+    name: 'other.yaml', mimeType: 'application/x-yaml',
+    buffer: Buffer.from('cost: 2\nschedule:\n  7:\n  - {t: 0, x: 0, y: 0}\n  - {t: 1, x: 1, y: 0}\n'),
+  });
+  await page.locator('.import-error').waitFor();
+  assert.match(await page.locator('.import-error').innerText(), /robot 7/);
+  assert.equal(await page.locator('.timeline').count(), 0);
+  await page.close();
+});

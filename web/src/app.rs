@@ -9,10 +9,14 @@ use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
 use crate::components::legend::Legend;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
+use crate::components::stats::Stats;
+use crate::components::timeline::Timeline;
 use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
-use crate::scenario_files;
+use crate::frame_loop::FrameLoop;
+use crate::playback::{Playback, PlaybackAction};
+use crate::scenario_files::{self, Imported};
 use gloo_events::{EventListener, EventListenerOptions};
 use planlab::grid::Cell;
 use planlab::scenario::Scenario;
@@ -49,6 +53,13 @@ pub fn App(props: &AppProps) -> Html {
         }
     });
     let help = use_reducer(|| HelpVisible(false));
+    let playback = use_reducer(Playback::default);
+    // A plan belongs to the scenario it was made for: shown only while that scenario is on
+    // screen (an edit hides it, undoing the edit shows it again).
+    let shown_plan = playback
+        .plan
+        .clone()
+        .filter(|_| playback.scenario.as_deref() == Some(&*editor.scenario));
     let share_url = use_state(|| None::<AttrValue>);
     let grid_ref = use_node_ref();
     let dispatch = {
@@ -71,7 +82,11 @@ pub fn App(props: &AppProps) -> Html {
     });
 
     {
-        let (editor, help) = (editor.dispatcher(), help.dispatcher());
+        let (editor, help, play) = (
+            editor.dispatcher(),
+            help.dispatcher(),
+            playback.dispatcher(),
+        );
         use_effect_with((), move |_| {
             // Not passive: prevent_default must stop the browser's own undo (which would
             // undo the last text typed into a field) and page scrolling on space.
@@ -87,6 +102,7 @@ pub fn App(props: &AppProps) -> Html {
                     e.prevent_default();
                     match command {
                         KeyCommand::Edit(a) => editor.dispatch(a),
+                        KeyCommand::Play(a) => play.dispatch(a),
                         KeyCommand::ToggleHelp => help.dispatch(HelpAction::Toggle),
                         KeyCommand::Escape => {
                             help.dispatch(HelpAction::Close);
@@ -99,12 +115,62 @@ pub fn App(props: &AppProps) -> Html {
     }
 
     let on_files = {
-        let dispatch = dispatch.clone();
-        Callback::from(move |files: Vec<TextFile>| {
-            dispatch.emit(match scenario_files::import(&files) {
-                Ok((scenario, source)) => Action::Load { scenario, source },
-                Err(message) => Action::ImportFailed(message),
-            })
+        let (dispatch, play, current) = (
+            dispatch.clone(),
+            playback.dispatcher(),
+            editor.scenario.clone(),
+        );
+        Callback::from(
+            move |files: Vec<TextFile>| match scenario_files::import_any(&files) {
+                Ok((Imported::Scenario(scenario), source)) => {
+                    dispatch.emit(Action::Load { scenario, source })
+                }
+                Ok((Imported::Plan(plan), source)) => {
+                    match scenario_files::plan_fits(&plan, &current) {
+                        Ok(()) => play.dispatch(PlaybackAction::Show {
+                            plan: Rc::new(plan),
+                            source,
+                            scenario: current.clone(),
+                        }),
+                        Err(m) => dispatch.emit(Action::ImportFailed(format!("{source}: {m}"))),
+                    }
+                }
+                Ok((Imported::ScenarioAndPlan(scenario, plan), source)) => {
+                    let for_scenario = Rc::new(scenario.clone());
+                    dispatch.emit(Action::Load {
+                        scenario,
+                        source: source.clone(),
+                    });
+                    play.dispatch(PlaybackAction::Show {
+                        plan: Rc::new(plan),
+                        source,
+                        scenario: for_scenario,
+                    });
+                }
+                Err(message) => dispatch.emit(Action::ImportFailed(message)),
+            },
+        )
+    };
+    // While playing, one frame loop advances the time; it stops when play-back pauses.
+    {
+        let play = playback.dispatcher();
+        use_effect_with(playback.playing, move |&playing| {
+            let frames = playing
+                .then(|| FrameLoop::start(move |now| play.dispatch(PlaybackAction::Frame(now))));
+            move || drop(frames)
+        });
+    }
+    let on_export_plan = {
+        let (plan, dispatch) = (shown_plan.clone(), dispatch.clone());
+        Callback::from(move |_| {
+            let Some(plan) = &plan else { return };
+            if let Err(m) = browser::download(
+                "cbs_output.yaml",
+                "application/x-yaml",
+                &scenario_files::to_cbs_output(plan),
+            ) {
+                dispatch.emit(Action::ImportFailed(m));
+            }
         })
     };
     let on_error = dispatch.reform(Action::ImportFailed);
@@ -195,7 +261,7 @@ pub fn App(props: &AppProps) -> Html {
                      width={grid.width()} height={grid.height()} dispatch={dispatch.clone()}
                      {on_example} />
             <main class="workspace">
-                <div class="stage" {ondragover} {ondrop}>
+                <div class={classes!("stage", shown_plan.is_some().then_some("with-timeline"))} {ondragover} {ondrop}>
                     if let Some(message) = &editor.import_error {
                         <div class="import-error" role="alert">
                             <strong>{ "Could not import: " }</strong>
@@ -204,7 +270,14 @@ pub fn App(props: &AppProps) -> Html {
                                     onclick={dispatch.reform(|_: MouseEvent| Action::DismissError)}>{ "×" }</button>
                         </div>
                     }
+                    if let Some(_) = &shown_plan {
+                        <Timeline playback={(*playback).clone()} dispatch={{
+                            let play = playback.dispatcher();
+                            Callback::from(move |a: PlaybackAction| play.dispatch(a))
+                        }} />
+                    }
                     <GridView scenario={editor.scenario.clone()} problem_cells={problem_cells}
+                              plan={shown_plan.clone()} time={playback.time}
                               selected={editor.selected} node_ref={grid_ref}
                               on_press={dispatch.reform(Action::Press)}
                               on_hover={dispatch.reform(Action::Hover)}
@@ -213,6 +286,9 @@ pub fn App(props: &AppProps) -> Html {
                 </div>
                 <aside class="sidebar">
                     <Problems problems={problems} dispatch={dispatch.clone()} />
+                    if let Some(plan) = &shown_plan {
+                        <Stats plan={plan.clone()} source={playback.source.clone()} on_export={on_export_plan} />
+                    }
                     <RobotList scenario={editor.scenario.clone()} selected={editor.selected} dispatch={dispatch.clone()} />
                     <FilesPanel {on_files} {on_error} {on_export_env} {on_export_svg} {on_share}
                                 share_url={(*share_url).clone()} />
@@ -233,6 +309,7 @@ fn browser_window() -> web_sys::Window {
 /// What a key press asks for, outside text fields.
 enum KeyCommand {
     Edit(Action),
+    Play(PlaybackAction),
     ToggleHelp,
     Escape,
 }
@@ -258,8 +335,36 @@ fn key_command(e: &KeyboardEvent) -> Option<KeyCommand> {
         };
     }
     let edit = |a| Some(KeyCommand::Edit(a));
+    let play = |a| Some(KeyCommand::Play(a));
+    let on_grid = e
+        .target()
+        .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+        .is_some_and(|el| {
+            el.get_attribute("class")
+                .is_some_and(|c| c.split_whitespace().any(|c| c == "grid-view"))
+        });
+    // Arrows, Enter and space on the focused grid move its cursor and apply the tool.
+    if on_grid
+        && matches!(
+            key.as_str(),
+            "ArrowLeft" | "ArrowRight" | "ArrowUp" | "ArrowDown" | "Enter" | " "
+        )
+    {
+        return None;
+    }
+    let on_button = e
+        .target()
+        .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+        .is_some_and(|el| el.tag_name() == "BUTTON");
     match key.as_str() {
         "?" => Some(KeyCommand::ToggleHelp),
+        // Space on a focused button presses that button, as everywhere.
+        " " if !on_button => play(PlaybackAction::TogglePlay),
+        "ArrowLeft" => play(PlaybackAction::Step(-1)),
+        "ArrowRight" => play(PlaybackAction::Step(1)),
+        "ArrowUp" => play(PlaybackAction::Faster),
+        "ArrowDown" => play(PlaybackAction::Slower),
+        "r" => play(PlaybackAction::Reset),
         "a" => edit(Action::AddRobot),
         "c" => edit(Action::ClearWalls),
         "Delete" => edit(Action::RemoveSelectedRobot),

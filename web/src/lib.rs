@@ -6,6 +6,8 @@ pub mod browser;
 pub mod components;
 pub mod editor;
 pub mod examples;
+pub mod frame_loop;
 pub mod palette;
+pub mod playback;
 pub mod scenario_files;
 pub mod startup;

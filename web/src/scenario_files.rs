@@ -4,11 +4,70 @@
 
 use crate::browser::TextFile;
 use planlab::io::{self, Document};
+use planlab::plan::Plan;
 use planlab::scenario::Scenario;
 
 /// Robots taken from a MovingAI `.scen` (its first rows), as the CLI's `--agents` default
 /// would for a classroom-sized problem.
 pub const MOVINGAI_AGENTS: usize = 8;
+
+/// What a set of files turned out to hold.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Imported {
+    Scenario(Scenario),
+    /// A plan (cbs_output.yaml) for the scenario on screen.
+    Plan(Plan),
+    /// A scenario and a plan for it, opened together.
+    ScenarioAndPlan(Scenario, Plan),
+}
+
+/// What the files hold together, and a label saying where it came from: a scenario, a plan
+/// (opened alone, for the scenario on screen), or one of each.
+pub fn import_any(files: &[TextFile]) -> Result<(Imported, String), String> {
+    let plan_at = files
+        .iter()
+        .enumerate()
+        .find_map(|(k, f)| match io::detect(&f.name, &f.text) {
+            Ok(Document::Plan(plan)) => Some((k, plan)),
+            _ => None,
+        });
+    let Some((k, plan)) = plan_at else {
+        return import(files).map(|(s, source)| (Imported::Scenario(s), source));
+    };
+    let rest: Vec<TextFile> = files
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != k)
+        .map(|(_, f)| f.clone())
+        .collect();
+    if rest.is_empty() {
+        return Ok((Imported::Plan(plan), files[k].name.clone()));
+    }
+    let (scenario, source) = import(&rest)?;
+    plan_fits(&plan, &scenario).map_err(|m| format!("{}: {m}", files[k].name))?;
+    Ok((
+        Imported::ScenarioAndPlan(scenario, plan),
+        format!("{source} + {}", files[k].name),
+    ))
+}
+
+/// A plan belongs to a scenario when it has a schedule for exactly the scenario's robots.
+pub fn plan_fits(plan: &Plan, scenario: &Scenario) -> Result<(), String> {
+    for a in &plan.agents {
+        if scenario.agent_index(&a.name).is_none() {
+            return Err(format!(
+                "the plan has a schedule for robot {}, which this scenario does not have",
+                a.name
+            ));
+        }
+    }
+    for robot in &scenario.agents {
+        if plan.agent(&robot.name).is_none() {
+            return Err(format!("the plan has no schedule for robot {}", robot.name));
+        }
+    }
+    Ok(())
+}
 
 /// The scenario the files describe together, and a label saying where it came from.
 pub fn import(files: &[TextFile]) -> Result<(Scenario, String), String> {
@@ -83,6 +142,11 @@ fn lonely(document: &Document) -> String {
         }
         Document::Scenario(_) => "this is a scenario".into(),
     }
+}
+
+/// cbs_output.yaml text of a plan, exactly what the CLI writes.
+pub fn to_cbs_output(plan: &Plan) -> String {
+    io::write_plan(plan, &[])
 }
 
 /// env.yaml text of a scenario, exactly what the CLI writes (also what localStorage and

@@ -8,7 +8,9 @@
 
 use crate::components::marker::{fmt, Marker, Role};
 use crate::palette::robot_style;
+use crate::playback::{position, trail};
 use planlab::grid::Cell;
+use planlab::plan::Plan;
 use planlab::scenario::Scenario;
 use std::cell::Cell as Slot;
 use std::rc::Rc;
@@ -40,6 +42,12 @@ pub struct GridViewProps {
     pub on_release: Callback<()>,
     #[prop_or_default]
     pub node_ref: NodeRef,
+    /// A plan to show at `time`: each robot drawn where it is then, with its planned path
+    /// and the trail it has driven.
+    #[prop_or_default]
+    pub plan: Option<Rc<Plan>>,
+    #[prop_or_default]
+    pub time: f64,
 }
 
 #[function_component]
@@ -173,12 +181,46 @@ pub fn GridView(props: &GridViewProps) -> Html {
                 let strong = i == props.selected;
                 let (gx, gy) = centre(robot.goal);
                 let (sx, sy) = centre(robot.start);
+                let planned = props.plan.as_ref().and_then(|p| p.agent(&robot.name));
+                // Plan points (x, y up) to SVG points (cell centres).
+                let svg_points = |points: &[(f64, f64)]| -> String {
+                    points.iter().map(|&(x, y)| format!("{},{}", fmt(x + 0.5), fmt(top(0) - y + 0.5)))
+                        .collect::<Vec<_>>().join(" ")
+                };
+                let task_route = html! {
+                    <polyline class="route" points={route.join(" ")} fill="none"
+                              stroke={style.colour} stroke-width={if strong { "0.055" } else { "0.04" }}
+                              stroke-dasharray="0.16 0.12" stroke-linecap="round"
+                              stroke-linejoin="round" opacity={if strong { "0.7" } else { "0.4" }} />
+                };
+                let start_or_body = match planned.and_then(|a| position(a, props.time).map(|p| (a, p))) {
+                    Some((agent, (x, y))) => {
+                        let whole: Vec<(f64, f64)> = agent.waypoints.iter().map(|w| (w.x, w.y)).collect();
+                        html! {
+                            <>
+                                <polyline class="planned-path" points={svg_points(&whole)} fill="none"
+                                          stroke={style.colour} stroke-width="0.05" opacity="0.35"
+                                          stroke-linecap="round" stroke-linejoin="round" />
+                                <polyline class="trail" points={svg_points(&trail(agent, props.time))} fill="none"
+                                          stroke={style.colour} stroke-width="0.12" opacity="0.75"
+                                          stroke-linecap="round" stroke-linejoin="round" />
+                                <g class="robot-body" data-x={format!("{x:.2}")} data-y={format!("{y:.2}")}>
+                                    <Marker style={style} role={Role::Start} cx={x + 0.5} cy={top(0) - y + 0.5}
+                                            label={robot.name.to_string()} />
+                                </g>
+                            </>
+                        }
+                    }
+                    None => html! {
+                        <>
+                            { task_route }
+                            <Marker style={style} role={Role::Start} cx={sx} cy={sy}
+                                    label={robot.name.to_string()} />
+                        </>
+                    },
+                };
                 html! {
                     <g class="robot" data-robot={robot.name.to_string()}>
-                        <polyline class="route" points={route.join(" ")} fill="none"
-                                  stroke={style.colour} stroke-width={if strong { "0.055" } else { "0.04" }}
-                                  stroke-dasharray="0.16 0.12" stroke-linecap="round"
-                                  stroke-linejoin="round" opacity={if strong { "0.7" } else { "0.4" }} />
                         <Marker style={style} role={Role::Goal} cx={gx} cy={gy}
                                 label={robot.name.to_string()} />
                         { for robot.fetch.iter().enumerate().map(|(k, &f)| {
@@ -186,8 +228,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
                             html! { <Marker style={style} role={Role::Fetch} cx={fx} cy={fy}
                                             label={(k + 1).to_string()} /> }
                         }) }
-                        <Marker style={style} role={Role::Start} cx={sx} cy={sy}
-                                label={robot.name.to_string()} />
+                        { start_or_body }
                     </g>
                 }
             }) }

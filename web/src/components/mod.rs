@@ -8,4 +8,6 @@ pub mod legend;
 pub mod marker;
 pub mod problems;
 pub mod robot_list;
+pub mod stats;
+pub mod timeline;
 pub mod toolbar;
