@@ -160,6 +160,29 @@ pub fn App(props: &AppProps) -> Html {
             move || drop(frames)
         });
     }
+    let on_export_stages = editor
+        .scenario
+        .agents
+        .iter()
+        .any(|a| !a.fetch.is_empty())
+        .then(|| {
+            let (plan, scenario, dispatch) = (
+                shown_plan.clone(),
+                editor.scenario.clone(),
+                dispatch.clone(),
+            );
+            Callback::from(move |_| {
+                let Some(plan) = &plan else { return };
+                let result = scenario_files::to_stage_files(&scenario, plan).and_then(|files| {
+                    files.iter().try_for_each(|(name, text)| {
+                        browser::download(name, "application/x-yaml", text)
+                    })
+                });
+                if let Err(m) = result {
+                    dispatch.emit(Action::ImportFailed(format!("stage files: {m}")));
+                }
+            })
+        });
     let on_export_plan = {
         let (plan, dispatch) = (shown_plan.clone(), dispatch.clone());
         Callback::from(move |_| {
@@ -264,7 +287,7 @@ pub fn App(props: &AppProps) -> Html {
                 <div class={classes!("stage", shown_plan.is_some().then_some("with-timeline"))} {ondragover} {ondrop}>
                     if let Some(message) = &editor.import_error {
                         <div class="import-error" role="alert">
-                            <strong>{ "Could not import: " }</strong>
+                            <strong aria-hidden="true">{ "⚠" }</strong>
                             <span class="message">{ message }</span>
                             <button class="small" aria-label="Dismiss"
                                     onclick={dispatch.reform(|_: MouseEvent| Action::DismissError)}>{ "×" }</button>
@@ -287,7 +310,7 @@ pub fn App(props: &AppProps) -> Html {
                 <aside class="sidebar">
                     <Problems problems={problems} dispatch={dispatch.clone()} />
                     if let Some(plan) = &shown_plan {
-                        <Stats plan={plan.clone()} source={playback.source.clone()} on_export={on_export_plan} />
+                        <Stats plan={plan.clone()} source={playback.source.clone()} on_export={on_export_plan} {on_export_stages} />
                     }
                     <RobotList scenario={editor.scenario.clone()} selected={editor.selected} dispatch={dispatch.clone()} />
                     <FilesPanel {on_files} {on_error} {on_export_env} {on_export_svg} {on_share}

@@ -149,6 +149,22 @@ pub fn to_cbs_output(plan: &Plan) -> String {
     io::write_plan(plan, &[])
 }
 
+/// The per-stage files the robot script loads (`cbs_output_fetch_1.yaml`, ...), named and
+/// written as `planlab convert --split PLAN --scenario ENV -o cbs_output.yaml` writes them.
+pub fn to_stage_files(scenario: &Scenario, plan: &Plan) -> Result<Vec<(String, String)>, String> {
+    let stages = io::split_stages(scenario, plan).map_err(|e| e.to_string())?;
+    Ok(stages
+        .iter()
+        .enumerate()
+        .map(|(k, stage)| {
+            (
+                format!("cbs_output_fetch_{}.yaml", k + 1),
+                io::write_plan(stage, &[]),
+            )
+        })
+        .collect())
+}
+
 /// env.yaml text of a scenario, exactly what the CLI writes (also what localStorage and
 /// share links hold).
 pub fn to_env_yaml(scenario: &Scenario) -> String {

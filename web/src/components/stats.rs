@@ -10,6 +10,8 @@ pub struct StatsProps {
     pub plan: Rc<Plan>,
     pub source: AttrValue,
     pub on_export: Callback<()>,
+    /// Download the per-stage files; `None` when the scenario has no fetch points.
+    pub on_export_stages: Option<Callback<()>>,
 }
 
 #[function_component]
@@ -23,6 +25,11 @@ pub fn Stats(props: &StatsProps) -> Html {
                         onclick={props.on_export.reform(|_: MouseEvent| ())}>{ "⇩ cbs_output.yaml" }</button>
             </div>
             <p class="note">{ &props.source }</p>
+            if let Some(on_stages) = &props.on_export_stages {
+                <button class="small" data-cmd="export-stages"
+                        title="Download one schedule per stage (cbs_output_fetch_1.yaml, …), as the robot script loads them"
+                        onclick={on_stages.reform(|_: MouseEvent| ())}>{ "⇩ stage files" }</button>
+            }
             <dl class="figures">
                 <div><dt>{ "sum of costs" }</dt><dd data-stat="sum-of-costs">{ sum_of_costs }</dd></div>
                 <div><dt>{ "lab cost" }</dt><dd data-stat="lab-cost">{ lab_cost }</dd></div>

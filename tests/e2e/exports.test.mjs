@@ -1,0 +1,67 @@
+// What the playground downloads is exactly what the CLI writes for the same input: env.yaml
+// for an imported two-stage pair, and the per-stage files of a plan with fetch points.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { serveDist, launchBrowser, openPlayground, fixture } from './harness.mjs';
+
+const cli = process.env.PLANLAB_CLI;
+let server, browser, dir;
+before(async () => {
+  server = await serveDist();
+  browser = await launchBrowser();
+  dir = fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-export-'));
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+  fs.rmSync(dir, { recursive: true, force: true });
+});
+
+async function download(page, selector) {
+  const [d] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+  const file = path.join(dir, `web-${d.suggestedFilename()}`);
+  await d.saveAs(file);
+  return fs.readFileSync(file, 'utf8');
+}
+
+test('env.yaml of an imported two-stage pair equals planlab convert --stages', { skip: !cli && 'PLANLAB_CLI not set (run.sh sets it)' }, async () => {
+  const stages = 'lab/student/turtlebot_simulation_pybullet/final_challenge';
+  const [s1, s2] = [fixture(`${stages}/env_2.yaml`), fixture(`${stages}/env_2_stage.yaml`)];
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#file-input', [s1, s2]);
+  await page.waitForFunction(() => /env_2\.yaml \+ env_2_stage\.yaml/.test(document.querySelector('.source').innerText));
+  const web = await download(page, '[data-cmd=export-env]');
+  const out = path.join(dir, 'cli-env.yaml');
+  execFileSync(cli, ['convert', '--stages', s1, s2, '-o', out]);
+  assert.equal(web, fs.readFileSync(out, 'utf8'));
+  await page.close();
+});
+
+test('stage files of a plan with fetch points equal planlab convert --split', { skip: !cli && 'PLANLAB_CLI not set (run.sh sets it)' }, async () => {
+  const env = 'agents:\n- name: 1\n  start: [0, 0]\n  fetch: [[2, 0]]\n  goal: [1, 0]\nmap:\n  dimensions: [3, 2]\n  obstacles: []\n';
+  const plan = 'cost: 4\nschedule:\n  1:\n  - {t: 0, x: 0, y: 0}\n  - {t: 1, x: 1, y: 0}\n  - {t: 2, x: 2, y: 0}\n  - {t: 3, x: 1, y: 0}\n';
+  fs.writeFileSync(path.join(dir, 'env.yaml'), env);
+  fs.writeFileSync(path.join(dir, 'plan.yaml'), plan);
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#file-input', [path.join(dir, 'env.yaml'), path.join(dir, 'plan.yaml')]);
+  await page.locator('[data-cmd=export-stages]').waitFor();
+  const downloads = [];
+  page.on('download', (d) => downloads.push(d));
+  await page.click('[data-cmd=export-stages]');
+  for (let i = 0; i < 50 && downloads.length < 2; i++) await new Promise((r) => setTimeout(r, 100));
+  assert.deepEqual(downloads.map((d) => d.suggestedFilename()), ['cbs_output_fetch_1.yaml', 'cbs_output_fetch_2.yaml']);
+  execFileSync(cli, ['convert', '--split', path.join(dir, 'plan.yaml'), '--scenario', path.join(dir, 'env.yaml'), '-o', path.join(dir, 'cbs_output.yaml')]);
+  for (const d of downloads) {
+    const web = path.join(dir, `web-${d.suggestedFilename()}`);
+    await d.saveAs(web);
+    assert.equal(fs.readFileSync(web, 'utf8'), fs.readFileSync(path.join(dir, d.suggestedFilename()), 'utf8'), d.suggestedFilename());
+  }
+  // cbs_output.yaml itself: what write_plan gives, as `planlab` reads it back.
+  const cbs = await download(page, '[data-cmd=export-plan]');
+  assert.match(cbs, /^cost: 4\nschedule:\n {2}1:\n {2}- t: 0\n/);
+  await page.close();
+});
