@@ -188,3 +188,18 @@ test('a plan for other robots is refused and the scenario stays', async () => {
   assert.equal(await page.locator('.timeline').count(), 0);
   await page.close();
 });
+
+test('files dropped on the grid import', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  const text = 'agents:\n- name: 1\n  start: [0, 0]\n  goal: [3, 0]\nmap:\n  dimensions: [4, 2]\n  obstacles: [[1, 1]]\n';
+  const dataTransfer = await page.evaluateHandle((t) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([t], 'dropped.yaml', { type: 'application/x-yaml' }));
+    return dt;
+  }, text);
+  await page.dispatchEvent('.stage', 'dragover', { dataTransfer });
+  await page.dispatchEvent('.stage', 'drop', { dataTransfer });
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 8);
+  assert.match(await page.locator('.source').innerText(), /dropped\.yaml/);
+  await page.close();
+});
