@@ -163,6 +163,12 @@ test('a cbs_output.yaml plays back on the scenario: play, step, seek, keys, down
   await page.waitForFunction((end) => document.querySelector('.timeline .time').innerText.startsWith(`t = ${end.toFixed(1)}`), makespan, { timeout: 15000 });
   assert.match(await page.locator('[data-cmd=play]').innerText(), /Play/);
   await screenshot(page, '04-plan-played-back');
+  // At phone width the timeline still fits and plays.
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.click('[data-cmd=step-back]');
+  assert.ok(await page.locator('[data-cmd=play]').isVisible());
+  await screenshot(page, '04-plan-phone');
+  await page.setViewportSize({ width: 1280, height: 720 });
   await page.keyboard.press('r');
   await page.waitForFunction(() => /t = 0\.0 /.test(document.querySelector('.timeline .time').innerText));
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-cmd=export-plan]')]);
