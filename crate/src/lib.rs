@@ -8,4 +8,5 @@ pub mod grid;
 pub mod io;
 pub mod plan;
 pub mod scenario;
+pub mod search;
 pub mod stepper;
