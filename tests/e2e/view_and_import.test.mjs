@@ -39,7 +39,7 @@ test('the final challenge is drawn: 10 × 10 cells, walls, two robots with fetch
   assert.ok(Math.abs(start.x + start.width / 2 - (cell.x + cell.width / 2)) < 2);
   assert.ok(Math.abs(start.y + start.height / 2 - (cell.y + cell.height / 2)) < 2);
   assert.match(await page.locator('.problems').innerText(), /valid/);
-  assert.equal(await page.locator('.legend li').count(), 4);
+  assert.equal(await page.locator('.legend li').count(), 5);
   await screenshot(page, '01-default-scenario');
   await page.setViewportSize({ width: 390, height: 844 });
   await screenshot(page, '01-default-scenario-phone');

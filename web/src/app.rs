@@ -4,9 +4,10 @@
 
 use crate::browser::{self, TextFile};
 use crate::components::files_panel::FilesPanel;
-use crate::components::grid_view::GridView;
+use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
 use crate::components::legend::Legend;
+use crate::components::planner_panel::PlannerPanel;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
 use crate::components::stats::Stats;
@@ -15,6 +16,7 @@ use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
 use crate::frame_loop::FrameLoop;
+use crate::planner::{Planner, PlannerAction};
 use crate::playback::{Playback, PlaybackAction};
 use crate::scenario_files::{self, Imported};
 use gloo_events::{EventListener, EventListenerOptions};
@@ -54,6 +56,7 @@ pub fn App(props: &AppProps) -> Html {
     });
     let help = use_reducer(|| HelpVisible(false));
     let playback = use_reducer(Playback::default);
+    let planner = use_reducer(Planner::default);
     // A plan belongs to the scenario it was made for: shown only while that scenario is on
     // screen (an edit hides it, undoing the edit shows it again).
     let shown_plan = playback
@@ -151,6 +154,33 @@ pub fn App(props: &AppProps) -> Html {
             },
         )
     };
+    // While the planner works, one frame loop gives it a slice per frame.
+    {
+        let plan = planner.dispatcher();
+        use_effect_with(planner.is_active(), move |&active| {
+            let frames =
+                active.then(|| FrameLoop::start(move |_| plan.dispatch(PlannerAction::Frame)));
+            move || drop(frames)
+        });
+    }
+    // A plan found is played back on the scenario it was planned for.
+    {
+        let play = playback.dispatcher();
+        let found = planner
+            .result
+            .clone()
+            .and_then(Result::ok)
+            .zip(planner.scenario.clone());
+        use_effect_with(found, move |found| {
+            if let Some((plan, scenario)) = found {
+                play.dispatch(PlaybackAction::Show {
+                    plan: plan.clone(),
+                    source: "planned in the browser (A*)".into(),
+                    scenario: scenario.clone(),
+                });
+            }
+        });
+    }
     // While playing, one frame loop advances the time; it stops when play-back pauses.
     {
         let play = playback.dispatcher();
@@ -301,6 +331,8 @@ pub fn App(props: &AppProps) -> Html {
                     }
                     <GridView scenario={editor.scenario.clone()} problem_cells={problem_cells}
                               plan={shown_plan.clone()} time={playback.time}
+                              searched={(planner.scenario.as_deref() == Some(&*editor.scenario))
+                                  .then(|| SearchedCells { closed: planner.closed.clone(), open: planner.open.clone() })}
                               selected={editor.selected} node_ref={grid_ref}
                               on_press={dispatch.reform(Action::Press)}
                               on_hover={dispatch.reform(Action::Hover)}
@@ -309,6 +341,10 @@ pub fn App(props: &AppProps) -> Html {
                 </div>
                 <aside class="sidebar">
                     <Problems problems={problems} dispatch={dispatch.clone()} />
+                    <PlannerPanel planner={(*planner).clone()} scenario={editor.scenario.clone()} dispatch={{
+                        let d = planner.dispatcher();
+                        Callback::from(move |a: PlannerAction| d.dispatch(a))
+                    }} />
                     if let Some(plan) = &shown_plan {
                         <Stats plan={plan.clone()} source={playback.source.clone()} on_export={on_export_plan} {on_export_stages} />
                     }

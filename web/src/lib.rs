@@ -8,6 +8,7 @@ pub mod editor;
 pub mod examples;
 pub mod frame_loop;
 pub mod palette;
+pub mod planner;
 pub mod playback;
 pub mod scenario_files;
 pub mod startup;

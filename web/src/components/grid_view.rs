@@ -29,6 +29,9 @@ pub const WALL: &str = "#3d4451";
 const GRID_LINE: &str = "#d9d4c7";
 const PROBLEM: &str = "#c62828";
 const AXIS: &str = "#6b6f78";
+/// Search colours: expanded cells a calm blue, cells on the open list a light amber.
+pub const CLOSED: &str = "#9ecae1";
+pub const OPEN: &str = "#fdd49e";
 
 #[derive(Properties, PartialEq)]
 pub struct GridViewProps {
@@ -48,6 +51,16 @@ pub struct GridViewProps {
     pub plan: Option<Rc<Plan>>,
     #[prop_or_default]
     pub time: f64,
+    /// A search to show: cells it has expanded (closed) and cells waiting on its open list.
+    #[prop_or_default]
+    pub searched: Option<SearchedCells>,
+}
+
+/// What a single-robot search has looked at so far, for colouring the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchedCells {
+    pub closed: Rc<Vec<Cell>>,
+    pub open: Rc<Vec<Cell>>,
 }
 
 #[function_component]
@@ -171,6 +184,18 @@ pub fn GridView(props: &GridViewProps) -> Html {
              onpointercancel={release} {onkeydown} {onblur}>
             { floor(scenario, &top) }
             { axes(w, h) }
+            { for props.searched.iter().map(|SearchedCells { closed, open }| html! {
+                <g class="search" pointer-events="none">
+                    { for closed.iter().map(|c| html! {
+                        <rect class="closed" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                              fill={CLOSED} opacity="0.55" />
+                    }) }
+                    { for open.iter().map(|c| html! {
+                        <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                              fill={OPEN} opacity="0.7" />
+                    }) }
+                </g>
+            }) }
             { for scenario.agents.iter().enumerate().map(|(i, robot)| {
                 let style = robot_style(i);
                 let centre = |c: Cell| (c.x as f64 + 0.5, top(c.y) + 0.5);

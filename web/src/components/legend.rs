@@ -1,7 +1,7 @@
 //! The key to the grid's symbols: what solid, numbered and hollow markers mean, and walls.
 //! Robots themselves are listed (with their own marker) in the robot list.
 
-use crate::components::grid_view::WALL;
+use crate::components::grid_view::{CLOSED, OPEN, WALL};
 use crate::components::marker::{Marker, Role};
 use crate::palette::robot_style;
 use yew::prelude::*;
@@ -31,6 +31,16 @@ pub fn Legend() -> Html {
                         <rect x="0.1" y="0.1" width="0.8" height="0.8" fill={WALL} rx="0.05" />
                     </svg>
                     <span>{ "wall" }</span>
+                </li>
+                <li>
+                    <svg class="legend-swatch" viewBox="0 0 1 1" aria-hidden="true">
+                        <rect x="0.1" y="0.1" width="0.8" height="0.8" fill={CLOSED} rx="0.05" />
+                    </svg>
+                    <span>{ "searched: expanded" }</span>
+                    <svg class="legend-swatch" viewBox="0 0 1 1" aria-hidden="true">
+                        <rect x="0.1" y="0.1" width="0.8" height="0.8" fill={OPEN} rx="0.05" />
+                    </svg>
+                    <span>{ "on the open list" }</span>
                 </li>
             </ul>
             <p class="note">{ "Each robot has its own colour and shape; dashes show the order it must visit its cells." }</p>

@@ -1,0 +1,76 @@
+// Planning in the page: A* for one robot stepped, watched and run through the real buttons,
+// with the searched cells drawn, the outcome in plain words and the plan played back.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { serveDist, launchBrowser, openPlayground, screenshot, eventually } from './harness.mjs';
+
+let server, browser;
+before(async () => {
+  server = await serveDist();
+  browser = await launchBrowser();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+const expansions = async (page) => Number(await page.locator('[data-stat=expansions]').innerText());
+
+test('two robots: A* is not offered and says why', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  assert.ok(await page.locator('[data-cmd=plan-run]').isDisabled());
+  assert.match(await page.locator('[data-outcome=blocked]').innerText(), /A\* plans one robot; this scenario has 2/);
+  await page.close();
+});
+
+test('one robot of the final challenge: step, watch, run, then play back', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.locator('.robot-row[data-robot="2"] button.danger').click();
+  await eventually(async () => assert.equal(await page.locator('g.robot').count(), 1));
+  for (let i = 0; i < 3; i++) await page.click('[data-cmd=plan-step]');
+  await eventually(async () => assert.equal(await expansions(page), 3));
+  assert.ok(await page.locator('rect.closed').count() >= 1);
+  assert.ok(await page.locator('rect.open').count() >= 1);
+  // Slowest watch speed: one expansion per frame.
+  for (let i = 0; i < 5; i++) await page.click('button[aria-label="Slower search"]');
+  assert.match(await page.locator('.planner-speed .speed-value').innerText(), /^1\/frame/);
+  await page.click('[data-cmd=plan-watch]');
+  await eventually(async () => assert.ok((await expansions(page)) > 3));
+  await page.click('[data-cmd=plan-pause]');
+  const paused = await expansions(page);
+  await new Promise((r) => setTimeout(r, 200));
+  assert.equal(await expansions(page), paused, 'pause stops the search');
+  await screenshot(page, '20-astar-watching');
+  await page.click('[data-cmd=plan-run]');
+  const outcome = page.locator('[data-outcome=solved]');
+  await outcome.waitFor();
+  // (9, 9) → fetch (9, 6) → goal (3, 0): 3 steps down, then around the walls.
+  assert.match(await outcome.innerText(), /Solved: lab cost \d+, makespan \d+/);
+  await page.locator('.timeline').waitFor();
+  assert.equal(await page.locator('.robot-body').count(), 1);
+  const makespan = Number(await page.locator('[data-stat=makespan]').innerText());
+  assert.ok(makespan >= 3 + 12, `makespan ${makespan}`);
+  await screenshot(page, '21-astar-solved');
+  // An edit makes the search stale: its cells disappear and planning starts again.
+  await page.keyboard.press('w');
+  const cell = await page.locator('rect.cell[data-x="5"][data-y="0"]').boundingBox();
+  await page.mouse.click(cell.x + cell.width / 2, cell.y + cell.height / 2);
+  await eventually(async () => assert.equal(await page.locator('rect.closed').count(), 0));
+  assert.equal(await page.locator('[data-stat=expansions]').count(), 0);
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+test('a robot walled off from its goal is reported as unsolvable', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.locator('.robot-row[data-robot="2"] button.danger').click();
+  await page.click('text=Paste YAML');
+  await page.fill('.paste textarea', 'agents:\n- name: 7\n  start: [0, 0]\n  goal: [2, 0]\nmap:\n  dimensions: [3, 1]\n  obstacles: [[1, 0]]\n');
+  await page.click('[data-cmd=import-paste]');
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 3);
+  await page.click('[data-cmd=plan-run]');
+  const failed = page.locator('[data-outcome=failed]');
+  await failed.waitFor();
+  assert.match(await failed.innerText(), /unsolvable: robot 7 cannot reach its goal \(2, 0\)/);
+  await page.close();
+});
