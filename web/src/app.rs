@@ -3,6 +3,7 @@
 //! through [`Editor::apply`]; the app only adds the browser side (keys, files, storage, URL).
 
 use crate::browser::{self, TextFile};
+use crate::components::ct_tree::{CtTree, NodeDetails};
 use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
@@ -16,7 +17,7 @@ use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
 use crate::frame_loop::FrameLoop;
-use crate::planner::{Planner, PlannerAction};
+use crate::planner::{Planner, PlannerAction, DRAWN_NODES};
 use crate::playback::{Playback, PlaybackAction};
 use crate::scenario_files::{self, Imported};
 use gloo_events::{EventListener, EventListenerOptions};
@@ -57,6 +58,7 @@ pub fn App(props: &AppProps) -> Html {
     let help = use_reducer(|| HelpVisible(false));
     let playback = use_reducer(Playback::default);
     let planner = use_reducer(Planner::default);
+    let planner_current = planner.scenario.as_deref() == Some(&*editor.scenario);
     // A plan belongs to the scenario it was made for: shown only while that scenario is on
     // screen (an edit hides it, undoing the edit shows it again).
     let shown_plan = playback
@@ -175,7 +177,7 @@ pub fn App(props: &AppProps) -> Html {
             if let Some((plan, scenario)) = found {
                 play.dispatch(PlaybackAction::Show {
                     plan: plan.clone(),
-                    source: "planned in the browser (A*)".into(),
+                    source: "planned in the browser".into(),
                     scenario: scenario.clone(),
                 });
             }
@@ -331,12 +333,34 @@ pub fn App(props: &AppProps) -> Html {
                     }
                     <GridView scenario={editor.scenario.clone()} problem_cells={problem_cells}
                               plan={shown_plan.clone()} time={playback.time}
-                              searched={(planner.scenario.as_deref() == Some(&*editor.scenario))
+                              node_paths={planner_current.then(|| planner.node_paths.clone()).flatten()
+                                  .filter(|_| planner.result.is_none() || planner.picked.is_some())}
+                              conflict={planner_current.then(|| planner.shown_node().and_then(|n| n.conflict)).flatten()
+                                  .filter(|_| planner.result.is_none() || planner.picked.is_some())}
+                              searched={planner_current
                                   .then(|| SearchedCells { closed: planner.closed.clone(), open: planner.open.clone() })}
                               selected={editor.selected} node_ref={grid_ref}
                               on_press={dispatch.reform(Action::Press)}
                               on_hover={dispatch.reform(Action::Hover)}
                               on_release={dispatch.reform(|_: ()| Action::Release)} />
+                    if planner_current && planner.tree_len() > 0 {
+                        <section class="panel ct-panel" aria-label="Constraint tree">
+                            <div class="panel-head">
+                                <h2>{ "Constraint tree" }</h2>
+                                <span class="note">{ "click a node to see its paths and conflict" }</span>
+                            </div>
+                            <CtTree tree={planner.drawn_tree.clone()} total={planner.tree_len()}
+                                    expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
+                                    scenario={editor.scenario.clone()} on_pick={{
+                                        let d = planner.dispatcher();
+                                        Callback::from(move |id: u32| d.dispatch(PlannerAction::Pick(id)))
+                                    }} />
+                            if let Some(node) = planner.shown_node() {
+                                <NodeDetails constraints={planner.constraints_at(node.view.id)} {node}
+                                             scenario={editor.scenario.clone()} />
+                            }
+                        </section>
+                    }
                     <p class="tool-hint">{ format!("{}: {}", editor.tool.label(), editor.tool.hint()) }</p>
                 </div>
                 <aside class="sidebar">

@@ -9,7 +9,9 @@ use crate::browser::now_ms;
 use planlab::grid::Cell;
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
-use planlab::search::distance::{AgentTask, SearchGrid};
+use planlab::search::cbs::{BanView, Cbs, CbsEvent, CbsOptions, ConflictView, NodeView};
+use planlab::search::distance::{AgentTask, SearchGrid, SearchInstance};
+use planlab::search::outcome::Outcome;
 use planlab::search::space_time_astar::SpaceTimeAstar;
 use planlab::stepper::{Step, Stepper};
 use std::cell::RefCell;
@@ -21,6 +23,51 @@ use yew::Reducible;
 pub const FRAME_BUDGET_MS: f64 = 8.0;
 /// Steps per frame offered for Play (watching the search).
 pub const WATCH_SPEEDS: [u32; 6] = [1, 2, 5, 20, 100, 1000];
+
+/// The planners the page offers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Space-time A* for a single robot (its open and closed cells are shown).
+    AStar,
+    /// Conflict-based search, optimal for any number of robots (its tree is shown).
+    Cbs(CbsOptions),
+}
+
+impl Algorithm {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Algorithm::AStar => "A*",
+            Algorithm::Cbs(_) => "CBS",
+        }
+    }
+}
+
+/// The CBS options the page starts with: the improvements on, and a node limit small enough
+/// that a hopeless search ends in seconds with a useful message.
+pub fn default_cbs() -> CbsOptions {
+    CbsOptions {
+        max_nodes: 100_000,
+        ..CbsOptions::default()
+    }
+}
+
+/// Constraint-tree nodes drawn at most: the top of the tree, where the teaching happens. A
+/// long search goes on below without redrawing the tree every frame.
+pub const DRAWN_NODES: usize = 160;
+
+/// One constraint-tree node as drawn: the core's view plus the conflict it was split on
+/// (once expanded).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TreeNode {
+    pub view: NodeView,
+    pub conflict: Option<ConflictView>,
+}
+
+/// The running search.
+enum Search {
+    AStar(Box<SpaceTimeAstar>),
+    Cbs(Box<Cbs>),
+}
 
 /// What the planner does with the frames it gets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -36,7 +83,8 @@ pub enum Mode {
 /// `Clone`, and yew's reducer hands out shared state; `version` tells a changed run apart.
 #[derive(Clone)]
 pub struct Planner {
-    stepper: Option<Rc<RefCell<SpaceTimeAstar>>>,
+    search: Option<Rc<RefCell<Search>>>,
+    pub algorithm: Algorithm,
     pub scenario: Option<Rc<Scenario>>,
     pub mode: Mode,
     pub watch_speed: usize,
@@ -46,6 +94,17 @@ pub struct Planner {
     /// expanded, for colouring the grid.
     pub closed: Rc<Vec<Cell>>,
     pub open: Rc<Vec<Cell>>,
+    /// CBS's constraint tree so far, by node id; the node expanded last; the node picked.
+    /// Shared between the states of one search and only ever appended to or updated in
+    /// place, so a frame does not copy a tree of 100 000 nodes; `version` marks changes.
+    tree: Rc<RefCell<Vec<TreeNode>>>,
+    /// The first [`DRAWN_NODES`] nodes of `tree`, replaced only when one of them changes, so
+    /// the tree view is not redrawn for work deeper down.
+    pub drawn_tree: Rc<Vec<TreeNode>>,
+    pub expanded: Option<u32>,
+    pub picked: Option<u32>,
+    /// The paths of the picked node (or of the node expanded last), one per robot.
+    pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
     /// The plan found, or why there is none (in plain words).
     pub result: Option<Result<Rc<Plan>, String>>,
     version: u64,
@@ -59,8 +118,12 @@ impl PartialEq for Planner {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlannerAction {
-    /// Begin planning this scenario (A* for one robot) in the given mode.
+    /// Begin planning this scenario in the given mode.
     Start(Rc<Scenario>, Mode),
+    /// Pick the planner (and CBS's options) for the next start.
+    Choose(Algorithm),
+    /// Show this constraint-tree node's paths and conflict.
+    Pick(u32),
     SetMode(Mode),
     /// One step (pauses first).
     Step,
@@ -75,7 +138,8 @@ pub enum PlannerAction {
 impl Default for Planner {
     fn default() -> Self {
         Planner {
-            stepper: None,
+            search: None,
+            algorithm: Algorithm::Cbs(default_cbs()),
             scenario: None,
             mode: Mode::Paused,
             watch_speed: 2,
@@ -83,20 +147,25 @@ impl Default for Planner {
             elapsed_ms: 0.0,
             closed: Rc::default(),
             open: Rc::default(),
+            tree: Rc::default(),
+            drawn_tree: Rc::default(),
+            expanded: None,
+            picked: None,
+            node_paths: None,
             result: None,
             version: 0,
         }
     }
 }
 
-/// Why the scenario cannot be planned by the planners the page has, or `None` if it can.
-pub fn cannot_plan(scenario: &Scenario) -> Option<String> {
+/// Why `algorithm` cannot plan the scenario, or `None` if it can.
+pub fn cannot_plan(scenario: &Scenario, algorithm: Algorithm) -> Option<String> {
     if let Some(p) = scenario.validate().first() {
         return Some(format!("fix the problems first: {}", p.message));
     }
-    (scenario.agents.len() != 1).then(|| {
+    (algorithm == Algorithm::AStar && scenario.agents.len() != 1).then(|| {
         format!(
-            "A* plans one robot; this scenario has {} (multi-robot planning is not in the playground yet)",
+            "A* plans one robot; this scenario has {}: choose CBS",
             scenario.agents.len()
         )
     })
@@ -119,20 +188,27 @@ impl Planner {
     fn start(&self, scenario: Rc<Scenario>, mode: Mode) -> Planner {
         let mut next = Planner {
             watch_speed: self.watch_speed,
+            algorithm: self.algorithm,
             scenario: Some(scenario.clone()),
             mode,
             version: self.version,
             ..Planner::default()
         };
-        if let Some(why) = cannot_plan(&scenario) {
+        if let Some(why) = cannot_plan(&scenario, self.algorithm) {
             next.result = Some(Err(why));
             return next;
         }
-        let grid = SearchGrid::new(&scenario.grid);
-        match AgentTask::new(&grid, &scenario.agents[0]) {
-            Ok(task) => {
-                next.stepper = Some(Rc::new(RefCell::new(SpaceTimeAstar::new(grid, &task, &[]))))
+        let search = match self.algorithm {
+            Algorithm::AStar => {
+                let grid = SearchGrid::new(&scenario.grid);
+                AgentTask::new(&grid, &scenario.agents[0])
+                    .map(|task| Search::AStar(Box::new(SpaceTimeAstar::new(grid, &task, &[]))))
             }
+            Algorithm::Cbs(options) => SearchInstance::new(&scenario)
+                .map(|instance| Search::Cbs(Box::new(Cbs::new(Rc::new(instance), options)))),
+        };
+        match search {
+            Ok(search) => next.search = Some(Rc::new(RefCell::new(search))),
             Err(unreachable) => next.result = Some(Err(format!("unsolvable: {unreachable}"))),
         }
         next
@@ -141,17 +217,35 @@ impl Planner {
     /// Takes steps until `max_steps` are done, the budget is spent or the search ends.
     fn advance(&self, max_steps: u32, budget_ms: f64) -> Planner {
         let mut next = self.clone();
-        let (Some(stepper), Some(scenario)) = (&self.stepper, &self.scenario) else {
+        let (Some(search), Some(scenario)) = (&self.search, &self.scenario) else {
             return next;
         };
         let started = now_ms();
+        let mut search = search.borrow_mut();
+        match &mut *search {
+            Search::AStar(astar) => {
+                next.advance_astar(astar, scenario, max_steps, budget_ms, started)
+            }
+            Search::Cbs(cbs) => next.advance_cbs(cbs, max_steps, budget_ms, started),
+        }
+        next.elapsed_ms += now_ms() - started;
+        next
+    }
+
+    fn advance_astar(
+        &mut self,
+        astar: &mut SpaceTimeAstar,
+        scenario: &Scenario,
+        max_steps: u32,
+        budget_ms: f64,
+        started: f64,
+    ) {
         let mut closed: HashSet<Cell> = self.closed.iter().copied().collect();
         let mut open: HashSet<Cell> = self.open.iter().copied().collect();
-        let mut stepper = stepper.borrow_mut();
         for _ in 0..max_steps {
-            match stepper.step() {
+            match astar.step() {
                 Step::Working(event) => {
-                    next.expansions += 1;
+                    self.expansions += 1;
                     closed.insert(event.cell);
                     open.remove(&event.cell);
                     open.extend(
@@ -163,7 +257,7 @@ impl Planner {
                     );
                 }
                 Step::Finished(outcome) => {
-                    next.result = Some(match outcome {
+                    self.result = Some(match outcome {
                         Some(path) => Ok(Rc::new(Plan::from_cell_paths(
                             scenario.agents.iter().map(|a| &a.name),
                             &[path],
@@ -173,7 +267,7 @@ impl Planner {
                             scenario.agents[0].name
                         )),
                     });
-                    next.mode = Mode::Paused;
+                    self.mode = Mode::Paused;
                     break;
                 }
             }
@@ -181,20 +275,128 @@ impl Planner {
                 break;
             }
         }
-        next.elapsed_ms += now_ms() - started;
         let sorted = |set: HashSet<Cell>| {
             let mut v: Vec<Cell> = set.into_iter().collect();
             v.sort();
             Rc::new(v)
         };
-        next.closed = sorted(closed);
-        next.open = sorted(open);
+        self.closed = sorted(closed);
+        self.open = sorted(open);
+    }
+
+    fn advance_cbs(&mut self, cbs: &mut Cbs, max_steps: u32, budget_ms: f64, started: f64) {
+        let mut tree = self.tree.borrow_mut();
+        let mut top_changed = false;
+        let mut record = |view: NodeView, conflict: Option<ConflictView>| {
+            let id = view.id as usize;
+            top_changed |= id < DRAWN_NODES;
+            if tree.len() <= id {
+                tree.resize(
+                    id + 1,
+                    TreeNode {
+                        view: view.clone(),
+                        conflict: None,
+                    },
+                );
+            }
+            tree[id].view = view;
+            if conflict.is_some() {
+                tree[id].conflict = conflict;
+            }
+        };
+        for _ in 0..max_steps {
+            match cbs.step() {
+                Step::Working(CbsEvent::Root(root)) => {
+                    self.expanded = Some(root.id);
+                    record(root, None);
+                }
+                Step::Working(CbsEvent::Split {
+                    node,
+                    conflict,
+                    children,
+                }) => {
+                    self.expansions += 1;
+                    self.expanded = Some(node.id);
+                    record(node, Some(conflict));
+                    for child in children.iter().filter_map(|c| c.node) {
+                        if let Some(view) = cbs.node(child.0) {
+                            record(view, None);
+                        }
+                    }
+                }
+                Step::Working(CbsEvent::Bypass { node, conflict, .. }) => {
+                    self.expansions += 1;
+                    self.expanded = Some(node.id);
+                    record(node, Some(conflict));
+                }
+                Step::Finished(outcome) => {
+                    self.result = Some(match outcome {
+                        Outcome::Solved(solution) => Ok(Rc::new(solution.plan)),
+                        other => Err(other.describe()),
+                    });
+                    self.mode = Mode::Paused;
+                    break;
+                }
+            }
+            if now_ms() - started > budget_ms {
+                break;
+            }
+        }
+        if top_changed {
+            self.drawn_tree = Rc::new(tree[..tree.len().min(DRAWN_NODES)].to_vec());
+        }
+        drop(tree);
+        let shown = self.picked.or(self.expanded);
+        self.node_paths = shown.and_then(|id| cbs.node_paths(id)).map(Rc::new);
+    }
+
+    /// The node whose paths are shown: the one picked, else the one expanded last.
+    pub fn shown_node(&self) -> Option<TreeNode> {
+        self.tree
+            .borrow()
+            .get(self.picked.or(self.expanded)? as usize)
+            .cloned()
+    }
+
+    /// How many nodes the constraint tree has so far.
+    pub fn tree_len(&self) -> usize {
+        self.tree.borrow().len()
+    }
+
+    /// The constraints that hold at node `id`: those on the edges from the root down to it.
+    pub fn constraints_at(&self, id: u32) -> Vec<(usize, BanView)> {
+        let tree = self.tree.borrow();
+        let mut constraints = Vec::new();
+        let mut at = tree.get(id as usize);
+        while let Some(node) = at {
+            constraints.extend(node.view.constraint);
+            at = node.view.parent.and_then(|p| tree.get(p as usize));
+        }
+        constraints.reverse();
+        constraints
+    }
+
+    fn pick(&self, id: u32) -> Planner {
+        let mut next = self.clone();
+        if let Some(search) = &self.search {
+            if let Search::Cbs(cbs) = &*search.borrow() {
+                next.picked = Some(id);
+                next.node_paths = cbs.node_paths(id).map(Rc::new);
+            }
+        }
         next
     }
 
     pub fn apply(&self, action: PlannerAction) -> Planner {
         let next = match action {
             PlannerAction::Start(scenario, mode) => self.start(scenario, mode),
+            PlannerAction::Choose(algorithm) => Planner {
+                algorithm,
+                watch_speed: self.watch_speed,
+                version: self.version,
+                ..Planner::default()
+            },
+            PlannerAction::Pick(id) => self.pick(id),
             PlannerAction::SetMode(mode) => Planner {
                 mode,
                 ..self.clone()
@@ -219,6 +421,7 @@ impl Planner {
             },
             PlannerAction::Reset => Planner {
                 watch_speed: self.watch_speed,
+                algorithm: self.algorithm,
                 version: self.version,
                 ..Planner::default()
             },

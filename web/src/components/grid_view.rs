@@ -12,6 +12,7 @@ use crate::playback::{position, trail};
 use planlab::grid::Cell;
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
+use planlab::search::cbs::{BanView, ConflictView};
 use std::cell::Cell as Slot;
 use std::rc::Rc;
 use web_sys::{KeyboardEvent, PointerEvent, SvgGraphicsElement};
@@ -54,6 +55,11 @@ pub struct GridViewProps {
     /// A search to show: cells it has expanded (closed) and cells waiting on its open list.
     #[prop_or_default]
     pub searched: Option<SearchedCells>,
+    /// A CBS node to show: every robot's path at that node and the conflict it has.
+    #[prop_or_default]
+    pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
+    #[prop_or_default]
+    pub conflict: Option<ConflictView>,
 }
 
 /// What a single-robot search has looked at so far, for colouring the grid.
@@ -254,6 +260,44 @@ pub fn GridView(props: &GridViewProps) -> Html {
                                             label={(k + 1).to_string()} /> }
                         }) }
                         { start_or_body }
+                    </g>
+                }
+            }) }
+            { for props.node_paths.iter().map(|paths| html! {
+                <g class="node-paths" pointer-events="none">
+                    { for paths.iter().enumerate().map(|(i, path)| {
+                        let style = robot_style(i);
+                        // A small offset per robot, so shared cells show both paths.
+                        let off = (i % 5) as f64 * 0.06 - 0.12;
+                        let points: Vec<String> = path.iter().map(|c| {
+                            format!("{},{}", fmt(c.x as f64 + 0.5 + off), fmt(top(c.y) + 0.5 + off))
+                        }).collect();
+                        html! {
+                            <polyline class="node-path" points={points.join(" ")} fill="none" stroke={style.colour}
+                                      stroke-width="0.09" opacity="0.8" stroke-linecap="round" stroke-linejoin="round" />
+                        }
+                    }) }
+                </g>
+            }) }
+            { for props.conflict.iter().map(|c| {
+                let (label, shape) = match c.at {
+                    BanView::Vertex { cell, t } => (format!("t={t}"), html! {
+                        <circle cx={fmt(cell.x as f64 + 0.5)} cy={fmt(top(cell.y) + 0.5)} r="0.45"
+                                fill="none" stroke={PROBLEM} stroke-width="0.1" />
+                    }),
+                    BanView::Edge { from, to, t } => (format!("t={t}"), html! {
+                        <line x1={fmt(from.x as f64 + 0.5)} y1={fmt(top(from.y) + 0.5)}
+                              x2={fmt(to.x as f64 + 0.5)} y2={fmt(top(to.y) + 0.5)}
+                              stroke={PROBLEM} stroke-width="0.16" stroke-linecap="round" opacity="0.8" />
+                    }),
+                };
+                let anchor = match c.at { BanView::Vertex { cell, .. } | BanView::Edge { to: cell, .. } => cell };
+                html! {
+                    <g class="conflict-mark" pointer-events="none">
+                        { shape }
+                        <text x={fmt(anchor.x as f64 + 0.5)} y={fmt(top(anchor.y) - 0.05)} text-anchor="middle"
+                              font-size="0.32" font-weight="700" fill={PROBLEM}
+                              font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ label }</text>
                     </g>
                 }
             }) }

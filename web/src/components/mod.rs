@@ -1,6 +1,7 @@
 //! The view, one component per file. Components get the slice of state they draw and a
 //! callback to ask for a change; none of them owns scenario state.
 
+pub mod ct_tree;
 pub mod files_panel;
 pub mod grid_view;
 pub mod help_overlay;

@@ -2,9 +2,11 @@
 //! the search), Pause, Step, Reset, with a live count of expansions and the elapsed time, and
 //! the outcome in plain words.
 
-use crate::planner::{cannot_plan, Mode, Planner, PlannerAction};
+use crate::planner::{cannot_plan, default_cbs, Algorithm, Mode, Planner, PlannerAction};
 use planlab::scenario::Scenario;
+use planlab::search::heuristic::Heuristic;
 use std::rc::Rc;
+use web_sys::{HtmlInputElement, HtmlSelectElement};
 use yew::prelude::*;
 
 #[derive(Properties, PartialEq)]
@@ -18,7 +20,7 @@ pub struct PlannerPanelProps {
 pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
     let p = &props.planner;
     let d = &props.dispatch;
-    let blocked = cannot_plan(&props.scenario);
+    let blocked = cannot_plan(&props.scenario, p.algorithm);
     // A search of another scenario (before an edit) starts over.
     let current = p.scenario.as_deref() == Some(&*props.scenario);
     let go = |mode: Mode| {
@@ -42,6 +44,64 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
         })
     };
     let finished = current && p.result.is_some();
+    let choose = d.reform(|e: Event| {
+        let astar = e
+            .target_dyn_into::<HtmlSelectElement>()
+            .is_some_and(|s| s.value() == "astar");
+        PlannerAction::Choose(if astar {
+            Algorithm::AStar
+        } else {
+            Algorithm::Cbs(default_cbs())
+        })
+    });
+    let options = match p.algorithm {
+        Algorithm::AStar => html! {
+            <p class="note">{ "Space-time A* through the robot's fetch points, in order, to its goal." }</p>
+        },
+        Algorithm::Cbs(o) => {
+            let set = |f: fn(&mut planlab::search::cbs::CbsOptions, &HtmlInputElement)| {
+                d.reform(move |e: Event| {
+                    let mut o = o;
+                    if let Some(input) = e.target_dyn_into::<HtmlInputElement>() {
+                        f(&mut o, &input);
+                    }
+                    PlannerAction::Choose(Algorithm::Cbs(o))
+                })
+            };
+            let heuristic = d.reform(move |e: Event| {
+                let mut o = o;
+                o.heuristic = match e
+                    .target_dyn_into::<HtmlSelectElement>()
+                    .map(|s| s.value())
+                    .as_deref()
+                {
+                    Some("none") => Heuristic::None,
+                    Some("cg") => Heuristic::Cg,
+                    _ => Heuristic::Wdg,
+                };
+                PlannerAction::Choose(Algorithm::Cbs(o))
+            });
+            html! {
+                <div class="cbs-options">
+                    <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
+                        onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
+                    <label><input type="checkbox" checked={o.bypass} name="bypass"
+                        onchange={set(|o, i| o.bypass = i.checked())} />{ " bypass" }</label>
+                    <label>{ "heuristic " }
+                        <select onchange={heuristic} aria-label="CBS heuristic">
+                            <option value="wdg" selected={o.heuristic == Heuristic::Wdg}>{ "WDG" }</option>
+                            <option value="cg" selected={o.heuristic == Heuristic::Cg}>{ "CG" }</option>
+                            <option value="none" selected={o.heuristic == Heuristic::None}>{ "none" }</option>
+                        </select>
+                    </label>
+                    <label>{ "node limit " }
+                        <input type="number" min="1" value={o.max_nodes.to_string()} name="max-nodes" aria-label="CBS node limit"
+                            onchange={set(|o, i| if let Ok(n) = i.value().trim().parse::<u64>() { o.max_nodes = n.max(1) })} />
+                    </label>
+                </div>
+            }
+        }
+    };
     let disabled = blocked.is_some() || finished;
     let outcome = match (&p.result, current) {
         (Some(Ok(plan)), true) => html! {
@@ -58,8 +118,12 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
         <section class="panel planner" aria-label="Planner">
             <div class="panel-head">
                 <h2>{ "Planner" }</h2>
-                <span class="planner-name">{ "A* (one robot, through its fetch points)" }</span>
+                <select aria-label="Planner" data-cmd="choose-planner" onchange={choose}>
+                    <option value="cbs" selected={matches!(p.algorithm, Algorithm::Cbs(_))}>{ "CBS (optimal, many robots)" }</option>
+                    <option value="astar" selected={p.algorithm == Algorithm::AStar}>{ "A* (one robot)" }</option>
+                </select>
             </div>
+            { options }
             <div class="button-row">
                 <button data-cmd="plan-run" class="primary" disabled={disabled || (current && p.mode == Mode::Running)}
                         title="Plan as fast as the page allows" onclick={go(Mode::Running)}>{ "Run" }</button>
@@ -79,7 +143,8 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
             </div>
             if current {
                 <p class="planner-progress" aria-live="off">
-                    <span data-stat="expansions">{ p.expansions }</span>{ " expansions · " }
+                    <span data-stat="expansions">{ p.expansions }</span>
+                    { if matches!(p.algorithm, Algorithm::Cbs(_)) { " CT nodes expanded · " } else { " expansions · " } }
                     <span data-stat="planning-ms">{ format!("{:.0}", p.elapsed_ms) }</span>{ " ms" }
                 </p>
             }

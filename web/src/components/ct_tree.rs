@@ -1,0 +1,166 @@
+//! CBS's constraint tree as a tree: each node with its cost (sum of costs), each edge with the
+//! constraint that made the child, the node expanded last ringed, the picked node filled.
+//! Clicking a node shows its paths on the grid with its conflict marked, and lists its
+//! conflict and constraints here.
+
+use crate::components::marker::fmt;
+use crate::planner::TreeNode;
+use planlab::scenario::Scenario;
+use planlab::search::cbs::{BanView, ConflictView};
+use std::rc::Rc;
+use yew::prelude::*;
+
+const ACCENT: &str = "#1d5f86";
+/// Drawing scale: a node box is 1.2 × 0.8 units, so 40 px per unit keeps the costs readable
+/// on a projector; wide trees scroll sideways instead of shrinking.
+const PX_PER_UNIT: f64 = 40.0;
+
+#[derive(Properties, PartialEq)]
+pub struct CtTreeProps {
+    /// The nodes to draw (the top of the tree).
+    pub tree: Rc<Vec<TreeNode>>,
+    /// How many nodes the whole tree has.
+    pub total: usize,
+    pub expanded: Option<u32>,
+    pub picked: Option<u32>,
+    pub scenario: Rc<Scenario>,
+    pub on_pick: Callback<u32>,
+}
+
+/// "robot 2 may not be at (3, 4) at t = 5", shortened for an edge label.
+pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
+    let name = scenario
+        .agents
+        .get(agent)
+        .map_or_else(|| agent.to_string(), |a| a.name.to_string());
+    match ban {
+        BanView::Vertex { cell, t } => format!("R{name} ∉ {cell} @{t}"),
+        BanView::Edge { from, to, t } => format!("R{name} ∉ {from}→{to} @{t}"),
+    }
+}
+
+pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
+    let name = |i: usize| {
+        scenario
+            .agents
+            .get(i)
+            .map_or_else(|| i.to_string(), |a| a.name.to_string())
+    };
+    let (a, b) = (name(c.a), name(c.b));
+    match c.at {
+        BanView::Vertex { cell, t } => format!("robots {a} and {b} both at {cell} at t = {t}"),
+        BanView::Edge { from, to, t } => {
+            format!("robots {a} and {b} swap {from} ↔ {to} at t = {t}")
+        }
+    }
+}
+
+#[function_component]
+pub fn CtTree(props: &CtTreeProps) -> Html {
+    let nodes = &props.tree[..];
+    if nodes.is_empty() {
+        return html! {};
+    }
+    // Depth from the parent chain; nodes of one depth side by side in id order.
+    let mut depth = vec![0usize; nodes.len()];
+    let mut column = vec![0usize; nodes.len()];
+    let mut per_depth: Vec<usize> = Vec::new();
+    for (i, n) in nodes.iter().enumerate() {
+        depth[i] = n
+            .view
+            .parent
+            .map_or(0, |p| depth.get(p as usize).copied().unwrap_or(0) + 1);
+        if per_depth.len() <= depth[i] {
+            per_depth.resize(depth[i] + 1, 0);
+        }
+        column[i] = per_depth[depth[i]];
+        per_depth[depth[i]] += 1;
+    }
+    let widest = per_depth.iter().copied().max().unwrap_or(1) as f64;
+    // Centre each row under the widest one.
+    let pos = |i: usize| {
+        let row = per_depth[depth[i]] as f64;
+        let x = (widest - row) / 2.0 + column[i] as f64 + 0.5;
+        (x * 2.2, depth[i] as f64 * 1.9 + 0.7)
+    };
+    let height = per_depth.len() as f64 * 1.9 + 0.2;
+    let view_box = format!("0 0 {} {}", fmt(widest * 2.2), fmt(height));
+    let shown = props.picked.or(props.expanded);
+    html! {
+        <div class="ct-tree">
+            <svg viewBox={view_box} role="img" aria-label="Constraint tree"
+                 width={fmt(widest * 2.2 * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
+                { for nodes.iter().enumerate().filter_map(|(i, n)| {
+                    let parent = n.view.parent? as usize;
+                    if parent >= nodes.len() { return None; }
+                    let ((x1, y1), (x2, y2)) = (pos(parent), pos(i));
+                    let label = n.view.constraint.as_ref().map(|(agent, ban)| ban_text(&props.scenario, *agent, ban));
+                    Some(html! {
+                        <g class="ct-edge">
+                            <line x1={fmt(x1)} y1={fmt(y1 + 0.4)} x2={fmt(x2)} y2={fmt(y2 - 0.4)}
+                                  stroke="#9aa3af" stroke-width="0.05" />
+                            <text x={fmt((x1 + x2) / 2.0)} y={fmt((y1 + y2) / 2.0)} font-size="0.3"
+                                  text-anchor="middle" fill="#4b5563" class="ct-constraint"
+                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ label.unwrap_or_default() }</text>
+                        </g>
+                    })
+                }) }
+                { for nodes.iter().enumerate().map(|(i, n)| {
+                    let (x, y) = pos(i);
+                    let id = n.view.id;
+                    let is_shown = shown == Some(id);
+                    let is_expanded = props.expanded == Some(id);
+                    let onclick = props.on_pick.reform(move |_: MouseEvent| id);
+                    html! {
+                        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"), n.conflict.is_some().then_some("split"))}
+                           data-node={id.to_string()} data-cost={n.view.cost.to_string()} {onclick}
+                           style="cursor: pointer">
+                            <title>{ format!("node {id}: cost {}, {} conflicts", n.view.cost, n.view.conflicts) }</title>
+                            <rect x={fmt(x - 0.6)} y={fmt(y - 0.4)} width="1.2" height="0.8" rx="0.2"
+                                  fill={if is_shown { ACCENT } else { "#ffffff" }}
+                                  stroke={if is_expanded { "#c2410c" } else { ACCENT }}
+                                  stroke-width={if is_expanded { "0.12" } else { "0.05" }} />
+                            <text x={fmt(x)} y={fmt(y)} dy="0.12" font-size="0.36" font-weight="700"
+                                  text-anchor="middle" fill={if is_shown { "#ffffff" } else { "#1f2630" }}
+                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.view.cost }</text>
+                        </g>
+                    }
+                }) }
+            </svg>
+            if props.total > nodes.len() {
+                <p class="note">{ format!("the first {} nodes are drawn; {} more are not", nodes.len(), props.total - nodes.len()) }</p>
+            }
+        </div>
+    }
+}
+
+/// What the picked (or last expanded) node is: its cost, its conflict, its constraints.
+#[derive(Properties, PartialEq)]
+pub struct NodeDetailsProps {
+    pub node: TreeNode,
+    /// The constraints that hold at the node, from the root down.
+    pub constraints: Vec<(usize, BanView)>,
+    pub scenario: Rc<Scenario>,
+}
+
+#[function_component]
+pub fn NodeDetails(props: &NodeDetailsProps) -> Html {
+    let node = &props.node;
+    html! {
+        <div class="node-details" data-node={node.view.id.to_string()}>
+            <p><strong>{ format!("Node {}", node.view.id) }</strong>
+               { format!(" · cost {} · lower bound {} · {} conflict{}", node.view.cost, node.view.cost + node.view.h,
+                         node.view.conflicts, if node.view.conflicts == 1 { "" } else { "s" }) }</p>
+            if let Some(c) = &node.conflict {
+                <p class="node-conflict">{ format!("split on: {}", conflict_text(&props.scenario, c)) }</p>
+            }
+            if props.constraints.is_empty() {
+                <p class="note">{ "no constraints (the root: every robot planned alone)" }</p>
+            } else {
+                <ul class="constraints">
+                    { for props.constraints.iter().map(|(agent, ban)| html! { <li>{ ban_text(&props.scenario, *agent, ban) }</li> }) }
+                </ul>
+            }
+        </div>
+    }
+}
