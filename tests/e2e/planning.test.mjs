@@ -18,8 +18,9 @@ const expansions = async (page) => Number(await page.locator('[data-stat=expansi
 
 test('two robots: A* is not offered and says why', async () => {
   const page = await openPlayground(browser.context, server.url);
+  await page.selectOption('select[aria-label="Planner"]', 'astar');
   assert.ok(await page.locator('[data-cmd=plan-run]').isDisabled());
-  assert.match(await page.locator('[data-outcome=blocked]').innerText(), /A\* plans one robot; this scenario has 2/);
+  assert.match(await page.locator('[data-outcome=blocked]').innerText(), /A\* plans one robot; this scenario has 2: choose CBS/);
   await page.close();
 });
 
@@ -27,6 +28,7 @@ test('one robot of the final challenge: step, watch, run, then play back', async
   const page = await openPlayground(browser.context, server.url);
   await page.locator('.robot-row[data-robot="2"] button.danger').click();
   await eventually(async () => assert.equal(await page.locator('g.robot').count(), 1));
+  await page.selectOption('select[aria-label="Planner"]', 'astar');
   for (let i = 0; i < 3; i++) await page.click('[data-cmd=plan-step]');
   await eventually(async () => assert.equal(await expansions(page), 3));
   assert.ok(await page.locator('rect.closed').count() >= 1);
@@ -68,6 +70,7 @@ test('a robot walled off from its goal is reported as unsolvable', async () => {
   await page.fill('.paste textarea', 'agents:\n- name: 7\n  start: [0, 0]\n  goal: [2, 0]\nmap:\n  dimensions: [3, 1]\n  obstacles: [[1, 0]]\n');
   await page.click('[data-cmd=import-paste]');
   await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 3);
+  await page.selectOption('select[aria-label="Planner"]', 'astar');
   await page.click('[data-cmd=plan-run]');
   const failed = page.locator('[data-outcome=failed]');
   await failed.waitFor();

@@ -20,7 +20,7 @@ use std::rc::Rc;
 use yew::Reducible;
 
 /// Time a slice may take, in ms: well inside one 60 Hz frame, so drawing and input go on.
-pub const FRAME_BUDGET_MS: f64 = 8.0;
+pub const FRAME_BUDGET_MS: f64 = 6.0;
 /// Steps per frame offered for Play (watching the search).
 pub const WATCH_SPEEDS: [u32; 6] = [1, 2, 5, 20, 100, 1000];
 
