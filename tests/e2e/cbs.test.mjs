@@ -87,6 +87,15 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
     const out = execFileSync(process.env.PLANLAB_CLI, ['check', env, plan], { encoding: 'utf8' });
     assert.doesNotMatch(out, /violation|error/i, out);
   }
+  // The plan is live: an edit replans at once. Walling the corridor makes it unsolvable;
+  // undoing the wall brings a plan back, without pressing Run.
+  await page.keyboard.press('w');
+  await clickCell(page, 3, 1);
+  await page.locator('[data-outcome=failed]').waitFor();
+  assert.match(await page.locator('[data-outcome=failed]').innerText(), /unsolvable|cannot reach/);
+  await page.keyboard.press('Control+z');
+  await page.locator('[data-outcome=solved]').waitFor();
+  await page.locator('.timeline').waitFor();
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

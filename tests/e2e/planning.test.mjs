@@ -53,9 +53,16 @@ test('one robot of the final challenge: step, watch, run, then play back', async
   const makespan = Number(await page.locator('[data-stat=makespan]').innerText());
   assert.ok(makespan >= 3 + 12, `makespan ${makespan}`);
   await screenshot(page, '21-astar-solved');
-  // An edit makes the search stale: its cells disappear and planning starts again.
+  // The plan is live: an edit of this small scenario replans at once (a new search, solved).
   await page.keyboard.press('w');
   const cell = await page.locator('rect.cell[data-x="5"][data-y="0"]').boundingBox();
+  await page.mouse.click(cell.x + cell.width / 2, cell.y + cell.height / 2);
+  await eventually(async () => assert.ok((await page.locator('rect.cell.wall[data-x="5"][data-y="0"]').count()) === 1));
+  await page.locator('[data-outcome=solved]').waitFor();
+  await page.locator('.timeline').waitFor();
+  // Reset ends live replanning: the next edit leaves the search alone.
+  await page.click('[data-cmd=plan-reset]');
+  await page.keyboard.press('e');
   await page.mouse.click(cell.x + cell.width / 2, cell.y + cell.height / 2);
   await eventually(async () => assert.equal(await page.locator('rect.closed').count(), 0));
   assert.equal(await page.locator('[data-stat=expansions]').count(), 0);

@@ -17,7 +17,7 @@ use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
 use crate::frame_loop::FrameLoop;
-use crate::planner::{Planner, PlannerAction, DRAWN_NODES};
+use crate::planner::{replans_live, Mode, Planner, PlannerAction, DRAWN_NODES};
 use crate::playback::{Playback, PlaybackAction};
 use crate::scenario_files::{self, Imported};
 use gloo_events::{EventListener, EventListenerOptions};
@@ -163,6 +163,17 @@ pub fn App(props: &AppProps) -> Html {
             let frames =
                 active.then(|| FrameLoop::start(move |_| plan.dispatch(PlannerAction::Frame)));
             move || drop(frames)
+        });
+    }
+    // While a plan is live, each edit of a small scenario replans at once, so dragging a
+    // wall shows the new plan as you drag.
+    {
+        let plan = planner.dispatcher();
+        let replan = replans_live(&planner, &editor.scenario).then(|| editor.scenario.clone());
+        use_effect_with(replan, move |replan| {
+            if let Some(scenario) = replan {
+                plan.dispatch(PlannerAction::Start(scenario.clone(), Mode::Running));
+            }
         });
     }
     // A plan found is played back on the scenario it was planned for.

@@ -55,6 +55,19 @@ pub fn default_cbs() -> CbsOptions {
 /// long search goes on below without redrawing the tree every frame.
 pub const DRAWN_NODES: usize = 160;
 
+/// Largest scenario that replans on every edit while a plan is live (the 10 × 10 lab arena
+/// with a few robots plans in milliseconds).
+const LIVE_CELLS: usize = 400;
+const LIVE_ROBOTS: usize = 4;
+
+/// Whether an edit of `scenario` should replan at once.
+pub fn replans_live(planner: &Planner, scenario: &Scenario) -> bool {
+    planner.live
+        && planner.scenario.as_deref() != Some(scenario)
+        && scenario.grid.cell_count() <= LIVE_CELLS
+        && scenario.agents.len() <= LIVE_ROBOTS
+}
+
 /// One constraint-tree node as drawn: the core's view plus the conflict it was split on
 /// (once expanded).
 #[derive(Clone, Debug, PartialEq)]
@@ -107,6 +120,9 @@ pub struct Planner {
     pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
     /// The plan found, or why there is none (in plain words).
     pub result: Option<Result<Rc<Plan>, String>>,
+    /// Set once the page has found a plan and until Reset or another planner is chosen:
+    /// edits of a small scenario then replan at once.
+    pub live: bool,
     version: u64,
 }
 
@@ -153,6 +169,7 @@ impl Default for Planner {
             picked: None,
             node_paths: None,
             result: None,
+            live: false,
             version: 0,
         }
     }
@@ -191,6 +208,7 @@ impl Planner {
             algorithm: self.algorithm,
             scenario: Some(scenario.clone()),
             mode,
+            live: self.live,
             version: self.version,
             ..Planner::default()
         };
@@ -257,6 +275,7 @@ impl Planner {
                     );
                 }
                 Step::Finished(outcome) => {
+                    self.live |= outcome.is_some();
                     self.result = Some(match outcome {
                         Some(path) => Ok(Rc::new(Plan::from_cell_paths(
                             scenario.agents.iter().map(|a| &a.name),
@@ -331,7 +350,10 @@ impl Planner {
                 }
                 Step::Finished(outcome) => {
                     self.result = Some(match outcome {
-                        Outcome::Solved(solution) => Ok(Rc::new(solution.plan)),
+                        Outcome::Solved(solution) => {
+                            self.live = true;
+                            Ok(Rc::new(solution.plan))
+                        }
                         other => Err(other.describe()),
                     });
                     self.mode = Mode::Paused;
