@@ -14,6 +14,8 @@ const ACCENT: &str = "#1d5f86";
 /// Drawing scale: a node box is 1.2 × 0.8 units, so 40 px per unit keeps the costs readable
 /// on a projector; wide trees scroll sideways instead of shrinking.
 const PX_PER_UNIT: f64 = 40.0;
+/// Horizontal distance between neighbouring nodes: room for an edge label.
+const SPACING: f64 = 3.2;
 
 #[derive(Properties, PartialEq)]
 pub struct CtTreeProps {
@@ -81,15 +83,15 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     let pos = |i: usize| {
         let row = per_depth[depth[i]] as f64;
         let x = (widest - row) / 2.0 + column[i] as f64 + 0.5;
-        (x * 2.2, depth[i] as f64 * 1.9 + 0.7)
+        (x * SPACING, depth[i] as f64 * 1.9 + 0.7)
     };
     let height = per_depth.len() as f64 * 1.9 + 0.2;
-    let view_box = format!("0 0 {} {}", fmt(widest * 2.2), fmt(height));
+    let view_box = format!("0 0 {} {}", fmt(widest * SPACING), fmt(height));
     let shown = props.picked.or(props.expanded);
     html! {
         <div class="ct-tree">
             <svg viewBox={view_box} role="img" aria-label="Constraint tree"
-                 width={fmt(widest * 2.2 * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
+                 width={fmt(widest * SPACING * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
                 { for nodes.iter().enumerate().filter_map(|(i, n)| {
                     let parent = n.view.parent? as usize;
                     if parent >= nodes.len() { return None; }
@@ -97,9 +99,10 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                     let label = n.view.constraint.as_ref().map(|(agent, ban)| ban_text(&props.scenario, *agent, ban));
                     Some(html! {
                         <g class="ct-edge">
-                            <line x1={fmt(x1)} y1={fmt(y1 + 0.4)} x2={fmt(x2)} y2={fmt(y2 - 0.4)}
+                            <line x1={fmt(x1)} y1={fmt(y1 + 0.4)} x2={fmt(x2)} y2={fmt(y2 - 0.8)}
                                   stroke="#9aa3af" stroke-width="0.05" />
-                            <text x={fmt((x1 + x2) / 2.0)} y={fmt((y1 + y2) / 2.0)} font-size="0.3"
+                            // Just above the child, so sibling labels sit side by side.
+                            <text x={fmt(x2)} y={fmt(y2 - 0.5)} font-size="0.28"
                                   text-anchor="middle" fill="#4b5563" class="ct-constraint"
                                   font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ label.unwrap_or_default() }</text>
                         </g>
