@@ -38,6 +38,7 @@ pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
     match ban {
         BanView::Vertex { cell, t } => format!("R{name} ∉ {cell} @{t}"),
         BanView::Edge { from, to, t } => format!("R{name} ∉ {from}→{to} @{t}"),
+        BanView::From { cell, t } => format!("R{name} ∉ {cell} @{t}…"),
     }
 }
 
@@ -53,6 +54,9 @@ pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
         BanView::Vertex { cell, t } => format!("robots {a} and {b} both at {cell} at t = {t}"),
         BanView::Edge { from, to, t } => {
             format!("robots {a} and {b} swap {from} ↔ {to} at t = {t}")
+        }
+        BanView::From { cell, t } => {
+            format!("robots {a} and {b} both at {cell} from t = {t} on")
         }
     }
 }
