@@ -84,3 +84,18 @@ test('a robot walled off from its goal is reported as unsolvable', async () => {
   assert.match(await failed.innerText(), /unsolvable: robot 7 cannot reach its goal \(2, 0\)/);
   await page.close();
 });
+
+test('the final challenge with the staged lab variant and with prioritised planning', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  for (const planner of ['staged', 'prioritised']) {
+    await page.selectOption('select[aria-label="Planner"]', planner);
+    await page.click('[data-cmd=plan-run]');
+    const solved = page.locator('[data-outcome=solved]');
+    await solved.waitFor({ timeout: 20000 });
+    assert.match(await solved.innerText(), /Solved: lab cost \d+/);
+    await page.locator('.timeline').waitFor();
+    await page.click('[data-cmd=plan-reset]');
+  }
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});

@@ -12,6 +12,7 @@ use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, Cbs, CbsEvent, CbsOptions, ConflictView, NodeView};
 use planlab::search::distance::{AgentTask, SearchGrid, SearchInstance};
 use planlab::search::outcome::Outcome;
+use planlab::search::planner::{self as front, Planner as FrontDoor, PlannerOptions};
 use planlab::search::space_time_astar::SpaceTimeAstar;
 use planlab::stepper::{Step, Stepper};
 use std::cell::RefCell;
@@ -31,6 +32,10 @@ pub enum Algorithm {
     AStar,
     /// Conflict-based search, optimal for any number of robots (its tree is shown).
     Cbs(CbsOptions),
+    /// The lab's way: CBS per fetch stage, the stages concatenated.
+    Staged,
+    /// Prioritised planning: fast, suboptimal.
+    Prioritised,
 }
 
 impl Algorithm {
@@ -38,6 +43,8 @@ impl Algorithm {
         match self {
             Algorithm::AStar => "A*",
             Algorithm::Cbs(_) => "CBS",
+            Algorithm::Staged => "CBS per stage",
+            Algorithm::Prioritised => "prioritised",
         }
     }
 }
@@ -80,6 +87,8 @@ pub struct TreeNode {
 enum Search {
     AStar(Box<SpaceTimeAstar>),
     Cbs(Box<Cbs>),
+    /// Any planner of the core's front door, watched by its progress and outcome only.
+    Front(FrontDoor),
 }
 
 /// What the planner does with the frames it gets.
@@ -224,6 +233,27 @@ impl Planner {
             }
             Algorithm::Cbs(options) => SearchInstance::new(&scenario)
                 .map(|instance| Search::Cbs(Box::new(Cbs::new(Rc::new(instance), options)))),
+            Algorithm::Staged | Algorithm::Prioritised => {
+                let which = if self.algorithm == Algorithm::Staged {
+                    front::Algorithm::CbsStaged
+                } else {
+                    front::Algorithm::Prioritised
+                };
+                let options = PlannerOptions {
+                    cbs: default_cbs(),
+                    ..PlannerOptions::default()
+                };
+                match front::planner(&scenario, which, options) {
+                    Ok(planner) => Ok(Search::Front(planner)),
+                    Err(problems) => {
+                        next.result = Some(Err(problems.first().map_or_else(
+                            || "the scenario cannot be planned".into(),
+                            |p| p.to_string(),
+                        )));
+                        return next;
+                    }
+                }
+            }
         };
         match search {
             Ok(search) => next.search = Some(Rc::new(RefCell::new(search))),
@@ -245,6 +275,7 @@ impl Planner {
                 next.advance_astar(astar, scenario, max_steps, budget_ms, started)
             }
             Search::Cbs(cbs) => next.advance_cbs(cbs, max_steps, budget_ms, started),
+            Search::Front(planner) => next.advance_front(planner, max_steps, budget_ms, started),
         }
         next.elapsed_ms += now_ms() - started;
         next
@@ -304,7 +335,8 @@ impl Planner {
     }
 
     fn advance_cbs(&mut self, cbs: &mut Cbs, max_steps: u32, budget_ms: f64, started: f64) {
-        let mut tree = self.tree.borrow_mut();
+        let shared = self.tree.clone();
+        let mut tree = shared.borrow_mut();
         let mut top_changed = false;
         let mut record = |view: NodeView, conflict: Option<ConflictView>| {
             let id = view.id as usize;
@@ -349,14 +381,7 @@ impl Planner {
                     record(node, Some(conflict));
                 }
                 Step::Finished(outcome) => {
-                    self.result = Some(match outcome {
-                        Outcome::Solved(solution) => {
-                            self.live = true;
-                            Ok(Rc::new(solution.plan))
-                        }
-                        other => Err(other.describe()),
-                    });
-                    self.mode = Mode::Paused;
+                    self.finish(outcome);
                     break;
                 }
             }
@@ -370,6 +395,38 @@ impl Planner {
         drop(tree);
         let shown = self.picked.or(self.expanded);
         self.node_paths = shown.and_then(|id| cbs.node_paths(id)).map(Rc::new);
+    }
+
+    fn advance_front(
+        &mut self,
+        planner: &mut FrontDoor,
+        max_steps: u32,
+        budget_ms: f64,
+        started: f64,
+    ) {
+        for _ in 0..max_steps {
+            match planner.step() {
+                Step::Working(_) => self.expansions += 1,
+                Step::Finished(outcome) => {
+                    self.finish(outcome);
+                    break;
+                }
+            }
+            if now_ms() - started > budget_ms {
+                break;
+            }
+        }
+    }
+
+    fn finish(&mut self, outcome: Outcome) {
+        self.result = Some(match outcome {
+            Outcome::Solved(solution) => {
+                self.live = true;
+                Ok(Rc::new(solution.plan))
+            }
+            other => Err(other.describe()),
+        });
+        self.mode = Mode::Paused;
     }
 
     /// The node whose paths are shown: the one picked, else the one expanded last.

@@ -58,6 +58,12 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
         Algorithm::AStar => html! {
             <p class="note">{ "Space-time A* through the robot's fetch points, in order, to its goal." }</p>
         },
+        Algorithm::Staged => html! {
+            <p class="note">{ "As the lab did it: CBS from the starts to the fetch points, then from there to the goals, the stages joined. Robots wait for each other between stages." }</p>
+        },
+        Algorithm::Prioritised => html! {
+            <p class="note">{ "Robots planned one after another, each avoiding those before it: fast on big instances, not optimal." }</p>
+        },
         Algorithm::Cbs(o) => {
             let set = |f: fn(&mut planlab::search::cbs::CbsOptions, &HtmlInputElement)| {
                 d.reform(move |e: Event| {
@@ -120,6 +126,8 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                 <h2>{ "Planner" }</h2>
                 <select aria-label="Planner" data-cmd="choose-planner" onchange={choose}>
                     <option value="cbs" selected={matches!(p.algorithm, Algorithm::Cbs(_))}>{ "CBS (optimal, many robots)" }</option>
+                    <option value="staged" selected={p.algorithm == Algorithm::Staged}>{ "CBS per stage (the lab's way)" }</option>
+                    <option value="prioritised" selected={p.algorithm == Algorithm::Prioritised}>{ "Prioritised (fast, suboptimal)" }</option>
                     <option value="astar" selected={p.algorithm == Algorithm::AStar}>{ "A* (one robot)" }</option>
                 </select>
             </div>
@@ -144,7 +152,11 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
             if current {
                 <p class="planner-progress" aria-live="off">
                     <span data-stat="expansions">{ p.expansions }</span>
-                    { if matches!(p.algorithm, Algorithm::Cbs(_)) { " CT nodes expanded · " } else { " expansions · " } }
+                    { match p.algorithm {
+                        Algorithm::Cbs(_) => " CT nodes expanded · ",
+                        Algorithm::AStar => " expansions · ",
+                        Algorithm::Staged | Algorithm::Prioritised => " steps · ",
+                    } }
                     <span data-stat="planning-ms">{ format!("{:.0}", p.elapsed_ms) }</span>{ " ms" }
                 </p>
             }
