@@ -1,0 +1,169 @@
+// Shared set-up for the end-to-end tests: a tiny static server for dist/ on 127.0.0.1 (a
+// random free port) and headless Debian Chromium driven by playwright-core, with a fresh
+// profile per test file so localStorage starts empty.
+import http from 'node:http';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+export const repoRoot = path.resolve(here, '../..');
+export const distDir = path.join(repoRoot, 'dist');
+export const sharedDir = path.resolve(repoRoot, '../shared');
+export const screenshotDir = path.join(here, 'screenshots');
+
+const MIME = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.css': 'text/css; charset=utf-8',
+  '.yaml': 'application/x-yaml; charset=utf-8',
+  '.svg': 'image/svg+xml',
+};
+
+/** Serves dist/; resolves to { url, close }. */
+export function serveDist() {
+  if (!fs.existsSync(path.join(distDir, 'index.html'))) {
+    throw new Error(`no ${distDir}/index.html: run tests/e2e/run.sh (it builds dist/ first)`);
+  }
+  const server = http.createServer((req, res) => {
+    const urlPath = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+    let file = path.normalize(path.join(distDir, urlPath));
+    if (!file.startsWith(distDir)) {
+      res.writeHead(403).end();
+      return;
+    }
+    if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+    fs.readFile(file, (err, body) => {
+      if (err) {
+        res.writeHead(404).end('not found');
+        return;
+      }
+      res.writeHead(200, { 'content-type': MIME[path.extname(file)] ?? 'application/octet-stream' });
+      res.end(body);
+    });
+  });
+  return new Promise((resolve) => {
+    server.listen(0, '127.0.0.1', () => {
+      const { port } = server.address();
+      resolve({ url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => server.close(r)) });
+    });
+  });
+}
+
+/** Headless Chromium with a fresh profile; resolves to { context, close }. */
+export async function launchBrowser() {
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-e2e-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    headless: true,
+    acceptDownloads: true,
+    viewport: { width: 1280, height: 720 },
+    args: [
+      '--headless',
+      '--no-sandbox',
+      '--disable-gpu',
+      '--disable-quic',
+      '--no-first-run',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+    ],
+  });
+  return {
+    context,
+    close: async () => {
+      await context.close();
+      fs.rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+/** Opens the playground and waits for the first drawn grid. Starts from an empty
+ * localStorage unless `keepStorage` is set (the reload tests). Page errors are collected in
+ * `page.pageErrors`. */
+export async function openPlayground(context, url, { keepStorage = false } = {}) {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => {
+    if (m.type() === 'error' && !m.text().startsWith('Failed to load resource')) errors.push(m.text());
+  });
+  // Failed requests are reported with their address (the console line above has none).
+  page.on('response', (r) => {
+    if (r.status() >= 400 && !r.url().endsWith('/no-such-page')) errors.push(`${r.status()} ${r.url()}`);
+  });
+  if (!keepStorage) {
+    await page.goto(new URL('no-such-page', url).href);
+    await page.evaluate(() => localStorage.clear());
+    errors.length = 0; // the 404 of that blank page is not the playground's
+  }
+  await page.goto(url);
+  await page.waitForSelector('svg.grid-view rect.cell', { timeout: 20000 });
+  page.pageErrors = errors;
+  return page;
+}
+
+export async function screenshot(page, name) {
+  fs.mkdirSync(screenshotDir, { recursive: true });
+  await page.screenshot({ path: path.join(screenshotDir, `${name}.png`) });
+}
+
+export function fixture(relative) {
+  return path.join(sharedDir, 'fixtures', relative);
+}
+
+/** The centre of grid cell (x, y) in page pixels. */
+export async function cellCentre(page, x, y) {
+  const box = await page.locator(`rect.cell[data-x="${x}"][data-y="${y}"]`).boundingBox();
+  if (!box) throw new Error(`cell (${x}, ${y}) is not drawn`);
+  return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+}
+
+/** Presses on the first cell, drags through the others in order, releases on the last. */
+export async function dragCells(page, cells) {
+  const [first, ...rest] = cells;
+  let p = await cellCentre(page, ...first);
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  for (const c of rest) {
+    p = await cellCentre(page, ...c);
+    await page.mouse.move(p.x, p.y, { steps: 4 });
+  }
+  await page.mouse.up();
+}
+
+export async function clickCell(page, x, y) {
+  await dragCells(page, [[x, y]]);
+}
+
+/** Walls on the grid as "x,y" strings, sorted. */
+export async function walls(page) {
+  const cells = await page.locator('rect.cell.wall').evaluateAll((rects) =>
+    rects.map((r) => `${r.dataset.x},${r.dataset.y}`),
+  );
+  return cells.sort();
+}
+
+/** What the robot list says about each robot: name and its cells, as shown. */
+export async function robotRows(page) {
+  return page.locator('.robot-row').evaluateAll((rows) =>
+    rows.map((r) => ({ name: r.dataset.robot, cells: r.querySelector('.robot-cells').innerText.replace(/\s+/g, ' ').replace(/×/g, '').trim() })),
+  );
+}
+
+/** Retries `check` (which throws while not yet true) for up to `ms`: yew renders in its own
+ * scheduler task, so the DOM may lag a key press or click by a frame. */
+export async function eventually(check, ms = 3000) {
+  const until = Date.now() + ms;
+  for (;;) {
+    try {
+      return await check();
+    } catch (e) {
+      if (Date.now() > until) throw e;
+      await new Promise((r) => setTimeout(r, 30));
+    }
+  }
+}

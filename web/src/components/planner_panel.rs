@@ -1,0 +1,169 @@
+//! Plan the scenario: Run (as fast as the page allows), Watch (a few steps per frame, to see
+//! the search), Pause, Step, Reset, with a live count of expansions and the elapsed time, and
+//! the outcome in plain words.
+
+use crate::planner::{cannot_plan, default_cbs, Algorithm, Mode, Planner, PlannerAction};
+use planlab::scenario::Scenario;
+use planlab::search::heuristic::Heuristic;
+use std::rc::Rc;
+use web_sys::{HtmlInputElement, HtmlSelectElement};
+use yew::prelude::*;
+
+#[derive(Properties, PartialEq)]
+pub struct PlannerPanelProps {
+    pub planner: Planner,
+    pub scenario: Rc<Scenario>,
+    pub dispatch: Callback<PlannerAction>,
+}
+
+#[function_component]
+pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
+    let p = &props.planner;
+    let d = &props.dispatch;
+    let blocked = cannot_plan(&props.scenario, p.algorithm);
+    // A search of another scenario (before an edit) starts over.
+    let current = p.scenario.as_deref() == Some(&*props.scenario);
+    let go = |mode: Mode| {
+        let scenario = props.scenario.clone();
+        d.reform(move |_: MouseEvent| {
+            if current {
+                PlannerAction::SetMode(mode)
+            } else {
+                PlannerAction::Start(scenario.clone(), mode)
+            }
+        })
+    };
+    let step = {
+        let scenario = props.scenario.clone();
+        let d = d.clone();
+        Callback::from(move |_: MouseEvent| {
+            if !current {
+                d.emit(PlannerAction::Start(scenario.clone(), Mode::Paused));
+            }
+            d.emit(PlannerAction::Step);
+        })
+    };
+    let finished = current && p.result.is_some();
+    let choose = d.reform(|e: Event| {
+        let astar = e
+            .target_dyn_into::<HtmlSelectElement>()
+            .is_some_and(|s| s.value() == "astar");
+        PlannerAction::Choose(if astar {
+            Algorithm::AStar
+        } else {
+            Algorithm::Cbs(default_cbs())
+        })
+    });
+    let options = match p.algorithm {
+        Algorithm::AStar => html! {
+            <p class="note">{ "Space-time A* through the robot's fetch points, in order, to its goal." }</p>
+        },
+        Algorithm::Staged => html! {
+            <p class="note">{ "As the lab did it: CBS from the starts to the fetch points, then from there to the goals, the stages joined. Robots wait for each other between stages." }</p>
+        },
+        Algorithm::Prioritised => html! {
+            <p class="note">{ "Robots planned one after another, each avoiding those before it: fast on big instances, not optimal." }</p>
+        },
+        Algorithm::Cbs(o) => {
+            let set = |f: fn(&mut planlab::search::cbs::CbsOptions, &HtmlInputElement)| {
+                d.reform(move |e: Event| {
+                    let mut o = o;
+                    if let Some(input) = e.target_dyn_into::<HtmlInputElement>() {
+                        f(&mut o, &input);
+                    }
+                    PlannerAction::Choose(Algorithm::Cbs(o))
+                })
+            };
+            let heuristic = d.reform(move |e: Event| {
+                let mut o = o;
+                o.heuristic = match e
+                    .target_dyn_into::<HtmlSelectElement>()
+                    .map(|s| s.value())
+                    .as_deref()
+                {
+                    Some("none") => Heuristic::None,
+                    Some("cg") => Heuristic::Cg,
+                    _ => Heuristic::Wdg,
+                };
+                PlannerAction::Choose(Algorithm::Cbs(o))
+            });
+            html! {
+                <div class="cbs-options">
+                    <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
+                        onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
+                    <label><input type="checkbox" checked={o.bypass} name="bypass"
+                        onchange={set(|o, i| o.bypass = i.checked())} />{ " bypass" }</label>
+                    <label>{ "heuristic " }
+                        <select onchange={heuristic} aria-label="CBS heuristic">
+                            <option value="wdg" selected={o.heuristic == Heuristic::Wdg}>{ "WDG" }</option>
+                            <option value="cg" selected={o.heuristic == Heuristic::Cg}>{ "CG" }</option>
+                            <option value="none" selected={o.heuristic == Heuristic::None}>{ "none" }</option>
+                        </select>
+                    </label>
+                    <label>{ "node limit " }
+                        <input type="number" min="1" value={o.max_nodes.to_string()} name="max-nodes" aria-label="CBS node limit"
+                            onchange={set(|o, i| if let Ok(n) = i.value().trim().parse::<u64>() { o.max_nodes = n.max(1) })} />
+                    </label>
+                </div>
+            }
+        }
+    };
+    let disabled = blocked.is_some() || finished;
+    let outcome = match (&p.result, current) {
+        (Some(Ok(plan)), true) => html! {
+            <p class="outcome ok" data-outcome="solved">
+                { format!("Solved: lab cost {}, makespan {}.", plan.lab_cost(), plan.makespan()) }
+            </p>
+        },
+        (Some(Err(why)), true) => {
+            html! { <p class="outcome bad" data-outcome="failed">{ why }</p> }
+        }
+        _ => html! {},
+    };
+    html! {
+        <section class="panel planner" aria-label="Planner">
+            <div class="panel-head">
+                <h2>{ "Planner" }</h2>
+                <select aria-label="Planner" data-cmd="choose-planner" onchange={choose}>
+                    <option value="cbs" selected={matches!(p.algorithm, Algorithm::Cbs(_))}>{ "CBS (optimal, many robots)" }</option>
+                    <option value="staged" selected={p.algorithm == Algorithm::Staged}>{ "CBS per stage (the lab's way)" }</option>
+                    <option value="prioritised" selected={p.algorithm == Algorithm::Prioritised}>{ "Prioritised (fast, suboptimal)" }</option>
+                    <option value="astar" selected={p.algorithm == Algorithm::AStar}>{ "A* (one robot)" }</option>
+                </select>
+            </div>
+            { options }
+            <div class="button-row">
+                <button data-cmd="plan-run" class="primary" disabled={disabled || (current && p.mode == Mode::Running)}
+                        title="Plan as fast as the page allows" onclick={go(Mode::Running)}>{ "Run" }</button>
+                <button data-cmd="plan-watch" disabled={disabled || (current && p.mode == Mode::Watching)}
+                        title="Watch the search, a few steps per frame" onclick={go(Mode::Watching)}>{ "Watch" }</button>
+                <button data-cmd="plan-pause" disabled={!current || p.mode == Mode::Paused}
+                        title="Pause the search" onclick={d.reform(|_: MouseEvent| PlannerAction::SetMode(Mode::Paused))}>{ "Pause" }</button>
+                <button data-cmd="plan-step" disabled={disabled} title="One step of the search" onclick={step}>{ "Step" }</button>
+                <button data-cmd="plan-reset" disabled={p.scenario.is_none()} title="Forget the search"
+                        onclick={d.reform(|_: MouseEvent| PlannerAction::Reset)}>{ "Reset" }</button>
+            </div>
+            <div class="planner-speed">
+                <span>{ "watch speed" }</span>
+                <button class="small" aria-label="Slower search" onclick={d.reform(|_: MouseEvent| PlannerAction::Slower)}>{ "−" }</button>
+                <span class="speed-value">{ format!("{}/frame", p.watch_speed()) }</span>
+                <button class="small" aria-label="Faster search" onclick={d.reform(|_: MouseEvent| PlannerAction::Faster)}>{ "+" }</button>
+            </div>
+            if current {
+                <p class="planner-progress" aria-live="off">
+                    <span data-stat="expansions">{ p.expansions }</span>
+                    { match p.algorithm {
+                        Algorithm::Cbs(_) => " CT nodes expanded · ",
+                        Algorithm::AStar => " expansions · ",
+                        Algorithm::Staged | Algorithm::Prioritised => " steps · ",
+                    } }
+                    <span data-stat="planning-ms">{ format!("{:.0}", p.elapsed_ms) }</span>{ " ms" }
+                </p>
+            }
+            { outcome }
+            if let Some(why) = blocked {
+                <p class="note" data-outcome="blocked">{ why }</p>
+            }
+        </section>
+    }
+}
