@@ -4,8 +4,10 @@
 //! Data flows one way: [`scenario::Scenario`] → a planner (a [`stepper::Stepper`]) →
 //! [`plan::Plan`] → checks, rollouts → views and export.
 
+pub mod check;
 pub mod grid;
 pub mod io;
 pub mod plan;
+pub mod robot;
 pub mod scenario;
 pub mod stepper;
