@@ -6,7 +6,7 @@ use super::simulate::load;
 use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
-use planlab::robot::fix;
+use planlab::robot::export;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -51,33 +51,22 @@ fn export(args: &Args) -> Result<(), String> {
         parse_markers(&read(markers)?).map_err(|e| format!("{}: {e}", markers.display()))?;
     let arena = Arena::new(real, sim).map_err(|e| format!("{}: {e}", markers.display()))?;
     let (_, plan, holds) = load(&args.env, &args.plan)?;
-    let stages: Vec<Plan> = if args.plan.len() > 1 {
+    let given: Vec<Plan> = if args.plan.len() > 1 {
         args.plan
             .iter()
             .map(|p| io::read_plan(&read(p)?).map_err(|e| format!("{}: {e}", p.display())))
             .collect::<Result<_, _>>()?
     } else {
-        let env = &args.env;
-        match io::read_scenario(&read(env)?) {
-            Ok(scenario) if scenario.agents.iter().any(|a| !a.fetch.is_empty()) => {
-                io::split_stages(&scenario, &plan).map_err(|e| e.to_string())?
-            }
-            _ => Vec::new(),
-        }
-    };
-    let extra: Vec<(&str, serde_yaml::Value)> = if holds.is_empty() {
         Vec::new()
-    } else {
-        vec![(fix::HOLDS_KEY, fix::holds_to_yaml(&holds))]
     };
+    let scenario = io::read_scenario(&read(&args.env)?).ok();
+    let stages = export::stages_of(scenario.as_ref(), &given, &plan)?;
+    let files = export::real_arena_files(&arena, &plan, &stages, &holds);
     let mut written = vec![args.output.clone()];
-    write_text(
-        &args.output,
-        &io::write_plan(&arena.plan_to_real(&plan), &extra),
-    )?;
-    for (k, stage) in stages.iter().enumerate() {
+    write_text(&args.output, &files.whole)?;
+    for (k, stage) in files.stages.iter().enumerate() {
         let path = stage_path(&args.output, k + 1);
-        write_text(&path, &io::write_plan(&arena.plan_to_real(stage), &[]))?;
+        write_text(&path, stage)?;
         written.push(path);
     }
     let h = arena.sim_to_real_matrix();

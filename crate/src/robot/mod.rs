@@ -5,6 +5,7 @@
 pub mod arena;
 pub mod collision;
 pub mod controller;
+pub mod export;
 pub mod fix;
 pub mod model;
 pub mod rollout;
