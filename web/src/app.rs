@@ -7,6 +7,7 @@ use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::GridView;
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
 use crate::components::legend::Legend;
+use crate::components::motion_panel::MotionPanel;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
 use crate::components::toolbar::Toolbar;
@@ -219,6 +220,7 @@ pub fn App(props: &AppProps) -> Html {
                     <Legend />
                 </aside>
             </main>
+            <MotionPanel scenario={editor.scenario.clone()} />
             if help.0 {
                 <HelpOverlay on_close={help_dispatch.reform(|_: ()| HelpAction::Close)} />
             }

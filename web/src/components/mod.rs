@@ -6,6 +6,7 @@ pub mod grid_view;
 pub mod help_overlay;
 pub mod legend;
 pub mod marker;
+pub mod motion_panel;
 pub mod problems;
 pub mod robot_list;
 pub mod toolbar;

@@ -1,0 +1,184 @@
+//! The real arena: the four corner markers (camera side and simulation side, both editable,
+//! or pasted as a small YAML or the `x:`/`y:` lines of the markers' pose messages), the
+//! perspective transform they give, and the real-arena waypoint files for download — whole
+//! and per stage, exactly as `planlab export-real` writes them.
+
+use super::plan_source::LoadedPlan;
+use crate::browser;
+use planlab::robot::arena::{parse_markers, Arena, CORNER_IDS, LAB_SIM_CORNERS};
+use planlab::robot::collision::Point;
+use planlab::robot::export::{real_arena_files, stages_of};
+use planlab::robot::rollout::Hold;
+use planlab::scenario::Scenario;
+use std::rc::Rc;
+use web_sys::{HtmlInputElement, HtmlTextAreaElement};
+use yew::prelude::*;
+
+/// Marker positions (m) until the user gives the arena's own: about a 1.1 m × 0.8 m arena.
+const EXAMPLE_REAL: [Point; 4] = [(-0.52, 0.41), (0.55, 0.43), (0.57, -0.38), (-0.50, -0.40)];
+const CORNER_NAMES: [&str; 4] = ["top left", "top right", "bottom right", "bottom left"];
+/// File name of the whole plan; stages are `<stem>_fetch_<k>.yaml` beside it, as the CLI names them.
+const WHOLE_FILE: &str = "cbs_output_real.yaml";
+
+#[derive(Clone, Copy, PartialEq)]
+struct Corners {
+    real: [Point; 4],
+    sim: [Point; 4],
+}
+
+#[derive(Properties, PartialEq)]
+pub struct CalibrationProps {
+    pub scenario: Rc<Scenario>,
+    pub loaded: Option<Rc<LoadedPlan>>,
+    pub holds: Vec<Hold>,
+    /// Run the rollouts at the arena's metres per cell.
+    pub on_cell_size: Callback<f64>,
+}
+
+#[function_component]
+pub fn Calibration(props: &CalibrationProps) -> Html {
+    let corners = use_state(|| Corners {
+        real: EXAMPLE_REAL,
+        sim: LAB_SIM_CORNERS,
+    });
+    let message = use_state(|| None::<String>);
+    let paste_ref = use_node_ref();
+    let arena = Arena::new(corners.real, corners.sim);
+
+    // One number input per coordinate; an unreadable entry is ignored until it reads.
+    let coordinate = |side_real: bool, k: usize, axis: usize| {
+        let c = *corners;
+        let value = if side_real { c.real[k] } else { c.sim[k] };
+        let v = if axis == 0 { value.0 } else { value.1 };
+        let corners = corners.clone();
+        let onchange = Callback::from(move |e: Event| {
+            let Some(v) = e
+                .target_dyn_into::<HtmlInputElement>()
+                .and_then(|i| i.value().trim().parse::<f64>().ok())
+            else {
+                return;
+            };
+            let mut next = *corners;
+            let side = if side_real {
+                &mut next.real
+            } else {
+                &mut next.sim
+            };
+            if axis == 0 {
+                side[k].0 = v
+            } else {
+                side[k].1 = v
+            }
+            corners.set(next);
+        });
+        let label = format!(
+            "id{} {} {}",
+            CORNER_IDS[k],
+            if side_real { "camera" } else { "simulation" },
+            if axis == 0 { "x" } else { "y" }
+        );
+        html! {
+            <input type="number" step="0.01" value={v.to_string()} aria-label={label}
+                   data-corner={CORNER_IDS[k].to_string()} data-side={if side_real { "real" } else { "sim" }}
+                   data-axis={if axis == 0 { "x" } else { "y" }} {onchange} />
+        }
+    };
+    let read_paste = {
+        let (corners, message, paste_ref) = (corners.clone(), message.clone(), paste_ref.clone());
+        Callback::from(move |_: MouseEvent| {
+            let Some(area) = paste_ref.cast::<HtmlTextAreaElement>() else {
+                return;
+            };
+            match parse_markers(&area.value()) {
+                Ok((real, sim)) => {
+                    corners.set(Corners { real, sim });
+                    message.set(Some("markers read".into()));
+                }
+                Err(e) => message.set(Some(format!("pasted markers: {e}"))),
+            }
+        })
+    };
+    let downloads = match (&arena, &props.loaded) {
+        (Ok(arena), Some(loaded)) => {
+            match stages_of(Some(&props.scenario), &loaded.given, &loaded.joined) {
+                Ok(stages) => {
+                    let files = real_arena_files(arena, &loaded.joined, &stages, &props.holds);
+                    let stem = WHOLE_FILE.trim_end_matches(".yaml");
+                    let mut all = vec![(WHOLE_FILE.to_owned(), files.whole)];
+                    all.extend(
+                        files
+                            .stages
+                            .into_iter()
+                            .enumerate()
+                            .map(|(k, text)| (format!("{stem}_fetch_{}.yaml", k + 1), text)),
+                    );
+                    html! {
+                        <div class="button-row">
+                        { for all.into_iter().map(|(name, text)| {
+                            let message = message.clone();
+                            let file = name.clone();
+                            html! {
+                                <button data-download={name.clone()} title="Waypoints in the camera frame (m), cbs_output.yaml schema"
+                                        onclick={Callback::from(move |_: MouseEvent| {
+                                            if let Err(m) = browser::download(&file, "application/x-yaml", &text) {
+                                                message.set(Some(m));
+                                            }
+                                        })}>{ format!("⇩ {name}") }</button>
+                            }
+                        }) }
+                        </div>
+                    }
+                }
+                Err(e) => html! { <p class="note bad">{ format!("stages: {e}") }</p> },
+            }
+        }
+        (Ok(_), None) => {
+            html! { <p class="note">{ "Load a plan to export its real-arena waypoints." }</p> }
+        }
+        (Err(_), _) => html! {},
+    };
+    html! {
+        <section class="motion-calibration" aria-label="Real arena calibration">
+            <h3>{ "Real arena" }</h3>
+            <table class="corners">
+                <thead><tr><th scope="col">{ "marker" }</th><th scope="col" colspan="2">{ "camera (m)" }</th>
+                    <th scope="col" colspan="2">{ "simulation (cells)" }</th></tr></thead>
+                <tbody>
+                { for (0..4).map(|k| html! {
+                    <tr>
+                        <th scope="row">{ format!("id{} {}", CORNER_IDS[k], CORNER_NAMES[k]) }</th>
+                        <td>{ coordinate(true, k, 0) }</td><td>{ coordinate(true, k, 1) }</td>
+                        <td>{ coordinate(false, k, 0) }</td><td>{ coordinate(false, k, 1) }</td>
+                    </tr>
+                }) }
+                </tbody>
+            </table>
+            <details class="paste">
+                <summary>{ "Paste markers" }</summary>
+                <textarea ref={paste_ref} rows="5" aria-label="Marker positions to read"
+                          placeholder="id500: [-0.52, 0.41]\nid501: [0.55, 0.43]\n… or the x:/y: lines of the four pose messages" />
+                <button class="small" data-cmd="read-markers" onclick={read_paste}>{ "Read markers" }</button>
+            </details>
+            if let Some(m) = &*message {
+                <p class="note calibration-message" role="status">{ m }</p>
+            }
+            { match &arena {
+                Ok(arena) => {
+                    let h = arena.sim_to_real_matrix();
+                    let cell = arena.cell_size_m();
+                    html! { <>
+                        <p class="transform" data-cell-size={format!("{cell:.6}")}>
+                            { "sim → real: " }
+                            <code>{ (0..3).map(|r| format!("[{:.5} {:.5} {:.5}]", h[(r, 0)], h[(r, 1)], h[(r, 2)])).collect::<Vec<_>>().join(" ") }</code>
+                            { format!(" · {cell:.4} m per cell ") }
+                            <button class="small" data-cmd="use-arena-scale" title="Roll out at the real arena's scale"
+                                    onclick={props.on_cell_size.reform(move |_: MouseEvent| cell)}>{ "Roll out at this scale" }</button>
+                        </p>
+                        { downloads }
+                    </> }
+                }
+                Err(e) => html! { <p class="note bad" role="alert">{ format!("markers: {e}") }</p> },
+            } }
+        </section>
+    }
+}
