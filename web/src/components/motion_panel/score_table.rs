@@ -32,8 +32,8 @@ pub fn ScoreTable(props: &ScoreTableProps) -> Html {
             <table class="score-table">
                 <thead><tr>
                     <th scope="col">{ "mode" }</th><th scope="col">{ "all at goal" }</th>
-                    <th scope="col">{ format!("wall (+{WALL_PENALTY_S:.0} s)") }</th>
-                    <th scope="col">{ format!("robot (+{ROBOT_PENALTY_S:.0} s)") }</th>
+                    <th scope="col">{ format!("wall +{WALL_PENALTY_S:.0}s") }</th>
+                    <th scope="col">{ format!("robot +{ROBOT_PENALTY_S:.0}s") }</th>
                     <th scope="col">{ "score" }</th>
                 </tr></thead>
                 <tbody>
