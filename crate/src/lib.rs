@@ -6,6 +6,7 @@
 
 pub mod check;
 pub mod grid;
+pub mod nmpc;
 pub mod plan;
 pub mod scenario;
 pub mod stepper;
