@@ -216,9 +216,9 @@ impl HorizonCost<'_> {
         }
     }
 
-    /// Calls `f(weight, gap, n)` for every active penalty at position p of step k, where gap
-    /// > 0 is how far inside the clearance p is and n the unit direction in which the
-    /// distance grows.
+    /// Calls `f(weight, gap, n)` for every active penalty at position p of step k, where
+    /// the positive gap is how far inside the clearance p is and n the unit direction in
+    /// which the distance grows.
     fn for_each_penalty(
         &self,
         k: usize,
