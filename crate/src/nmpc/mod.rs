@@ -4,4 +4,5 @@
 
 pub mod cost;
 pub mod dynamics;
+pub mod reference;
 pub mod solver;
