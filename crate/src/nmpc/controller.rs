@@ -1,0 +1,623 @@
+//! The NMPC run as a stepper: one step is one control tick for all robots. Each robot solves
+//! its horizon from its measured pose, given the other robots' latest predicted trajectories
+//! (from the previous tick, shifted by one tick: every robot decides at the same time, so
+//! the order of robots does not matter), applies the first command, and the true motion,
+//! collisions and score come from the rollout's robot model, collision monitor and score.
+//!
+//! A robot has visited a fetch point when its centre comes within `fetch_tolerance_m` of it,
+//! in order; it has finished when it has visited them all and has stopped within
+//! `goal_tolerance_m` of its goal.
+
+use super::cost::{HorizonCost, WallField, Weights};
+use super::dynamics::State;
+use super::reference::{sample_straight, ReferenceMode, TimedPath};
+use super::solver::{Limits, Solver};
+use crate::plan::Plan;
+use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
+use crate::robot::model::{Pose, RobotModel, Twist};
+use crate::robot::rollout::{RobotOutcome, Tick};
+use crate::robot::score::Score;
+use crate::scenario::{AgentName, Scenario};
+use crate::stepper::{Step, Stepper};
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// Everything a run can be tuned by. Distances in metres, times in seconds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NmpcSettings {
+    pub reference: ReferenceMode,
+    /// Steps in the horizon (N).
+    pub horizon: usize,
+    /// Control tick and horizon step.
+    pub dt: f64,
+    /// Solver iterations per robot per tick, at most.
+    pub max_iterations: usize,
+    pub weights: Weights,
+    /// Plan mode: seconds per plan time step. `None`: 1.25 × the time a cell takes at full
+    /// speed (as the rollout's timed mode), leaving time to turn and to catch up.
+    pub seconds_per_step: Option<f64>,
+    /// Plan mode: the reference waits while the robot is further than this behind it, so a
+    /// robot held up (by another robot, a turn) is not dragged across a corner.
+    pub max_lag_m: f64,
+    /// Kept between a robot's edge and a wall, beyond its radius, by the cost.
+    pub wall_margin_m: f64,
+    /// Kept between two robots' edges by the cost.
+    pub robot_margin_m: f64,
+    pub fetch_tolerance_m: f64,
+    pub goal_tolerance_m: f64,
+    /// A robot within the goal tolerance has stopped when slower than this (m/s).
+    pub stopped_speed: f64,
+    /// Simulated time after which the run ends; `None`: twice the longest reference plus a
+    /// minute.
+    pub time_limit_s: Option<f64>,
+}
+
+impl Default for NmpcSettings {
+    fn default() -> Self {
+        NmpcSettings {
+            reference: ReferenceMode::Plan,
+            horizon: 20,
+            dt: 0.1,
+            max_iterations: 5,
+            weights: Weights::default(),
+            seconds_per_step: None,
+            max_lag_m: 0.3,
+            wall_margin_m: 0.05,
+            robot_margin_m: 0.1,
+            fetch_tolerance_m: 0.05,
+            goal_tolerance_m: 0.05,
+            stopped_speed: 0.01,
+            time_limit_s: None,
+        }
+    }
+}
+
+/// Largest horizon accepted: a solve is linear in N, but the views draw every step.
+pub const MAX_HORIZON: usize = 500;
+
+impl NmpcSettings {
+    /// Every setting that is out of range, in words.
+    pub fn problems(&self) -> Vec<String> {
+        let mut p = Vec::new();
+        if !(1..=MAX_HORIZON).contains(&self.horizon) {
+            p.push(format!(
+                "horizon {} must be between 1 and {MAX_HORIZON} steps",
+                self.horizon
+            ));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+            p.push(format!("dt {} s must be above 0 and at most 1 s", self.dt));
+        }
+        if !(1..=1000).contains(&self.max_iterations) {
+            p.push(format!(
+                "iteration cap {} must be between 1 and 1000",
+                self.max_iterations
+            ));
+        }
+        if let Some(name) = self.weights.invalid() {
+            p.push(format!("weight {name} must be a number at least 0"));
+        }
+        if self.weights.effort_v + self.weights.smooth_v <= 0.0
+            || self.weights.effort_w + self.weights.smooth_w <= 0.0
+        {
+            p.push("effort or smoothness weights must be above 0 for v and for ω".into());
+        }
+        let positive = [
+            ("max lag", self.max_lag_m),
+            ("fetch tolerance", self.fetch_tolerance_m),
+            ("goal tolerance", self.goal_tolerance_m),
+            ("stopped speed", self.stopped_speed),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                p.push(format!("{name} {value} must be above 0"));
+            }
+        }
+        for (name, value) in [
+            ("wall margin", self.wall_margin_m),
+            ("robot margin", self.robot_margin_m),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                p.push(format!("{name} {value} must be at least 0"));
+            }
+        }
+        if let Some(s) = self.seconds_per_step {
+            if !(s.is_finite() && s > 0.0) {
+                p.push(format!("seconds per step {s} must be above 0"));
+            }
+        }
+        if let Some(t) = self.time_limit_s {
+            if !(t.is_finite() && t > 0.0) {
+                p.push(format!("time limit {t} s must be above 0"));
+            }
+        }
+        p
+    }
+}
+
+/// Why a run cannot be set up: every problem found, one line each.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NmpcError(pub Vec<String>);
+
+impl std::fmt::Display for NmpcError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0.join("\n"))
+    }
+}
+
+impl std::error::Error for NmpcError {}
+
+/// The result of a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NmpcReport {
+    pub reference: ReferenceMode,
+    pub robots: Vec<RobotOutcome>,
+    pub collisions: Vec<Collision>,
+    pub score: Score,
+    pub end_time_s: f64,
+    /// Ended at the time limit with a robot unfinished.
+    pub timed_out: bool,
+}
+
+/// One robot under NMPC.
+pub struct NmpcRobot {
+    name: AgentName,
+    pose: Pose,
+    /// The command applied over the last tick.
+    twist: Twist,
+    solver: Solver,
+    /// Fetch points then the goal, metres.
+    stops: Vec<Vector2<f64>>,
+    /// Index into `stops` of the next one to reach.
+    next_stop: usize,
+    /// Plan mode: the timed path and each fetch point's due time on it.
+    path: Option<TimedPath>,
+    fetch_due_s: Vec<f64>,
+    /// Plan mode: how far along the path the reference is (s).
+    clock_s: f64,
+    /// Where the robot should be at each step of the current horizon (N + 1 points).
+    reference: Vec<Vector2<f64>>,
+    /// Where it expects to be at each step of the horizon from the current tick on.
+    predicted: Vec<Vector2<f64>>,
+    last_iterations: usize,
+    last_cost: f64,
+    finish_time_s: Option<f64>,
+}
+
+impl NmpcRobot {
+    pub fn name(&self) -> &AgentName {
+        &self.name
+    }
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+    pub fn twist(&self) -> Twist {
+        self.twist
+    }
+    /// The reference over the horizon of the last solve (metres).
+    pub fn reference(&self) -> &[Vector2<f64>] {
+        &self.reference
+    }
+    /// The predicted positions over the horizon, from now (metres).
+    pub fn predicted(&self) -> &[Vector2<f64>] {
+        &self.predicted
+    }
+    pub fn last_iterations(&self) -> usize {
+        self.last_iterations
+    }
+    pub fn last_cost(&self) -> f64 {
+        self.last_cost
+    }
+    /// The solver's cost before and after each accepted iteration of the last solve.
+    pub fn last_cost_history(&self) -> &[f64] {
+        self.solver.cost_history()
+    }
+    /// How many fetch points it has visited.
+    pub fn fetch_visited(&self) -> usize {
+        self.next_stop.min(self.stops.len() - 1)
+    }
+    pub fn finish_time_s(&self) -> Option<f64> {
+        self.finish_time_s
+    }
+    fn position(&self) -> Vector2<f64> {
+        Vector2::new(self.pose.x, self.pose.y)
+    }
+    fn fetch_count(&self) -> usize {
+        self.stops.len() - 1
+    }
+}
+
+pub struct NmpcController {
+    settings: NmpcSettings,
+    world: World,
+    model: RobotModel,
+    names: Vec<AgentName>,
+    robots: Vec<NmpcRobot>,
+    /// Scratch: the other robots' predictions for the robot being solved.
+    others: Vec<Vector2<f64>>,
+    /// Scratch: the predictions every robot solves against this tick.
+    previous_predictions: Vec<Vec<Vector2<f64>>>,
+    monitor: CollisionMonitor,
+    collisions: Vec<Collision>,
+    time_s: f64,
+    time_limit_s: f64,
+    outcome: Option<NmpcReport>,
+}
+
+impl NmpcController {
+    /// A run of `scenario`'s robots in `world` (its grid and cell size). Plan mode needs a
+    /// plan with a path for every robot that starts at its start, passes its fetch points in
+    /// order and ends at its goal; straight mode ignores the plan.
+    pub fn new(
+        scenario: &Scenario,
+        world: World,
+        plan: Option<&Plan>,
+        model: RobotModel,
+        settings: NmpcSettings,
+    ) -> Result<NmpcController, NmpcError> {
+        let mut problems = settings.problems();
+        problems.extend(scenario.validate().iter().map(|p| p.to_string()));
+        if world.grid() != &scenario.grid {
+            problems.push("the world's grid is not the scenario's grid".into());
+        }
+        let clearance = model.radius_m + settings.wall_margin_m;
+        if !(model.radius_m.is_finite() && model.radius_m > 0.0) {
+            problems.push(format!("robot radius {} m must be above 0", model.radius_m));
+        }
+        if !(model.max_linear > 0.0 && model.max_angular > 0.0) {
+            problems.push("the robot's speed limits must be above 0".into());
+        }
+        if !problems.is_empty() {
+            return Err(NmpcError(problems));
+        }
+        let cell = world.cell_size_m();
+        if clearance >= cell / 2.0 {
+            problems.push(format!(
+                "robot radius plus wall margin ({clearance} m) must be under half a cell \
+                 ({} m), or no robot fits between walls",
+                cell / 2.0
+            ));
+        }
+        let seconds_per_step = settings
+            .seconds_per_step
+            .unwrap_or(1.25 * cell / model.max_linear);
+        let n = settings.horizon;
+        let limits = Limits {
+            max_linear: model.max_linear,
+            max_angular: model.max_angular,
+        };
+        let mut robots = Vec::with_capacity(scenario.agents.len());
+        for agent in &scenario.agents {
+            let to_m = |c: crate::grid::Cell| Vector2::new(c.x as f64, c.y as f64) * cell;
+            let start = to_m(agent.start);
+            let stops: Vec<Vector2<f64>> = agent
+                .fetch
+                .iter()
+                .chain(std::iter::once(&agent.goal))
+                .map(|&c| to_m(c))
+                .collect();
+            let (path, fetch_due_s, first_move) = match settings.reference {
+                ReferenceMode::Straight => (None, Vec::new(), stops[0]),
+                ReferenceMode::Plan => {
+                    let Some(plan) = plan else {
+                        return Err(NmpcError(vec![
+                            "the plan reference needs a plan; give one or use straight mode".into(),
+                        ]));
+                    };
+                    match plan_path(agent, plan, seconds_per_step, cell, &stops) {
+                        Ok((path, due)) => {
+                            let first = path.first_move().unwrap_or(start);
+                            (Some(path), due, first)
+                        }
+                        Err(message) => {
+                            problems.push(format!("robot {}: {message}", agent.name));
+                            continue;
+                        }
+                    }
+                }
+            };
+            let heading = if (first_move - start).norm() > 1e-9 {
+                (first_move.y - start.y).atan2(first_move.x - start.x)
+            } else {
+                0.0
+            };
+            robots.push(NmpcRobot {
+                name: agent.name.clone(),
+                pose: Pose {
+                    x: start.x,
+                    y: start.y,
+                    heading,
+                },
+                twist: Twist::default(),
+                solver: Solver::new(n, settings.dt, limits, settings.max_iterations),
+                stops,
+                next_stop: 0,
+                path,
+                fetch_due_s,
+                clock_s: 0.0,
+                reference: vec![start; n + 1],
+                predicted: vec![start; n + 1],
+                last_iterations: 0,
+                last_cost: 0.0,
+                finish_time_s: None,
+            });
+        }
+        if !problems.is_empty() {
+            return Err(NmpcError(problems));
+        }
+        let time_limit_s = settings
+            .time_limit_s
+            .unwrap_or_else(|| default_time_limit(&robots, model.max_linear));
+        let names: Vec<AgentName> = robots.iter().map(|r| r.name.clone()).collect();
+        let count = robots.len();
+        Ok(NmpcController {
+            settings,
+            monitor: CollisionMonitor::new(count, model.radius_m),
+            world,
+            model,
+            names,
+            others: Vec::with_capacity(count.saturating_sub(1) * (n + 1)),
+            previous_predictions: vec![vec![Vector2::zeros(); n + 1]; count],
+            robots,
+            collisions: Vec::new(),
+            time_s: 0.0,
+            time_limit_s,
+            outcome: None,
+        })
+    }
+
+    pub fn robots(&self) -> &[NmpcRobot] {
+        &self.robots
+    }
+
+    pub fn settings(&self) -> &NmpcSettings {
+        &self.settings
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    pub fn time_limit_s(&self) -> f64 {
+        self.time_limit_s
+    }
+
+    pub fn collisions(&self) -> &[Collision] {
+        &self.collisions
+    }
+
+    /// Fills each robot's reference for the horizon starting now.
+    fn update_reference(&mut self, i: usize) {
+        let dt = self.settings.dt;
+        let speed = self.model.max_linear / 1.25;
+        let robot = &mut self.robots[i];
+        let here = robot.position();
+        match &robot.path {
+            Some(path) => {
+                let hold = robot
+                    .fetch_due_s
+                    .get(robot.next_stop)
+                    .copied()
+                    .unwrap_or(f64::INFINITY);
+                path.sample(robot.clock_s, dt, hold, &mut robot.reference);
+            }
+            None => {
+                let target = robot.stops[robot.next_stop.min(robot.stops.len() - 1)];
+                sample_straight(here, target, speed, dt, &mut robot.reference);
+            }
+        }
+    }
+
+    /// Solves robot i's horizon against the others' predictions of the previous tick.
+    fn solve(&mut self, i: usize) {
+        self.others.clear();
+        for (j, prediction) in self.previous_predictions.iter().enumerate() {
+            if j != i {
+                self.others.extend_from_slice(prediction);
+            }
+        }
+        let robot = &mut self.robots[i];
+        let cost = HorizonCost {
+            weights: &self.settings.weights,
+            walls: WallField {
+                grid: self.world.grid(),
+                cell_size: self.world.cell_size_m(),
+            },
+            wall_clearance: self.model.radius_m + self.settings.wall_margin_m,
+            robot_clearance: 2.0 * self.model.radius_m + self.settings.robot_margin_m,
+            reference: &robot.reference,
+            others: &self.others,
+        };
+        let z0 = State::new(
+            robot.pose.x,
+            robot.pose.y,
+            robot.pose.heading,
+            robot.twist.linear,
+            robot.twist.angular,
+        );
+        let summary = robot.solver.solve(&z0, &cost);
+        robot.last_iterations = summary.iterations;
+        robot.last_cost = summary.cost;
+        for (p, z) in robot.predicted.iter_mut().zip(robot.solver.states()) {
+            *p = Vector2::new(z[0], z[1]);
+        }
+    }
+
+    /// After the move: fetch points, finishing, the reference clock, the warm start.
+    fn after_move(&mut self, i: usize) {
+        let s = self.settings;
+        let time_s = self.time_s;
+        let robot = &mut self.robots[i];
+        let here = robot.position();
+        if robot.next_stop < robot.fetch_count()
+            && (here - robot.stops[robot.next_stop]).norm() <= s.fetch_tolerance_m
+        {
+            robot.next_stop += 1;
+        }
+        let goal = robot.stops[robot.fetch_count()];
+        let at_goal =
+            robot.next_stop == robot.fetch_count() && (here - goal).norm() <= s.goal_tolerance_m;
+        let stopped = robot.twist.linear.abs() <= s.stopped_speed;
+        match robot.finish_time_s {
+            None if at_goal && stopped => robot.finish_time_s = Some(time_s),
+            // Pushed off its goal (by another robot): it has not stopped there after all.
+            Some(_) if (here - goal).norm() > 2.0 * s.goal_tolerance_m => {
+                robot.finish_time_s = None
+            }
+            _ => {}
+        }
+        if let Some(path) = &robot.path {
+            if (here - path.at(robot.clock_s)).norm() <= s.max_lag_m {
+                robot.clock_s += s.dt;
+            }
+        }
+        robot.solver.shift();
+        robot.predicted.rotate_left(1);
+        let n = robot.predicted.len();
+        robot.predicted[n - 1] = robot.predicted[n - 2];
+    }
+
+    fn report(&self) -> NmpcReport {
+        let finish: Vec<Option<f64>> = self.robots.iter().map(|r| r.finish_time_s).collect();
+        NmpcReport {
+            reference: self.settings.reference,
+            robots: self
+                .robots
+                .iter()
+                .map(|r| RobotOutcome {
+                    name: r.name.clone(),
+                    finished: r.finish_time_s.is_some(),
+                    finish_time_s: r.finish_time_s,
+                })
+                .collect(),
+            collisions: self.collisions.clone(),
+            score: Score::new(&finish, &self.collisions),
+            end_time_s: self.time_s,
+            timed_out: finish.iter().any(Option::is_none),
+        }
+    }
+}
+
+impl Stepper for NmpcController {
+    type Event = Tick;
+    type Outcome = NmpcReport;
+
+    fn step(&mut self) -> Step<Tick, NmpcReport> {
+        if let Some(outcome) = &self.outcome {
+            return Step::Finished(outcome.clone());
+        }
+        for (previous, robot) in self.previous_predictions.iter_mut().zip(&self.robots) {
+            previous.copy_from_slice(&robot.predicted);
+        }
+        for i in 0..self.robots.len() {
+            self.update_reference(i);
+            self.solve(i);
+        }
+        let dt = self.settings.dt;
+        let from: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        for robot in &mut self.robots {
+            let command = robot.solver.controls()[0];
+            let applied = self.model.saturate(Twist {
+                linear: command[0],
+                angular: command[1],
+            });
+            robot.twist = applied;
+            robot.pose = self.model.advance(robot.pose, applied, dt);
+        }
+        let to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        let new_collisions =
+            self.monitor
+                .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
+        self.collisions.extend(new_collisions.iter().cloned());
+        self.time_s += dt;
+        for i in 0..self.robots.len() {
+            self.after_move(i);
+        }
+        let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
+        if all_done || self.time_s >= self.time_limit_s - 1e-9 {
+            self.outcome = Some(self.report());
+        }
+        Step::Working(Tick {
+            time_s: self.time_s,
+            new_collisions,
+        })
+    }
+}
+
+/// The robot's timed path from the plan and the due time of each of its fetch points.
+fn plan_path(
+    agent: &crate::scenario::Agent,
+    plan: &Plan,
+    seconds_per_step: f64,
+    cell: f64,
+    stops: &[Vector2<f64>],
+) -> Result<(TimedPath, Vec<f64>), String> {
+    let Some(agent_plan) = plan.agent(&agent.name) else {
+        return Err("has no path in the plan".into());
+    };
+    let w = &agent_plan.waypoints;
+    let Some(first) = w.first() else {
+        return Err("has an empty path in the plan".into());
+    };
+    if let Some(k) = w.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(format!(
+            "waypoint {k} has a coordinate that is not a number"
+        ));
+    }
+    if let Some(k) = (1..w.len()).find(|&k| w[k].t < w[k - 1].t) {
+        return Err(format!("waypoint {k} goes back in time"));
+    }
+    let on = |x: f64, y: f64, c: crate::grid::Cell| {
+        (x - c.x as f64).abs() < 1e-6 && (y - c.y as f64).abs() < 1e-6
+    };
+    if !on(first.x, first.y, agent.start) {
+        return Err(format!(
+            "the plan starts at ({}, {}), not at its start {}",
+            first.x, first.y, agent.start
+        ));
+    }
+    let last = w[w.len() - 1];
+    if !on(last.x, last.y, agent.goal) {
+        return Err(format!(
+            "the plan ends at ({}, {}), not at its goal {}",
+            last.x, last.y, agent.goal
+        ));
+    }
+    let path = TimedPath::new(w, seconds_per_step, cell);
+    let mut due = Vec::with_capacity(agent.fetch.len());
+    let mut after = 0.0;
+    for (k, fetch) in agent.fetch.iter().enumerate() {
+        let Some(t) = path.first_visit(stops[k], after, 1e-6 * cell) else {
+            return Err(format!(
+                "the plan does not pass through fetch point {fetch} (fetch[{k}]) in order"
+            ));
+        };
+        due.push(t);
+        after = t;
+    }
+    Ok((path, due))
+}
+
+/// Twice the time the longest reference needs at the reference speed, plus a minute.
+fn default_time_limit(robots: &[NmpcRobot], max_linear: f64) -> f64 {
+    let longest = robots
+        .iter()
+        .map(|r| match &r.path {
+            Some(path) => path.duration(),
+            None => {
+                let mut from = r.position();
+                let mut length = 0.0;
+                for stop in &r.stops {
+                    length += (stop - from).norm();
+                    from = *stop;
+                }
+                1.25 * length / max_linear
+            }
+        })
+        .fold(0.0, f64::max);
+    2.0 * longest + 60.0
+}
