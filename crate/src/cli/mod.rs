@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 mod convert;
 mod files;
+mod nmpc;
 mod validate;
 
 #[derive(Parser)]
@@ -22,6 +23,7 @@ pub struct Cli {
 enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
+    Nmpc(nmpc::Args),
 }
 
 impl Cli {
@@ -29,6 +31,7 @@ impl Cli {
         match self.command {
             Command::Validate(args) => validate::run(args),
             Command::Convert(args) => convert::run(args),
+            Command::Nmpc(args) => nmpc::run(args),
         }
     }
 }

@@ -216,14 +216,15 @@ impl NmpcRobot {
     pub fn fetch_visited(&self) -> usize {
         self.next_stop.min(self.stops.len() - 1)
     }
+    /// How many fetch points it has.
+    pub fn fetch_total(&self) -> usize {
+        self.stops.len() - 1
+    }
     pub fn finish_time_s(&self) -> Option<f64> {
         self.finish_time_s
     }
     fn position(&self) -> Vector2<f64> {
         Vector2::new(self.pose.x, self.pose.y)
-    }
-    fn fetch_count(&self) -> usize {
-        self.stops.len() - 1
     }
 }
 
@@ -453,14 +454,14 @@ impl NmpcController {
         let time_s = self.time_s;
         let robot = &mut self.robots[i];
         let here = robot.position();
-        if robot.next_stop < robot.fetch_count()
+        if robot.next_stop < robot.fetch_total()
             && (here - robot.stops[robot.next_stop]).norm() <= s.fetch_tolerance_m
         {
             robot.next_stop += 1;
         }
-        let goal = robot.stops[robot.fetch_count()];
+        let goal = robot.stops[robot.fetch_total()];
         let at_goal =
-            robot.next_stop == robot.fetch_count() && (here - goal).norm() <= s.goal_tolerance_m;
+            robot.next_stop == robot.fetch_total() && (here - goal).norm() <= s.goal_tolerance_m;
         let stopped = robot.twist.linear.abs() <= s.stopped_speed;
         match robot.finish_time_s {
             None if at_goal && stopped => robot.finish_time_s = Some(time_s),
