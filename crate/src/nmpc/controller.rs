@@ -622,3 +622,136 @@ fn default_time_limit(robots: &[NmpcRobot], max_linear: f64) -> f64 {
         .fold(0.0, f64::max);
     2.0 * longest + 60.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Cell, Grid};
+    use crate::scenario::Agent;
+
+    fn open_room() -> Scenario {
+        Scenario::new(
+            Grid::new(5, 5).unwrap(),
+            vec![
+                Agent::new(1, Cell::new(0, 2), Cell::new(4, 2)).with_fetch(vec![Cell::new(1, 2)]),
+                Agent::new(2, Cell::new(2, 0), Cell::new(2, 4)),
+            ],
+        )
+    }
+
+    /// Both plans go through the centre cell at the same time step: the plan itself
+    /// collides, so only the cost's robot term can keep them apart.
+    fn crossing_plan() -> Plan {
+        let names = [AgentName::Int(1), AgentName::Int(2)];
+        let row: Vec<Cell> = (0..5).map(|x| Cell::new(x, 2)).collect();
+        let column: Vec<Cell> = (0..5).map(|y| Cell::new(2, y)).collect();
+        Plan::from_cell_paths(&names, &[row, column])
+    }
+
+    fn controller(plan: &Plan, settings: NmpcSettings) -> Result<NmpcController, NmpcError> {
+        let scenario = open_room();
+        let world = World::new(scenario.grid.clone(), 1.0).unwrap();
+        NmpcController::new(
+            &scenario,
+            world,
+            Some(plan),
+            RobotModel::default(),
+            settings,
+        )
+    }
+
+    #[test]
+    fn robots_whose_plans_cross_keep_apart_and_both_finish() {
+        let mut c = controller(&crossing_plan(), NmpcSettings::default()).unwrap();
+        let mut closest = f64::INFINITY;
+        let report = loop {
+            match c.step() {
+                Step::Finished(report) => break report,
+                Step::Working(_) => {
+                    let [a, b] = [c.robots[0].position(), c.robots[1].position()];
+                    closest = closest.min((a - b).norm());
+                }
+            }
+        };
+        assert!(report.collisions.is_empty(), "{:?}", report.collisions);
+        assert!(report.robots.iter().all(|r| r.finished), "{report:?}");
+        assert!(closest > 2.0 * RobotModel::default().radius_m, "{closest}");
+        assert_eq!(c.robots[0].fetch_visited(), 1);
+        // Finished means stopped at the goal, within tolerance.
+        for (robot, goal) in c.robots.iter().zip([(4.0, 2.0), (2.0, 4.0)]) {
+            let p = robot.pose();
+            assert!((p.x - goal.0).hypot(p.y - goal.1) <= 0.05, "{p:?}");
+        }
+        let score = report.score.total_s.unwrap();
+        assert_eq!(
+            Some(score),
+            report
+                .robots
+                .iter()
+                .filter_map(|r| r.finish_time_s)
+                .reduce(f64::max)
+        );
+    }
+
+    #[test]
+    fn the_solver_cost_never_rises_within_a_tick() {
+        let mut c = controller(&crossing_plan(), NmpcSettings::default()).unwrap();
+        for _ in 0..150 {
+            c.step();
+            for robot in c.robots() {
+                let h = robot.last_cost_history();
+                assert!(!h.is_empty());
+                assert!(h.windows(2).all(|w| w[1] <= w[0]), "{h:?}");
+                assert!(robot.last_iterations() <= c.settings().max_iterations);
+            }
+        }
+    }
+
+    #[test]
+    fn bad_plans_and_settings_are_named() {
+        let mut plan = crossing_plan();
+        plan.agents[1].waypoints.pop();
+        plan.agents[0].waypoints.retain(|w| w.x != 1.0);
+        let err = controller(&plan, NmpcSettings::default()).err().unwrap();
+        assert_eq!(
+            err.0,
+            vec![
+                "robot 1: the plan does not pass through fetch point (1, 2) (fetch[0]) in order",
+                "robot 2: the plan ends at (2, 3), not at its goal (2, 4)",
+            ]
+        );
+        let settings = NmpcSettings {
+            horizon: 0,
+            dt: f64::NAN,
+            ..NmpcSettings::default()
+        };
+        let err = controller(&crossing_plan(), settings).err().unwrap();
+        assert_eq!(err.0.len(), 2, "{err}");
+        assert!(err.0[0].starts_with("horizon 0"));
+        assert!(err.0[1].starts_with("dt NaN"));
+        let straight_without_plan = NmpcSettings {
+            reference: ReferenceMode::Straight,
+            ..NmpcSettings::default()
+        };
+        let scenario = open_room();
+        let world = World::new(scenario.grid.clone(), 1.0).unwrap();
+        assert!(NmpcController::new(
+            &scenario,
+            world.clone(),
+            None,
+            RobotModel::default(),
+            straight_without_plan
+        )
+        .is_ok());
+        let err = NmpcController::new(
+            &scenario,
+            world,
+            None,
+            RobotModel::default(),
+            NmpcSettings::default(),
+        )
+        .err()
+        .unwrap();
+        assert!(err.0[0].contains("needs a plan"), "{err}");
+    }
+}
