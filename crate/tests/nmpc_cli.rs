@@ -1,0 +1,86 @@
+//! `planlab nmpc` from the command line: the JSON shape, and messages for bad input.
+
+#![cfg(all(feature = "cli", not(target_arch = "wasm32")))]
+
+use std::process::{Command, Output};
+
+const FINAL: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge"
+);
+
+fn planlab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_planlab"))
+        .args(args)
+        .output()
+        .expect("run planlab")
+}
+
+/// The final challenge as one scenario with fetch points, written by `planlab convert`.
+fn final_challenge_file() -> String {
+    let dir = std::env::temp_dir().join(format!("planlab-nmpc-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("final_challenge.yaml").display().to_string();
+    let o = planlab(&[
+        "convert",
+        "--stages",
+        &format!("{FINAL}/env_2.yaml"),
+        &format!("{FINAL}/env_2_stage.yaml"),
+        "-o",
+        &out,
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    out
+}
+
+#[test]
+fn json_has_the_issue_shape() {
+    let env = final_challenge_file();
+    let o = planlab(&[
+        "nmpc",
+        &env,
+        "--reference",
+        "straight",
+        "--horizon",
+        "8",
+        "--time-limit",
+        "3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // Three seconds are not enough for anyone, so there is no score.
+    assert!(v["score_s"].is_null(), "{v}");
+    let robots = v["robots"].as_array().unwrap();
+    assert_eq!(robots.len(), 2);
+    assert_eq!(robots[0]["name"], 1);
+    assert_eq!(robots[0]["finished"], false);
+    assert!(robots[0]["finish_time_s"].is_null());
+    assert_eq!(v["collisions"], serde_json::json!([]));
+    let (mean, max) = (
+        v["solve_ms"]["mean"].as_f64().unwrap(),
+        v["solve_ms"]["max"].as_f64().unwrap(),
+    );
+    assert!(mean > 0.0 && max >= mean, "{v}");
+}
+
+#[test]
+fn bad_input_is_named_and_fails() {
+    let env = final_challenge_file();
+    let o = planlab(&["nmpc", &env]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no PLAN given"));
+
+    // The students' stage-1 schedule belongs to another task: it ends short of the goals.
+    let o = planlab(&["nmpc", &env, &format!("{FINAL}/cbs_output_fetch_1.yaml")]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("robot 1: the plan ends at (8, 6), not at its goal (3, 0)"),
+        "{err}"
+    );
+
+    let o = planlab(&["nmpc", &env, "--reference", "straight", "--dt", "0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("dt 0 s must be above 0"));
+}
