@@ -2,12 +2,14 @@
 //! without a collision when it tracks a plan, and the seed's straight-line setup stalls at
 //! a wall on the final-challenge map.
 
-use planlab::io::read_two_stage;
+use planlab::check::{check_continuous_plan, check_grid_plan};
+use planlab::io::{read_plan, read_scenario, read_two_stage};
 use planlab::nmpc::controller::{NmpcController, NmpcSettings};
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
 use planlab::robot::collision::World;
 use planlab::robot::model::RobotModel;
+use planlab::scenario::Agent;
 use planlab::scenario::Scenario;
 use planlab::stepper::{Step, Stepper};
 
@@ -26,6 +28,84 @@ fn final_challenge() -> Scenario {
         &read(&format!("{FINAL}/env_2_stage.yaml")),
     )
     .unwrap()
+}
+
+/// The course's 4-robot room (scene/room_scene_4_bots: the 12 × 7 grid of
+/// room_scene_4_bots.yaml). Its stage 1 sends robot 1 to (0, 5), which that grid blocks, so
+/// the task is taken from stage 2 alone: each robot starts at home (stage 2's goal), fetches
+/// at stage 2's start and comes home.
+fn room_4_bots() -> Scenario {
+    const ROOM: &str = "course/turtlebot_simulation_pybullet/scene/room_scene_4_bots";
+    let map = read_scenario(&read(&format!("{ROOM}/room_scene_4_bots.yaml"))).unwrap();
+    let stage2 = read_scenario(&read(&format!("{ROOM}/room_scene_4_bots_stage_2.yaml"))).unwrap();
+    let agents = stage2
+        .agents
+        .iter()
+        .map(|a| Agent::new(a.name.clone(), a.goal, a.goal).with_fetch(vec![a.start]))
+        .collect();
+    let scenario = Scenario::new(map.grid, agents);
+    assert_eq!(scenario.validate(), vec![]);
+    scenario
+}
+
+/// A plan from tests/fixtures/nmpc, checked by the plan checks (which share no code with
+/// it) before NMPC is asked to follow it.
+fn checked_plan(scenario: &Scenario, file: &str) -> Plan {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/nmpc/");
+    let plan = read_plan(&std::fs::read_to_string(format!("{path}{file}")).unwrap()).unwrap();
+    assert_eq!(check_grid_plan(scenario, &plan), vec![]);
+    assert_eq!(
+        check_continuous_plan(scenario, &plan, RobotModel::default().radius_m),
+        vec![]
+    );
+    plan
+}
+
+/// Follows `plan` with the default settings; asserts every robot reached its goal through
+/// all its fetch points, with no collision.
+fn assert_plan_is_driven_cleanly(scenario: &Scenario, plan: &Plan) {
+    let mut c = controller(scenario, Some(plan), NmpcSettings::default());
+    let report = c.run_to_end();
+    for r in c.robots() {
+        println!(
+            "robot {}: {:?}, finished {:?}",
+            r.name(),
+            r.pose(),
+            r.finish_time_s()
+        );
+    }
+    println!("score {:?}", report.score);
+    assert!(report.robots.iter().all(|r| r.finished), "{report:?}");
+    for (robot, agent) in c.robots().iter().zip(&scenario.agents) {
+        assert_eq!(
+            robot.fetch_visited(),
+            agent.fetch.len(),
+            "robot {}",
+            agent.name
+        );
+    }
+    assert!(report.collisions.is_empty(), "{:?}", report.collisions);
+    assert!(report.score.total_s.is_some());
+}
+
+// The two runs below are minutes of robot time (about 3 000 and 9 000 horizon solves):
+// seconds in release, too slow unoptimised, so a debug `cargo test` skips them.
+// Run them with `cargo test --release -p planlab --test nmpc`.
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "slow unoptimised; cargo test --release")]
+fn final_challenge_tracking_the_plan_reaches_every_goal_without_collision() {
+    let scenario = final_challenge();
+    let plan = checked_plan(&scenario, "final_challenge_plan.yaml");
+    assert_plan_is_driven_cleanly(&scenario, &plan);
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "slow unoptimised; cargo test --release")]
+fn four_robots_in_the_room_reach_every_goal_without_collision() {
+    let scenario = room_4_bots();
+    let plan = checked_plan(&scenario, "room_4_bots_plan.yaml");
+    assert_plan_is_driven_cleanly(&scenario, &plan);
 }
 
 fn controller(scenario: &Scenario, plan: Option<&Plan>, settings: NmpcSettings) -> NmpcController {
