@@ -3,9 +3,12 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench_rollout;
 mod convert;
+mod export_real;
 mod files;
 mod nmpc;
+mod simulate;
 mod validate;
 
 #[derive(Parser)]
@@ -23,6 +26,14 @@ pub struct Cli {
 enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
+    /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
+    Simulate(Box<simulate::Args>),
+    /// Export the plan's waypoints in the real arena's frame from the corner markers.
+    ExportReal(export_real::Args),
+    /// Time rollouts in each mode and the fix search (native).
+    BenchRollout(bench_rollout::Args),
+    /// Drive the robots with model-predictive control: finish times, collisions, score,
+    /// solve time.
     Nmpc(nmpc::Args),
 }
 
@@ -31,6 +42,9 @@ impl Cli {
         match self.command {
             Command::Validate(args) => validate::run(args),
             Command::Convert(args) => convert::run(args),
+            Command::Simulate(args) => simulate::run(*args),
+            Command::ExportReal(args) => export_real::run(args),
+            Command::BenchRollout(args) => bench_rollout::run(args),
             Command::Nmpc(args) => nmpc::run(args),
         }
     }
