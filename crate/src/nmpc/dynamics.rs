@@ -116,6 +116,37 @@ mod tests {
         }
     }
 
+    /// The prediction is the plant: the same motion as the rollout's robot model.
+    #[test]
+    fn prediction_equals_the_robot_model() {
+        use crate::robot::model::{wrap_angle, Pose, RobotModel, Twist};
+        let model = RobotModel::default();
+        let pose = Pose {
+            x: 2.0,
+            y: 3.0,
+            heading: -2.9,
+        };
+        for (v, w) in [(0.22, 2.84), (0.1, 0.0), (-0.15, -1.3), (0.2, 1e-7)] {
+            let moved = model.advance(
+                pose,
+                Twist {
+                    linear: v,
+                    angular: w,
+                },
+                0.1,
+            );
+            let z = step(
+                &State::new(pose.x, pose.y, pose.heading, 0.0, 0.0),
+                &Control::new(v, w),
+                0.1,
+            );
+            // The model divides by ω on arcs, which costs it digits when ω is tiny.
+            let gap = (moved.x - z[0]).hypot(moved.y - z[1]);
+            assert!(gap < 1e-9, "v {v} ω {w}: {gap}");
+            assert!((moved.heading - wrap_angle(z[2])).abs() < 1e-12);
+        }
+    }
+
     #[test]
     fn a_quarter_circle_ends_where_geometry_says() {
         // Radius v/ω = 0.2 m, turning left from heading +y through π/2: ends 0.2 m left and
