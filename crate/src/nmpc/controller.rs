@@ -10,7 +10,7 @@
 
 use super::cost::{HorizonCost, WallField, Weights};
 use super::dynamics::State;
-use super::reference::{sample_straight, ReferenceMode, TimedPath};
+use super::reference::{plan_reference, sample_straight, ReferenceMode, TimedPath};
 use super::solver::{Limits, Solver};
 use crate::plan::Plan;
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
@@ -305,7 +305,11 @@ impl NmpcController {
                             "the plan reference needs a plan; give one or use straight mode".into(),
                         ]));
                     };
-                    match plan_path(agent, plan, seconds_per_step, cell, &stops) {
+                    let Some(agent_plan) = plan.agent(&agent.name) else {
+                        problems.push(format!("robot {}: has no path in the plan", agent.name));
+                        continue;
+                    };
+                    match plan_reference(agent, agent_plan, plan.coords, seconds_per_step, cell) {
                         Ok((path, due)) => {
                             let first = path.first_move().unwrap_or(start);
                             (Some(path), due, first)
@@ -547,60 +551,6 @@ impl Stepper for NmpcController {
             new_collisions,
         })
     }
-}
-
-/// The robot's timed path from the plan and the due time of each of its fetch points.
-fn plan_path(
-    agent: &crate::scenario::Agent,
-    plan: &Plan,
-    seconds_per_step: f64,
-    cell: f64,
-    stops: &[Vector2<f64>],
-) -> Result<(TimedPath, Vec<f64>), String> {
-    let Some(agent_plan) = plan.agent(&agent.name) else {
-        return Err("has no path in the plan".into());
-    };
-    let w = &agent_plan.waypoints;
-    let Some(first) = w.first() else {
-        return Err("has an empty path in the plan".into());
-    };
-    if let Some(k) = w.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
-        return Err(format!(
-            "waypoint {k} has a coordinate that is not a number"
-        ));
-    }
-    if let Some(k) = (1..w.len()).find(|&k| w[k].t < w[k - 1].t) {
-        return Err(format!("waypoint {k} goes back in time"));
-    }
-    let on = |x: f64, y: f64, c: crate::grid::Cell| {
-        (x - c.x as f64).abs() < 1e-6 && (y - c.y as f64).abs() < 1e-6
-    };
-    if !on(first.x, first.y, agent.start) {
-        return Err(format!(
-            "the plan starts at ({}, {}), not at its start {}",
-            first.x, first.y, agent.start
-        ));
-    }
-    let last = w[w.len() - 1];
-    if !on(last.x, last.y, agent.goal) {
-        return Err(format!(
-            "the plan ends at ({}, {}), not at its goal {}",
-            last.x, last.y, agent.goal
-        ));
-    }
-    let path = TimedPath::new(w, seconds_per_step, cell);
-    let mut due = Vec::with_capacity(agent.fetch.len());
-    let mut after = 0.0;
-    for (k, fetch) in agent.fetch.iter().enumerate() {
-        let Some(t) = path.first_visit(stops[k], after, 1e-6 * cell) else {
-            return Err(format!(
-                "the plan does not pass through fetch point {fetch} (fetch[{k}]) in order"
-            ));
-        };
-        due.push(t);
-        after = t;
-    }
-    Ok((path, due))
 }
 
 /// Twice the time the longest reference needs at the reference speed, plus a minute.

@@ -4,7 +4,9 @@
 //! the seed's setup: a point running from the robot straight toward its next stop, walls or
 //! not.
 
-use crate::plan::Waypoint;
+use crate::grid::Cell;
+use crate::plan::{AgentPlan, Coords, Waypoint};
+use crate::scenario::Agent;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -59,16 +61,6 @@ impl TimedPath {
         self.points[next - 1] + (self.points[next] - self.points[next - 1]) * s
     }
 
-    /// The due time of the first waypoint due at or after `after_s` that lies within `tol`
-    /// of `target`.
-    pub fn first_visit(&self, target: Vector2<f64>, after_s: f64, tol: f64) -> Option<f64> {
-        self.times
-            .iter()
-            .zip(&self.points)
-            .find(|(&t, p)| t >= after_s && (*p - target).norm() <= tol)
-            .map(|(&t, _)| t)
-    }
-
     /// The first position that differs from the start, if the path moves at all.
     pub fn first_move(&self) -> Option<Vector2<f64>> {
         self.points
@@ -84,6 +76,74 @@ impl TimedPath {
             *r = self.at((clock + k as f64 * dt).min(hold_s));
         }
     }
+}
+
+/// How close (grid units) a continuous plan's waypoint must come to a stop to count as
+/// passing it; RRT paths end near, not exactly at, their goals.
+const CONTINUOUS_STOP_TOLERANCE: f64 = 0.5;
+/// The same for grid plans: exactly on the cell centre, up to round-off.
+const GRID_STOP_TOLERANCE: f64 = 1e-6;
+
+/// A robot's reference from its path in the plan, and the due time (s) of each of its fetch
+/// points on it. The path must start at the robot's start, pass its fetch points in order
+/// and end at its goal; a continuous plan's waypoints that pass within half a cell of a stop
+/// are moved onto it, so the reference runs exactly through every stop.
+pub fn plan_reference(
+    agent: &Agent,
+    path: &AgentPlan,
+    coords: Coords,
+    seconds_per_step: f64,
+    cell_size: f64,
+) -> Result<(TimedPath, Vec<f64>), String> {
+    let mut w = path.waypoints.clone();
+    if w.is_empty() {
+        return Err("has an empty path in the plan".into());
+    }
+    if let Some(k) = w.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(format!(
+            "waypoint {k} has a coordinate that is not a number"
+        ));
+    }
+    if let Some(k) = (1..w.len()).find(|&k| w[k].t < w[k - 1].t) {
+        return Err(format!("waypoint {k} goes back in time"));
+    }
+    let tol = match coords {
+        Coords::Grid => GRID_STOP_TOLERANCE,
+        Coords::Continuous => CONTINUOUS_STOP_TOLERANCE,
+    };
+    let near = |p: &Waypoint, c: Cell| (p.x - c.x as f64).hypot(p.y - c.y as f64) <= tol;
+    let snap = |p: &mut Waypoint, c: Cell| {
+        p.x = c.x as f64;
+        p.y = c.y as f64;
+    };
+    let last = w.len() - 1;
+    if !near(&w[0], agent.start) {
+        return Err(format!(
+            "the plan starts at ({}, {}), not at its start {}",
+            w[0].x, w[0].y, agent.start
+        ));
+    }
+    if !near(&w[last], agent.goal) {
+        return Err(format!(
+            "the plan ends at ({}, {}), not at its goal {}",
+            w[last].x, w[last].y, agent.goal
+        ));
+    }
+    snap(&mut w[0], agent.start);
+    snap(&mut w[last], agent.goal);
+    let mut due = Vec::with_capacity(agent.fetch.len());
+    let mut from = 0;
+    for (k, &fetch) in agent.fetch.iter().enumerate() {
+        let Some(i) = (from..w.len()).find(|&i| near(&w[i], fetch)) else {
+            return Err(format!(
+                "the plan does not pass through fetch point {fetch} (fetch[{k}]) in order"
+            ));
+        };
+        snap(&mut w[i], fetch);
+        due.push(w[i].t as f64 * seconds_per_step);
+        from = i;
+    }
+    Ok((TimedPath::new(&w, seconds_per_step, cell_size), due))
 }
 
 /// Fills `out[k]` with the point `k·dt·speed` along the straight line from `from` to
@@ -135,10 +195,24 @@ mod tests {
         assert_eq!(p.at(6.0), Vector2::new(0.5, 0.0));
         assert_eq!(p.at(10.0), Vector2::new(0.5, 0.25));
         assert_eq!(p.at(99.0), Vector2::new(0.5, 0.5));
-        assert_eq!(p.first_visit(Vector2::new(0.5, 0.0), 0.0, 1e-6), Some(4.0));
-        assert_eq!(p.first_visit(Vector2::new(0.5, 0.0), 5.0, 1e-6), Some(8.0));
-        assert_eq!(p.first_visit(Vector2::new(3.0, 0.0), 0.0, 1e-6), None);
         assert_eq!(p.first_move(), Some(Vector2::new(0.5, 0.0)));
+    }
+
+    #[test]
+    fn continuous_paths_are_snapped_onto_the_stops_and_grid_paths_must_hit_them() {
+        let agent =
+            Agent::new(1, Cell::new(0, 0), Cell::new(2, 0)).with_fetch(vec![Cell::new(1, 1)]);
+        let w = |t, x, y| Waypoint { t, x, y };
+        let path = AgentPlan {
+            name: 1.into(),
+            waypoints: vec![w(0, 0.0, 0.0), w(1, 0.9, 1.2), w(2, 1.98, 0.1)],
+        };
+        let (timed, due) = plan_reference(&agent, &path, Coords::Continuous, 2.0, 1.0).unwrap();
+        assert_eq!(due, vec![2.0]);
+        assert_eq!(timed.at(2.0), Vector2::new(1.0, 1.0));
+        assert_eq!(timed.at(4.0), Vector2::new(2.0, 0.0));
+        let err = plan_reference(&agent, &path, Coords::Grid, 2.0, 1.0).unwrap_err();
+        assert_eq!(err, "the plan ends at (1.98, 0.1), not at its goal (2, 0)");
     }
 
     #[test]
