@@ -33,8 +33,9 @@ pub struct NmpcSettings {
     /// Solver iterations per robot per tick, at most.
     pub max_iterations: usize,
     pub weights: Weights,
-    /// Plan mode: seconds per plan time step. `None`: 1.25 × the time a cell takes at full
-    /// speed (as the rollout's timed mode), leaving time to turn and to catch up.
+    /// Plan mode: seconds per plan time step. `None`: the plan's longest move in one step
+    /// takes 1.25 × the time it needs at full speed, leaving time to turn and to catch up
+    /// (for a grid plan: 1.25 × a cell at full speed, as the rollout's timed mode).
     pub seconds_per_step: Option<f64>,
     /// Plan mode: the reference waits while the robot is further than this behind it, so a
     /// robot held up (by another robot, a turn) is not dragged across a corner.
@@ -279,9 +280,9 @@ impl NmpcController {
                 cell / 2.0
             ));
         }
-        let seconds_per_step = settings
-            .seconds_per_step
-            .unwrap_or(1.25 * cell / model.max_linear);
+        let seconds_per_step = settings.seconds_per_step.unwrap_or_else(|| {
+            1.25 * plan.map_or(1.0, longest_move_per_step) * cell / model.max_linear
+        });
         let n = settings.horizon;
         let limits = Limits {
             max_linear: model.max_linear,
@@ -550,6 +551,24 @@ impl Stepper for NmpcController {
             time_s: self.time_s,
             new_collisions,
         })
+    }
+}
+
+/// The longest distance (grid units) any robot of the plan moves in one time step; 1 for a
+/// plan in which nobody moves.
+fn longest_move_per_step(plan: &Plan) -> f64 {
+    let longest = plan
+        .agents
+        .iter()
+        .flat_map(|a| a.waypoints.windows(2))
+        .filter(|w| w[1].t > w[0].t)
+        .map(|w| (w[1].x - w[0].x).hypot(w[1].y - w[0].y) / (w[1].t - w[0].t) as f64)
+        .filter(|d| d.is_finite())
+        .fold(0.0, f64::max);
+    if longest > 0.0 {
+        longest
+    } else {
+        1.0
     }
 }
 
