@@ -662,6 +662,27 @@ mod tests {
         );
     }
 
+    /// With nothing in the way, the seed's straight-line setup works: its stall is the
+    /// walls' doing.
+    #[test]
+    fn straight_mode_reaches_the_goal_in_the_open() {
+        let mut scenario = open_room();
+        scenario.agents.truncate(1);
+        let world = World::new(scenario.grid.clone(), 1.0).unwrap();
+        let settings = NmpcSettings {
+            reference: ReferenceMode::Straight,
+            ..NmpcSettings::default()
+        };
+        let mut c =
+            NmpcController::new(&scenario, world, None, RobotModel::default(), settings).unwrap();
+        let report = c.run_to_end();
+        assert!(report.robots[0].finished, "{report:?}");
+        assert_eq!(c.robots()[0].fetch_visited(), 1);
+        // 4 m at the straight reference's 0.176 m/s is about 23 s.
+        let t = report.robots[0].finish_time_s.unwrap();
+        assert!((22.0..30.0).contains(&t), "{t}");
+    }
+
     #[test]
     fn the_solver_cost_never_rises_within_a_tick() {
         let mut c = controller(&crossing_plan(), NmpcSettings::default()).unwrap();
