@@ -215,7 +215,8 @@ impl NmpcRobot {
     }
     /// How many fetch points it has visited.
     pub fn fetch_visited(&self) -> usize {
-        self.next_stop.min(self.stops.len() - 1)
+        // `next_stop` stops at the goal's index, which equals the number of fetch points.
+        self.next_stop
     }
     /// How many fetch points it has.
     pub fn fetch_total(&self) -> usize {
