@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod bench_rollout;
+mod check;
 mod convert;
 mod export_real;
 mod files;
@@ -26,6 +27,7 @@ pub struct Cli {
 enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
+    Check(check::Args),
     /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
     Simulate(Box<simulate::Args>),
     /// Export the plan's waypoints in the real arena's frame from the corner markers.
@@ -42,6 +44,7 @@ impl Cli {
         match self.command {
             Command::Validate(args) => validate::run(args),
             Command::Convert(args) => convert::run(args),
+            Command::Check(args) => check::run(args),
             Command::Simulate(args) => simulate::run(*args),
             Command::ExportReal(args) => export_real::run(args),
             Command::BenchRollout(args) => bench_rollout::run(args),

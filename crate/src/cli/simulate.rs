@@ -8,7 +8,7 @@ use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
 use planlab::robot::collision::{Collision, CollisionKind, World};
 use planlab::robot::controller::{ControllerConfig, Disturbance, FollowerLaw, PidGains};
-use planlab::robot::fix::{self, FixOptions};
+use planlab::robot::fix::{self, FixGoal, FixOptions};
 use planlab::robot::rollout::{join_stages, Hold, Mode, Rollout, RolloutConfig, RolloutReport};
 use planlab::stepper::Stepper;
 use std::path::{Path, PathBuf};
@@ -34,6 +34,14 @@ pub enum ControllerArg {
     Real,
     /// PID on distance and heading error (I = 0 gives the report's P+D).
     Pid,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FixGoalArg {
+    /// The shortest hold that removes each collision.
+    Shortest,
+    /// The hold after which the last robot reaches its goal soonest.
+    EarliestFinish,
 }
 
 /// Roll a plan out with the lab's P+D waypoint follower and score it like the challenge.
@@ -111,6 +119,9 @@ pub struct Args {
     /// collisions, print them as advice and (with -o) write them.
     #[arg(long)]
     pub fix: bool,
+    /// With --fix: which holds count as smallest.
+    #[arg(long, value_enum, default_value = "shortest")]
+    pub fix_goal: FixGoalArg,
     /// With --fix: write the (joined) plan with the holds under the extra key `holds`.
     #[arg(short, long, requires = "fix")]
     pub output: Option<PathBuf>,
@@ -249,8 +260,14 @@ fn simulate(args: &Args) -> Result<(), String> {
     if !args.fix {
         return Ok(());
     }
-    let found = fix::find_holds(&world, &plan, &base, &FixOptions::default())
-        .map_err(|e| format!("fix: {e}"))?;
+    let options = FixOptions {
+        goal: match args.fix_goal {
+            FixGoalArg::Shortest => FixGoal::ShortestHolds,
+            FixGoalArg::EarliestFinish => FixGoal::EarliestFinish,
+        },
+        ..FixOptions::default()
+    };
+    let found = fix::find_holds(&world, &plan, &base, &options).map_err(|e| format!("fix: {e}"))?;
     let mut all_holds = base.holds.clone();
     all_holds.extend(found.holds.iter().cloned());
     if !args.json {
@@ -280,6 +297,12 @@ fn simulate(args: &Args) -> Result<(), String> {
                 fix::HOLDS_KEY
             );
         }
+    } else if !args.json && !all_holds.is_empty() {
+        // No file asked for: show the key to paste into the schedule file.
+        let mut key = serde_yaml::Mapping::new();
+        key.insert(fix::HOLDS_KEY.into(), fix::holds_to_yaml(&all_holds));
+        let yaml = serde_yaml::to_string(&key).map_err(|e| e.to_string())?;
+        println!("add to the schedule file (or use -o FILE to write it):\n{yaml}");
     }
     Ok(())
 }
@@ -319,6 +342,18 @@ fn print_report(json: bool, report: &RolloutReport, holds: &[Hold], mode: Mode) 
             CollisionKind::Robot => format!("robots {} and {} collide", c.who[0], c.who[1]),
         };
         println!("  {:7.1} s  {what} at ({:.2}, {:.2})", c.time_s, c.x, c.y);
+    }
+    if !report.deadlock.is_empty() {
+        let waits: Vec<String> = report
+            .deadlock
+            .iter()
+            .map(|(who, whom)| format!("robot {who} waits for robot {whom}"))
+            .collect();
+        println!(
+            "  deadlock at {:.1} s: {}",
+            report.end_time_s,
+            waits.join(", ")
+        );
     }
     let s = &report.score;
     match (s.finish_time_s, s.total_s) {
