@@ -25,7 +25,12 @@ fn joint_optimum(s: &Scenario) -> Option<u64> {
     let pack = |cell: Cell, stage: usize, done: bool| -> u64 {
         (cell.y as u64 * w as u64 + cell.x as u64) | (stage as u64) << 6 | (done as u64) << 8
     };
-    let cell_of = |r: u64| Cell::new(((r & 63) as usize % w) as i32, ((r & 63) as usize / w) as i32);
+    let cell_of = |r: u64| {
+        Cell::new(
+            ((r & 63) as usize % w) as i32,
+            ((r & 63) as usize / w) as i32,
+        )
+    };
     let get = |state: u64, i: usize| state >> (10 * i) & 1023;
     let set = |state: u64, i: usize, r: u64| state & !(1023 << (10 * i)) | r << (10 * i);
     let advance = |i: usize, c: Cell, mut st: usize| {
@@ -124,7 +129,9 @@ fn scenario_strategy() -> impl Strategy<Value = Scenario> {
             free.swap_remove(k)
         };
         // Three robots only on small grids: the joint search grows with cells³.
-        let robots = robots.min(free.len() / 2).min(if w * h <= 24 { 3 } else { 2 });
+        let robots = robots
+            .min(free.len() / 2)
+            .min(if w * h <= 24 { 3 } else { 2 });
         let all_free = free.clone();
         let mut goals_free = free.clone();
         let mut agents = Vec::new();
@@ -132,7 +139,9 @@ fn scenario_strategy() -> impl Strategy<Value = Scenario> {
             let start = pick(&mut rng, &mut free);
             let goal = pick(&mut rng, &mut goals_free);
             let fetch_count = rng.random_range(0..=1usize);
-            let fetch = (0..fetch_count).map(|_| all_free[rng.random_range(0..all_free.len())]).collect();
+            let fetch = (0..fetch_count)
+                .map(|_| all_free[rng.random_range(0..all_free.len())])
+                .collect();
             agents.push(Agent::new(i as i64, start, goal).with_fetch(fetch));
         }
         Scenario::new(grid, agents)
@@ -140,7 +149,12 @@ fn scenario_strategy() -> impl Strategy<Value = Scenario> {
 }
 
 fn strongest() -> CbsOptions {
-    CbsOptions { prioritize_conflicts: true, bypass: true, heuristic: Heuristic::Wdg, max_nodes: 5_000 }
+    CbsOptions {
+        prioritize_conflicts: true,
+        bypass: true,
+        heuristic: Heuristic::Wdg,
+        max_nodes: 5_000,
+    }
 }
 
 fn all_options() -> Vec<CbsOptions> {
@@ -148,7 +162,12 @@ fn all_options() -> Vec<CbsOptions> {
     for pc in [false, true] {
         for bypass in [false, true] {
             for heuristic in [Heuristic::None, Heuristic::Cg, Heuristic::Wdg] {
-                v.push(CbsOptions { prioritize_conflicts: pc, bypass, heuristic, max_nodes: 5_000 });
+                v.push(CbsOptions {
+                    prioritize_conflicts: pc,
+                    bypass,
+                    heuristic,
+                    max_nodes: 5_000,
+                });
             }
         }
     }

@@ -1,9 +1,9 @@
 //! NMPC on the course's own maps: every robot reaches its goal through its fetch points
-//! without a collision when it tracks a plan, and the seed's straight-line setup stalls at
-//! a wall on the final-challenge map.
+//! without a collision when it tracks the CBS plan, and the seed's straight-line setup
+//! stalls at a wall on the final-challenge map.
 
 use planlab::check::{check_continuous_plan, check_grid_plan};
-use planlab::io::{read_plan, read_scenario, read_two_stage};
+use planlab::io::{read_scenario, read_two_stage};
 use planlab::nmpc::controller::{NmpcController, NmpcSettings};
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
@@ -11,7 +11,11 @@ use planlab::robot::collision::World;
 use planlab::robot::model::RobotModel;
 use planlab::scenario::Agent;
 use planlab::scenario::Scenario;
+use planlab::search::cbs::{Cbs, CbsOptions};
+use planlab::search::distance::SearchInstance;
+use planlab::search::outcome::Outcome;
 use planlab::stepper::{Step, Stepper};
+use std::rc::Rc;
 
 const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/lab");
 
@@ -48,11 +52,14 @@ fn room_4_bots() -> Scenario {
     scenario
 }
 
-/// A plan from tests/fixtures/nmpc, checked by the plan checks (which share no code with
-/// it) before NMPC is asked to follow it.
-fn checked_plan(scenario: &Scenario, file: &str) -> Plan {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/nmpc/");
-    let plan = read_plan(&std::fs::read_to_string(format!("{path}{file}")).unwrap()).unwrap();
+/// The scenario's joint plan by CBS, checked by the plan checks (which share no code with
+/// the planner) before NMPC is asked to follow it.
+fn cbs_plan(scenario: &Scenario) -> Plan {
+    let instance = SearchInstance::new(scenario).unwrap();
+    let plan = match Cbs::new(Rc::new(instance), CbsOptions::default()).run_to_end() {
+        Outcome::Solved(solution) => solution.plan,
+        other => panic!("{}", other.describe()),
+    };
     assert_eq!(check_grid_plan(scenario, &plan), vec![]);
     assert_eq!(
         check_continuous_plan(scenario, &plan, RobotModel::default().radius_m),
@@ -96,7 +103,7 @@ fn assert_plan_is_driven_cleanly(scenario: &Scenario, plan: &Plan) {
 #[cfg_attr(debug_assertions, ignore = "slow unoptimised; cargo test --release")]
 fn final_challenge_tracking_the_plan_reaches_every_goal_without_collision() {
     let scenario = final_challenge();
-    let plan = checked_plan(&scenario, "final_challenge_plan.yaml");
+    let plan = cbs_plan(&scenario);
     assert_plan_is_driven_cleanly(&scenario, &plan);
 }
 
@@ -104,7 +111,7 @@ fn final_challenge_tracking_the_plan_reaches_every_goal_without_collision() {
 #[cfg_attr(debug_assertions, ignore = "slow unoptimised; cargo test --release")]
 fn four_robots_in_the_room_reach_every_goal_without_collision() {
     let scenario = room_4_bots();
-    let plan = checked_plan(&scenario, "room_4_bots_plan.yaml");
+    let plan = cbs_plan(&scenario);
     assert_plan_is_driven_cleanly(&scenario, &plan);
 }
 

@@ -64,13 +64,27 @@ fn json_has_the_issue_shape() {
     assert!(mean > 0.0 && max >= mean, "{v}");
 }
 
+/// Without a plan file, plan mode plans the scenario with CBS and follows that.
+#[test]
+fn without_a_plan_file_cbs_plans_first() {
+    let env = final_challenge_file();
+    let o = planlab(&["nmpc", &env, "--time-limit", "8"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.starts_with("NMPC, plan reference, horizon 20"),
+        "{text}"
+    );
+    assert!(
+        text.contains("robot 1: did not finish (fetch points 0/1)"),
+        "{text}"
+    );
+    assert!(text.contains("collisions: none"), "{text}");
+}
+
 #[test]
 fn bad_input_is_named_and_fails() {
     let env = final_challenge_file();
-    let o = planlab(&["nmpc", &env]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("no PLAN given"));
-
     // The students' stage-1 schedule belongs to another task: it ends short of the goals.
     let o = planlab(&["nmpc", &env, &format!("{FINAL}/cbs_output_fetch_1.yaml")]);
     assert_eq!(o.status.code(), Some(1));

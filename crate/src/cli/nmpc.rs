@@ -11,11 +11,15 @@ use planlab::plan::Plan;
 use planlab::robot::collision::World;
 use planlab::robot::model::RobotModel;
 use planlab::scenario::Scenario;
-use planlab::stepper::{Step, Stepper};
+use planlab::search::cbs::{Cbs, CbsOptions};
+use planlab::search::distance::SearchInstance;
+use planlab::search::outcome::Outcome;
+use planlab::stepper::{run_with_time_limit, Step, Stepper};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum Reference {
@@ -28,6 +32,7 @@ enum Reference {
 /// Drive the robots with model-predictive control and score the run.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  \
+    planlab nmpc final_challenge.yaml\n  \
     planlab nmpc final_challenge.yaml cbs_output.yaml\n  \
     planlab nmpc final_challenge.yaml --reference straight --horizon 4\n  \
     planlab nmpc final_challenge.yaml cbs_output.yaml --horizon 50 --json")]
@@ -35,7 +40,8 @@ pub struct Args {
     /// The scenario (env.yaml with fetch points; make one from a two-stage pair with
     /// `planlab convert --stages`).
     pub env: PathBuf,
-    /// The plan to follow (cbs_output.yaml). Needed with `--reference plan`.
+    /// The plan to follow (cbs_output.yaml). Without it, plan mode plans the scenario with
+    /// CBS first (start → fetch points → goal for every robot, jointly).
     pub plan: Option<PathBuf>,
     /// Steps in the prediction horizon.
     #[arg(long, default_value_t = 20)]
@@ -92,11 +98,10 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         Reference::Plan => ReferenceMode::Plan,
         Reference::Straight => ReferenceMode::Straight,
     };
-    if reference == ReferenceMode::Plan && plan.is_none() {
-        return Err(vec![
-            "no PLAN given: pass a plan file (cbs_output.yaml) or use --reference straight".into(),
-        ]);
-    }
+    let plan = match plan {
+        None if reference == ReferenceMode::Plan => Some(plan_with_cbs(&scenario)?),
+        given => given,
+    };
     let settings = NmpcSettings {
         reference,
         horizon: args.horizon,
@@ -157,6 +162,23 @@ fn load_scenario(path: &Path) -> Result<Scenario, Vec<String>> {
             .iter()
             .map(|p| format!("{}: {p}", path.display()))
             .collect())
+    }
+}
+
+/// Longest the planner may search before the command gives up.
+const PLANNING_TIME_LIMIT: Duration = Duration::from_secs(60);
+
+/// A joint plan for every robot through its fetch points, by CBS.
+fn plan_with_cbs(scenario: &Scenario) -> Result<Plan, Vec<String>> {
+    let instance = SearchInstance::new(scenario).map_err(|e| vec![e.to_string()])?;
+    let mut cbs = Cbs::new(Rc::new(instance), CbsOptions::default());
+    match run_with_time_limit(&mut cbs, PLANNING_TIME_LIMIT) {
+        Some(Outcome::Solved(solution)) => Ok(solution.plan),
+        Some(other) => Err(vec![format!("planning with CBS: {}", other.describe())]),
+        None => Err(vec![format!(
+            "planning with CBS: no plan within {} s; give a PLAN file",
+            PLANNING_TIME_LIMIT.as_secs()
+        )]),
     }
 }
 

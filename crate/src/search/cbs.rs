@@ -83,7 +83,14 @@ impl Conflict {
             ],
             ConflictKind::Edge { from, to, t } => [
                 (self.a, Constraint::Edge { from, to, t }),
-                (self.b, Constraint::Edge { from: to, to: from, t }),
+                (
+                    self.b,
+                    Constraint::Edge {
+                        from: to,
+                        to: from,
+                        t,
+                    },
+                ),
             ],
         }
     }
@@ -111,11 +118,26 @@ fn pair_conflicts(a: usize, pa: &[u32], b: usize, pb: &[u32], out: &mut Vec<Conf
     for t in 0..end {
         let (ca, cb) = (at(pa, t), at(pb, t));
         if ca == cb {
-            out.push(Conflict { a, b, kind: ConflictKind::Vertex { cell: ca, t: t as u32 } });
+            out.push(Conflict {
+                a,
+                b,
+                kind: ConflictKind::Vertex {
+                    cell: ca,
+                    t: t as u32,
+                },
+            });
         } else if t > 0 {
             let (pa0, pb0) = (at(pa, t - 1), at(pb, t - 1));
             if pa0 == cb && pb0 == ca {
-                out.push(Conflict { a, b, kind: ConflictKind::Edge { from: pa0, to: ca, t: t as u32 } });
+                out.push(Conflict {
+                    a,
+                    b,
+                    kind: ConflictKind::Edge {
+                        from: pa0,
+                        to: ca,
+                        t: t as u32,
+                    },
+                });
             }
         }
     }
@@ -147,8 +169,17 @@ struct CtNode {
 
 /// What the core did in one step.
 enum CoreStep {
-    Split { node: u32, conflict: Conflict, class: Option<ConflictClass>, children: Vec<Child> },
-    Bypass { node: u32, conflict: Conflict, agent: usize },
+    Split {
+        node: u32,
+        conflict: Conflict,
+        class: Option<ConflictClass>,
+        children: Vec<Child>,
+    },
+    Bypass {
+        node: u32,
+        conflict: Conflict,
+        agent: usize,
+    },
     Solved(u32),
     /// No node left: every resolution was infeasible.
     Exhausted,
@@ -181,7 +212,12 @@ struct CbsCore {
 }
 
 impl CbsCore {
-    fn new(instance: Rc<SearchInstance>, agents: Vec<usize>, base: Vec<Vec<Constraint>>, options: CbsOptions) -> Self {
+    fn new(
+        instance: Rc<SearchInstance>,
+        agents: Vec<usize>,
+        base: Vec<Vec<Constraint>>,
+        options: CbsOptions,
+    ) -> Self {
         CbsCore {
             instance,
             agents,
@@ -209,7 +245,12 @@ impl CbsCore {
                     let others = paths.iter().map(|p| p.cells.as_slice());
                     let cells = self
                         .low
-                        .plan(&inst.grid, &inst.tasks[self.agents[i]], &self.base[i], others)
+                        .plan(
+                            &inst.grid,
+                            &inst.tasks[self.agents[i]],
+                            &self.base[i],
+                            others,
+                        )
                         .ok_or(i)?;
                     self.statistics.low_level_expanded += self.low.expanded();
                     paths.push(Rc::new(AgentPath { cells, origin: 0 }));
@@ -225,7 +266,14 @@ impl CbsCore {
         }
         conflicts.sort_by_key(Conflict::order_key);
         let cost = paths.iter().map(|p| p.cost()).sum();
-        self.nodes.push(CtNode { parent: None, constraint: None, paths, cost, h: 0, conflicts });
+        self.nodes.push(CtNode {
+            parent: None,
+            constraint: None,
+            paths,
+            cost,
+            h: 0,
+            conflicts,
+        });
         self.nodes[0].h = self.heuristic(0);
         self.statistics.high_level_generated = 1;
         self.push(0);
@@ -234,7 +282,8 @@ impl CbsCore {
 
     fn push(&mut self, id: u32) {
         let n = &self.nodes[id as usize];
-        self.open.push(Reverse((n.cost + n.h, n.conflicts.len(), id)));
+        self.open
+            .push(Reverse((n.cost + n.h, n.conflicts.len(), id)));
     }
 
     /// Robot `agent`'s constraints at node `id`: those given up front and those on the way
@@ -274,7 +323,10 @@ impl CbsCore {
     fn classify(&mut self, id: u32, c: &Conflict) -> ConflictClass {
         let (ma, mb) = (self.mdd(id, c.a), self.mdd(id, c.b));
         let (ca, cb) = match c.kind {
-            ConflictKind::Vertex { cell, t } => (ma.single_cell(t) == Some(cell), mb.single_cell(t) == Some(cell)),
+            ConflictKind::Vertex { cell, t } => (
+                ma.single_cell(t) == Some(cell),
+                mb.single_cell(t) == Some(cell),
+            ),
             ConflictKind::Edge { from, to, t } => (
                 ma.single_cell(t - 1) == Some(from) && ma.single_cell(t) == Some(to),
                 mb.single_cell(t - 1) == Some(to) && mb.single_cell(t) == Some(from),
@@ -310,7 +362,11 @@ impl CbsCore {
 
     /// The conflicts of `paths` after robot `agent`'s path changed, from the old list.
     fn updated_conflicts(old: &[Conflict], paths: &[Rc<AgentPath>], agent: usize) -> Vec<Conflict> {
-        let mut out: Vec<Conflict> = old.iter().filter(|c| c.a != agent && c.b != agent).copied().collect();
+        let mut out: Vec<Conflict> = old
+            .iter()
+            .filter(|c| c.a != agent && c.b != agent)
+            .copied()
+            .collect();
         for other in 0..paths.len() {
             if other != agent {
                 let (a, b) = (agent.min(other), agent.max(other));
@@ -322,7 +378,11 @@ impl CbsCore {
     }
 
     fn heuristic(&mut self, id: u32) -> u64 {
-        let mut pairs: Vec<(usize, usize)> = self.nodes[id as usize].conflicts.iter().map(|c| (c.a, c.b)).collect();
+        let mut pairs: Vec<(usize, usize)> = self.nodes[id as usize]
+            .conflicts
+            .iter()
+            .map(|c| (c.a, c.b))
+            .collect();
         pairs.sort_unstable();
         pairs.dedup();
         let mut edges = Vec::new();
@@ -366,10 +426,20 @@ impl CbsCore {
             heuristic: Heuristic::Cg,
             max_nodes: PAIR_SEARCH_NODES,
         };
-        let mut sub = CbsCore::new(Rc::clone(&self.instance), vec![self.agents[a], self.agents[b]], base, options);
+        let mut sub = CbsCore::new(
+            Rc::clone(&self.instance),
+            vec![self.agents[a], self.agents[b]],
+            base,
+            options,
+        );
         sub.low = std::mem::take(&mut self.low);
         sub.mdd_builder = std::mem::take(&mut self.mdd_builder);
-        let given = [&pa, &pb].map(|p| Rc::new(AgentPath { cells: p.cells.clone(), origin: 0 }));
+        let given = [&pa, &pb].map(|p| {
+            Rc::new(AgentPath {
+                cells: p.cells.clone(),
+                origin: 0,
+            })
+        });
         let alone = pa.cost() + pb.cost();
         let together = match sub.root(Some(given.to_vec())) {
             Err(_) => None,
@@ -416,8 +486,18 @@ impl CbsCore {
             let mut constraints = self.constraints_of(id, agent);
             constraints.push(constraint);
             let node = &self.nodes[id as usize];
-            let others = node.paths.iter().enumerate().filter(|&(i, _)| i != agent).map(|(_, p)| p.cells.as_slice());
-            let path = self.low.plan(&inst.grid, &inst.tasks[self.agents[agent]], &constraints, others);
+            let others = node
+                .paths
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| i != agent)
+                .map(|(_, p)| p.cells.as_slice());
+            let path = self.low.plan(
+                &inst.grid,
+                &inst.tasks[self.agents[agent]],
+                &constraints,
+                others,
+            );
             self.statistics.low_level_expanded += self.low.expanded();
             planned.push((agent, constraint, path));
         }
@@ -430,14 +510,21 @@ impl CbsCore {
                     continue;
                 }
                 let mut paths = node.paths.clone();
-                paths[*agent] = Rc::new(AgentPath { cells: cells.clone(), origin: node.paths[*agent].origin });
+                paths[*agent] = Rc::new(AgentPath {
+                    cells: cells.clone(),
+                    origin: node.paths[*agent].origin,
+                });
                 let conflicts = Self::updated_conflicts(&node.conflicts, &paths, *agent);
                 if conflicts.len() < node.conflicts.len() {
                     let node = &mut self.nodes[id as usize];
                     node.paths = paths;
                     node.conflicts = conflicts;
                     self.push(id);
-                    return CoreStep::Bypass { node: id, conflict, agent: *agent };
+                    return CoreStep::Bypass {
+                        node: id,
+                        conflict,
+                        agent: *agent,
+                    };
                 }
             }
         }
@@ -445,24 +532,47 @@ impl CbsCore {
         let mut children = Vec::with_capacity(2);
         for (agent, constraint, path) in planned {
             let Some(cells) = path else {
-                children.push(Child { agent, constraint, node: None });
+                children.push(Child {
+                    agent,
+                    constraint,
+                    node: None,
+                });
                 continue;
             };
             let child_id = self.nodes.len() as u32;
             let parent = &self.nodes[id as usize];
             let mut paths = parent.paths.clone();
             let cost = node_cost - paths[agent].cost() + cells.len() as u64 - 1;
-            paths[agent] = Rc::new(AgentPath { cells, origin: child_id });
+            paths[agent] = Rc::new(AgentPath {
+                cells,
+                origin: child_id,
+            });
             let conflicts = Self::updated_conflicts(&parent.conflicts, &paths, agent);
-            self.nodes.push(CtNode { parent: Some(id), constraint: Some((agent, constraint)), paths, cost, h: 0, conflicts });
+            self.nodes.push(CtNode {
+                parent: Some(id),
+                constraint: Some((agent, constraint)),
+                paths,
+                cost,
+                h: 0,
+                conflicts,
+            });
             // Path-max: a child is never cheaper than its parent's bound.
             let h = self.heuristic(child_id).max(parent_f.saturating_sub(cost));
             self.nodes[child_id as usize].h = h;
             self.statistics.high_level_generated += 1;
             self.push(child_id);
-            children.push(Child { agent, constraint, node: Some(child_id) });
+            children.push(Child {
+                agent,
+                constraint,
+                node: Some(child_id),
+            });
         }
-        CoreStep::Split { node: id, conflict, class, children }
+        CoreStep::Split {
+            node: id,
+            conflict,
+            class,
+            children,
+        }
     }
 }
 
@@ -511,10 +621,18 @@ pub enum CbsEvent {
     /// Planned every robot alone: the root node.
     Root(NodeView),
     /// Expanded a node: split on a conflict into (up to) two children.
-    Split { node: NodeView, conflict: ConflictView, children: Vec<ChildView> },
+    Split {
+        node: NodeView,
+        conflict: ConflictView,
+        children: Vec<ChildView>,
+    },
     /// Resolved a conflict without splitting: robot `agent` found an equally cheap path with
     /// fewer conflicts, and the node now uses it.
-    Bypass { node: NodeView, conflict: ConflictView, agent: usize },
+    Bypass {
+        node: NodeView,
+        conflict: ConflictView,
+        agent: usize,
+    },
 }
 
 /// CBS as a stepper over a whole instance.
@@ -543,7 +661,12 @@ impl Cbs {
     /// Every robot's path at node `id` (each ends where the robot stays).
     pub fn node_paths(&self, id: u32) -> Option<Vec<Vec<Cell>>> {
         let node = self.core.nodes.get(id as usize)?;
-        Some(node.paths.iter().map(|p| self.core.instance.cells(&p.cells)).collect())
+        Some(
+            node.paths
+                .iter()
+                .map(|p| self.core.instance.cells(&p.cells))
+                .collect(),
+        )
     }
 
     /// The work counters so far.
@@ -554,8 +677,15 @@ impl Cbs {
     fn ban(&self, c: Constraint) -> BanView {
         let g = &self.core.instance.grid;
         match c {
-            Constraint::Vertex { cell, t } => BanView::Vertex { cell: g.cell(cell), t },
-            Constraint::Edge { from, to, t } => BanView::Edge { from: g.cell(from), to: g.cell(to), t },
+            Constraint::Vertex { cell, t } => BanView::Vertex {
+                cell: g.cell(cell),
+                t,
+            },
+            Constraint::Edge { from, to, t } => BanView::Edge {
+                from: g.cell(from),
+                to: g.cell(to),
+                t,
+            },
         }
     }
 
@@ -576,7 +706,12 @@ impl Cbs {
             ConflictKind::Vertex { cell, t } => self.ban(Constraint::Vertex { cell, t }),
             ConflictKind::Edge { from, to, t } => self.ban(Constraint::Edge { from, to, t }),
         };
-        ConflictView { a: c.a, b: c.b, at, class }
+        ConflictView {
+            a: c.a,
+            b: c.b,
+            at,
+            class,
+        }
     }
 
     fn finish(&mut self, outcome: Outcome) -> Step<CbsEvent, Outcome> {
@@ -598,12 +733,19 @@ impl Stepper for Cbs {
                 Ok(()) => Step::Working(CbsEvent::Root(self.view(0))),
                 Err(agent) => {
                     let name = &self.core.instance.names[agent];
-                    self.finish(Outcome::Unsolvable(format!("robot {name} has no path to its goal")))
+                    self.finish(Outcome::Unsolvable(format!(
+                        "robot {name} has no path to its goal"
+                    )))
                 }
             };
         }
         match self.core.expand() {
-            CoreStep::Split { node, conflict, class, children } => {
+            CoreStep::Split {
+                node,
+                conflict,
+                class,
+                children,
+            } => {
                 let children = children
                     .into_iter()
                     .map(|c| ChildView {
@@ -612,26 +754,42 @@ impl Stepper for Cbs {
                         node: c.node.map(|id| (id, self.core.nodes[id as usize].cost)),
                     })
                     .collect();
-                Step::Working(CbsEvent::Split { node: self.view(node), conflict: self.conflict_view(conflict, class), children })
+                Step::Working(CbsEvent::Split {
+                    node: self.view(node),
+                    conflict: self.conflict_view(conflict, class),
+                    children,
+                })
             }
-            CoreStep::Bypass { node, conflict, agent } => Step::Working(CbsEvent::Bypass {
+            CoreStep::Bypass {
+                node,
+                conflict,
+                agent,
+            } => Step::Working(CbsEvent::Bypass {
                 node: self.view(node),
                 conflict: self.conflict_view(conflict, None),
                 agent,
             }),
             CoreStep::Solved(id) => {
-                let paths: Vec<Vec<u32>> = self.core.nodes[id as usize].paths.iter().map(|p| p.cells.clone()).collect();
-                let solution = Solution::new(&self.core.instance, &paths, self.core.statistics.clone());
+                let paths: Vec<Vec<u32>> = self.core.nodes[id as usize]
+                    .paths
+                    .iter()
+                    .map(|p| p.cells.clone())
+                    .collect();
+                let solution =
+                    Solution::new(&self.core.instance, &paths, self.core.statistics.clone());
                 self.finish(Outcome::Solved(solution))
             }
             CoreStep::Exhausted => self.finish(Outcome::Unsolvable(
-                "no conflict-free plan exists: every way of resolving the conflicts was ruled out".into(),
+                "no conflict-free plan exists: every way of resolving the conflicts was ruled out"
+                    .into(),
             )),
             CoreStep::OutOfNodes => {
                 let n = self.core.options.max_nodes;
                 let bound = self.core.lower_bound();
                 self.finish(Outcome::BudgetExhausted {
-                    message: format!("no solution within {n} nodes (any solution costs at least {bound})"),
+                    message: format!(
+                        "no solution within {n} nodes (any solution costs at least {bound})"
+                    ),
                     lower_bound: bound,
                 })
             }

@@ -74,12 +74,16 @@ impl ConstraintTable {
                 Constraint::Vertex { cell, t } => {
                     set_bit(&mut self.vertex, t as usize * self.cells + cell as usize);
                     if cell == goal {
-                        self.goal_banned_until = Some(self.goal_banned_until.map_or(t, |g| g.max(t)));
+                        self.goal_banned_until =
+                            Some(self.goal_banned_until.map_or(t, |g| g.max(t)));
                     }
                 }
                 Constraint::Edge { from, to, t } => {
                     if let Some(d) = direction(grid, from, to) {
-                        set_bit(&mut self.edge, (t as usize * self.cells + from as usize) * 4 + d);
+                        set_bit(
+                            &mut self.edge,
+                            (t as usize * self.cells + from as usize) * 4 + d,
+                        );
                     }
                 }
             }
@@ -96,7 +100,11 @@ impl ConstraintTable {
 
     /// Is the move out of `from` in direction `d`, arriving at `t`, banned?
     pub fn edge_banned(&self, from: u32, d: usize, t: u32) -> bool {
-        t < self.horizon && get_bit(&self.edge, (t as usize * self.cells + from as usize) * 4 + d)
+        t < self.horizon
+            && get_bit(
+                &self.edge,
+                (t as usize * self.cells + from as usize) * 4 + d,
+            )
     }
 
     /// May the robot arrive at its goal at `t` and stay there for good?
@@ -121,7 +129,11 @@ pub struct ConflictTable {
 
 impl ConflictTable {
     /// Records `paths` (cell per time step; the last cell is where the robot stays).
-    pub fn rebuild<'a>(&mut self, grid: &SearchGrid, paths: impl Iterator<Item = &'a [u32]> + Clone) {
+    pub fn rebuild<'a>(
+        &mut self,
+        grid: &SearchGrid,
+        paths: impl Iterator<Item = &'a [u32]> + Clone,
+    ) {
         self.cells = grid.cell_count();
         self.horizon = paths.clone().map(|p| p.len() as u32).max().unwrap_or(0);
         let slots = self.horizon as usize * self.cells;

@@ -64,7 +64,8 @@ pub fn min_weighted_cover(n: usize, edges: &[(usize, usize, u32)]) -> u32 {
 fn exact_cover(members: &[usize], weight: &[Vec<u32>]) -> u32 {
     // Highest degree first prunes soonest.
     let mut order = members.to_vec();
-    order.sort_by_key(|&v| std::cmp::Reverse(members.iter().filter(|&&u| weight[v][u] > 0).count()));
+    order
+        .sort_by_key(|&v| std::cmp::Reverse(members.iter().filter(|&&u| weight[v][u] > 0).count()));
     let mut value = vec![0u32; weight.len()];
     let mut best = matching_upper(&order, weight);
     branch(&order, 0, 0, weight, &mut value, &mut best);
@@ -73,10 +74,20 @@ fn exact_cover(members: &[usize], weight: &[Vec<u32>]) -> u32 {
 
 /// An easy feasible cover (every vertex takes its largest edge weight), the first bound to beat.
 fn matching_upper(members: &[usize], weight: &[Vec<u32>]) -> u32 {
-    members.iter().map(|&v| members.iter().map(|&u| weight[v][u]).max().unwrap_or(0)).sum()
+    members
+        .iter()
+        .map(|&v| members.iter().map(|&u| weight[v][u]).max().unwrap_or(0))
+        .sum()
 }
 
-fn branch(order: &[usize], k: usize, cost: u32, weight: &[Vec<u32>], value: &mut [u32], best: &mut u32) {
+fn branch(
+    order: &[usize],
+    k: usize,
+    cost: u32,
+    weight: &[Vec<u32>],
+    value: &mut [u32],
+    best: &mut u32,
+) {
     if cost >= *best {
         return;
     }
@@ -86,8 +97,17 @@ fn branch(order: &[usize], k: usize, cost: u32, weight: &[Vec<u32>], value: &mut
     }
     let v = order[k];
     // v must cover what its already-valued neighbours leave of their edges.
-    let need = order[..k].iter().map(|&u| weight[v][u].saturating_sub(value[u])).max().unwrap_or(0);
-    let most = order[k + 1..].iter().map(|&u| weight[v][u]).max().unwrap_or(0).max(need);
+    let need = order[..k]
+        .iter()
+        .map(|&u| weight[v][u].saturating_sub(value[u]))
+        .max()
+        .unwrap_or(0);
+    let most = order[k + 1..]
+        .iter()
+        .map(|&u| weight[v][u])
+        .max()
+        .unwrap_or(0)
+        .max(need);
     for x in need..=most {
         value[v] = x;
         branch(order, k + 1, cost + x, weight, value, best);

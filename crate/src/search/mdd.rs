@@ -22,7 +22,10 @@ impl Mdd {
             return Some(self.goal);
         };
         let first = *level.first()? % self.cells;
-        level.iter().all(|&s| s % self.cells == first).then_some(first)
+        level
+            .iter()
+            .all(|&s| s % self.cells == first)
+            .then_some(first)
     }
 
     pub fn cost(&self) -> u32 {
@@ -59,8 +62,12 @@ fn successors(
     let cells = grid.cell_count() as u32;
     let (cell, stage) = (s % cells, s / cells);
     let nbs = grid.neighbours[cell as usize];
-    let moves = std::iter::once((cell, None))
-        .chain(nbs.into_iter().enumerate().filter(|&(_, n)| n != NONE).map(|(d, n)| (n, Some(d))));
+    let moves = std::iter::once((cell, None)).chain(
+        nbs.into_iter()
+            .enumerate()
+            .filter(|&(_, n)| n != NONE)
+            .map(|(d, n)| (n, Some(d))),
+    );
     for (to, d) in moves {
         if table.vertex_banned(to, t) || d.is_some_and(|d| table.edge_banned(cell, d, t)) {
             continue;
@@ -93,7 +100,13 @@ impl MddBuilder {
         self.generation
     }
 
-    pub fn build(&mut self, grid: &SearchGrid, task: &AgentTask, constraints: &[Constraint], cost: u32) -> Mdd {
+    pub fn build(
+        &mut self,
+        grid: &SearchGrid,
+        task: &AgentTask,
+        constraints: &[Constraint],
+        cost: u32,
+    ) -> Mdd {
         let cells = grid.cell_count() as u32;
         let size = cells as usize * task.stage_count() as usize;
         self.table.rebuild(grid, task.goal(), constraints.iter());
@@ -104,7 +117,13 @@ impl MddBuilder {
         };
         let mut levels: Vec<Vec<u32>> = Vec::with_capacity(cost as usize + 1);
         let start = state(task.start, task.start_stage());
-        levels.push(if fits(start, 0) && !self.table.vertex_banned(task.start, 0) { vec![start] } else { vec![] });
+        levels.push(
+            if fits(start, 0) && !self.table.vertex_banned(task.start, 0) {
+                vec![start]
+            } else {
+                vec![]
+            },
+        );
         for t in 1..=cost {
             let gen = self.next_generation(size);
             let mut next = Vec::new();
@@ -132,12 +151,17 @@ impl MddBuilder {
                 self.stamp[s as usize] = gen;
             }
             let (table, stamp) = (&self.table, &self.stamp);
-            levels[t as usize].retain(|&s| successors(grid, task, table, s, t + 1, |n| stamp[n as usize] == gen));
+            levels[t as usize]
+                .retain(|&s| successors(grid, task, table, s, t + 1, |n| stamp[n as usize] == gen));
         }
         for level in &mut levels {
             level.sort_unstable();
         }
-        Mdd { levels, cells, goal: task.goal() }
+        Mdd {
+            levels,
+            cells,
+            goal: task.goal(),
+        }
     }
 }
 

@@ -33,13 +33,21 @@ pub struct Solution {
 
 impl Solution {
     /// A solution from search paths (cell indices) and the work counters.
-    pub fn new(instance: &SearchInstance, paths: &[Vec<u32>], mut statistics: Statistics) -> Solution {
+    pub fn new(
+        instance: &SearchInstance,
+        paths: &[Vec<u32>],
+        mut statistics: Statistics,
+    ) -> Solution {
         let paths: Vec<Vec<Cell>> = paths.iter().map(|p| instance.cells(p)).collect();
         let plan = Plan::from_cell_paths(&instance.names, &paths);
         statistics.sum_of_costs = paths.iter().map(|p| p.len() as u64 - 1).sum();
         statistics.lab_cost = plan.lab_cost();
         statistics.makespan = plan.makespan();
-        Solution { paths, plan, statistics }
+        Solution {
+            paths,
+            plan,
+            statistics,
+        }
     }
 }
 
@@ -50,7 +58,10 @@ pub enum Outcome {
     Unsolvable(String),
     /// The budget ran out first ("no solution within N nodes"); a plan may exist, and
     /// none costs less than `lower_bound` (sum of costs).
-    BudgetExhausted { message: String, lower_bound: u64 },
+    BudgetExhausted {
+        message: String,
+        lower_bound: u64,
+    },
 }
 
 impl Outcome {

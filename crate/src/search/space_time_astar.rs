@@ -11,7 +11,7 @@
 //! stage) dominates a later one, so times are capped there for duplicate detection: the
 //! state space is finite and a robot that cannot finish is reported, not searched forever.
 
-use super::constraints::{Constraint, ConflictTable, ConstraintTable};
+use super::constraints::{ConflictTable, Constraint, ConstraintTable};
 use super::distance::{AgentTask, SearchGrid, NONE};
 use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
@@ -72,7 +72,8 @@ impl SpaceTimeSearch {
         constraints: &[Constraint],
         others: impl Iterator<Item = &'a [u32]> + Clone,
     ) {
-        self.constraints.rebuild(grid, task.goal(), constraints.iter());
+        self.constraints
+            .rebuild(grid, task.goal(), constraints.iter());
         self.avoid.rebuild(grid, others);
         self.time_cap = self.constraints.horizon().max(self.avoid.horizon());
         let slots = grid.cell_count() * (self.time_cap as usize + 1) * task.stage_count() as usize;
@@ -104,7 +105,16 @@ impl SpaceTimeSearch {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn push(&mut self, grid: &SearchGrid, cell: u32, t: u32, stage: u32, conflicts: u32, parent: u32, h: u32) -> bool {
+    fn push(
+        &mut self,
+        grid: &SearchGrid,
+        cell: u32,
+        t: u32,
+        stage: u32,
+        conflicts: u32,
+        parent: u32,
+        h: u32,
+    ) -> bool {
         let k = self.key(grid, cell, t, stage);
         if self.closed[k] == self.generation
             || (self.seen[k] == self.generation && self.seen_conflicts[k] <= conflicts)
@@ -114,7 +124,13 @@ impl SpaceTimeSearch {
         self.seen[k] = self.generation;
         self.seen_conflicts[k] = conflicts;
         let id = self.nodes.len() as u32;
-        self.nodes.push(Node { cell, t, stage, conflicts, parent });
+        self.nodes.push(Node {
+            cell,
+            t,
+            stage,
+            conflicts,
+            parent,
+        });
         self.open.push((Reverse((t + h, conflicts)), t, id));
         true
     }
@@ -146,8 +162,13 @@ impl SpaceTimeSearch {
             }
             let t = node.t + 1;
             let moves = grid.neighbours[node.cell as usize];
-            let candidates = std::iter::once((node.cell, None))
-                .chain(moves.iter().enumerate().filter(|(_, &n)| n != NONE).map(|(d, &n)| (n, Some(d))));
+            let candidates = std::iter::once((node.cell, None)).chain(
+                moves
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &n)| n != NONE)
+                    .map(|(d, &n)| (n, Some(d))),
+            );
             for (to, d) in candidates {
                 if self.constraints.vertex_banned(to, t)
                     || d.is_some_and(|d| self.constraints.edge_banned(node.cell, d, t))
@@ -169,7 +190,11 @@ impl SpaceTimeSearch {
                     }
                 }
             }
-            break Expansion::Expanded { cell: node.cell, t: node.t, stage: node.stage };
+            break Expansion::Expanded {
+                cell: node.cell,
+                t: node.t,
+                stage: node.stage,
+            };
         }
     }
 
@@ -230,7 +255,12 @@ impl SpaceTimeAstar {
     pub fn new(grid: SearchGrid, task: &AgentTask, constraints: &[Constraint]) -> Self {
         let mut search = SpaceTimeSearch::default();
         search.begin(&grid, task, constraints, std::iter::empty());
-        SpaceTimeAstar { grid, task: task.clone(), search, outcome: None }
+        SpaceTimeAstar {
+            grid,
+            task: task.clone(),
+            search,
+            outcome: None,
+        }
     }
 }
 
@@ -244,12 +274,18 @@ impl Stepper for SpaceTimeAstar {
             return Step::Finished(done.clone());
         }
         let mut opened = Vec::new();
-        match self.search.expand(&self.grid, &self.task, Some(&mut opened)) {
+        match self
+            .search
+            .expand(&self.grid, &self.task, Some(&mut opened))
+        {
             Expansion::Expanded { cell, t, stage } => Step::Working(SpaceTimeEvent {
                 cell: self.grid.cell(cell),
                 t,
                 stage,
-                opened: opened.iter().map(|o| (self.grid.cell(o.cell), o.t, o.stage)).collect(),
+                opened: opened
+                    .iter()
+                    .map(|o| (self.grid.cell(o.cell), o.t, o.stage))
+                    .collect(),
             }),
             Expansion::Found(path) => {
                 let cells = path.iter().map(|&c| self.grid.cell(c)).collect();
@@ -282,7 +318,14 @@ mod tests {
     fn a_vertex_ban_makes_the_robot_wait() {
         let (g, task) = corridor();
         let mut s = SpaceTimeSearch::default();
-        let path = s.plan(&g, &task, &[Constraint::Vertex { cell: 2, t: 2 }], std::iter::empty()).unwrap();
+        let path = s
+            .plan(
+                &g,
+                &task,
+                &[Constraint::Vertex { cell: 2, t: 2 }],
+                std::iter::empty(),
+            )
+            .unwrap();
         assert_eq!(path.len(), 6);
         assert_ne!(path[2], 2);
         assert_eq!(*path.last().unwrap(), 4);
@@ -292,7 +335,14 @@ mod tests {
     fn a_robot_does_not_finish_while_its_goal_is_banned_later() {
         let (g, task) = corridor();
         let mut s = SpaceTimeSearch::default();
-        let path = s.plan(&g, &task, &[Constraint::Vertex { cell: 4, t: 7 }], std::iter::empty()).unwrap();
+        let path = s
+            .plan(
+                &g,
+                &task,
+                &[Constraint::Vertex { cell: 4, t: 7 }],
+                std::iter::empty(),
+            )
+            .unwrap();
         // It must be off the goal at t = 7 and finish at 8.
         assert_eq!(path.len(), 9);
         assert_ne!(path[7], 4);
@@ -304,14 +354,24 @@ mod tests {
         let sg = SearchGrid::new(&Grid::new(1, 1).unwrap());
         let task = AgentTask::new(&sg, &Agent::new(1, Cell::new(0, 0), Cell::new(0, 0))).unwrap();
         let mut s = SpaceTimeSearch::default();
-        assert_eq!(s.plan(&sg, &task, &[Constraint::Vertex { cell: 0, t: 3 }], std::iter::empty()), None);
+        assert_eq!(
+            s.plan(
+                &sg,
+                &task,
+                &[Constraint::Vertex { cell: 0, t: 3 }],
+                std::iter::empty()
+            ),
+            None
+        );
     }
 
     #[test]
     fn the_stepper_reports_each_expansion_and_the_path() {
         let (g, task) = corridor();
         let mut st = SpaceTimeAstar::new(g, &task, &[]);
-        let Step::Working(first) = st.step() else { panic!("first step must expand") };
+        let Step::Working(first) = st.step() else {
+            panic!("first step must expand")
+        };
         assert_eq!(first.cell, Cell::new(0, 0));
         assert_eq!(first.t, 0);
         assert!(first.opened.contains(&(Cell::new(1, 0), 1, 0)));
