@@ -7,7 +7,9 @@
 pub mod check;
 pub mod grid;
 pub mod io;
+pub mod nmpc;
 pub mod plan;
 pub mod robot;
 pub mod scenario;
+pub mod search;
 pub mod stepper;

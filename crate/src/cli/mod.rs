@@ -8,6 +8,7 @@ mod check;
 mod convert;
 mod export_real;
 mod files;
+mod nmpc;
 mod simulate;
 mod validate;
 
@@ -33,6 +34,9 @@ enum Command {
     ExportReal(export_real::Args),
     /// Time rollouts in each mode and the fix search (native).
     BenchRollout(bench_rollout::Args),
+    /// Drive the robots with model-predictive control: finish times, collisions, score,
+    /// solve time.
+    Nmpc(nmpc::Args),
 }
 
 impl Cli {
@@ -44,6 +48,7 @@ impl Cli {
             Command::Simulate(args) => simulate::run(*args),
             Command::ExportReal(args) => export_real::run(args),
             Command::BenchRollout(args) => bench_rollout::run(args),
+            Command::Nmpc(args) => nmpc::run(args),
         }
     }
 }
