@@ -140,3 +140,50 @@ test('real-arena export equals planlab export-real, whole and per stage', async 
   fs.rmSync(dir, { recursive: true, force: true });
   await page.close();
 });
+
+test('NMPC: every robot reaches its goal through its fetch point; solve time at N = 20 and 50', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.click('[data-cmd=nmpc-run]');
+  await page.waitForSelector('.nmpc-arena .nmpc-robot .predicted');
+  await page.waitForFunction(() => document.querySelector('.nmpc-status')?.dataset.status === 'running', null, { timeout: 20000 });
+  await page.locator('.nmpc-panel').screenshot({ path: path.join(repoRoot, 'tests/e2e/screenshots/motion-06-nmpc-running.png') });
+  // The horizon is drawn ahead of each robot: N + 1 predicted points at N = 20.
+  const steps = await page.locator('.nmpc-robot[data-robot="1"] .horizon-step').count();
+  assert.ok(steps >= 20, `predicted horizon of ${steps} points`);
+  await page.selectOption('.nmpc-panel select', '1000');
+  await page.waitForFunction(() => document.querySelector('.nmpc-status')?.dataset.status === 'done', null, { timeout: 120000 });
+  assert.equal(await page.locator('.nmpc-robot[data-finished=true]').count(), 2);
+  for (const robot of ['1', '2']) {
+    assert.equal(await page.locator(`.nmpc-robots tr[data-robot="${robot}"] td`).first().innerText(), '1/1');
+    assert.match(await page.locator(`.nmpc-robots tr[data-robot="${robot}"] [data-cell=finish]`).innerText(), /\d+\.\d s/);
+  }
+  assert.equal(await page.locator('.nmpc-collisions').getAttribute('data-count'), '0');
+  console.log(`browser NMPC run (N = 20): ${await page.locator('.nmpc-collisions').innerText()}; ${await page.locator('.solve-stats').innerText()}`);
+  await page.locator('.nmpc-panel').screenshot({ path: path.join(repoRoot, 'tests/e2e/screenshots/motion-07-nmpc-done.png') });
+
+  await page.click('[data-cmd=nmpc-bench]');
+  await page.waitForSelector('.bench-table tr[data-horizon="50"]', { timeout: 240000 });
+  for (const n of ['20', '50']) {
+    const row = page.locator(`.bench-table tr[data-horizon="${n}"]`);
+    const mean = Number(await row.getAttribute('data-mean-ms'));
+    const max = Number(await row.getAttribute('data-max-ms'));
+    console.log(`browser NMPC solve time per robot per step at N = ${n}: mean ${mean.toFixed(4)} ms, max ${max.toFixed(4)} ms`);
+    assert.ok(mean > 0);
+    if (n === '20') assert.ok(mean < 3, `issue 7's browser floor: mean ${mean} ms at N = 20 must be under 3 ms`);
+  }
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+test('NMPC straight-line mode: a robot stalls at a wall (the seed\'s failure)', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.check('input[name=nmpc-reference][value=straight]');
+  await page.click('[data-cmd=nmpc-run]');
+  await page.selectOption('.nmpc-panel select', '1000');
+  await page.waitForFunction(() => document.querySelector('.nmpc-status')?.dataset.status === 'done', null, { timeout: 120000 });
+  assert.ok((await page.locator('.nmpc-robot[data-finished=false]').count()) >= 1, 'at least one robot must stall');
+  assert.match(await page.locator('.nmpc-collisions').innerText(), /score: none/);
+  await page.locator('.nmpc-panel').screenshot({ path: path.join(repoRoot, 'tests/e2e/screenshots/motion-08-nmpc-straight-stalls.png') });
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});

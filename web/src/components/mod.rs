@@ -7,6 +7,7 @@ pub mod help_overlay;
 pub mod legend;
 pub mod marker;
 pub mod motion_panel;
+pub mod nmpc_panel;
 pub mod problems;
 pub mod robot_list;
 pub mod toolbar;

@@ -4,16 +4,17 @@
 //! button) and the real arena's calibration and export. State here is a thin view over the
 //! core's types: plan → rollouts → views; nothing flows back except settings and holds.
 
-mod arena_view;
+pub mod arena_view;
 mod calibration;
-mod frames;
+pub mod frames;
 mod plan_source;
 mod plots;
 mod runs;
 mod score_table;
-mod settings;
+pub mod settings;
 
 use crate::browser::{now_ms, read_files};
+use crate::components::nmpc_panel::NmpcPanel;
 use arena_view::ArenaView;
 use calibration::Calibration;
 use frames::FrameLoop;
@@ -351,7 +352,7 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
         Callback::from(move |_: MouseEvent| dispatch.dispatch(PlaybackAction::Toggle))
     };
     let pb = &*playback;
-    html! {
+    html! { <>
         <section class="panel motion-panel" aria-labelledby="motion-title">
             <div class="panel-head">
                 <h2 id="motion-title">{ "Robots in motion" }</h2>
@@ -422,7 +423,8 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                 },
             } }
         </section>
-    }
+        <NmpcPanel scenario={props.scenario.clone()} plan={loaded.as_ref().map(|l| l.joined.clone())} />
+    </> }
 }
 
 /// The holds in force, the fix search's button and its advice with the button to apply it.

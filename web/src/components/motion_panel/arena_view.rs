@@ -7,6 +7,7 @@ use super::settings::ModeChoice;
 use crate::components::grid_view::{FLOOR, FLOOR_ALT, WALL};
 use crate::components::marker::fmt;
 use crate::palette::robot_style;
+use planlab::grid::Grid;
 use planlab::plan::Plan;
 use planlab::robot::collision::CollisionKind;
 use planlab::scenario::Scenario;
@@ -18,6 +19,26 @@ pub const FLASH_S: f64 = 2.0;
 /// Trails keep one point per this many ticks.
 const TRAIL_EVERY: usize = 4;
 const FLASH: &str = "#c62828";
+
+/// Floor and walls, y up: cell (x, y) spans grid units [x − ½, x + ½] × [y − ½, y + ½].
+pub fn floor(grid: &Grid) -> Html {
+    let h = grid.height() as f64;
+    html! {
+        <g class="cells">
+            { for (0..grid.cell_count()).map(|i| {
+                let c = grid.cell_at(i);
+                let fill = if grid.is_blocked(c) { WALL } else if (c.x + c.y) % 2 == 0 { FLOOR } else { FLOOR_ALT };
+                html! { <rect x={c.x.to_string()} y={fmt(h - 1.0 - c.y as f64)} width="1" height="1" fill={fill} /> }
+            }) }
+        </g>
+    }
+}
+
+/// The SVG point of a position in grid units (cell centres at integers), in a grid of
+/// height `h`, as "x,y".
+pub fn svg_point(h: f64, x: f64, y: f64) -> String {
+    format!("{},{}", fmt(x + 0.5), fmt(h - 0.5 - y))
+}
 
 #[derive(Properties, PartialEq)]
 pub struct ArenaViewProps {
@@ -35,10 +56,7 @@ pub fn ArenaView(props: &ArenaViewProps) -> Html {
     let (w, h) = (grid.width() as f64, grid.height() as f64);
     // Grid units (cell centres at integers) to SVG units (y down, cell (0, 0) bottom left).
     let at = move |x: f64, y: f64| (x + 0.5, h - 0.5 - y);
-    let point = |x: f64, y: f64| {
-        let (sx, sy) = at(x, y);
-        format!("{},{}", fmt(sx), fmt(sy))
-    };
+    let point = |x: f64, y: f64| svg_point(h, x, y);
     let run = props
         .runs
         .as_ref()
@@ -48,14 +66,7 @@ pub fn ArenaView(props: &ArenaViewProps) -> Html {
         <svg class="motion-arena" viewBox={format!("-0.1 -0.1 {} {}", fmt(w + 0.2), fmt(h + 0.2))}
              xmlns="http://www.w3.org/2000/svg" role="img"
              aria-label={format!("Rollout at {t:.1} s")} data-time={format!("{t:.2}")}>
-            <g class="cells">
-                { for (0..grid.cell_count()).map(|i| {
-                    let c = grid.cell_at(i);
-                    let fill = if grid.is_blocked(c) { WALL } else if (c.x + c.y) % 2 == 0 { FLOOR } else { FLOOR_ALT };
-                    let (x, y) = at(c.x as f64 - 0.5, c.y as f64 + 0.5);
-                    html! { <rect x={fmt(x)} y={fmt(y)} width="1" height="1" fill={fill} /> }
-                }) }
-            </g>
+            { floor(grid) }
             { for props.plan.agents.iter().enumerate().map(|(i, a)| {
                 let style = robot_style(props.scenario.agent_index(&a.name).unwrap_or(i));
                 let points: Vec<String> = a.waypoints.iter().map(|wp| point(wp.x, wp.y)).collect();

@@ -168,16 +168,16 @@ impl RolloutSettings {
 
 /// One slider: label, range, the value shown beside it.
 #[derive(Clone, Copy)]
-struct Slider {
-    id: &'static str,
-    label: &'static str,
-    unit: &'static str,
-    min: f64,
-    max: f64,
-    step: f64,
+pub struct Slider {
+    pub id: &'static str,
+    pub label: &'static str,
+    pub unit: &'static str,
+    pub min: f64,
+    pub max: f64,
+    pub step: f64,
 }
 
-fn slider(s: Slider, value: f64, set: impl Fn(f64) + 'static) -> Html {
+pub fn slider(s: Slider, value: f64, set: impl Fn(f64) + 'static) -> Html {
     let oninput = Callback::from(move |e: InputEvent| {
         if let Some(v) = e
             .target_dyn_into::<HtmlInputElement>()
@@ -196,9 +196,9 @@ fn slider(s: Slider, value: f64, set: impl Fn(f64) + 'static) -> Html {
         3
     };
     html! {
-        <label class="slider" for={format!("motion-{}", s.id)}>
+        <label class="slider" for={format!("setting-{}", s.id)}>
             <span class="slider-label">{ s.label }</span>
-            <input id={format!("motion-{}", s.id)} type="range" min={s.min.to_string()} max={s.max.to_string()}
+            <input id={format!("setting-{}", s.id)} type="range" min={s.min.to_string()} max={s.max.to_string()}
                    step={s.step.to_string()} value={value.to_string()} {oninput}
                    data-setting={s.id} />
             <output class="slider-value">{ format!("{value:.decimals$} {}", s.unit) }</output>

@@ -1,0 +1,237 @@
+//! One NMPC run in the browser: planning with CBS first when the plan is to come from the
+//! planner, then the controller's ticks, each timed with `performance.now()` around the
+//! core's step, and what the views draw (a [`NmpcFrame`] per animation frame).
+
+use planlab::nmpc::controller::{NmpcController, NmpcReport, NmpcSettings};
+use planlab::nmpc::reference::ReferenceMode;
+use planlab::plan::Plan;
+use planlab::robot::collision::{Collision, World};
+use planlab::robot::model::{Pose, RobotModel};
+use planlab::scenario::Scenario;
+use planlab::search::cbs::{Cbs, CbsOptions};
+use planlab::search::distance::SearchInstance;
+use planlab::search::outcome::Outcome;
+use planlab::stepper::{Step, Stepper};
+use std::rc::Rc;
+
+/// CBS nodes expanded between two looks at the clock.
+const CBS_STEPS_PER_CLOCK_READ: u64 = 16;
+/// The sparkline shows this many most recent ticks.
+pub const SPARK_TICKS: usize = 240;
+
+/// Where a robot is and what it expects, in grid units (the plan's frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotView {
+    pub name: String,
+    pub pose: Pose,
+    pub predicted: Vec<(f64, f64)>,
+    pub reference: Vec<(f64, f64)>,
+    pub trail: Vec<(f64, f64)>,
+    pub fetch_visited: usize,
+    pub fetch_total: usize,
+    pub finish_time_s: Option<f64>,
+}
+
+/// Per robot per control step, in ms of wall-clock time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    pub mean_ms: f64,
+    pub max_ms: f64,
+    pub steps: usize,
+}
+
+impl SolveStats {
+    pub fn of(times: &[f64]) -> SolveStats {
+        if times.is_empty() {
+            return SolveStats::default();
+        }
+        SolveStats {
+            mean_ms: times.iter().sum::<f64>() / times.len() as f64,
+            max_ms: times.iter().copied().fold(0.0, f64::max),
+            steps: times.len(),
+        }
+    }
+}
+
+/// What the panel shows of a run at one moment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NmpcFrame {
+    pub status: String,
+    pub time_s: f64,
+    pub robots: Vec<RobotView>,
+    pub plan: Option<Rc<Plan>>,
+    pub collisions: Vec<Collision>,
+    pub recent_ms: Vec<f64>,
+    pub stats: SolveStats,
+    pub report: Option<NmpcReport>,
+}
+
+enum Phase {
+    Planning(Box<Cbs>),
+    /// The controller stays after the run ended (with its report), so its last state is drawn.
+    Running(Box<NmpcController>, Option<NmpcReport>),
+    Failed(String),
+}
+
+pub struct NmpcJob {
+    scenario: Rc<Scenario>,
+    settings: NmpcSettings,
+    plan: Option<Rc<Plan>>,
+    phase: Phase,
+    trails: Vec<Vec<(f64, f64)>>,
+    solve_ms: Vec<f64>,
+    cell_size_m: f64,
+}
+
+impl NmpcJob {
+    /// A run following `plan`, or (plan reference without a plan) a CBS plan made first.
+    pub fn new(scenario: Rc<Scenario>, plan: Option<Rc<Plan>>, settings: NmpcSettings) -> NmpcJob {
+        let cell_size_m = 1.0;
+        let phase = match (&plan, settings.reference) {
+            (None, ReferenceMode::Plan) => match SearchInstance::new(&scenario) {
+                Ok(instance) => {
+                    Phase::Planning(Box::new(Cbs::new(Rc::new(instance), CbsOptions::default())))
+                }
+                Err(e) => Phase::Failed(format!("planning with CBS: {e}")),
+            },
+            _ => start(&scenario, plan.as_deref(), settings, cell_size_m),
+        };
+        NmpcJob {
+            scenario,
+            settings,
+            plan,
+            phase,
+            trails: Vec::new(),
+            solve_ms: Vec::new(),
+            cell_size_m,
+        }
+    }
+
+    /// Works until `max_ticks` control ticks are done, the run ends or `now()` passes
+    /// `deadline_ms`. Returns whether the run is over.
+    pub fn work(&mut self, max_ticks: usize, deadline_ms: f64, now: &dyn Fn() -> f64) -> bool {
+        let mut ticks = 0;
+        loop {
+            match &mut self.phase {
+                Phase::Planning(cbs) => match cbs.run_steps(CBS_STEPS_PER_CLOCK_READ) {
+                    Some(Outcome::Solved(solution)) => {
+                        let plan = Rc::new(solution.plan);
+                        self.phase =
+                            start(&self.scenario, Some(&plan), self.settings, self.cell_size_m);
+                        self.plan = Some(plan);
+                    }
+                    Some(other) => {
+                        self.phase =
+                            Phase::Failed(format!("planning with CBS: {}", other.describe()))
+                    }
+                    None => {}
+                },
+                Phase::Running(_, Some(_)) | Phase::Failed(_) => return true,
+                Phase::Running(controller, report) => {
+                    if ticks >= max_ticks {
+                        return false;
+                    }
+                    let robots = controller.robots().len().max(1) as f64;
+                    let t0 = now();
+                    let step = controller.step();
+                    self.solve_ms.push((now() - t0) / robots);
+                    ticks += 1;
+                    let scale = 1.0 / self.cell_size_m;
+                    self.trails.resize(controller.robots().len(), Vec::new());
+                    for (trail, r) in self.trails.iter_mut().zip(controller.robots()) {
+                        trail.push((r.pose().x * scale, r.pose().y * scale));
+                    }
+                    if let Step::Finished(done) = step {
+                        *report = Some(done);
+                    }
+                }
+            }
+            if now() >= deadline_ms {
+                return self.is_over();
+            }
+        }
+    }
+
+    pub fn is_over(&self) -> bool {
+        matches!(self.phase, Phase::Running(_, Some(_)) | Phase::Failed(_))
+    }
+
+    pub fn stats(&self) -> SolveStats {
+        SolveStats::of(&self.solve_ms)
+    }
+
+    pub fn failure(&self) -> Option<&str> {
+        match &self.phase {
+            Phase::Failed(e) => Some(e),
+            _ => None,
+        }
+    }
+
+    pub fn frame(&self) -> NmpcFrame {
+        let recent = &self.solve_ms[self.solve_ms.len().saturating_sub(SPARK_TICKS)..];
+        let mut frame = NmpcFrame {
+            status: String::new(),
+            time_s: 0.0,
+            robots: Vec::new(),
+            plan: self.plan.clone(),
+            collisions: Vec::new(),
+            recent_ms: recent.to_vec(),
+            stats: self.stats(),
+            report: None,
+        };
+        match &self.phase {
+            Phase::Planning(cbs) => {
+                frame.status = format!("planning with CBS … {} nodes", cbs.node_count())
+            }
+            Phase::Failed(e) => frame.status = e.clone(),
+            Phase::Running(controller, report) => {
+                let scale = 1.0 / self.cell_size_m;
+                frame.status = if report.is_some() { "done" } else { "running" }.into();
+                frame.report = report.clone();
+                frame.time_s = controller.time_s();
+                frame.collisions = controller.collisions().to_vec();
+                frame.robots = controller
+                    .robots()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, r)| RobotView {
+                        name: r.name().to_string(),
+                        pose: r.pose(),
+                        predicted: r
+                            .predicted()
+                            .iter()
+                            .map(|p| (p.x * scale, p.y * scale))
+                            .collect(),
+                        reference: r
+                            .reference()
+                            .iter()
+                            .map(|p| (p.x * scale, p.y * scale))
+                            .collect(),
+                        trail: self.trails.get(i).cloned().unwrap_or_default(),
+                        fetch_visited: r.fetch_visited(),
+                        fetch_total: r.fetch_total(),
+                        finish_time_s: r.finish_time_s(),
+                    })
+                    .collect();
+            }
+        }
+        frame
+    }
+}
+
+fn start(
+    scenario: &Scenario,
+    plan: Option<&Plan>,
+    settings: NmpcSettings,
+    cell_size_m: f64,
+) -> Phase {
+    let world = match World::new(scenario.grid.clone(), cell_size_m) {
+        Ok(w) => w,
+        Err(e) => return Phase::Failed(e),
+    };
+    let plan = plan.filter(|_| settings.reference == ReferenceMode::Plan);
+    match NmpcController::new(scenario, world, plan, RobotModel::default(), settings) {
+        Ok(c) => Phase::Running(Box::new(c), None),
+        Err(e) => Phase::Failed(format!("NMPC: {e}")),
+    }
+}

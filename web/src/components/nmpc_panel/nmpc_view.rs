@@ -1,0 +1,81 @@
+//! The NMPC run drawn now: the plan beneath, each robot's trail, the reference it tracks over
+//! the horizon (dashed, dark) and its predicted horizon ahead of it (its colour, one dot per
+//! step), its footprint with heading, and collisions.
+
+use super::job::NmpcFrame;
+use crate::components::marker::fmt;
+use crate::components::motion_panel::arena_view::{floor, svg_point};
+use crate::palette::robot_style;
+use planlab::robot::model::RobotModel;
+use planlab::scenario::Scenario;
+use std::rc::Rc;
+use yew::prelude::*;
+
+const REFERENCE: &str = "#1f2630";
+const FLASH: &str = "#c62828";
+
+#[derive(Properties, PartialEq)]
+pub struct NmpcViewProps {
+    pub scenario: Rc<Scenario>,
+    pub frame: Rc<NmpcFrame>,
+}
+
+#[function_component]
+pub fn NmpcView(props: &NmpcViewProps) -> Html {
+    let grid = &props.scenario.grid;
+    let (w, h) = (grid.width() as f64, grid.height() as f64);
+    let line = |pts: &[(f64, f64)]| {
+        pts.iter()
+            .map(|&(x, y)| svg_point(h, x, y))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let at = |x: f64, y: f64| (x + 0.5, h - 0.5 - y);
+    let r = RobotModel::default().radius_m;
+    let f = &props.frame;
+    html! {
+        <svg class="nmpc-arena motion-arena" viewBox={format!("-0.1 -0.1 {} {}", fmt(w + 0.2), fmt(h + 0.2))}
+             xmlns="http://www.w3.org/2000/svg" role="img" aria-label={format!("NMPC at {:.1} s", f.time_s)}
+             data-time={format!("{:.2}", f.time_s)}>
+            { floor(grid) }
+            if let Some(plan) = &f.plan {
+                { for plan.agents.iter().enumerate().map(|(i, a)| {
+                    let pts: Vec<(f64, f64)> = a.waypoints.iter().map(|w| (w.x, w.y)).collect();
+                    html! { <polyline class="planned-path" points={line(&pts)} fill="none" stroke={robot_style(i).colour}
+                                      stroke-width="0.05" stroke-dasharray="0.12 0.1" opacity="0.4" /> }
+                }) }
+            }
+            { for f.robots.iter().enumerate().map(|(i, robot)| {
+                let style = robot_style(props.scenario.agents.iter().position(|a| a.name.to_string() == robot.name).unwrap_or(i));
+                let (cx, cy) = at(robot.pose.x, robot.pose.y);
+                let tick = r.max(0.18) * 1.6;
+                let (hx, hy) = (cx + tick * robot.pose.heading.cos(), cy - tick * robot.pose.heading.sin());
+                html! {
+                    <g class="nmpc-robot" data-robot={robot.name.clone()} data-finished={robot.finish_time_s.is_some().to_string()}>
+                        <polyline class="trail" points={line(&robot.trail)} fill="none" stroke={style.colour}
+                                  stroke-width="0.06" opacity="0.8" stroke-linejoin="round" />
+                        <polyline class="reference" points={line(&robot.reference)} fill="none" stroke={REFERENCE}
+                                  stroke-width="0.05" stroke-dasharray="0.08 0.06" />
+                        <polyline class="predicted" points={line(&robot.predicted)} fill="none" stroke={style.colour}
+                                  stroke-width="0.07" stroke-linejoin="round" />
+                        { for robot.predicted.iter().map(|&(x, y)| {
+                            let (px, py) = at(x, y);
+                            html! { <circle class="horizon-step" cx={fmt(px)} cy={fmt(py)} r="0.045" fill={style.colour} /> }
+                        }) }
+                        <circle class="footprint" cx={fmt(cx)} cy={fmt(cy)} r={fmt(r.max(0.08))} fill={style.colour}
+                                fill-opacity="0.35" stroke={style.colour} stroke-width="0.04" />
+                        <line x1={fmt(cx)} y1={fmt(cy)} x2={fmt(hx)} y2={fmt(hy)} stroke={style.colour}
+                              stroke-width="0.06" stroke-linecap="round" />
+                        <text x={fmt(cx)} y={fmt(cy - 0.22)} font-size="0.36" text-anchor="middle" fill="#1f2630"
+                              font-weight="700">{ robot.name.clone() }</text>
+                    </g>
+                }
+            }) }
+            { for f.collisions.iter().map(|c| {
+                let (x, y) = at(c.x, c.y);
+                html! { <path class="collision" d={format!("M{} {}l0.3 0.3m0 -0.3l-0.3 0.3", fmt(x - 0.15), fmt(y - 0.15))}
+                              stroke={FLASH} stroke-width="0.08" stroke-linecap="round" /> }
+            }) }
+        </svg>
+    }
+}
