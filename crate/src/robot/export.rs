@@ -71,7 +71,7 @@ mod tests {
             waypoint: 1,
             seconds: 2.5,
         }];
-        let files = real_arena_files(&arena, &plan, &[plan.clone()], &holds);
+        let files = real_arena_files(&arena, &plan, std::slice::from_ref(&plan), &holds);
         let back = io::read_plan(&files.whole).unwrap();
         assert_eq!(back.agents[0].waypoints[1].x, 1.0);
         assert_eq!(fix::holds_from_yaml(&files.whole).unwrap(), holds);
