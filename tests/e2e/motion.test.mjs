@@ -60,6 +60,7 @@ test('async rollout of the day\'s plan collides; the fix removes it; modes and p
   assert.match(await page.locator('.collision-list').innerText(), /141\.1 s\s+robots 1 and 2 collide at \(5\.44, 4\.35\)/);
   // Jump to the collision: the flash is drawn and both robots are within reach of it.
   await page.click('.collision-list button');
+  await page.selectOption('.playback select', '1');
   await page.click('[data-cmd=play]');
   await page.waitForSelector('.motion-arena .collision.flash', { timeout: 10000 });
   await page.click('[data-cmd=play]');
