@@ -3,17 +3,24 @@
 //! through [`Editor::apply`]; the app only adds the browser side (keys, files, storage, URL).
 
 use crate::browser::{self, TextFile};
+use crate::components::ct_tree::{CtTree, NodeDetails};
 use crate::components::files_panel::FilesPanel;
-use crate::components::grid_view::GridView;
+use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
 use crate::components::legend::Legend;
 use crate::components::motion_panel::MotionPanel;
+use crate::components::planner_panel::PlannerPanel;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
+use crate::components::stats::Stats;
+use crate::components::timeline::Timeline;
 use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
-use crate::scenario_files;
+use crate::frame_loop::FrameLoop;
+use crate::planner::{Planner, PlannerAction, DRAWN_NODES};
+use crate::playback::{Playback, PlaybackAction};
+use crate::scenario_files::{self, Imported};
 use gloo_events::{EventListener, EventListenerOptions};
 use planlab::grid::Cell;
 use planlab::scenario::Scenario;
@@ -50,6 +57,15 @@ pub fn App(props: &AppProps) -> Html {
         }
     });
     let help = use_reducer(|| HelpVisible(false));
+    let playback = use_reducer(Playback::default);
+    let planner = use_reducer(Planner::default);
+    let planner_current = planner.scenario.as_deref() == Some(&*editor.scenario);
+    // A plan belongs to the scenario it was made for: shown only while that scenario is on
+    // screen (an edit hides it, undoing the edit shows it again).
+    let shown_plan = playback
+        .plan
+        .clone()
+        .filter(|_| playback.scenario.as_deref() == Some(&*editor.scenario));
     let share_url = use_state(|| None::<AttrValue>);
     let grid_ref = use_node_ref();
     let dispatch = {
@@ -72,7 +88,11 @@ pub fn App(props: &AppProps) -> Html {
     });
 
     {
-        let (editor, help) = (editor.dispatcher(), help.dispatcher());
+        let (editor, help, play) = (
+            editor.dispatcher(),
+            help.dispatcher(),
+            playback.dispatcher(),
+        );
         use_effect_with((), move |_| {
             // Not passive: prevent_default must stop the browser's own undo (which would
             // undo the last text typed into a field) and page scrolling on space.
@@ -88,6 +108,7 @@ pub fn App(props: &AppProps) -> Html {
                     e.prevent_default();
                     match command {
                         KeyCommand::Edit(a) => editor.dispatch(a),
+                        KeyCommand::Play(a) => play.dispatch(a),
                         KeyCommand::ToggleHelp => help.dispatch(HelpAction::Toggle),
                         KeyCommand::Escape => {
                             help.dispatch(HelpAction::Close);
@@ -100,12 +121,112 @@ pub fn App(props: &AppProps) -> Html {
     }
 
     let on_files = {
-        let dispatch = dispatch.clone();
-        Callback::from(move |files: Vec<TextFile>| {
-            dispatch.emit(match scenario_files::import(&files) {
-                Ok((scenario, source)) => Action::Load { scenario, source },
-                Err(message) => Action::ImportFailed(message),
+        let (dispatch, play, current) = (
+            dispatch.clone(),
+            playback.dispatcher(),
+            editor.scenario.clone(),
+        );
+        Callback::from(
+            move |files: Vec<TextFile>| match scenario_files::import_any(&files) {
+                Ok((Imported::Scenario(scenario), source)) => {
+                    dispatch.emit(Action::Load { scenario, source })
+                }
+                Ok((Imported::Plan(plan), source)) => {
+                    match scenario_files::plan_fits(&plan, &current) {
+                        Ok(()) => play.dispatch(PlaybackAction::Show {
+                            plan: Rc::new(plan),
+                            source,
+                            scenario: current.clone(),
+                        }),
+                        Err(m) => dispatch.emit(Action::ImportFailed(format!("{source}: {m}"))),
+                    }
+                }
+                Ok((Imported::ScenarioAndPlan(scenario, plan), source)) => {
+                    let for_scenario = Rc::new(scenario.clone());
+                    dispatch.emit(Action::Load {
+                        scenario,
+                        source: source.clone(),
+                    });
+                    play.dispatch(PlaybackAction::Show {
+                        plan: Rc::new(plan),
+                        source,
+                        scenario: for_scenario,
+                    });
+                }
+                Err(message) => dispatch.emit(Action::ImportFailed(message)),
+            },
+        )
+    };
+    // While the planner works, one frame loop gives it a slice per frame.
+    {
+        let plan = planner.dispatcher();
+        use_effect_with(planner.is_active(), move |&active| {
+            let frames =
+                active.then(|| FrameLoop::start(move |_| plan.dispatch(PlannerAction::Frame)));
+            move || drop(frames)
+        });
+    }
+    // A plan found is played back on the scenario it was planned for.
+    {
+        let play = playback.dispatcher();
+        let found = planner
+            .result
+            .clone()
+            .and_then(Result::ok)
+            .zip(planner.scenario.clone());
+        use_effect_with(found, move |found| {
+            if let Some((plan, scenario)) = found {
+                play.dispatch(PlaybackAction::Show {
+                    plan: plan.clone(),
+                    source: "planned in the browser".into(),
+                    scenario: scenario.clone(),
+                });
+            }
+        });
+    }
+    // While playing, one frame loop advances the time; it stops when play-back pauses.
+    {
+        let play = playback.dispatcher();
+        use_effect_with(playback.playing, move |&playing| {
+            let frames = playing
+                .then(|| FrameLoop::start(move |now| play.dispatch(PlaybackAction::Frame(now))));
+            move || drop(frames)
+        });
+    }
+    let on_export_stages = editor
+        .scenario
+        .agents
+        .iter()
+        .any(|a| !a.fetch.is_empty())
+        .then(|| {
+            let (plan, scenario, dispatch) = (
+                shown_plan.clone(),
+                editor.scenario.clone(),
+                dispatch.clone(),
+            );
+            Callback::from(move |_| {
+                let Some(plan) = &plan else { return };
+                let result = scenario_files::to_stage_files(&scenario, plan).and_then(|files| {
+                    files.iter().try_for_each(|(name, text)| {
+                        browser::download(name, "application/x-yaml", text)
+                    })
+                });
+                if let Err(m) = result {
+                    dispatch.emit(Action::ImportFailed(format!("stage files: {m}")));
+                }
             })
+        });
+    let on_export_plan = {
+        let (plan, dispatch) = (shown_plan.clone(), dispatch.clone());
+        Callback::from(move |_| {
+            let Some(plan) = &plan else { return };
+            if let Err(m) = browser::download(
+                "cbs_output.yaml",
+                "application/x-yaml",
+                &scenario_files::to_cbs_output(plan),
+            ) {
+                dispatch.emit(Action::ImportFailed(m));
+            }
         })
     };
     let on_error = dispatch.reform(Action::ImportFailed);
@@ -196,31 +317,69 @@ pub fn App(props: &AppProps) -> Html {
                      width={grid.width()} height={grid.height()} dispatch={dispatch.clone()}
                      {on_example} />
             <main class="workspace">
-                <div class="stage" {ondragover} {ondrop}>
+                <div class={classes!("stage", shown_plan.is_some().then_some("with-timeline"))} {ondragover} {ondrop}>
                     if let Some(message) = &editor.import_error {
                         <div class="import-error" role="alert">
-                            <strong>{ "Could not import: " }</strong>
+                            <strong aria-hidden="true">{ "⚠" }</strong>
                             <span class="message">{ message }</span>
                             <button class="small" aria-label="Dismiss"
                                     onclick={dispatch.reform(|_: MouseEvent| Action::DismissError)}>{ "×" }</button>
                         </div>
                     }
+                    if let Some(_) = &shown_plan {
+                        <Timeline playback={(*playback).clone()} dispatch={{
+                            let play = playback.dispatcher();
+                            Callback::from(move |a: PlaybackAction| play.dispatch(a))
+                        }} />
+                    }
                     <GridView scenario={editor.scenario.clone()} problem_cells={problem_cells}
+                              plan={shown_plan.clone()} time={playback.time}
+                              node_paths={planner_current.then(|| planner.node_paths.clone()).flatten()
+                                  .filter(|_| planner.result.is_none() || planner.picked.is_some())}
+                              conflict={planner_current.then(|| planner.shown_node().and_then(|n| n.conflict)).flatten()
+                                  .filter(|_| planner.result.is_none() || planner.picked.is_some())}
+                              searched={planner_current
+                                  .then(|| SearchedCells { closed: planner.closed.clone(), open: planner.open.clone() })}
                               selected={editor.selected} node_ref={grid_ref}
                               on_press={dispatch.reform(Action::Press)}
                               on_hover={dispatch.reform(Action::Hover)}
                               on_release={dispatch.reform(|_: ()| Action::Release)} />
+                    if planner_current && planner.tree_len() > 0 {
+                        <section class="panel ct-panel" aria-label="Constraint tree">
+                            <div class="panel-head">
+                                <h2>{ "Constraint tree" }</h2>
+                                <span class="note">{ "click a node to see its paths and conflict" }</span>
+                            </div>
+                            <CtTree tree={planner.drawn_tree.clone()} total={planner.tree_len()}
+                                    expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
+                                    scenario={editor.scenario.clone()} on_pick={{
+                                        let d = planner.dispatcher();
+                                        Callback::from(move |id: u32| d.dispatch(PlannerAction::Pick(id)))
+                                    }} />
+                            if let Some(node) = planner.shown_node() {
+                                <NodeDetails constraints={planner.constraints_at(node.view.id)} {node}
+                                             scenario={editor.scenario.clone()} />
+                            }
+                        </section>
+                    }
                     <p class="tool-hint">{ format!("{}: {}", editor.tool.label(), editor.tool.hint()) }</p>
                 </div>
                 <aside class="sidebar">
                     <Problems problems={problems} dispatch={dispatch.clone()} />
+                    <PlannerPanel planner={(*planner).clone()} scenario={editor.scenario.clone()} dispatch={{
+                        let d = planner.dispatcher();
+                        Callback::from(move |a: PlannerAction| d.dispatch(a))
+                    }} />
+                    if let Some(plan) = &shown_plan {
+                        <Stats plan={plan.clone()} source={playback.source.clone()} on_export={on_export_plan} {on_export_stages} />
+                    }
                     <RobotList scenario={editor.scenario.clone()} selected={editor.selected} dispatch={dispatch.clone()} />
                     <FilesPanel {on_files} {on_error} {on_export_env} {on_export_svg} {on_share}
                                 share_url={(*share_url).clone()} />
                     <Legend />
                 </aside>
             </main>
-            <MotionPanel scenario={editor.scenario.clone()} />
+            <MotionPanel scenario={editor.scenario.clone()} playground_plan={shown_plan.clone()} />
             if help.0 {
                 <HelpOverlay on_close={help_dispatch.reform(|_: ()| HelpAction::Close)} />
             }
@@ -235,6 +394,7 @@ fn browser_window() -> web_sys::Window {
 /// What a key press asks for, outside text fields.
 enum KeyCommand {
     Edit(Action),
+    Play(PlaybackAction),
     ToggleHelp,
     Escape,
 }
@@ -260,8 +420,36 @@ fn key_command(e: &KeyboardEvent) -> Option<KeyCommand> {
         };
     }
     let edit = |a| Some(KeyCommand::Edit(a));
+    let play = |a| Some(KeyCommand::Play(a));
+    let on_grid = e
+        .target()
+        .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+        .is_some_and(|el| {
+            el.get_attribute("class")
+                .is_some_and(|c| c.split_whitespace().any(|c| c == "grid-view"))
+        });
+    // Arrows, Enter and space on the focused grid move its cursor and apply the tool.
+    if on_grid
+        && matches!(
+            key.as_str(),
+            "ArrowLeft" | "ArrowRight" | "ArrowUp" | "ArrowDown" | "Enter" | " "
+        )
+    {
+        return None;
+    }
+    let on_button = e
+        .target()
+        .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+        .is_some_and(|el| el.tag_name() == "BUTTON");
     match key.as_str() {
         "?" => Some(KeyCommand::ToggleHelp),
+        // Space on a focused button presses that button, as everywhere.
+        " " if !on_button => play(PlaybackAction::TogglePlay),
+        "ArrowLeft" => play(PlaybackAction::Step(-1)),
+        "ArrowRight" => play(PlaybackAction::Step(1)),
+        "ArrowUp" => play(PlaybackAction::Faster),
+        "ArrowDown" => play(PlaybackAction::Slower),
+        "r" => play(PlaybackAction::Reset),
         "a" => edit(Action::AddRobot),
         "c" => edit(Action::ClearWalls),
         "Delete" => edit(Action::RemoveSelectedRobot),

@@ -8,8 +8,11 @@
 
 use crate::components::marker::{fmt, Marker, Role};
 use crate::palette::robot_style;
+use crate::playback::{position, trail};
 use planlab::grid::Cell;
+use planlab::plan::Plan;
 use planlab::scenario::Scenario;
+use planlab::search::cbs::{BanView, ConflictView};
 use std::cell::Cell as Slot;
 use std::rc::Rc;
 use web_sys::{KeyboardEvent, PointerEvent, SvgGraphicsElement};
@@ -27,6 +30,9 @@ pub const WALL: &str = "#3d4451";
 const GRID_LINE: &str = "#d9d4c7";
 const PROBLEM: &str = "#c62828";
 const AXIS: &str = "#6b6f78";
+/// Search colours: expanded cells a calm blue, cells on the open list a light amber.
+pub const CLOSED: &str = "#9ecae1";
+pub const OPEN: &str = "#fdd49e";
 
 #[derive(Properties, PartialEq)]
 pub struct GridViewProps {
@@ -40,6 +46,27 @@ pub struct GridViewProps {
     pub on_release: Callback<()>,
     #[prop_or_default]
     pub node_ref: NodeRef,
+    /// A plan to show at `time`: each robot drawn where it is then, with its planned path
+    /// and the trail it has driven.
+    #[prop_or_default]
+    pub plan: Option<Rc<Plan>>,
+    #[prop_or_default]
+    pub time: f64,
+    /// A search to show: cells it has expanded (closed) and cells waiting on its open list.
+    #[prop_or_default]
+    pub searched: Option<SearchedCells>,
+    /// A CBS node to show: every robot's path at that node and the conflict it has.
+    #[prop_or_default]
+    pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
+    #[prop_or_default]
+    pub conflict: Option<ConflictView>,
+}
+
+/// What a single-robot search has looked at so far, for colouring the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchedCells {
+    pub closed: Rc<Vec<Cell>>,
+    pub open: Rc<Vec<Cell>>,
 }
 
 #[function_component]
@@ -163,6 +190,18 @@ pub fn GridView(props: &GridViewProps) -> Html {
              onpointercancel={release} {onkeydown} {onblur}>
             { floor(scenario, &top) }
             { axes(w, h) }
+            { for props.searched.iter().map(|SearchedCells { closed, open }| html! {
+                <g class="search" pointer-events="none">
+                    { for closed.iter().map(|c| html! {
+                        <rect class="closed" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                              fill={CLOSED} opacity="0.55" />
+                    }) }
+                    { for open.iter().map(|c| html! {
+                        <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                              fill={OPEN} opacity="0.7" />
+                    }) }
+                </g>
+            }) }
             { for scenario.agents.iter().enumerate().map(|(i, robot)| {
                 let style = robot_style(i);
                 let centre = |c: Cell| (c.x as f64 + 0.5, top(c.y) + 0.5);
@@ -173,12 +212,46 @@ pub fn GridView(props: &GridViewProps) -> Html {
                 let strong = i == props.selected;
                 let (gx, gy) = centre(robot.goal);
                 let (sx, sy) = centre(robot.start);
+                let planned = props.plan.as_ref().and_then(|p| p.agent(&robot.name));
+                // Plan points (x, y up) to SVG points (cell centres).
+                let svg_points = |points: &[(f64, f64)]| -> String {
+                    points.iter().map(|&(x, y)| format!("{},{}", fmt(x + 0.5), fmt(top(0) - y + 0.5)))
+                        .collect::<Vec<_>>().join(" ")
+                };
+                let task_route = html! {
+                    <polyline class="route" points={route.join(" ")} fill="none"
+                              stroke={style.colour} stroke-width={if strong { "0.055" } else { "0.04" }}
+                              stroke-dasharray="0.16 0.12" stroke-linecap="round"
+                              stroke-linejoin="round" opacity={if strong { "0.7" } else { "0.4" }} />
+                };
+                let start_or_body = match planned.and_then(|a| position(a, props.time).map(|p| (a, p))) {
+                    Some((agent, (x, y))) => {
+                        let whole: Vec<(f64, f64)> = agent.waypoints.iter().map(|w| (w.x, w.y)).collect();
+                        html! {
+                            <>
+                                <polyline class="planned-path" points={svg_points(&whole)} fill="none"
+                                          stroke={style.colour} stroke-width="0.05" opacity="0.35"
+                                          stroke-linecap="round" stroke-linejoin="round" />
+                                <polyline class="trail" points={svg_points(&trail(agent, props.time))} fill="none"
+                                          stroke={style.colour} stroke-width="0.12" opacity="0.75"
+                                          stroke-linecap="round" stroke-linejoin="round" />
+                                <g class="robot-body" data-x={format!("{x:.2}")} data-y={format!("{y:.2}")}>
+                                    <Marker style={style} role={Role::Start} cx={x + 0.5} cy={top(0) - y + 0.5}
+                                            label={robot.name.to_string()} />
+                                </g>
+                            </>
+                        }
+                    }
+                    None => html! {
+                        <>
+                            { task_route }
+                            <Marker style={style} role={Role::Start} cx={sx} cy={sy}
+                                    label={robot.name.to_string()} />
+                        </>
+                    },
+                };
                 html! {
                     <g class="robot" data-robot={robot.name.to_string()}>
-                        <polyline class="route" points={route.join(" ")} fill="none"
-                                  stroke={style.colour} stroke-width={if strong { "0.055" } else { "0.04" }}
-                                  stroke-dasharray="0.16 0.12" stroke-linecap="round"
-                                  stroke-linejoin="round" opacity={if strong { "0.7" } else { "0.4" }} />
                         <Marker style={style} role={Role::Goal} cx={gx} cy={gy}
                                 label={robot.name.to_string()} />
                         { for robot.fetch.iter().enumerate().map(|(k, &f)| {
@@ -186,8 +259,45 @@ pub fn GridView(props: &GridViewProps) -> Html {
                             html! { <Marker style={style} role={Role::Fetch} cx={fx} cy={fy}
                                             label={(k + 1).to_string()} /> }
                         }) }
-                        <Marker style={style} role={Role::Start} cx={sx} cy={sy}
-                                label={robot.name.to_string()} />
+                        { start_or_body }
+                    </g>
+                }
+            }) }
+            { for props.node_paths.iter().map(|paths| html! {
+                <g class="node-paths" pointer-events="none">
+                    { for paths.iter().enumerate().map(|(i, path)| {
+                        let style = robot_style(i);
+                        // A small offset per robot, so shared cells show both paths.
+                        let off = (i % 5) as f64 * 0.06 - 0.12;
+                        let points: Vec<String> = path.iter().map(|c| {
+                            format!("{},{}", fmt(c.x as f64 + 0.5 + off), fmt(top(c.y) + 0.5 + off))
+                        }).collect();
+                        html! {
+                            <polyline class="node-path" points={points.join(" ")} fill="none" stroke={style.colour}
+                                      stroke-width="0.09" opacity="0.8" stroke-linecap="round" stroke-linejoin="round" />
+                        }
+                    }) }
+                </g>
+            }) }
+            { for props.conflict.iter().map(|c| {
+                let (label, shape) = match c.at {
+                    BanView::Vertex { cell, t } => (format!("t={t}"), html! {
+                        <circle cx={fmt(cell.x as f64 + 0.5)} cy={fmt(top(cell.y) + 0.5)} r="0.45"
+                                fill="none" stroke={PROBLEM} stroke-width="0.1" />
+                    }),
+                    BanView::Edge { from, to, t } => (format!("t={t}"), html! {
+                        <line x1={fmt(from.x as f64 + 0.5)} y1={fmt(top(from.y) + 0.5)}
+                              x2={fmt(to.x as f64 + 0.5)} y2={fmt(top(to.y) + 0.5)}
+                              stroke={PROBLEM} stroke-width="0.16" stroke-linecap="round" opacity="0.8" />
+                    }),
+                };
+                let anchor = match c.at { BanView::Vertex { cell, .. } | BanView::Edge { to: cell, .. } => cell };
+                html! {
+                    <g class="conflict-mark" pointer-events="none">
+                        { shape }
+                        <text x={fmt(anchor.x as f64 + 0.5)} y={fmt(top(anchor.y) - 0.05)} text-anchor="middle"
+                              font-size="0.32" font-weight="700" fill={PROBLEM}
+                              font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ label }</text>
                     </g>
                 }
             }) }

@@ -1,6 +1,7 @@
 //! The view, one component per file. Components get the slice of state they draw and a
 //! callback to ask for a change; none of them owns scenario state.
 
+pub mod ct_tree;
 pub mod files_panel;
 pub mod grid_view;
 pub mod help_overlay;
@@ -8,6 +9,9 @@ pub mod legend;
 pub mod marker;
 pub mod motion_panel;
 pub mod nmpc_panel;
+pub mod planner_panel;
 pub mod problems;
 pub mod robot_list;
+pub mod stats;
+pub mod timeline;
 pub mod toolbar;

@@ -6,7 +6,6 @@
 
 pub mod arena_view;
 mod calibration;
-pub mod frames;
 mod plan_source;
 mod plots;
 mod runs;
@@ -15,10 +14,11 @@ pub mod settings;
 
 use crate::browser::{now_ms, read_files};
 use crate::components::nmpc_panel::NmpcPanel;
+use crate::frame_loop::FrameLoop;
 use arena_view::ArenaView;
 use calibration::Calibration;
-use frames::FrameLoop;
 use plan_source::LoadedPlan;
+use planlab::plan::Plan;
 use planlab::robot::collision::CollisionKind;
 use planlab::robot::fix::{find_holds, FixOptions};
 use planlab::robot::rollout::Hold;
@@ -112,6 +112,10 @@ enum FixState {
 #[derive(Properties, PartialEq)]
 pub struct MotionPanelProps {
     pub scenario: Rc<Scenario>,
+    /// The plan the playground shows (planned in the page or imported there), offered as
+    /// the plan to roll out.
+    #[prop_or_default]
+    pub playground_plan: Option<Rc<Plan>>,
 }
 
 #[function_component]
@@ -305,6 +309,27 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
         })
     };
 
+    let use_playground_plan = {
+        let (loaded, load_error, holds, playback) = (
+            loaded.clone(),
+            load_error.clone(),
+            holds.clone(),
+            playback.dispatcher(),
+        );
+        let plan = props.playground_plan.clone();
+        Callback::from(move |_: MouseEvent| {
+            let Some(plan) = &plan else { return };
+            holds.set(Vec::new());
+            loaded.set(Some(Rc::new(LoadedPlan {
+                source: "the playground's plan".into(),
+                given: vec![(**plan).clone()],
+                joined: plan.clone(),
+                holds: Vec::new(),
+            })));
+            load_error.set(None);
+            playback.dispatch(PlaybackAction::Seek(0.0));
+        })
+    };
     let seek = playback.dispatcher();
     let on_seek = Callback::from(move |t: f64| seek.dispatch(PlaybackAction::Seek(t)));
     let time_input = {
@@ -356,6 +381,10 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
         <section class="panel motion-panel" aria-labelledby="motion-title">
             <div class="panel-head">
                 <h2 id="motion-title">{ "Robots in motion" }</h2>
+                if props.playground_plan.is_some() {
+                    <button data-cmd="use-playground-plan" title="Roll out the plan shown on the grid above"
+                            onclick={use_playground_plan}>{ "Use the playground's plan" }</button>
+                }
                 <label class="file-pick button-like" title="Open the plan: one cbs_output.yaml, or the stage files together">
                     { "Open plan…" }
                     <input id="plan-input" type="file" multiple=true class="visually-hidden"

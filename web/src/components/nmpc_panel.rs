@@ -9,8 +9,8 @@ mod nmpc_view;
 mod sparkline;
 
 use crate::browser::now_ms;
-use crate::components::motion_panel::frames::FrameLoop;
 use crate::components::motion_panel::settings::{slider, Slider};
+use crate::frame_loop::FrameLoop;
 use job::{NmpcFrame, NmpcJob, SolveStats, SPARK_TICKS};
 use nmpc_view::NmpcView;
 use planlab::nmpc::controller::NmpcSettings;

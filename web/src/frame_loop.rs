@@ -1,7 +1,6 @@
-//! A callback run once per animation frame while alive: the motion panel's clock. Rollouts
-//! are stepped a slice per frame within a time budget, and playback advances by it, so the
-//! page keeps drawing and answering between slices. (Same shape as the playground's
-//! `frame_loop::FrameLoop` on the `web` branch; once that lands, this file gives way to it.)
+//! A callback run once per animation frame until dropped: the one clock the playground has.
+//! Playback advances by it, and planners will run a slice of steps per frame on it, so the
+//! page keeps drawing and answering between slices.
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -10,8 +9,8 @@ use wasm_bindgen::JsCast;
 
 type FrameClosure = Closure<dyn FnMut(f64)>;
 
-/// Calls its callback every animation frame with the frame's `performance.now()` time;
-/// dropping it cancels the pending frame.
+/// Runs its callback every animation frame (with the frame's `performance.now()` time) while
+/// it is alive; dropping it cancels the pending frame.
 pub struct FrameLoop {
     closure: Rc<RefCell<Option<FrameClosure>>>,
     pending: Rc<Cell<Option<i32>>>,
@@ -25,6 +24,7 @@ impl FrameLoop {
         *closure.borrow_mut() = Some(Closure::new(move |time: f64| {
             pending_in.set(None);
             on_frame(time);
+            // Ask for the next frame unless the loop was dropped meanwhile.
             if let Some(closure) = weak.upgrade() {
                 if let Some(c) = closure.borrow().as_ref() {
                     pending_in.set(request(c));
@@ -49,8 +49,8 @@ impl Drop for FrameLoop {
         if let (Some(id), Some(window)) = (self.pending.take(), web_sys::window()) {
             let _ = window.cancel_animation_frame(id);
         }
-        // Dropped by effect clean-ups, which yew runs while rendering: never from inside the
-        // frame callback itself.
+        // The loop is dropped by effect clean-ups, which yew runs when it renders: after the
+        // frame callback has returned, never while it runs.
         self.closure.borrow_mut().take();
     }
 }
