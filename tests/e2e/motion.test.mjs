@@ -188,3 +188,22 @@ test('NMPC straight-line mode: a robot stalls at a wall (the seed\'s failure)', 
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
+
+test('the plan made in the playground (CBS) rolls out in every mode', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('.timeline').waitFor({ timeout: 60000 });
+  await page.click('[data-cmd=use-playground-plan]');
+  await page.waitForFunction(() => document.querySelectorAll('.score-table tbody tr').length === 3 &&
+    !document.querySelector('.motion-panel .progress'), null, { timeout: 30000 });
+  assert.match(await page.locator('.plan-source').first().innerText(), /the playground's plan/);
+  for (const mode of ['async', 'timed', 'dependency']) {
+    assert.match(await cell(page, mode, 'score'), /^\d+\.\d s$|^deadlock$/);
+  }
+  // The joint CBS plan cut at the fetch points gives two stage files for the real arena.
+  assert.equal(await page.locator('.motion-calibration [data-download]').count(), 3);
+  const report = ['async', 'timed', 'dependency'].map(async (m) => `${m} ${await cell(page, m, 'score')} (${await cell(page, m, 'robot-collisions')} robot collisions)`);
+  console.log(`browser: playground CBS plan, sim follower: ${(await Promise.all(report)).join(', ')}`);
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
