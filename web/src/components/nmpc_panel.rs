@@ -307,7 +307,7 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                             </p>
                             <Sparkline values={f.recent_ms.clone()} capacity={SPARK_TICKS} />
                             <p class="note solve-stats" data-mean-ms={format!("{:.4}", f.stats.mean_ms)} data-max-ms={format!("{:.4}", f.stats.max_ms)}>
-                                { format!("N = {}: mean {:.3} ms, max {:.3} ms per robot per step over {} steps", s.horizon, f.stats.mean_ms, f.stats.max_ms, f.stats.steps) }
+                                { format!("N = {}: mean {:.3} ms, max {:.3} ms per robot per step over {} steps. The browser's clock is coarsened (about 0.1 ms, jittered): one step's value is rough, the mean over many is not; the max includes pauses of the page itself.", s.horizon, f.stats.mean_ms, f.stats.max_ms, f.stats.steps) }
                             </p>
                         </section>
                     }
