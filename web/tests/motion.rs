@@ -31,6 +31,7 @@ async fn mount(scenario: Scenario) -> Element {
     document.body().unwrap().append_child(&root).unwrap();
     let props = MotionPanelProps {
         scenario: Rc::new(scenario),
+        playground_plan: None,
     };
     yew::Renderer::<MotionPanel>::with_root_and_props(root.clone(), props).render();
     yew::scheduler::flush().await;
