@@ -207,3 +207,21 @@ test('the plan made in the playground (CBS) rolls out in every mode', async () =
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
+
+test('a file that is not a plan is named in the message, and a plan for other robots is flagged', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#plan-input', ENV);
+  const error = page.locator('.motion-panel .motion-error');
+  await error.waitFor();
+  assert.match(await error.innerText(), /Could not load the plan: final_challenge\.yaml: /);
+  // A single-robot plan on the two-robot final challenge: loaded, with the mismatch said.
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-plan-'));
+  const one = path.join(dir, 'one_robot.yaml');
+  fs.writeFileSync(one, 'schedule:\n  1:\n  - {t: 0, x: 9, y: 9}\n  - {t: 1, x: 9, y: 8}\n');
+  await page.setInputFiles('#plan-input', one);
+  await page.locator('.plan-mismatch').waitFor();
+  assert.match(await page.locator('.plan-mismatch').innerText(), /no schedule for robot 2/);
+  fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});

@@ -15,6 +15,7 @@ pub mod settings;
 use crate::browser::{now_ms, read_files};
 use crate::components::nmpc_panel::NmpcPanel;
 use crate::frame_loop::FrameLoop;
+use crate::scenario_files;
 use arena_view::ArenaView;
 use calibration::Calibration;
 use plan_source::LoadedPlan;
@@ -409,6 +410,9 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                                     </span>
                                 }
                             </p>
+                            if let Err(e) = scenario_files::plan_fits(&plan.joined, &props.scenario) {
+                                <p class="motion-error plan-mismatch" role="alert">{ format!("{e}: the rollout drives the plan's robots on this map anyway") }</p>
+                            }
                             if let Some(e) = &*run_error {
                                 <p class="motion-error" role="alert">{ e }</p>
                             }
