@@ -8,6 +8,7 @@ pub mod check;
 pub mod continuous;
 pub mod grid;
 pub mod io;
+pub mod nmpc;
 pub mod plan;
 pub mod robot;
 pub mod scenario;

@@ -8,6 +8,7 @@ use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
 use crate::components::legend::Legend;
+use crate::components::motion_panel::MotionPanel;
 use crate::components::planner_panel::PlannerPanel;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
@@ -389,6 +390,7 @@ pub fn App(props: &AppProps) -> Html {
                     <Legend />
                 </aside>
             </main>
+            <MotionPanel scenario={editor.scenario.clone()} playground_plan={shown_plan.clone()} />
             if help.0 {
                 <HelpOverlay on_close={help_dispatch.reform(|_: ()| HelpAction::Close)} />
             }

@@ -14,6 +14,7 @@ mod export_real;
 mod files;
 mod plan;
 mod planning;
+mod nmpc;
 mod simulate;
 mod validate;
 
@@ -47,6 +48,9 @@ enum Command {
     ExportReal(export_real::Args),
     /// Time rollouts in each mode and the fix search (native).
     BenchRollout(bench_rollout::Args),
+    /// Drive the robots with model-predictive control: finish times, collisions, score,
+    /// solve time.
+    Nmpc(nmpc::Args),
 }
 
 impl Cli {
@@ -62,6 +66,7 @@ impl Cli {
             Command::Simulate(args) => simulate::run(*args),
             Command::ExportReal(args) => export_real::run(args),
             Command::BenchRollout(args) => bench_rollout::run(args),
+            Command::Nmpc(args) => nmpc::run(args),
         }
     }
 }
