@@ -3,6 +3,10 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench_rrt;
+mod check;
+mod compare;
+mod continuous_args;
 mod convert;
 mod files;
 mod validate;
@@ -22,6 +26,9 @@ pub struct Cli {
 enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
+    Check(check::Args),
+    Compare(compare::Args),
+    BenchRrt(bench_rrt::Args),
 }
 
 impl Cli {
@@ -29,6 +36,9 @@ impl Cli {
         match self.command {
             Command::Validate(args) => validate::run(args),
             Command::Convert(args) => convert::run(args),
+            Command::Check(args) => check::run(args),
+            Command::Compare(args) => compare::run(args),
+            Command::BenchRrt(args) => bench_rrt::run(args),
         }
     }
 }
