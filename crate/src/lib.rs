@@ -9,5 +9,6 @@ pub mod continuous;
 pub mod grid;
 pub mod io;
 pub mod plan;
+pub mod robot;
 pub mod scenario;
 pub mod stepper;

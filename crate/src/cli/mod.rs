@@ -4,11 +4,14 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod bench_rrt;
+mod bench_rollout;
 mod check;
 mod compare;
 mod continuous_args;
 mod convert;
+mod export_real;
 mod files;
+mod simulate;
 mod validate;
 
 #[derive(Parser)]
@@ -29,6 +32,12 @@ enum Command {
     Check(check::Args),
     Compare(compare::Args),
     BenchRrt(bench_rrt::Args),
+    /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
+    Simulate(Box<simulate::Args>),
+    /// Export the plan's waypoints in the real arena's frame from the corner markers.
+    ExportReal(export_real::Args),
+    /// Time rollouts in each mode and the fix search (native).
+    BenchRollout(bench_rollout::Args),
 }
 
 impl Cli {
@@ -39,6 +48,9 @@ impl Cli {
             Command::Check(args) => check::run(args),
             Command::Compare(args) => compare::run(args),
             Command::BenchRrt(args) => bench_rrt::run(args),
+            Command::Simulate(args) => simulate::run(*args),
+            Command::ExportReal(args) => export_real::run(args),
+            Command::BenchRollout(args) => bench_rollout::run(args),
         }
     }
 }
