@@ -3,12 +3,14 @@
 //! through [`Editor::apply`]; the app only adds the browser side (keys, files, storage, URL).
 
 use crate::browser::{self, TextFile};
+use crate::components::comparator_panel::ComparatorPanel;
 use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::GridView;
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
 use crate::components::legend::Legend;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
+use crate::components::rrt_panel::RrtPanel;
 use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
@@ -219,6 +221,10 @@ pub fn App(props: &AppProps) -> Html {
                     <Legend />
                 </aside>
             </main>
+            <section class="planner-panels" aria-label="Continuous planners">
+                <RrtPanel scenario={editor.scenario.clone()} />
+                <ComparatorPanel scenario={editor.scenario.clone()} />
+            </section>
             if help.0 {
                 <HelpOverlay on_close={help_dispatch.reform(|_: ()| HelpAction::Close)} />
             }

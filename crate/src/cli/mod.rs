@@ -3,8 +3,8 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
-mod bench_rrt;
 mod bench_rollout;
+mod bench_rrt;
 mod check;
 mod compare;
 mod continuous_args;

@@ -1,6 +1,7 @@
 //! The view, one component per file. Components get the slice of state they draw and a
 //! callback to ask for a change; none of them owns scenario state.
 
+pub mod comparator_panel;
 pub mod files_panel;
 pub mod grid_view;
 pub mod help_overlay;
@@ -8,4 +9,5 @@ pub mod legend;
 pub mod marker;
 pub mod problems;
 pub mod robot_list;
+pub mod rrt_panel;
 pub mod toolbar;

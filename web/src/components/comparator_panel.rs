@@ -1,0 +1,212 @@
+//! The planner comparator: runs the chosen continuous planners on the current scenario with
+//! one seed through the core's `continuous::compare` and shows path length, planning time
+//! (performance.now() around each planner), tree nodes and smoothness (total turning angle)
+//! in a table, and the core's side-by-side plots (obstacles, starts, fetch points, goals,
+//! paths, trees), which can be downloaded as SVG. One planner runs per animation frame, so
+//! the page redraws (and shows progress) between planners.
+
+use crate::browser::{self, now_ms};
+use gloo_render::{request_animation_frame, AnimationFrame};
+use planlab::continuous::compare::{compare, svg, Entry};
+use planlab::continuous::{ContinuousAlgo, Params};
+use planlab::scenario::Scenario;
+use std::rc::Rc;
+use web_sys::HtmlInputElement;
+use yew::prelude::*;
+
+/// Every planner the core exposes, by its command-line name.
+const PLANNERS: [(&str, &str); 5] = [
+    ("rrt", "RRT (each robot alone)"),
+    ("rrt-star", "RRT* (each robot alone)"),
+    ("cbs-rrt", "CBS over RRT"),
+    ("cbs-rrt-star", "CBS over RRT*"),
+    ("hybrid", "hybrid: A* to fetch points, RRT* to the goal"),
+];
+
+#[derive(Properties, PartialEq)]
+pub struct ComparatorPanelProps {
+    pub scenario: Rc<Scenario>,
+}
+
+/// A run in progress or done: the scenario it was for and the entries so far.
+#[derive(Clone)]
+struct Run {
+    scenario: Rc<Scenario>,
+    pending: Vec<ContinuousAlgo>,
+    entries: Vec<Entry>,
+}
+
+#[function_component]
+pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
+    let chosen = use_state(|| vec![true, true, false, true, true]);
+    let samples = use_state(|| 2000u32);
+    let seed = use_state(|| 1u64);
+    let run = use_state(|| None::<Run>);
+    let frame = use_mut_ref(|| None::<AnimationFrame>);
+    let error = use_state(|| None::<String>);
+
+    // Runs the next pending planner one frame later, until none is left.
+    {
+        let (run, frame, samples, seed) = (run.clone(), frame.clone(), *samples, *seed);
+        use_effect_with(run.as_ref().map(|r| r.entries.len()), move |_| {
+            let next = run.as_ref().filter(|r| !r.pending.is_empty()).cloned();
+            if let Some(mut current) = next {
+                let handle = request_animation_frame(move |_| {
+                    let algo = current.pending.remove(0);
+                    let params = Params {
+                        samples,
+                        ..Params::default()
+                    };
+                    let mut entries =
+                        compare(&current.scenario, &[algo], &params, seed, &mut now_ms);
+                    current.entries.append(&mut entries);
+                    run.set(Some(current));
+                });
+                *frame.borrow_mut() = Some(handle);
+            }
+        });
+    }
+
+    let on_toggle = |i: usize| {
+        let chosen = chosen.clone();
+        Callback::from(move |_: Event| {
+            let mut c = (*chosen).clone();
+            c[i] = !c[i];
+            chosen.set(c);
+        })
+    };
+    let number_input = |state: UseStateHandle<u64>, max: u64| {
+        Callback::from(move |e: InputEvent| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            if let Ok(v) = input.value().parse::<u64>() {
+                state.set(v.min(max));
+            }
+        })
+    };
+    let on_samples = {
+        let samples = samples.clone();
+        Callback::from(move |e: InputEvent| {
+            let input: HtmlInputElement = e.target_unchecked_into();
+            if let Ok(v) = input.value().parse::<u32>() {
+                samples.set(v);
+            }
+        })
+    };
+    let on_run = {
+        let (run, chosen, scenario, frame) = (
+            run.clone(),
+            chosen.clone(),
+            props.scenario.clone(),
+            frame.clone(),
+        );
+        Callback::from(move |_: MouseEvent| {
+            frame.borrow_mut().take();
+            let pending = PLANNERS
+                .iter()
+                .zip(chosen.iter())
+                .filter(|(_, &on)| on)
+                .filter_map(|((name, _), _)| ContinuousAlgo::parse(name))
+                .collect();
+            run.set(Some(Run {
+                scenario: scenario.clone(),
+                pending,
+                entries: Vec::new(),
+            }));
+        })
+    };
+    let on_download = {
+        let (run, error) = (run.clone(), error.setter());
+        Callback::from(move |_: MouseEvent| {
+            if let Some(r) = run.as_ref() {
+                let text = svg(&r.scenario, &r.entries);
+                if let Err(m) = browser::download("planlab-compare.svg", "image/svg+xml", &text) {
+                    error.set(Some(m));
+                }
+            }
+        })
+    };
+
+    let checkboxes: Html = PLANNERS
+        .iter()
+        .enumerate()
+        .map(|(i, (name, label))| {
+            let id = format!("compare-{name}");
+            html! {
+                <label class="compare-choice" for={id.clone()}>
+                    <input type="checkbox" id={id} checked={chosen[i]} onchange={on_toggle(i)} />
+                    { format!(" {label}") }
+                </label>
+            }
+        })
+        .collect();
+    let running = run.as_ref().is_some_and(|r| !r.pending.is_empty());
+    let stale = run
+        .as_ref()
+        .is_some_and(|r| !running && *r.scenario != *props.scenario);
+    html! {
+        <section class="panel comparator-panel" aria-label="Planner comparator">
+            <h2>{ "Compare planners" }</h2>
+            <div class="compare-choices" role="group" aria-label="Planners to run">{ checkboxes }</div>
+            <div class="compare-settings">
+                <label>{ "Samples per stage " }
+                    <input type="number" id="compare-samples" min="1" max="1000000" step="100"
+                           value={samples.to_string()} oninput={on_samples} /></label>
+                <label>{ "Seed " }
+                    <input type="number" id="compare-seed" min="0" max="9999"
+                           value={seed.to_string()} oninput={number_input(seed.clone(), 9999)} /></label>
+                <button id="compare-run" onclick={on_run} disabled={running || !chosen.iter().any(|&c| c)}>
+                    { if running { "Running…" } else { "Run" } }</button>
+                <button id="compare-download" onclick={on_download}
+                        disabled={running || run.as_ref().is_none_or(|r| r.entries.is_empty())}>
+                    { "Download SVG" }</button>
+            </div>
+            if let Some(m) = &*error { <p class="rrt-problems" role="alert">{ m }</p> }
+            if stale { <p class="note">{ "The scenario changed since this run; press Run again." }</p> }
+            if let Some(r) = run.as_ref() {
+                { view_run(r) }
+            }
+        </section>
+    }
+}
+
+fn view_run(run: &Run) -> Html {
+    let rows: Html = run
+        .entries
+        .iter()
+        .map(|e| match &e.result {
+            Ok((_, s)) => html! {
+                <tr data-planner={e.algo.name()}>
+                    <th scope="row">{ e.algo.name() }</th>
+                    <td class="length">{ format!("{:.3}", s.path_length) }</td>
+                    <td class="millis">{ format!("{:.1}", e.millis) }</td>
+                    <td>{ s.nodes }</td><td>{ s.samples }</td>
+                    <td>{ format!("{:.1}", s.turning.to_degrees()) }</td>
+                    <td>{ s.cbs_nodes }</td>
+                </tr>
+            },
+            Err(why) => html! {
+                <tr data-planner={e.algo.name()} class="failed">
+                    <th scope="row">{ e.algo.name() }</th>
+                    <td colspan="6">{ why }</td>
+                </tr>
+            },
+        })
+        .collect();
+    let pending: Html = run
+        .pending
+        .iter()
+        .map(|a| html! { <tr class="pending"><th scope="row">{ a.name() }</th><td colspan="6">{ "waiting…" }</td></tr> })
+        .collect();
+    let plots = (!run.entries.is_empty())
+        .then(|| Html::from_html_unchecked(AttrValue::from(svg(&run.scenario, &run.entries))));
+    html! {
+        <>
+            <table class="compare-table">
+                <thead><tr><th>{ "planner" }</th><th>{ "length" }</th><th>{ "time ms" }</th><th>{ "nodes" }</th>
+                    <th>{ "samples" }</th><th>{ "turning °" }</th><th>{ "CBS nodes" }</th></tr></thead>
+                <tbody>{ rows }{ pending }</tbody>
+            </table>
+            <div class="compare-plots">{ for plots }</div>
+        </>
+    }
+}
