@@ -86,7 +86,7 @@ pub fn cost_plot(session: &RrtSession) -> Html {
             <text x={(WIDTH - RIGHT).to_string()} y={(HEIGHT - 12.0).to_string()} text-anchor="end" font-size="11">
                 { format!("{} samples per stage", session.settings.params.samples) }</text>
             <text x={((LEFT + WIDTH) / 2.0).to_string()} y={(HEIGHT - 2.0).to_string()} text-anchor="middle" font-size="11" fill={axis}>
-                { "cost (path length) · dashed green: exact shortest" }</text>
+                { "best cost per stage (stage 2 dashed) · green: exact shortest" }</text>
             { floors }
             { lines }
         </svg>

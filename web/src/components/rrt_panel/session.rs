@@ -173,12 +173,14 @@ impl RrtSession {
         (self.samples > 0).then(|| self.core_ms * 10_000.0 / self.samples as f64)
     }
 
-    /// Rewired edges of the last few frames, oldest first.
+    /// Rewired edges of the last few frames, oldest first; none once the search is over
+    /// (no more frames come to fade them).
     pub fn recent_rewires(&self) -> impl Iterator<Item = &RewiredEdge> {
         let frame = self.frame;
+        let live = !self.is_finished();
         self.rewires
             .iter()
-            .filter(move |r| frame - r.frame < REWIRE_HIGHLIGHT_FRAMES)
+            .filter(move |r| live && frame - r.frame < REWIRE_HIGHLIGHT_FRAMES)
     }
 
     /// The best path of every stage found so far, joined (stops in order).
