@@ -99,7 +99,7 @@ test('play to the end: every stage has a best path, the cost plot falls towards 
   const ys = await lines.first().evaluate((l) => l.getAttribute('points').trim().split(/\s+/).map((p) => Number(p.split(',')[1])));
   for (let i = 1; i < ys.length; i++) assert.ok(ys[i] >= ys[i - 1] - 1e-9, 'SVG y grows downwards as the cost falls');
   const live = await page.locator('.rrt-status').innerText();
-  console.log(`live figure: ${live.match(/[\d.]+ ms per 10 000 samples in the core/)?.[0]}`);
+  console.log(`live figure: ${live.match(/[\d.]+ ms of planning per 10 000 samples so far/)?.[0]}`);
   await screenshot(page, 'rrt-02-played-to-the-end');
   assert.deepEqual(page.pageErrors, []);
   await page.close();
@@ -143,9 +143,9 @@ test('RRT* time per 10 000 samples in this browser', async () => {
   for (let i = 0; i < 5; i++) {
     await page.click('#rrt-measure');
     const ms = await eventually(async () => {
-      const v = await page.locator('.rrt-measured').getAttribute('data-ms-per-ten-k');
-      assert.ok(v !== null && (i === 0 || figures.length === i));
-      return Number(v);
+      const shown = page.locator('.rrt-measured');
+      assert.equal(await shown.getAttribute('data-run'), String(i + 1));
+      return Number(await shown.getAttribute('data-ms-per-ten-k'));
     });
     assert.ok(Number.isFinite(ms) && ms > 0, `measured ${ms}`);
     figures.push(ms);

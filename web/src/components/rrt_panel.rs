@@ -29,6 +29,12 @@ const FRAME_BUDGET_MS: f64 = 10.0;
 /// Samples per stage in the in-browser timing, as in the floor.
 const MEASURE_SAMPLES: u32 = 10_000;
 
+/// The last in-browser timing, numbered so one can tell a new result from the previous.
+struct Measurement {
+    run: u32,
+    report: Result<BenchReport, String>,
+}
+
 /// Samples per animation frame while playing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Speed {
@@ -132,7 +138,7 @@ pub fn RrtPanel(props: &RrtPanelProps) -> Html {
     let generation = use_state(|| 0u32);
     let playing = use_state(|| false);
     let speed = use_state(|| Speed::Fastest);
-    let measured = use_state(|| None::<Result<BenchReport, String>>);
+    let measured = use_state(|| None::<Measurement>);
     let held: SharedHeld = use_mut_ref(|| None);
     let redraw = use_force_update();
 
@@ -208,7 +214,7 @@ pub fn RrtPanel(props: &RrtPanelProps) -> Html {
         })
     };
     let on_measure = {
-        let (measured, scenario) = (measured.setter(), props.scenario.clone());
+        let (measured, scenario) = (measured.clone(), props.scenario.clone());
         let params = current.params;
         Callback::from(move |_: MouseEvent| {
             let params = Params {
@@ -217,7 +223,8 @@ pub fn RrtPanel(props: &RrtPanelProps) -> Html {
             };
             let report =
                 rrt_star_quality(&scenario, &params, 1, &mut now_ms).map_err(|e| e.to_string());
-            measured.set(Some(report));
+            let run = measured.as_ref().map_or(1, |m| m.run + 1);
+            measured.set(Some(Measurement { run, report }));
         })
     };
 
@@ -301,7 +308,7 @@ fn view_session(scenario: &Scenario, session: &RrtSession) -> Html {
         ),
     };
     let speed = session.ms_per_10k().map_or(String::new(), |ms| {
-        format!(" · {ms:.1} ms per 10 000 samples in the core")
+        format!(" · {ms:.1} ms of planning per 10 000 samples so far")
     });
     html! {
         <>
@@ -327,11 +334,15 @@ fn view_session(scenario: &Scenario, session: &RrtSession) -> Html {
     }
 }
 
-fn view_measurement(measured: Option<&Result<BenchReport, String>>) -> Html {
-    match measured {
-        None => html! { <span class="note">{ "Not measured yet." }</span> },
-        Some(Err(why)) => html! { <span class="rrt-measured error">{ why }</span> },
-        Some(Ok(report)) => {
+fn view_measurement(measured: Option<&Measurement>) -> Html {
+    let Some(Measurement { run, report }) = measured else {
+        return html! { <span class="note">{ "Not measured yet." }</span> };
+    };
+    match report {
+        Err(why) => {
+            html! { <span class="rrt-measured error" data-run={run.to_string()}>{ why }</span> }
+        }
+        Ok(report) => {
             let n = report.rows.len().max(1) as f64;
             let ms = report.rows.iter().map(|r| r.ms_per_10k).sum::<f64>() / n;
             let detail: Vec<String> = report
@@ -348,7 +359,7 @@ fn view_measurement(measured: Option<&Result<BenchReport, String>>) -> Html {
                 })
                 .collect();
             html! {
-                <span class="rrt-measured" data-ms-per-ten-k={format!("{ms:.2}")}>
+                <span class="rrt-measured" data-run={run.to_string()} data-ms-per-ten-k={format!("{ms:.2}")}>
                     <strong>{ format!("{ms:.1} ms per 10 000 RRT* samples in this browser") }</strong>
                     { format!(" · {}", detail.join(" · ")) }
                 </span>

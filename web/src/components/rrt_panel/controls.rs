@@ -126,7 +126,7 @@ pub fn Controls(props: &ControlsProps) -> Html {
                     <select id="rrt-agent" onchange={on_agent}>{ robots }</select>
                 </label>
             </div>
-            { slider(Slider { id: "rrt-step", label: "Step size", min: 0.1, max: 3.0, step: 0.05,
+            { slider(Slider { id: "rrt-step-size", label: "Step size", min: 0.1, max: 3.0, step: 0.05,
                 value: p.step, shown: format!("{:.2} cell", p.step) },
                 change(|s, v| s.params.step = v)) }
             { slider(Slider { id: "rrt-goal-bias", label: "Goal bias", min: 0.01, max: 0.5, step: 0.01,

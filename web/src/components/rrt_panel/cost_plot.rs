@@ -7,7 +7,7 @@ use crate::palette::robot_style;
 use std::fmt::Write;
 use yew::prelude::*;
 
-const WIDTH: f64 = 360.0;
+const WIDTH: f64 = 430.0;
 const HEIGHT: f64 = 170.0;
 const LEFT: f64 = 46.0;
 const RIGHT: f64 = 10.0;

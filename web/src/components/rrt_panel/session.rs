@@ -168,7 +168,9 @@ impl RrtSession {
         self.samples
     }
 
-    /// Milliseconds spent inside the core's `step` per 10 000 samples so far.
+    /// Milliseconds spent sampling per 10 000 samples so far. Early samples cost more (the
+    /// spatial index is nearly empty, so nearest queries search far), so this starts above
+    /// the steady rate the timing button measures.
     pub fn ms_per_10k(&self) -> Option<f64> {
         (self.samples > 0).then(|| self.core_ms * 10_000.0 / self.samples as f64)
     }
@@ -241,6 +243,9 @@ impl RrtSession {
                     added: matches!(e.event.extension, Extension::Added { .. }),
                 });
                 for r in &e.event.rewired {
+                    if self.rewires.len() == MAX_HIGHLIGHTED_REWIRES {
+                        self.rewires.pop_front();
+                    }
                     self.rewires.push_back(RewiredEdge {
                         node: tree.node(r.node).point,
                         old_parent: tree.node(r.old_parent).point,
@@ -261,10 +266,11 @@ impl RrtSession {
     }
 
     fn forget_old_rewires(&mut self) {
-        while self.rewires.front().is_some_and(|r| {
-            self.frame - r.frame >= REWIRE_HIGHLIGHT_FRAMES
-                || self.rewires.len() > MAX_HIGHLIGHTED_REWIRES
-        }) {
+        while self
+            .rewires
+            .front()
+            .is_some_and(|r| self.frame - r.frame >= REWIRE_HIGHLIGHT_FRAMES)
+        {
             self.rewires.pop_front();
         }
     }
