@@ -67,7 +67,13 @@ test('stepping grows the tree: 100 samples, then 100 more', async () => {
   await page.click('#rrt-step-100');
   await eventually(async () => assert.equal(await samplesShown(page), 201));
   assert.ok((await treeEdges(page)) > after100, 'the tree grew');
-  await screenshot(page, 'rrt-01-after-201-samples');
+  // Keyboard: the buttons are ordinary buttons.
+  await page.focus('#rrt-step');
+  await page.keyboard.press('Enter');
+  await eventually(async () => assert.equal(await samplesShown(page), 202));
+  await page.locator('.rrt-panel h2').scrollIntoViewIfNeeded();
+  await page.evaluate(() => window.scrollBy(0, document.querySelector('.rrt-panel h2').getBoundingClientRect().top - 8));
+  await screenshot(page, 'rrt-01-after-202-samples');
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
@@ -150,6 +156,7 @@ test('RRT* time per 10 000 samples in this browser', async () => {
     assert.ok(Number.isFinite(ms) && ms > 0, `measured ${ms}`);
     figures.push(ms);
   }
+  await page.locator('.rrt-measured').scrollIntoViewIfNeeded();
   const text = await page.locator('.rrt-measured').innerText();
   assert.match(text, /robot 1: [\d.]+ vs exact [\d.]+/);
   figures.sort((a, b) => a - b);

@@ -230,14 +230,28 @@ pub fn RrtPanel(props: &RrtPanelProps) -> Html {
 
     let held_ref = held.borrow();
     let held_now = held_ref.as_ref().expect("synchronised above");
-    let body = match &held_now.session {
-        Err(problems) => html! {
-            <div class="rrt-problems" role="alert">
-                <strong>{ "Cannot grow a tree: " }</strong>
-                <ul>{ for problems.iter().map(|p| html! { <li>{ p.to_string() }</li> }) }</ul>
-            </div>
-        },
-        Ok(session) => view_session(&props.scenario, session),
+    let (body, side) = match &held_now.session {
+        Err(problems) => (
+            html! {
+                <div class="rrt-problems" role="alert">
+                    <strong>{ "Cannot grow a tree: " }</strong>
+                    <ul>{ for problems.iter().map(|p| html! { <li>{ p.to_string() }</li> }) }</ul>
+                </div>
+            },
+            Html::default(),
+        ),
+        Ok(session) => (
+            tree_view::tree_view(&props.scenario, session),
+            view_session(session),
+        ),
+    };
+    let measure = html! {
+        <div class="rrt-measure">
+            <button id="rrt-measure" onclick={on_measure}
+                    title="Grows RRT* with 10 000 samples per stage for every robot (seed 0) and times it">
+                { "Measure RRT* speed" }</button>
+            { view_measurement(measured.as_ref()) }
+        </div>
     };
     let default_gamma = held_now.session.as_ref().map_or(0.0, |s| s.default_gamma());
     let finished = held_now.session.as_ref().map_or(true, |s| s.is_finished());
@@ -260,18 +274,19 @@ pub fn RrtPanel(props: &RrtPanelProps) -> Html {
                 <button id="rrt-reset" onclick={on_reset}>{ "Reset" }</button>
                 <label>{ "Speed " }<select id="rrt-speed" onchange={on_speed}>{ speeds }</select></label>
             </div>
-            { body }
-            <div class="rrt-measure">
-                <button id="rrt-measure" onclick={on_measure}
-                        title="Grows RRT* with 10 000 samples per stage for every robot (seed 0) and times it">
-                    { "Measure RRT* speed" }</button>
-                { view_measurement(measured.as_ref()) }
+            <div class="rrt-view">
+                { body }
+                <div class="rrt-side">
+                    { side }
+                    { measure }
+                </div>
             </div>
         </section>
     }
 }
 
-fn view_session(scenario: &Scenario, session: &RrtSession) -> Html {
+/// Beside the tree: status, the per-stage table and the cost plot.
+fn view_session(session: &RrtSession) -> Html {
     let search = session.search();
     let rows: Html = search
         .stages()
@@ -312,24 +327,19 @@ fn view_session(scenario: &Scenario, session: &RrtSession) -> Html {
     });
     html! {
         <>
-            <div class="rrt-view">
-                { tree_view::tree_view(scenario, session) }
-                <div class="rrt-side">
-                    <p class="rrt-status" aria-live="polite">
-                        <span class="samples">{ format!("{} samples", session.samples()) }</span>
-                        { format!(" · {status}{speed}") }
-                    </p>
-                    <table class="rrt-stages">
-                        <thead><tr><th>{ "stage" }</th><th>{ "samples" }</th><th>{ "nodes" }</th>
-                            <th>{ "best cost" }</th><th>{ "exact shortest" }</th></tr></thead>
-                        <tbody>{ rows }</tbody>
-                    </table>
-                    if session.settings.algo == TreeAlgo::RrtStar {
-                        { cost_plot::cost_plot(session) }
-                    }
-                    <p class="note">{ "Bold: best path so far. Vermillion: edges just rewired (dashed: the edge replaced). Pale: trees of finished stages." }</p>
-                </div>
-            </div>
+            <p class="rrt-status" aria-live="polite">
+                <span class="samples">{ format!("{} samples", session.samples()) }</span>
+                { format!(" · {status}{speed}") }
+            </p>
+            <table class="rrt-stages">
+                <thead><tr><th>{ "stage" }</th><th>{ "samples" }</th><th>{ "nodes" }</th>
+                    <th>{ "best cost" }</th><th>{ "exact shortest" }</th></tr></thead>
+                <tbody>{ rows }</tbody>
+            </table>
+            if session.settings.algo == TreeAlgo::RrtStar {
+                { cost_plot::cost_plot(session) }
+            }
+            <p class="note">{ "Bold: best path so far. Vermillion: edges just rewired (dashed: the edge replaced). Pale: trees of finished stages." }</p>
         </>
     }
 }

@@ -42,7 +42,7 @@ pub fn tree_view(scenario: &Scenario, session: &RrtSession) -> Html {
         .map(|c| {
             let (x, y) = to_svg(h, Point::new(c.x as f64, c.y as f64));
             html! { <rect class="rrt-wall" x={format!("{:.2}", x - 0.5)} y={format!("{:.2}", y - 0.5)}
-                          width="1" height="1" fill={WALL} /> }
+                          width="1.01" height="1.01" fill={WALL} shape-rendering="crispEdges" /> }
         })
         .collect();
 
