@@ -30,7 +30,9 @@ enum Command {
     Validate(validate::Args),
     Convert(convert::Args),
     Check(check::Args),
+    /// Run several continuous planners on one scenario: table and side-by-side SVG.
     Compare(compare::Args),
+    /// Measure RRT* against the exact shortest path, and its time per 10 000 samples.
     BenchRrt(bench_rrt::Args),
     /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
     Simulate(Box<simulate::Args>),

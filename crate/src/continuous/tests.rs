@@ -163,16 +163,6 @@ fn an_unreachable_goal_is_a_clear_failure() {
 }
 
 #[test]
-#[ignore = "measurement; run in release: cargo test --release -p planlab measure_bench -- --ignored --nocapture"]
-fn measure_bench() {
-    let scenario = lab_fetch_scenario();
-    let start = std::time::Instant::now();
-    let mut clock = || start.elapsed().as_secs_f64() * 1000.0;
-    let r = bench::rrt_star_quality(&scenario, &Params::default(), 20, &mut clock).unwrap();
-    println!("{r:#?}");
-}
-
-#[test]
 fn rrt_star_is_never_shorter_than_the_exact_shortest_path() {
     let ws = Arc::new(Workspace::new(&lab_grid(), 0.2));
     let (from, to) = (Point::new(9.0, 9.0), Point::new(6.0, 0.0));
@@ -317,4 +307,29 @@ fn an_impossible_swap_is_a_clear_cbs_failure() {
             || text.contains("every branch failed"),
         "{text}"
     );
+}
+
+#[test]
+fn a_robot_detours_round_one_parked_in_its_way() {
+    // Robot 2 never moves; robot 1's straight line runs through it.
+    let scenario = Scenario::new(
+        crate::grid::Grid::new(5, 3).unwrap(),
+        vec![
+            Agent::new(1, Cell::new(0, 1), Cell::new(4, 1)),
+            Agent::new(2, Cell::new(2, 1), Cell::new(2, 1)),
+        ],
+    );
+    let p = Params {
+        samples: 1500,
+        ..Params::default()
+    };
+    for algo in [
+        ContinuousAlgo::CbsRrtStar,
+        ContinuousAlgo::Hybrid(StageChoice::All(StagePlanner::GridAStar)),
+    ] {
+        let (plan, stats) =
+            plan(&scenario, &algo, &p, 4).unwrap_or_else(|e| panic!("{algo:?}: {e}"));
+        assert_plan_is_safe(&scenario, &plan, p.radius);
+        assert!(stats.path_length > 4.0, "{algo:?} went round");
+    }
 }
