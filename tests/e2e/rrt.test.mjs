@@ -159,6 +159,7 @@ test('RRT* time per 10 000 samples in this browser', async () => {
   await page.locator('.rrt-measured').scrollIntoViewIfNeeded();
   const text = await page.locator('.rrt-measured').innerText();
   assert.match(text, /robot 1: [\d.]+ vs exact [\d.]+/);
+  assert.match(text, /median of 5 runs [\d.]+ ms, fastest [\d.]+ ms/);
   figures.sort((a, b) => a - b);
   console.log(`in-browser RRT* ms per 10 000 samples over 5 runs: ${figures.map((f) => f.toFixed(1)).join(', ')} (median ${figures[2].toFixed(1)})`);
   console.log(`measurement text: ${text}`);

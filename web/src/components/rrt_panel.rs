@@ -33,6 +33,16 @@ const MEASURE_SAMPLES: u32 = 10_000;
 struct Measurement {
     run: u32,
     report: Result<BenchReport, String>,
+    /// Milliseconds per 10 000 samples of every successful run so far: the machine may be
+    /// busy with other work, so the median and the fastest say more than one run.
+    history: Vec<f64>,
+}
+
+/// Mean over the robots' tasks of one report's milliseconds per 10 000 samples (each task
+/// draws the same number of samples per stage).
+fn ms_per_10k(report: &BenchReport) -> f64 {
+    let n = report.rows.len().max(1) as f64;
+    report.rows.iter().map(|r| r.ms_per_10k).sum::<f64>() / n
 }
 
 /// Samples per animation frame while playing.
@@ -223,8 +233,17 @@ pub fn RrtPanel(props: &RrtPanelProps) -> Html {
             };
             let report =
                 rrt_star_quality(&scenario, &params, 1, &mut now_ms).map_err(|e| e.to_string());
-            let run = measured.as_ref().map_or(1, |m| m.run + 1);
-            measured.set(Some(Measurement { run, report }));
+            let (run, mut history) = measured
+                .as_ref()
+                .map_or((1, Vec::new()), |m| (m.run + 1, m.history.clone()));
+            if let Ok(r) = &report {
+                history.push(ms_per_10k(r));
+            }
+            measured.set(Some(Measurement {
+                run,
+                report,
+                history,
+            }));
         })
     };
 
@@ -345,7 +364,12 @@ fn view_session(session: &RrtSession) -> Html {
 }
 
 fn view_measurement(measured: Option<&Measurement>) -> Html {
-    let Some(Measurement { run, report }) = measured else {
+    let Some(Measurement {
+        run,
+        report,
+        history,
+    }) = measured
+    else {
         return html! { <span class="note">{ "Not measured yet." }</span> };
     };
     match report {
@@ -353,8 +377,17 @@ fn view_measurement(measured: Option<&Measurement>) -> Html {
             html! { <span class="rrt-measured error" data-run={run.to_string()}>{ why }</span> }
         }
         Ok(report) => {
-            let n = report.rows.len().max(1) as f64;
-            let ms = report.rows.iter().map(|r| r.ms_per_10k).sum::<f64>() / n;
+            let ms = ms_per_10k(report);
+            let mut sorted = history.clone();
+            sorted.sort_by(f64::total_cmp);
+            let over_runs = (sorted.len() > 1).then(|| {
+                format!(
+                    " (median of {} runs {:.1} ms, fastest {:.1} ms)",
+                    sorted.len(),
+                    sorted[sorted.len() / 2],
+                    sorted[0]
+                )
+            });
             let detail: Vec<String> = report
                 .rows
                 .iter()
@@ -371,6 +404,7 @@ fn view_measurement(measured: Option<&Measurement>) -> Html {
             html! {
                 <span class="rrt-measured" data-run={run.to_string()} data-ms-per-ten-k={format!("{ms:.2}")}>
                     <strong>{ format!("{ms:.1} ms per 10 000 RRT* samples in this browser") }</strong>
+                    { over_runs }
                     { format!(" · {}", detail.join(" · ")) }
                 </span>
             }
