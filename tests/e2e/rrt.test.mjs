@@ -198,6 +198,23 @@ test('the comparator fills its table and draws one plot per planner', async () =
   const svg = fs.readFileSync(await download.path(), 'utf8');
   assert.match(svg, /^<svg xmlns="http:\/\/www.w3.org\/2000\/svg"/);
   assert.equal((svg.match(/<g id="panel-/g) ?? []).length, 5);
+
+  // Hybrid with RRT* on every stage is CBS over RRT*: same seed, same plan and figures.
+  await page.click('.hybrid-stages summary');
+  for (const id of ['hybrid-0-0', 'hybrid-1-0']) await page.selectOption(`#${id}`, 'rrt-star');
+  assert.equal(await page.locator('#hybrid-0-1').inputValue(), 'rrt-star', 'the goal stage defaults to RRT*');
+  await screenshot(page, 'rrt-06-hybrid-stages');
+  await page.click('#compare-rrt');
+  await page.click('#compare-rrt-star');
+  await page.click('#compare-cbs-rrt');
+  await page.click('#compare-run');
+  await page.waitForFunction(() => document.querySelectorAll('.compare-table tr.pending').length === 0
+    && document.querySelectorAll('.compare-table tbody tr').length === 2, null, { timeout: 60000 });
+  const figures = async (planner) => {
+    const cells = await page.locator(`.compare-table tr[data-planner="${planner}"] td`).allInnerTexts();
+    return [cells[0], ...cells.slice(2)]; // all but the time
+  };
+  assert.deepEqual(await figures('hybrid'), await figures('cbs-rrt-star'));
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

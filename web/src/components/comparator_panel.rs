@@ -3,11 +3,13 @@
 //! (performance.now() around each planner), tree nodes and smoothness (total turning angle)
 //! in a table, and the core's side-by-side plots (obstacles, starts, fetch points, goals,
 //! paths, trees), which can be downloaded as SVG. One planner runs per animation frame, so
-//! the page redraws (and shows progress) between planners.
+//! the page redraws (and shows progress) between planners. The hybrid planner takes the
+//! planner of each stage of each robot from the panel (grid A*, RRT or RRT*).
 
 use crate::browser::{self, now_ms};
 use gloo_render::{request_animation_frame, AnimationFrame};
 use planlab::continuous::compare::{compare, svg, Entry};
+use planlab::continuous::hybrid::{StageChoice, StagePlanner};
 use planlab::continuous::{ContinuousAlgo, Params};
 use planlab::scenario::Scenario;
 use std::rc::Rc;
@@ -20,8 +22,40 @@ const PLANNERS: [(&str, &str); 5] = [
     ("rrt-star", "RRT* (each robot alone)"),
     ("cbs-rrt", "CBS over RRT"),
     ("cbs-rrt-star", "CBS over RRT*"),
-    ("hybrid", "hybrid: A* to fetch points, RRT* to the goal"),
+    ("hybrid", "hybrid (a planner per stage)"),
 ];
+
+/// The planners a hybrid stage may use, by the names `StagePlanner::parse` reads.
+const STAGE_PLANNERS: [(&str, &str, StagePlanner); 3] = [
+    ("astar", "grid A*", StagePlanner::GridAStar),
+    ("rrt", "RRT", StagePlanner::Rrt),
+    ("rrt-star", "RRT*", StagePlanner::RrtStar),
+];
+
+/// The seed's choice (A* to each fetch point, RRT* to the goal) for every robot's stages.
+fn default_stage_planners(scenario: &Scenario) -> Vec<Vec<StagePlanner>> {
+    StageChoice::AStarThenRrtStar
+        .resolve(scenario)
+        .unwrap_or_default()
+}
+
+/// The user's per-stage choice while it still fits the scenario (same robots, same number of
+/// stages each), else the default.
+fn stage_planners(
+    chosen: &Option<Vec<Vec<StagePlanner>>>,
+    scenario: &Scenario,
+) -> Vec<Vec<StagePlanner>> {
+    let default = default_stage_planners(scenario);
+    match chosen {
+        Some(c)
+            if c.len() == default.len()
+                && c.iter().zip(&default).all(|(a, b)| a.len() == b.len()) =>
+        {
+            c.clone()
+        }
+        _ => default,
+    }
+}
 
 #[derive(Properties, PartialEq)]
 pub struct ComparatorPanelProps {
@@ -44,6 +78,8 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
     let run = use_state(|| None::<Run>);
     let frame = use_mut_ref(|| None::<AnimationFrame>);
     let error = use_state(|| None::<String>);
+    let stage_choice = use_state(|| None::<Vec<Vec<StagePlanner>>>);
+    let stages = stage_planners(&stage_choice, &props.scenario);
 
     // Runs the next pending planner one frame later, until none is left.
     {
@@ -93,11 +129,12 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
         })
     };
     let on_run = {
-        let (run, chosen, scenario, frame) = (
+        let (run, chosen, scenario, frame, stages) = (
             run.clone(),
             chosen.clone(),
             props.scenario.clone(),
             frame.clone(),
+            stages.clone(),
         );
         Callback::from(move |_: MouseEvent| {
             frame.borrow_mut().take();
@@ -105,7 +142,12 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
                 .iter()
                 .zip(chosen.iter())
                 .filter(|(_, &on)| on)
-                .filter_map(|((name, _), _)| ContinuousAlgo::parse(name))
+                .filter_map(|((name, _), _)| match ContinuousAlgo::parse(name)? {
+                    ContinuousAlgo::Hybrid(_) => Some(ContinuousAlgo::Hybrid(
+                        StageChoice::PerStage(stages.clone()),
+                    )),
+                    algo => Some(algo),
+                })
                 .collect();
             run.set(Some(Run {
                 scenario: scenario.clone(),
@@ -139,6 +181,43 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
             }
         })
         .collect();
+    let on_stage = |agent: usize, stage: usize| {
+        let (stage_choice, stages) = (stage_choice.setter(), stages.clone());
+        Callback::from(move |e: Event| {
+            let select: web_sys::HtmlSelectElement = e.target_unchecked_into();
+            if let Some(p) = StagePlanner::parse(&select.value()) {
+                let mut s = stages.clone();
+                s[agent][stage] = p;
+                stage_choice.set(Some(s));
+            }
+        })
+    };
+    let stage_rows: Html = props
+        .scenario
+        .agents
+        .iter()
+        .zip(&stages)
+        .enumerate()
+        .map(|(i, (agent, planners))| {
+            let selects: Html = planners
+                .iter()
+                .enumerate()
+                .map(|(k, &p)| {
+                    let options: Html = STAGE_PLANNERS
+                        .iter()
+                        .map(|&(value, label, sp)| html! { <option {value} selected={sp == p}>{ label }</option> })
+                        .collect();
+                    let to = if k + 1 == planners.len() { "goal".to_owned() } else { format!("fetch point {}", k + 1) };
+                    html! {
+                        <label class="stage-choice">{ format!("to {to} ") }
+                            <select id={format!("hybrid-{i}-{k}")} onchange={on_stage(i, k)}>{ options }</select>
+                        </label>
+                    }
+                })
+                .collect();
+            html! { <div class="stage-row"><span class="stage-robot">{ format!("robot {}", agent.name) }</span>{ selects }</div> }
+        })
+        .collect();
     let running = run.as_ref().is_some_and(|r| !r.pending.is_empty());
     let stale = run
         .as_ref()
@@ -147,6 +226,11 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
         <section class="panel comparator-panel" aria-label="Planner comparator">
             <h2>{ "Compare planners" }</h2>
             <div class="compare-choices" role="group" aria-label="Planners to run">{ checkboxes }</div>
+            <details class="hybrid-stages">
+                <summary>{ "Hybrid: the planner of each stage" }</summary>
+                { stage_rows }
+                <p class="note">{ "All stages are then coordinated by continuous-time CBS." }</p>
+            </details>
             <div class="compare-settings">
                 <label>{ "Samples per stage " }
                     <input type="number" id="compare-samples" min="1" max="1000000" step="100"
