@@ -67,6 +67,8 @@ test('stepping grows the tree: 100 samples, then 100 more', async () => {
   await page.click('#rrt-step-100');
   await eventually(async () => assert.equal(await samplesShown(page), 201));
   assert.ok((await treeEdges(page)) > after100, 'the tree grew');
+  const rewired = Number(await page.locator('svg.rrt-tree path.rewired').getAttribute('data-edges'));
+  assert.ok(rewired > 0, 'RRT* rewired edges in these steps (seed 1), and they are highlighted');
   // Keyboard: the buttons are ordinary buttons.
   await page.focus('#rrt-step');
   await page.keyboard.press('Enter');
@@ -91,6 +93,7 @@ test('play to the end: every stage has a best path, the cost plot falls towards 
   assert.match(await page.locator('.rrt-status').innerText(), /finished: every stage has a path/);
   assert.equal(await samplesShown(page), 8000);
   assert.equal(await page.locator('svg.rrt-tree polyline.best-path').count(), 2);
+  assert.equal(await page.locator('svg.rrt-tree path.rewired').getAttribute('data-edges'), '0', 'highlights end with the search');
   const lines = page.locator('svg.cost-plot polyline.cost-line');
   assert.equal(await lines.count(), 2);
   assert.equal(await page.locator('svg.cost-plot line.optimum').count(), 2);
@@ -107,6 +110,11 @@ test('play to the end: every stage has a best path, the cost plot falls towards 
   const live = await page.locator('.rrt-status').innerText();
   console.log(`live figure: ${live.match(/[\d.]+ ms of planning per 10 000 samples so far/)?.[0]}`);
   await screenshot(page, 'rrt-02-played-to-the-end');
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.locator('.rrt-panel h2').scrollIntoViewIfNeeded();
+  await screenshot(page, 'rrt-02-played-to-the-end-phone');
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 0, `the page is ${overflow} px wider than a phone`);
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
