@@ -4,6 +4,7 @@
 
 use crate::browser::{self, TextFile};
 use crate::components::ct_tree::{CtTree, NodeDetails};
+use crate::components::comparator_panel::ComparatorPanel;
 use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
@@ -14,6 +15,7 @@ use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
 use crate::components::stats::Stats;
 use crate::components::timeline::Timeline;
+use crate::components::rrt_panel::RrtPanel;
 use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;
@@ -391,6 +393,10 @@ pub fn App(props: &AppProps) -> Html {
                 </aside>
             </main>
             <MotionPanel scenario={editor.scenario.clone()} playground_plan={shown_plan.clone()} />
+            <section class="planner-panels" aria-label="Continuous planners">
+                <RrtPanel scenario={editor.scenario.clone()} />
+                <ComparatorPanel scenario={editor.scenario.clone()} />
+            </section>
             if help.0 {
                 <HelpOverlay on_close={help_dispatch.reform(|_: ()| HelpAction::Close)} />
             }

@@ -2,6 +2,7 @@
 //! callback to ask for a change; none of them owns scenario state.
 
 pub mod ct_tree;
+pub mod comparator_panel;
 pub mod files_panel;
 pub mod grid_view;
 pub mod help_overlay;
@@ -14,4 +15,5 @@ pub mod problems;
 pub mod robot_list;
 pub mod stats;
 pub mod timeline;
+pub mod rrt_panel;
 pub mod toolbar;
