@@ -3,8 +3,8 @@
 //! through [`Editor::apply`]; the app only adds the browser side (keys, files, storage, URL).
 
 use crate::browser::{self, TextFile};
-use crate::components::ct_tree::{CtTree, NodeDetails};
 use crate::components::comparator_panel::ComparatorPanel;
+use crate::components::ct_tree::{CtTree, NodeDetails};
 use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
@@ -13,9 +13,9 @@ use crate::components::motion_panel::MotionPanel;
 use crate::components::planner_panel::PlannerPanel;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
+use crate::components::rrt_panel::RrtPanel;
 use crate::components::stats::Stats;
 use crate::components::timeline::Timeline;
-use crate::components::rrt_panel::RrtPanel;
 use crate::components::toolbar::Toolbar;
 use crate::editor::{marker_position, problem_marker, Action, Editor, Tool};
 use crate::examples::EXAMPLES;

@@ -12,9 +12,9 @@ mod continuous_args;
 mod convert;
 mod export_real;
 mod files;
+mod nmpc;
 mod plan;
 mod planning;
-mod nmpc;
 mod simulate;
 mod validate;
 
