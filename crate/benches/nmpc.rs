@@ -1,17 +1,17 @@
-//! Solve time per robot per control step, natively, at N = 20 and N = 50: the students'
-//! own final-challenge schedule (../shared/fixtures/lab/student/.../cbs_output.yaml, two
-//! robots through the maze of env_2.yaml) driven by NMPC from start to goal. Each control
-//! tick solves every robot's horizon; the tick's time divided by the number of robots is one
-//! sample. Run with `cargo bench -p planlab --bench nmpc`. (A plain harness: the figures
+//! Solve time per robot per control step, natively, at N = 20 and N = 50: the final
+//! challenge (env_2.yaml + env_2_stage.yaml: two robots through the maze, each via its fetch
+//! point), planned by CBS and driven by NMPC from start to goal. Each control tick solves
+//! every robot's horizon; the tick's time divided by the number of robots is one sample. Run with `cargo bench -p planlab --bench nmpc`. (A plain harness: the figures
 //! are the distribution over the ticks of a whole run, which is what real time needs.)
 
-use planlab::grid::Cell;
-use planlab::io::{read_plan, read_scenario};
+use planlab::io::read_two_stage;
 use planlab::nmpc::controller::{NmpcController, NmpcSettings};
 use planlab::robot::collision::World;
 use planlab::robot::model::RobotModel;
-use planlab::scenario::Agent;
+use planlab::search::cbs::{Cbs, CbsOptions};
+use planlab::search::distance::SearchInstance;
 use planlab::stepper::{Step, Stepper};
+use std::rc::Rc;
 use std::time::Instant;
 
 const FINAL: &str = concat!(
@@ -21,18 +21,14 @@ const FINAL: &str = concat!(
 
 fn main() {
     let read = |name: &str| std::fs::read_to_string(format!("{FINAL}/{name}")).unwrap();
-    let mut scenario = read_scenario(&read("env_2.yaml")).unwrap();
-    let plan = read_plan(&read("cbs_output.yaml")).unwrap();
-    // The schedule's own robots: where it starts and ends them.
-    scenario.agents = plan
-        .agents
-        .iter()
-        .map(|a| {
-            let (first, last) = (a.waypoints[0], a.waypoints[a.waypoints.len() - 1]);
-            let cell = |x: f64, y: f64| Cell::new(x as i32, y as i32);
-            Agent::new(a.name.clone(), cell(first.x, first.y), cell(last.x, last.y))
-        })
-        .collect();
+    let scenario = read_two_stage(&read("env_2.yaml"), &read("env_2_stage.yaml")).unwrap();
+    let instance = SearchInstance::new(&scenario).unwrap();
+    let outcome = Cbs::new(Rc::new(instance), CbsOptions::default()).run_to_end();
+    let plan = outcome
+        .solution()
+        .expect("CBS plans the final challenge")
+        .plan
+        .clone();
     for horizon in [20, 50] {
         let settings = NmpcSettings {
             horizon,
