@@ -242,6 +242,8 @@ pub struct NmpcController {
     previous_predictions: Vec<Vec<Vector2<f64>>>,
     monitor: CollisionMonitor,
     collisions: Vec<Collision>,
+    /// Control ticks done; the time is ticks × dt, so it does not drift by summing dt.
+    ticks: u64,
     time_s: f64,
     time_limit_s: f64,
     outcome: Option<NmpcReport>,
@@ -367,6 +369,7 @@ impl NmpcController {
             previous_predictions: vec![vec![Vector2::zeros(); n + 1]; count],
             robots,
             collisions: Vec::new(),
+            ticks: 0,
             time_s: 0.0,
             time_limit_s,
             outcome: None,
@@ -540,7 +543,8 @@ impl Stepper for NmpcController {
             self.monitor
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
         self.collisions.extend(new_collisions.iter().cloned());
-        self.time_s += dt;
+        self.ticks += 1;
+        self.time_s = self.ticks as f64 * dt;
         for i in 0..self.robots.len() {
             self.after_move(i);
         }
