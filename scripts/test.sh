@@ -21,6 +21,7 @@ export CHROMEDRIVER=/usr/bin/chromedriver
 
 stage "native tests" cargo test --workspace --exclude planlab-web
 stage "reference costs (release)" cargo test --release -p planlab --test reference_costs
+stage "nmpc on the course maps (release)" cargo test --release -p planlab --test nmpc
 stage "core in the browser" \
   cargo test -p planlab --target wasm32-unknown-unknown --no-default-features --test 'wasm_*'
 stage "front end in the browser" cargo test -p planlab-web --target wasm32-unknown-unknown
