@@ -37,8 +37,9 @@ pub struct NmpcSettings {
     /// takes 1.25 × the time it needs at full speed, leaving time to turn and to catch up
     /// (for a grid plan: 1.25 × a cell at full speed, as the rollout's timed mode).
     pub seconds_per_step: Option<f64>,
-    /// Plan mode: the reference waits while the robot is further than this behind it, so a
-    /// robot held up (by another robot, a turn) is not dragged across a corner.
+    /// Plan mode: the plan's clock, which all robots share, waits while any robot is further
+    /// than this behind its reference, so a robot held up (by another robot, a turn) is not
+    /// dragged across a corner and the others keep the plan's timing relative to it.
     pub max_lag_m: f64,
     /// Kept between a robot's edge and a wall, beyond its radius, by the cost.
     pub wall_margin_m: f64,
@@ -174,8 +175,6 @@ pub struct NmpcRobot {
     /// Plan mode: the timed path and each fetch point's due time on it.
     path: Option<TimedPath>,
     fetch_due_s: Vec<f64>,
-    /// Plan mode: how far along the path the reference is (s).
-    clock_s: f64,
     /// Where the robot should be at each step of the current horizon (N + 1 points).
     reference: Vec<Vector2<f64>>,
     /// Where it expects to be at each step of the horizon from the current tick on.
@@ -228,6 +227,14 @@ impl NmpcRobot {
     fn position(&self) -> Vector2<f64> {
         Vector2::new(self.pose.x, self.pose.y)
     }
+    /// Plan mode: the due time of the next fetch point not yet visited; its reference waits
+    /// there, and so does the plan's clock.
+    fn hold_s(&self) -> f64 {
+        self.fetch_due_s
+            .get(self.next_stop)
+            .copied()
+            .unwrap_or(f64::INFINITY)
+    }
 }
 
 pub struct NmpcController {
@@ -244,6 +251,8 @@ pub struct NmpcController {
     collisions: Vec<Collision>,
     /// Control ticks done; the time is ticks × dt, so it does not drift by summing dt.
     ticks: u64,
+    /// Plan mode: how far along the plan (s) every robot's reference is.
+    plan_clock_s: f64,
     time_s: f64,
     time_limit_s: f64,
     outcome: Option<NmpcReport>,
@@ -343,7 +352,6 @@ impl NmpcController {
                 next_stop: 0,
                 path,
                 fetch_due_s,
-                clock_s: 0.0,
                 reference: vec![start; n + 1],
                 predicted: vec![start; n + 1],
                 last_iterations: 0,
@@ -370,6 +378,7 @@ impl NmpcController {
             robots,
             collisions: Vec::new(),
             ticks: 0,
+            plan_clock_s: 0.0,
             time_s: 0.0,
             time_limit_s,
             outcome: None,
@@ -392,6 +401,12 @@ impl NmpcController {
         self.time_s
     }
 
+    /// Plan mode: how far along the plan (s) the references are; behind `time_s` by the
+    /// waits for lagging robots and fetch points.
+    pub fn plan_clock_s(&self) -> f64 {
+        self.plan_clock_s
+    }
+
     pub fn time_limit_s(&self) -> f64 {
         self.time_limit_s
     }
@@ -404,17 +419,11 @@ impl NmpcController {
     fn update_reference(&mut self, i: usize) {
         let dt = self.settings.dt;
         let speed = self.model.max_linear / 1.25;
+        let clock = self.plan_clock_s;
         let robot = &mut self.robots[i];
         let here = robot.position();
         match &robot.path {
-            Some(path) => {
-                let hold = robot
-                    .fetch_due_s
-                    .get(robot.next_stop)
-                    .copied()
-                    .unwrap_or(f64::INFINITY);
-                path.sample(robot.clock_s, dt, hold, &mut robot.reference);
-            }
+            Some(path) => path.sample(clock, dt, robot.hold_s(), &mut robot.reference),
             None => {
                 let target = robot.stops[robot.next_stop.min(robot.stops.len() - 1)];
                 sample_straight(here, target, speed, dt, &mut robot.reference);
@@ -457,7 +466,7 @@ impl NmpcController {
         }
     }
 
-    /// After the move: fetch points, finishing, the reference clock, the warm start.
+    /// After the move: fetch points, finishing, the warm start.
     fn after_move(&mut self, i: usize) {
         let s = self.settings;
         let time_s = self.time_s;
@@ -480,15 +489,30 @@ impl NmpcController {
             }
             _ => {}
         }
-        if let Some(path) = &robot.path {
-            if (here - path.at(robot.clock_s)).norm() <= s.max_lag_m {
-                robot.clock_s += s.dt;
-            }
-        }
         robot.solver.shift();
         robot.predicted.rotate_left(1);
         let n = robot.predicted.len();
         robot.predicted[n - 1] = robot.predicted[n - 2];
+    }
+
+    /// Plan mode: one tick further along the plan, unless a robot lags behind its reference
+    /// or waits for a fetch point. One clock for all keeps the plan's timing between robots,
+    /// which is what makes a joint plan free of conflicts.
+    fn advance_plan_clock(&mut self) {
+        let clock = self.plan_clock_s;
+        let lagging = self.robots.iter().any(|r| {
+            r.path
+                .as_ref()
+                .is_some_and(|p| (r.position() - p.at(clock)).norm() > self.settings.max_lag_m)
+        });
+        if !lagging {
+            let hold = self
+                .robots
+                .iter()
+                .map(NmpcRobot::hold_s)
+                .fold(f64::INFINITY, f64::min);
+            self.plan_clock_s = (clock + self.settings.dt).min(hold.max(clock));
+        }
     }
 
     fn report(&self) -> NmpcReport {
@@ -544,10 +568,12 @@ impl Stepper for NmpcController {
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
         self.collisions.extend(new_collisions.iter().cloned());
         self.ticks += 1;
-        self.time_s = self.ticks as f64 * dt;
+        // Rounded to the nanosecond, so 403 ticks read 40.3 s, not 40.300000000000004.
+        self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         for i in 0..self.robots.len() {
             self.after_move(i);
         }
+        self.advance_plan_clock();
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
         if all_done || self.time_s >= self.time_limit_s - 1e-9 {
             self.outcome = Some(self.report());
@@ -686,6 +712,43 @@ mod tests {
         // 4 m at the straight reference's 0.176 m/s is about 23 s.
         let t = report.robots[0].finish_time_s.unwrap();
         assert!((22.0..30.0).contains(&t), "{t}");
+    }
+
+    /// A robot that stops facing up and must then leave to the left has, at v = 0, no
+    /// position gradient for ω; the heading term is what turns it.
+    #[test]
+    fn a_robot_stopped_across_its_next_move_turns_and_goes() {
+        let scenario = Scenario::new(
+            Grid::new(3, 3).unwrap(),
+            vec![Agent::new(1, Cell::new(1, 0), Cell::new(0, 1))],
+        );
+        let path = [(1, 0), (1, 1), (1, 1), (1, 1), (0, 1)].map(|(x, y)| Cell::new(x, y));
+        let plan = Plan::from_cell_paths(&[AgentName::Int(1)], &[path.to_vec()]);
+        let run = |heading: f64| {
+            let settings = NmpcSettings {
+                weights: Weights {
+                    heading,
+                    ..Weights::default()
+                },
+                time_limit_s: Some(30.0),
+                ..NmpcSettings::default()
+            };
+            let world = World::new(scenario.grid.clone(), 1.0).unwrap();
+            NmpcController::new(
+                &scenario,
+                world,
+                Some(&plan),
+                RobotModel::default(),
+                settings,
+            )
+            .unwrap()
+            .run_to_end()
+        };
+        assert!(run(Weights::default().heading).robots[0].finished);
+        assert!(
+            !run(0.0).robots[0].finished,
+            "the stall this guards against is gone"
+        );
     }
 
     #[test]

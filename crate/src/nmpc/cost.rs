@@ -5,6 +5,10 @@
 //!
 //! Per step k of the horizon (state z_k after k commands, command u_k):
 //! - tracking: `track·|p_k − r_k|²` (terminal step: `track_terminal`), p = (x, y);
+//! - heading: `heading·|(cos θ_k, sin θ_k) − (cos φ_k, sin φ_k)|²`, φ_k the direction in which
+//!   the reference moves into r_k (no term where it stands still). Without it a robot that
+//!   stopped facing across its next move would stay stopped: at v = 0 turning does not move
+//!   the robot, so the position terms give ω no gradient at all;
 //! - effort: `effort_v·v² + effort_w·ω²`;
 //! - smoothness: `smooth_v·(v − v_prev)² + smooth_w·(ω − ω_prev)²`;
 //! - walls: `wall·max(0, c_wall − d(p))²`, d = signed distance to the nearest blocked square
@@ -21,6 +25,7 @@ use serde::{Deserialize, Serialize};
 pub struct Weights {
     pub track: f64,
     pub track_terminal: f64,
+    pub heading: f64,
     pub effort_v: f64,
     pub effort_w: f64,
     pub smooth_v: f64,
@@ -34,6 +39,7 @@ impl Default for Weights {
         Weights {
             track: 1.0,
             track_terminal: 5.0,
+            heading: 0.1,
             effort_v: 0.01,
             effort_w: 0.005,
             smooth_v: 0.5,
@@ -50,6 +56,7 @@ impl Weights {
         let all = [
             ("track", self.track),
             ("track_terminal", self.track_terminal),
+            ("heading", self.heading),
             ("effort_v", self.effort_v),
             ("effort_w", self.effort_w),
             ("smooth_v", self.smooth_v),
@@ -195,7 +202,22 @@ impl HorizonCost<'_> {
         let p = Vector2::new(z[0], z[1]);
         let mut cost = track * (p - self.reference[k]).norm_squared();
         self.for_each_penalty(k, p, |weight, gap, _| cost += weight * gap * gap);
+        if let Some(direction) = self.reference_direction(k) {
+            let facing = Vector2::new(z[2].cos(), z[2].sin());
+            cost += self.weights.heading * (facing - direction).norm_squared();
+        }
         cost
+    }
+
+    /// The unit direction in which the reference moves from step k − 1 to step k, if it
+    /// moves.
+    fn reference_direction(&self, k: usize) -> Option<Vector2<f64>> {
+        if k == 0 || self.weights.heading == 0.0 {
+            return None;
+        }
+        let step = self.reference[k] - self.reference[k - 1];
+        let length = step.norm();
+        (length > 1e-9).then(|| step / length)
     }
 
     fn position_derivatives(&self, k: usize, z: &State, track: f64, d: &mut StageDerivatives) {
@@ -209,6 +231,14 @@ impl HorizonCost<'_> {
         });
         d.lx[0] += grad.x;
         d.lx[1] += grad.y;
+        if let Some(direction) = self.reference_direction(k) {
+            // |f(θ) − φ|², f = (cos θ, sin θ): gradient 2·sin(θ − φ) (φ as an angle),
+            // Gauss–Newton Hessian 2·|f'|² = 2.
+            let (sin, cos) = z[2].sin_cos();
+            let w = self.weights.heading;
+            d.lx[2] += 2.0 * w * (sin * direction.x - cos * direction.y);
+            d.lxx[(2, 2)] += 2.0 * w;
+        }
         for r in 0..2 {
             for c in 0..2 {
                 d.lxx[(r, c)] += hess[(r, c)];
@@ -289,7 +319,10 @@ mod tests {
     fn stage_gradients_match_finite_differences() {
         let g = field_grid();
         let weights = Weights::default();
-        let reference = vec![Vector2::new(1.0, 1.0); 4];
+        // Moving up and right, so the heading term is active too.
+        let reference: Vec<_> = (0..4)
+            .map(|k| Vector2::new(1.0 + 0.1 * k as f64, 1.0 + 0.05 * k as f64))
+            .collect();
         // One other robot near the point we test, at every step.
         let others = vec![Vector2::new(2.85, 1.9); 4];
         let cost = HorizonCost {
@@ -331,7 +364,7 @@ mod tests {
             );
         }
         cost.terminal_derivatives(&z, &mut d);
-        for i in 0..2 {
+        for i in 0..3 {
             let (mut zp, mut zm) = (z, z);
             zp[i] += h;
             zm[i] -= h;
