@@ -579,8 +579,20 @@ impl CbsCore {
 /// A ban as the views show it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BanView {
-    Vertex { cell: Cell, t: u32 },
-    Edge { from: Cell, to: Cell, t: u32 },
+    Vertex {
+        cell: Cell,
+        t: u32,
+    },
+    Edge {
+        from: Cell,
+        to: Cell,
+        t: u32,
+    },
+    /// From `t` on, for good.
+    From {
+        cell: Cell,
+        t: u32,
+    },
 }
 
 /// A conflict as the views show it (robots by scenario index).
@@ -684,6 +696,10 @@ impl Cbs {
             Constraint::Edge { from, to, t } => BanView::Edge {
                 from: g.cell(from),
                 to: g.cell(to),
+                t,
+            },
+            Constraint::From { cell, t } => BanView::From {
+                cell: g.cell(cell),
                 t,
             },
         }

@@ -27,6 +27,10 @@ struct Node {
     parent: u32,
 }
 
+/// An open-list entry: least f, then fewest conflicts (`Reverse`), then latest time
+/// (deepest first), then node id.
+type OpenEntry = (Reverse<(u32, u32)>, u32, u32);
+
 /// A state put on the open list by an expansion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Opened {
@@ -53,8 +57,7 @@ pub struct SpaceTimeSearch {
     constraints: ConstraintTable,
     avoid: ConflictTable,
     nodes: Vec<Node>,
-    /// Min f, then fewest conflicts, then latest time (deepest first).
-    open: BinaryHeap<(Reverse<(u32, u32)>, u32, u32)>,
+    open: BinaryHeap<OpenEntry>,
     closed: Vec<u32>,
     seen: Vec<u32>,
     seen_conflicts: Vec<u32>,
