@@ -43,7 +43,7 @@ fn json_has_the_issue_shape() {
         "straight",
         "--horizon",
         "8",
-        "--time-limit",
+        "--max-time",
         "3",
         "--json",
     ]);
@@ -68,7 +68,7 @@ fn json_has_the_issue_shape() {
 #[test]
 fn without_a_plan_file_cbs_plans_first() {
     let env = final_challenge_file();
-    let o = planlab(&["nmpc", &env, "--time-limit", "8"]);
+    let o = planlab(&["nmpc", &env, "--max-time", "8"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(

@@ -3,6 +3,7 @@
 //! the solver took.
 
 use super::files::{located, read_text};
+use super::planning::PlanningArgs;
 use clap::ValueEnum;
 use planlab::io;
 use planlab::nmpc::controller::{NmpcController, NmpcReport, NmpcSettings};
@@ -11,15 +12,12 @@ use planlab::plan::Plan;
 use planlab::robot::collision::World;
 use planlab::robot::model::RobotModel;
 use planlab::scenario::Scenario;
-use planlab::search::cbs::{Cbs, CbsOptions};
-use planlab::search::distance::SearchInstance;
 use planlab::search::outcome::Outcome;
-use planlab::stepper::{run_with_time_limit, Step, Stepper};
+use planlab::stepper::{Step, Stepper};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::rc::Rc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum Reference {
@@ -34,14 +32,15 @@ enum Reference {
 #[command(after_help = "Examples:\n  \
     planlab nmpc final_challenge.yaml\n  \
     planlab nmpc final_challenge.yaml cbs_output.yaml\n  \
-    planlab nmpc final_challenge.yaml --reference straight --horizon 4\n  \
+    planlab nmpc final_challenge.yaml --algo prioritised\n  \
+    planlab nmpc final_challenge.yaml --reference straight --horizon 4 --max-time 60\n  \
     planlab nmpc final_challenge.yaml cbs_output.yaml --horizon 50 --json")]
 pub struct Args {
     /// The scenario (env.yaml with fetch points; make one from a two-stage pair with
     /// `planlab convert --stages`).
     pub env: PathBuf,
-    /// The plan to follow (cbs_output.yaml). Without it, plan mode plans the scenario with
-    /// CBS first (start → fetch points → goal for every robot, jointly).
+    /// The plan to follow (cbs_output.yaml). Without it, plan mode plans the scenario first
+    /// with --algo (CBS by default: start → fetch points → goal for every robot, jointly).
     pub plan: Option<PathBuf>,
     /// Steps in the prediction horizon.
     #[arg(long, default_value_t = 20)]
@@ -55,7 +54,8 @@ pub struct Args {
     /// Solver iterations per robot per tick, at most.
     #[arg(long, default_value_t = NmpcSettings::default().max_iterations)]
     pub iterations: usize,
-    /// Seconds per plan time step [default: 1.25 × a cell at full speed].
+    /// Seconds per plan time step [default: the plan's longest one-step move takes 1.25 × its
+    /// time at full speed; 5.7 s per cell for a grid plan].
     #[arg(long)]
     pub seconds_per_step: Option<f64>,
     /// Metres per grid cell.
@@ -63,8 +63,11 @@ pub struct Args {
     pub cell_size: f64,
     /// Stop the run after this many simulated seconds [default: twice the longest
     /// reference plus a minute].
-    #[arg(long)]
-    pub time_limit: Option<f64>,
+    #[arg(long, value_name = "S")]
+    pub max_time: Option<f64>,
+    /// How to plan when no PLAN is given.
+    #[command(flatten)]
+    pub planning: PlanningArgs,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -99,7 +102,7 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         Reference::Straight => ReferenceMode::Straight,
     };
     let plan = match plan {
-        None if reference == ReferenceMode::Plan => Some(plan_with_cbs(&scenario)?),
+        None if reference == ReferenceMode::Plan => Some(plan_scenario(&args.planning, &scenario)?),
         given => given,
     };
     let settings = NmpcSettings {
@@ -108,7 +111,7 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         dt: args.dt,
         max_iterations: args.iterations,
         seconds_per_step: args.seconds_per_step,
-        time_limit_s: args.time_limit,
+        time_limit_s: args.max_time,
         ..NmpcSettings::default()
     };
     let world = World::new(scenario.grid.clone(), args.cell_size).map_err(|e| vec![e])?;
@@ -165,19 +168,13 @@ fn load_scenario(path: &Path) -> Result<Scenario, Vec<String>> {
     }
 }
 
-/// Longest the planner may search before the command gives up.
-const PLANNING_TIME_LIMIT: Duration = Duration::from_secs(60);
-
-/// A joint plan for every robot through its fetch points, by CBS.
-fn plan_with_cbs(scenario: &Scenario) -> Result<Plan, Vec<String>> {
-    let instance = SearchInstance::new(scenario).map_err(|e| vec![e.to_string()])?;
-    let mut cbs = Cbs::new(Rc::new(instance), CbsOptions::default());
-    match run_with_time_limit(&mut cbs, PLANNING_TIME_LIMIT) {
-        Some(Outcome::Solved(solution)) => Ok(solution.plan),
-        Some(other) => Err(vec![format!("planning with CBS: {}", other.describe())]),
-        None => Err(vec![format!(
-            "planning with CBS: no plan within {} s; give a PLAN file",
-            PLANNING_TIME_LIMIT.as_secs()
+/// The plan to follow when none is given, from the planner the user chose.
+fn plan_scenario(planning: &PlanningArgs, scenario: &Scenario) -> Result<Plan, Vec<String>> {
+    match planning.run(scenario)? {
+        (Outcome::Solved(solution), _) => Ok(solution.plan),
+        (other, _) => Err(vec![format!(
+            "planning the scenario: {}; give a PLAN file",
+            other.describe()
         )]),
     }
 }
