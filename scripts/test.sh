@@ -22,7 +22,14 @@ export CHROMEDRIVER=/usr/bin/chromedriver
 stage "native tests" cargo test --workspace --exclude planlab-web
 stage "reference costs (release)" cargo test --release -p planlab --test reference_costs
 stage "nmpc on the course maps (release)" cargo test --release -p planlab --test nmpc
+# Every core test file that runs in the browser declares it (wasm_bindgen_test_configure!).
+wasm_tests=()
+for f in crate/tests/*.rs; do
+  if grep -q 'wasm_bindgen_test_configure!' "$f"; then
+    wasm_tests+=(--test "$(basename "$f" .rs)")
+  fi
+done
 stage "core in the browser" \
-  cargo test -p planlab --target wasm32-unknown-unknown --no-default-features --test 'wasm_*'
+  cargo test -p planlab --target wasm32-unknown-unknown --no-default-features "${wasm_tests[@]}"
 stage "front end in the browser" cargo test -p planlab-web --target wasm32-unknown-unknown
 stage "end to end" tests/e2e/run.sh
