@@ -16,9 +16,10 @@ fn planlab(args: &[&str]) -> Output {
         .expect("run planlab")
 }
 
-/// The final challenge as one scenario with fetch points, written by `planlab convert`.
-fn final_challenge_file() -> String {
-    let dir = std::env::temp_dir().join(format!("planlab-nmpc-cli-{}", std::process::id()));
+/// The final challenge as one scenario with fetch points, written by `planlab convert` into a
+/// folder of the calling test's own (tests run in parallel threads of one process).
+fn final_challenge_file(test: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("planlab-nmpc-cli-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("final_challenge.yaml").display().to_string();
     let o = planlab(&[
@@ -35,7 +36,7 @@ fn final_challenge_file() -> String {
 
 #[test]
 fn json_has_the_issue_shape() {
-    let env = final_challenge_file();
+    let env = final_challenge_file("json_has_the_issue_shape");
     let o = planlab(&[
         "nmpc",
         &env,
@@ -67,7 +68,7 @@ fn json_has_the_issue_shape() {
 /// Without a plan file, plan mode plans the scenario with CBS and follows that.
 #[test]
 fn without_a_plan_file_cbs_plans_first() {
-    let env = final_challenge_file();
+    let env = final_challenge_file("without_a_plan_file_cbs_plans_first");
     let o = planlab(&["nmpc", &env, "--max-time", "8"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
@@ -84,7 +85,7 @@ fn without_a_plan_file_cbs_plans_first() {
 
 #[test]
 fn bad_input_is_named_and_fails() {
-    let env = final_challenge_file();
+    let env = final_challenge_file("bad_input_is_named_and_fails");
     // The students' stage-1 schedule belongs to another task: it ends short of the goals.
     let o = planlab(&["nmpc", &env, &format!("{FINAL}/cbs_output_fetch_1.yaml")]);
     assert_eq!(o.status.code(), Some(1));
