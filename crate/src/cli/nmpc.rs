@@ -2,7 +2,7 @@
 //! its next stop) and report who reached the goal when, collisions, the score and how long
 //! the solver took.
 
-use super::files::{located, read_text};
+use super::files::{load_scenario, located, read_text};
 use super::planning::PlanningArgs;
 use clap::ValueEnum;
 use planlab::io;
@@ -92,7 +92,7 @@ struct SolveTimes {
 }
 
 fn run_checked(args: &Args) -> Result<(), Vec<String>> {
-    let scenario = load_scenario(&args.env)?;
+    let scenario = load_scenario(&args.env, None)?;
     let plan = match &args.plan {
         Some(path) => Some(load_plan(path)?),
         None => None,
@@ -152,20 +152,6 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         print!("{}", as_text(&report, &controller, &times));
     }
     Ok(())
-}
-
-fn load_scenario(path: &Path) -> Result<Scenario, Vec<String>> {
-    let text = read_text(path).map_err(|e| vec![e])?;
-    let scenario = io::read_scenario(&text).map_err(|e| vec![located(path, e)])?;
-    let problems = scenario.validate();
-    if problems.is_empty() {
-        Ok(scenario)
-    } else {
-        Err(problems
-            .iter()
-            .map(|p| format!("{}: {p}", path.display()))
-            .collect())
-    }
 }
 
 /// The plan to follow when none is given, from the planner the user chose.
