@@ -4,7 +4,8 @@
 
 use crate::browser::{self, TextFile};
 use crate::components::comparator_panel::ComparatorPanel;
-use crate::components::ct_tree::{CtTree, NodeDetails};
+use crate::components::continuous_cbs_panel::ContinuousCbsPanel;
+use crate::components::ct_tree::{grid_ct_nodes, CtTree, NodeDetails};
 use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
@@ -363,9 +364,9 @@ pub fn App(props: &AppProps) -> Html {
                                 <h2>{ "Constraint tree" }</h2>
                                 <span class="note">{ "click a node to see its paths and conflict" }</span>
                             </div>
-                            <CtTree tree={planner.drawn_tree.clone()} total={planner.tree_len()}
+                            <CtTree tree={Rc::new(grid_ct_nodes(&editor.scenario, &planner.drawn_tree))} total={planner.tree_len()}
                                     expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
-                                    scenario={editor.scenario.clone()} on_pick={{
+                                    on_pick={{
                                         let d = planner.dispatcher();
                                         Callback::from(move |id: u32| d.dispatch(PlannerAction::Pick(id)))
                                     }} />
@@ -395,6 +396,14 @@ pub fn App(props: &AppProps) -> Html {
             <MotionPanel scenario={editor.scenario.clone()} playground_plan={shown_plan.clone()} />
             <section class="planner-panels" aria-label="Continuous planners">
                 <RrtPanel scenario={editor.scenario.clone()} />
+                <ContinuousCbsPanel scenario={editor.scenario.clone()} on_plan={{
+                    let play = playback.dispatcher();
+                    Callback::from(move |(plan, scenario)| play.dispatch(PlaybackAction::Show {
+                        plan,
+                        source: "continuous CBS in the browser".into(),
+                        scenario,
+                    }))
+                }} />
                 <ComparatorPanel scenario={editor.scenario.clone()} />
             </section>
             if help.0 {

@@ -63,6 +63,17 @@ impl ContinuousAlgo {
         })
     }
 
+    /// The per-stage planners of the CBS algorithms; `None` for those that plan each robot
+    /// on its own.
+    pub fn stage_choice(&self) -> Option<StageChoice> {
+        match self {
+            ContinuousAlgo::Rrt | ContinuousAlgo::RrtStar => None,
+            ContinuousAlgo::CbsRrt => Some(StageChoice::All(StagePlanner::Rrt)),
+            ContinuousAlgo::CbsRrtStar => Some(StageChoice::All(StagePlanner::RrtStar)),
+            ContinuousAlgo::Hybrid(choice) => Some(choice.clone()),
+        }
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             ContinuousAlgo::Rrt => "rrt",
@@ -308,41 +319,22 @@ pub fn plan(
     params: &Params,
     seed: u64,
 ) -> Result<(Plan, Stats), PlanFailure> {
-    let mut problems = scenario.validate();
-    problems.extend(params.check());
-    if !problems.is_empty() {
-        return Err(PlanFailure::Invalid(problems));
-    }
-    let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
-    let choice = match algo {
-        ContinuousAlgo::Rrt => {
-            return plan_independently(scenario, &ws, TreeAlgo::Rrt, params, seed, algo.name())
-        }
-        ContinuousAlgo::RrtStar => {
-            return plan_independently(scenario, &ws, TreeAlgo::RrtStar, params, seed, algo.name())
-        }
-        ContinuousAlgo::CbsRrt => StageChoice::All(StagePlanner::Rrt),
-        ContinuousAlgo::CbsRrtStar => StageChoice::All(StagePlanner::RrtStar),
-        ContinuousAlgo::Hybrid(choice) => choice.clone(),
+    let Some(choice) = algo.stage_choice() else {
+        check_inputs(scenario, params)?;
+        let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
+        let tree_algo = if *algo == ContinuousAlgo::Rrt {
+            TreeAlgo::Rrt
+        } else {
+            TreeAlgo::RrtStar
+        };
+        return plan_independently(scenario, &ws, tree_algo, params, seed, algo.name());
     };
-    let planners = choice
-        .resolve(scenario)
-        .map_err(|m| PlanFailure::Invalid(vec![Problem::new("stages", m)]))?;
-    let stops = (0..scenario.agents.len())
-        .map(|i| agent_stops(scenario, i))
-        .collect();
-    let mut cbs = CbsContinuous::new(
-        ws.clone(),
-        stops,
-        planners,
-        params.tree_params(&ws),
-        params.speed,
-        seed,
-        params.cbs_node_limit,
-    );
+    let mut cbs = cbs_search(scenario, &choice, params, seed)?;
     let outcome = cbs.run_to_end();
-    let names = scenario.agents.iter().map(|a| a.name.to_string()).collect();
-    let solution = outcome.map_err(|failure| PlanFailure::Cbs { failure, names })?;
+    let solution = outcome.map_err(|failure| PlanFailure::Cbs {
+        failure,
+        names: agent_names(scenario),
+    })?;
     let mut stats = Stats {
         samples: cbs.totals().samples,
         nodes: cbs.totals().nodes,
@@ -355,6 +347,49 @@ pub fn plan(
         stats.turning += geometry::total_turning(m);
     }
     Ok((plan_from_motions(scenario, &solution.motions), stats))
+}
+
+/// Every problem of the scenario and the settings, or none.
+fn check_inputs(scenario: &Scenario, params: &Params) -> Result<(), PlanFailure> {
+    let mut problems = scenario.validate();
+    problems.extend(params.check());
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(PlanFailure::Invalid(problems))
+    }
+}
+
+/// Robot names in scenario order, for messages.
+pub fn agent_names(scenario: &Scenario) -> Vec<String> {
+    scenario.agents.iter().map(|a| a.name.to_string()).collect()
+}
+
+/// The continuous CBS search of `scenario` with the per-stage planners `choice`, ready to
+/// step: [`plan`] runs it to the end, the playground one constraint-tree node at a time.
+pub fn cbs_search(
+    scenario: &Scenario,
+    choice: &StageChoice,
+    params: &Params,
+    seed: u64,
+) -> Result<CbsContinuous, PlanFailure> {
+    check_inputs(scenario, params)?;
+    let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
+    let planners = choice
+        .resolve(scenario)
+        .map_err(|m| PlanFailure::Invalid(vec![Problem::new("stages", m)]))?;
+    let stops = (0..scenario.agents.len())
+        .map(|i| agent_stops(scenario, i))
+        .collect();
+    Ok(CbsContinuous::new(
+        ws.clone(),
+        stops,
+        planners,
+        params.tree_params(&ws),
+        params.speed,
+        seed,
+        params.cbs_node_limit,
+    ))
 }
 
 /// The stops of agent `i` as points: start, fetch points, goal.

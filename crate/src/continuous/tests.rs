@@ -333,3 +333,44 @@ fn a_robot_detours_round_one_parked_in_its_way() {
         assert!(stats.path_length > 4.0, "{algo:?} went round");
     }
 }
+
+#[test]
+fn stepping_the_cbs_search_gives_the_plan_and_a_tree_of_conflicts() {
+    // The playground steps `cbs_search` one node at a time; it must end where `plan` does,
+    // and each expanded node must carry the conflict it was split on.
+    let scenario = Scenario::new(
+        crate::grid::Grid::new(5, 5).unwrap(),
+        vec![
+            Agent::new(1, Cell::new(0, 2), Cell::new(4, 2)),
+            Agent::new(2, Cell::new(2, 0), Cell::new(2, 4)),
+        ],
+    );
+    let p = Params {
+        samples: 800,
+        ..Params::default()
+    };
+    let algo = ContinuousAlgo::CbsRrtStar;
+    let choice = algo.stage_choice().unwrap();
+    let mut cbs = cbs_search(&scenario, &choice, &p, 3).unwrap();
+    let solution = loop {
+        match cbs.step() {
+            crate::stepper::Step::Working(cbs_continuous::CbsEvent::Expanded {
+                node,
+                conflict,
+                ..
+            }) => assert_eq!(cbs.nodes()[node as usize].conflict, Some(conflict)),
+            crate::stepper::Step::Working(_) => {}
+            crate::stepper::Step::Finished(outcome) => break outcome.unwrap(),
+        }
+    };
+    assert!(cbs.nodes().len() > 1);
+    assert!(cbs.nodes()[solution.node as usize].conflict.is_none());
+    let (planned, _) = plan(&scenario, &algo, &p, 3).unwrap();
+    assert_eq!(plan_from_motions(&scenario, &solution.motions), planned);
+    assert!(ContinuousAlgo::RrtStar.stage_choice().is_none());
+    let bad = Params { radius: 0.7, ..p };
+    assert!(matches!(
+        cbs_search(&scenario, &choice, &bad, 3),
+        Err(PlanFailure::Invalid(_))
+    ));
+}

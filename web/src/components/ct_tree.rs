@@ -1,7 +1,8 @@
 //! CBS's constraint tree as a tree: each node with its cost (sum of costs), each edge with the
 //! constraint that made the child, the node expanded last ringed, the picked node filled.
 //! Clicking a node shows its paths on the grid with its conflict marked, and lists its
-//! conflict and constraints here.
+//! conflict and constraints here. The tree takes plain [`CtNode`]s, so grid CBS and
+//! continuous CBS (CBS-RRT / CBS-RRT*) draw the same tree.
 
 use crate::components::marker::fmt;
 use crate::planner::TreeNode;
@@ -14,19 +15,59 @@ const ACCENT: &str = "#1d5f86";
 /// Drawing scale: a node box is 1.2 × 0.8 units, so 40 px per unit keeps the costs readable
 /// on a projector; wide trees scroll sideways instead of shrinking.
 const PX_PER_UNIT: f64 = 40.0;
-/// Horizontal distance between neighbouring nodes: room for an edge label.
-const SPACING: f64 = 3.2;
+/// Horizontal distance between neighbouring nodes: room for a grid CBS edge label.
+pub const SPACING: f64 = 3.2;
+
+/// One constraint-tree node as drawn, whatever the search: ids are indices into the node
+/// list, and a parent comes before its children.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CtNode {
+    pub id: u32,
+    pub parent: Option<u32>,
+    /// Written in the node's box.
+    pub cost: u64,
+    /// Written on the edge from the parent: the constraint that made this node.
+    pub constraint: String,
+    /// The node's tooltip.
+    pub title: String,
+    /// Whether the node has been split on a conflict.
+    pub split: bool,
+}
+
+/// The grid CBS tree's nodes as drawn.
+pub fn grid_ct_nodes(scenario: &Scenario, tree: &[TreeNode]) -> Vec<CtNode> {
+    tree.iter()
+        .map(|n| CtNode {
+            id: n.view.id,
+            parent: n.view.parent,
+            cost: n.view.cost,
+            constraint: n
+                .view
+                .constraint
+                .as_ref()
+                .map(|(agent, ban)| ban_text(scenario, *agent, ban))
+                .unwrap_or_default(),
+            title: format!(
+                "node {}: cost {}, {} conflicts",
+                n.view.id, n.view.cost, n.view.conflicts
+            ),
+            split: n.conflict.is_some(),
+        })
+        .collect()
+}
 
 #[derive(Properties, PartialEq)]
 pub struct CtTreeProps {
     /// The nodes to draw (the top of the tree).
-    pub tree: Rc<Vec<TreeNode>>,
+    pub tree: Rc<Vec<CtNode>>,
     /// How many nodes the whole tree has.
     pub total: usize,
     pub expanded: Option<u32>,
     pub picked: Option<u32>,
-    pub scenario: Rc<Scenario>,
     pub on_pick: Callback<u32>,
+    /// Horizontal distance between neighbouring nodes, wider for longer edge labels.
+    #[prop_or(SPACING)]
+    pub spacing: f64,
 }
 
 /// "robot 2 may not be at (3, 4) at t = 5", shortened for an edge label.
@@ -73,7 +114,6 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     let mut per_depth: Vec<usize> = Vec::new();
     for (i, n) in nodes.iter().enumerate() {
         depth[i] = n
-            .view
             .parent
             .map_or(0, |p| depth.get(p as usize).copied().unwrap_or(0) + 1);
         if per_depth.len() <= depth[i] {
@@ -87,20 +127,19 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     let pos = |i: usize| {
         let row = per_depth[depth[i]] as f64;
         let x = (widest - row) / 2.0 + column[i] as f64 + 0.5;
-        (x * SPACING, depth[i] as f64 * 1.9 + 0.7)
+        (x * props.spacing, depth[i] as f64 * 1.9 + 0.7)
     };
     let height = per_depth.len() as f64 * 1.9 + 0.2;
-    let view_box = format!("0 0 {} {}", fmt(widest * SPACING), fmt(height));
+    let view_box = format!("0 0 {} {}", fmt(widest * props.spacing), fmt(height));
     let shown = props.picked.or(props.expanded);
     html! {
         <div class="ct-tree">
             <svg viewBox={view_box} role="img" aria-label="Constraint tree"
-                 width={fmt(widest * SPACING * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
+                 width={fmt(widest * props.spacing * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
                 { for nodes.iter().enumerate().filter_map(|(i, n)| {
-                    let parent = n.view.parent? as usize;
+                    let parent = n.parent? as usize;
                     if parent >= nodes.len() { return None; }
                     let ((x1, y1), (x2, y2)) = (pos(parent), pos(i));
-                    let label = n.view.constraint.as_ref().map(|(agent, ban)| ban_text(&props.scenario, *agent, ban));
                     Some(html! {
                         <g class="ct-edge">
                             <line x1={fmt(x1)} y1={fmt(y1 + 0.4)} x2={fmt(x2)} y2={fmt(y2 - 0.8)}
@@ -108,28 +147,28 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                             // Just above the child, so sibling labels sit side by side.
                             <text x={fmt(x2)} y={fmt(y2 - 0.5)} font-size="0.28"
                                   text-anchor="middle" fill="#4b5563" class="ct-constraint"
-                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ label.unwrap_or_default() }</text>
+                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.constraint.clone() }</text>
                         </g>
                     })
                 }) }
                 { for nodes.iter().enumerate().map(|(i, n)| {
                     let (x, y) = pos(i);
-                    let id = n.view.id;
+                    let id = n.id;
                     let is_shown = shown == Some(id);
                     let is_expanded = props.expanded == Some(id);
                     let onclick = props.on_pick.reform(move |_: MouseEvent| id);
                     html! {
-                        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"), n.conflict.is_some().then_some("split"))}
-                           data-node={id.to_string()} data-cost={n.view.cost.to_string()} {onclick}
+                        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"), n.split.then_some("split"))}
+                           data-node={id.to_string()} data-cost={n.cost.to_string()} {onclick}
                            style="cursor: pointer">
-                            <title>{ format!("node {id}: cost {}, {} conflicts", n.view.cost, n.view.conflicts) }</title>
+                            <title>{ n.title.clone() }</title>
                             <rect x={fmt(x - 0.6)} y={fmt(y - 0.4)} width="1.2" height="0.8" rx="0.2"
                                   fill={if is_shown { ACCENT } else { "#ffffff" }}
                                   stroke={if is_expanded { "#c2410c" } else { ACCENT }}
                                   stroke-width={if is_expanded { "0.12" } else { "0.05" }} />
                             <text x={fmt(x)} y={fmt(y)} dy="0.12" font-size="0.36" font-weight="700"
                                   text-anchor="middle" fill={if is_shown { "#ffffff" } else { "#1f2630" }}
-                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.view.cost }</text>
+                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.cost }</text>
                         </g>
                     }
                 }) }

@@ -2,6 +2,7 @@
 //! callback to ask for a change; none of them owns scenario state.
 
 pub mod comparator_panel;
+pub mod continuous_cbs_panel;
 pub mod ct_tree;
 pub mod files_panel;
 pub mod grid_view;

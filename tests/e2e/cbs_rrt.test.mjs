@@ -1,0 +1,96 @@
+// Issue 5's "CBS tree view for CBS-RRT*" through the real page: the continuous CBS panel
+// steps cbs-rrt-star on the final challenge one constraint-tree node at a time, draws the tree
+// with the grid CBS tree component, shows a clicked node's continuous paths, conflict and
+// constraints, then runs to the end and the plan plays back on the main grid at float
+// positions (and matches the command line's plan for the same seed and samples).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { serveDist, launchBrowser, openPlayground, screenshot, eventually, repoRoot } from './harness.mjs';
+
+let server, browser;
+before(async () => {
+  server = await serveDist();
+  browser = await launchBrowser();
+});
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+const panel = '.continuous-cbs-panel';
+
+async function nodesShown(page) {
+  return Number(await page.locator(`${panel} .ccbs-nodes`).getAttribute('data-nodes'));
+}
+
+test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish and play back', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.locator(panel).scrollIntoViewIfNeeded();
+  assert.equal(await page.locator('#ccbs-algo').inputValue(), '0', 'cbs-rrt-star is the first planner');
+  assert.equal(await nodesShown(page), 0);
+
+  // Step 1 plans every robot alone (the root); each further step splits one node in two.
+  await page.click('#ccbs-step');
+  await eventually(async () => assert.equal(await nodesShown(page), 1), 20000);
+  await page.click('#ccbs-step');
+  await eventually(async () => assert.equal(await nodesShown(page), 3), 20000);
+  await page.click('#ccbs-step');
+  await eventually(async () => assert.equal(await nodesShown(page), 5), 20000);
+  assert.equal(await page.locator(`${panel} .ct-node`).count(), 5);
+  assert.equal(await page.locator(`${panel} .ct-node.expanded`).count(), 1, 'the node expanded last is ringed');
+  assert.equal(await page.locator(`${panel} .ct-constraint`).count(), 4, 'each edge carries its constraint');
+  assert.match(await page.locator(`${panel} .ct-constraint`).nth(0).textContent(), /^R\d+ ∉ \(\d+\.\d, \d+\.\d\)±\d\.\d\d @\d+/);
+  await screenshot(page, 'cbs-rrt-stepped');
+
+  // The root: every robot's path, its conflict marked on the node's arena, no constraints.
+  await page.locator(`${panel} .ct-node[data-node="0"]`).click();
+  await eventually(async () => assert.equal(await page.locator(`${panel} svg.ccbs-arena`).getAttribute('data-node'), '0'));
+  const details = page.locator(`${panel} .ccbs-details`);
+  assert.match(await details.innerText(), /Node 0/);
+  assert.match(await details.innerText(), /no constraints/);
+  assert.match(await details.innerText(), /conflict: robots \d+ and \d+ come within 0\.\d{3} \(less than 2r = 0\.40\) between t = \d+ and t = \d+, near \(\d+\.\d\d, \d+\.\d\d\)/);
+  assert.equal(await page.locator(`${panel} .ccbs-path`).count(), 2, 'one path per robot (two robots)');
+  assert.equal(await page.locator(`${panel} .ccbs-conflict g`).count(), 2, 'both robots of the conflict marked');
+  assert.equal(await page.locator(`${panel} .ccbs-constraint`).count(), 0);
+  await page.locator(`${panel} .ccbs-node`).scrollIntoViewIfNeeded();
+  await screenshot(page, 'cbs-rrt-root');
+
+  // A child: one constraint, drawn as a disk and listed.
+  await page.locator(`${panel} .ct-node[data-node="1"]`).click();
+  await eventually(async () => assert.match(await details.innerText(), /Node 1/));
+  assert.match(await details.innerText(), /child of node 0/);
+  assert.equal(await page.locator(`${panel} .ccbs-details .constraints li`).count(), 1);
+  assert.match(await page.locator(`${panel} .ccbs-details .constraints li`).innerText(), /robot \d+ keeps out of the disk at/);
+  assert.equal(await page.locator(`${panel} .ccbs-constraint`).count(), 1);
+  await screenshot(page, 'cbs-rrt-child');
+
+  // Run to the end: the plan is played back on the main grid at float positions.
+  await page.click('#ccbs-run');
+  await eventually(async () => assert.match(await page.locator(`${panel} .ccbs-status`).innerText(), /found a conflict-free plan/), 30000);
+  assert.ok(await page.locator('#ccbs-step').isDisabled());
+  await page.locator('.timeline').waitFor();
+  assert.match(await page.locator('.stats .note').innerText(), /continuous CBS in the browser/);
+  assert.equal(await page.locator('.robot-body').count(), 2);
+  for (let i = 0; i < 3; i++) await page.click('.timeline button[data-cmd="step-forward"]');
+  const xs = await page.locator('.robot-body').evaluateAll((els) => els.map((e) => Number(e.dataset.x) + Number(e.dataset.y)));
+  assert.ok(xs.some((v) => !Number.isInteger(v)), `some robot between cell centres: ${xs}`);
+  const browserCost = Number(await page.locator('[data-stat="lab-cost"]').innerText());
+  const browserNodes = await nodesShown(page);
+  await page.locator('svg.grid-view').scrollIntoViewIfNeeded();
+  await screenshot(page, 'cbs-rrt-playback');
+
+  // The same seed and samples natively give the same search and plan.
+  if (process.env.PLANLAB_CLI) {
+    const out = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-cbsrrt-')), 'cbs_output.yaml');
+    const env = path.join(repoRoot, 'static/scenarios/final_challenge.yaml');
+    execFileSync(process.env.PLANLAB_CLI, ['plan', env, '--algo', 'cbs-rrt-star', '--samples', '2000', '--seed', '0', '-o', out]);
+    const yaml = fs.readFileSync(out, 'utf8');
+    assert.equal(Number(yaml.match(/cbs_nodes: (\d+)/)[1]), browserNodes);
+    assert.equal(Number(yaml.match(/^cost: (\d+)/m)[1]), browserCost);
+  }
+  assert.deepEqual(page.pageErrors, []);
+});
