@@ -589,3 +589,26 @@ fn load_errors_are_std_errors() {
     fn takes(_: &dyn std::error::Error) {}
     takes(&LoadError::mismatch("x"));
 }
+
+#[test]
+fn grid_statistics_writes_the_cli_keys_in_order() {
+    let st = planlab::search::outcome::Statistics {
+        sum_of_costs: 7,
+        lab_cost: 9,
+        makespan: 4,
+        high_level_expanded: 3,
+        high_level_generated: 5,
+        low_level_expanded: 40,
+    };
+    let text = io::write_plan(
+        &continuous_plan(),
+        &[io::grid_statistics("cbs-staged", &st, 0.25)],
+    );
+    assert!(
+        text.ends_with(
+            "statistics:\n  algorithm: cbs-staged\n  sum_of_costs: 7\n  lab_cost: 9\n  makespan: 4\n  \
+             high_level_expanded: 3\n  high_level_generated: 5\n  low_level_expanded: 40\n  runtime_s: 0.25\n"
+        ),
+        "{text}"
+    );
+}

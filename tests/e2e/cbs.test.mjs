@@ -118,15 +118,20 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
   await page.fill('.cbs-options input[name=max-nodes]', '100000');
   await page.locator('.cbs-options input[name=max-nodes]').dispatchEvent('change');
-  // Record the gaps between animation frames while it runs, and the main thread's long tasks
-  // (over 50 ms): the longest task is the longest the page could not answer.
+  // Record, in the page, the gaps between animation frames while CBS runs, and the main
+  // thread's long tasks (over 50 ms). The first frame after the loop starts is left out (its
+  // gap runs from an arbitrary moment, not from a frame); recording stops at Pause.
   await page.evaluate(() => {
     window.longTasks = [];
     new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration)))
       .observe({ type: 'longtask' });
     window.gaps = [];
-    let last = performance.now();
-    const tick = (now) => { window.gaps.push(now - last); last = now; if (!window.stopFrames) requestAnimationFrame(tick); };
+    let last = null;
+    const tick = (now) => {
+      if (last !== null) window.gaps.push(now - last);
+      last = now;
+      if (!window.stopFrames) requestAnimationFrame(tick);
+    };
     requestAnimationFrame(tick);
   });
   await page.click('[data-cmd=plan-run]');
@@ -136,25 +141,26 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   await page.click('.robot-row[data-robot="2"] .robot-select');
   await page.locator('.robot-row[data-robot="2"].selected').waitFor();
   const answerMs = Date.now() - clicked;
+  // Let it run a while longer, so the measurement covers many frames of planning.
+  await new Promise((r) => setTimeout(r, 1000));
   const running = await page.locator('[data-outcome]').count() === 0;
+  const gaps = await page.evaluate(() => { window.stopFrames = true; return window.gaps; });
+  const longTasks = await page.evaluate(() => window.longTasks);
   if (running) {
     await page.click('[data-cmd=plan-pause]');
     const paused = Number(await page.locator('[data-stat=expansions]').innerText());
     await new Promise((r) => setTimeout(r, 300));
     assert.equal(Number(await page.locator('[data-stat=expansions]').innerText()), paused, 'pause stops the search');
   }
-  const gaps = await page.evaluate(() => { window.stopFrames = true; return window.gaps; });
-  const longTasks = await page.evaluate(() => window.longTasks);
-  const longest = Math.max(...gaps.slice(1));
+  const longest = Math.max(...gaps);
   const longestTask = Math.max(0, ...longTasks);
   const nodes = await page.locator('[data-stat=expansions]').innerText();
-  assert.ok(running, 'the search was still running when the click came');
+  assert.ok(running, 'the search was still running when the measurement ended');
   console.log(`long CBS: ${nodes} nodes expanded, ${gaps.length} frames, longest frame gap ${longest.toFixed(1)} ms, longest task ${longestTask.toFixed(1)} ms (${longTasks.length} over 50 ms), click answered in ${answerMs} ms, still running: ${running}`);
   await screenshot(page, '32-cbs-long-run');
-  // The goal (longest frame under 100 ms) is a performance figure: reported above, not
-  // asserted, since frame times on a shared machine depend on its load. What is asserted is
-  // that the page was never frozen: no main-thread task of a second or more.
-  assert.ok(longestTask < 1000, `longest main-thread task ${longestTask} ms`);
+  assert.ok(gaps.length >= 20, `only ${gaps.length} frames while CBS ran`);
+  // The issue's goal: while CBS runs, no frame takes 100 ms or more.
+  assert.ok(longest < 100, `longest frame gap while CBS ran: ${longest.toFixed(1)} ms`);
   // A node limit ends a search with the reason in plain words.
   await page.fill('.cbs-options input[name=max-nodes]', '300');
   await page.locator('.cbs-options input[name=max-nodes]').dispatchEvent('change');

@@ -1,5 +1,6 @@
 // What the playground downloads is exactly what the CLI writes for the same input: env.yaml
-// for an imported two-stage pair, and the per-stage files of a plan with fetch points.
+// for an imported two-stage pair, the per-stage files of a plan with fetch points, and the
+// cbs_output.yaml of a plan found in the page (statistics included; only runtime_s differs).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -65,3 +66,28 @@ test('stage files of a plan with fetch points equal planlab convert --split', { 
   assert.match(cbs, /^cost: 4\nschedule:\n {2}1:\n {2}- t: 0\n/);
   await page.close();
 });
+
+// runtime_s is each side's own measurement of the planning time; everything else must match.
+const maskRuntime = (text) => text.replace(/^( {2}runtime_s: ).*$/m, '$1(masked)');
+
+for (const [choice, algo] of [['cbs', 'cbs'], ['staged', 'cbs-staged']]) {
+  test(`cbs_output.yaml planned in the page with ${algo} equals planlab plan --algo ${algo} but for runtime_s`, { skip: !cli && 'PLANLAB_CLI not set (run.sh sets it)' }, async () => {
+    const stages = 'lab/student/turtlebot_simulation_pybullet/final_challenge';
+    const page = await openPlayground(browser.context, server.url);
+    await page.setInputFiles('#file-input', [fixture(`${stages}/env_2.yaml`), fixture(`${stages}/env_2_stage.yaml`)]);
+    await page.waitForFunction(() => /env_2\.yaml \+ env_2_stage\.yaml/.test(document.querySelector('.source').innerText));
+    await page.selectOption('select[aria-label="Planner"]', choice);
+    await page.click('[data-cmd=plan-run]');
+    await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
+    const env = path.join(dir, `${algo}-env.yaml`);
+    fs.writeFileSync(env, await download(page, '[data-cmd=export-env]'));
+    const web = await download(page, '[data-cmd=export-plan]');
+    const out = path.join(dir, `cli-${algo}.yaml`);
+    execFileSync(cli, ['plan', env, '--algo', algo, '-o', out], { stdio: 'pipe' });
+    const expected = fs.readFileSync(out, 'utf8');
+    assert.match(web, new RegExp(`\nstatistics:\n  algorithm: ${algo}\n`));
+    assert.match(web, /\n {2}runtime_s: \d/);
+    assert.equal(maskRuntime(web), maskRuntime(expected));
+    await page.close();
+  });
+}

@@ -231,12 +231,27 @@ pub fn App(props: &AppProps) -> Html {
         });
     let on_export_plan = {
         let (plan, dispatch) = (shown_plan.clone(), dispatch.clone());
+        // The planner's statistics belong to the plan shown only if it is the one it found.
+        let found = match (&planner.result, &shown_plan, planner.algorithm.front_door()) {
+            (Some(Ok(planned)), Some(shown), Some(algo)) if Rc::ptr_eq(planned, shown) => planner
+                .statistics
+                .clone()
+                .map(|st| (algo.name(), st, planner.elapsed_ms / 1000.0)),
+            _ => None,
+        };
         Callback::from(move |_| {
             let Some(plan) = &plan else { return };
+            let record = found.as_ref().map(|(algorithm, statistics, runtime_s)| {
+                scenario_files::PlanningRecord {
+                    algorithm,
+                    statistics,
+                    runtime_s: *runtime_s,
+                }
+            });
             if let Err(m) = browser::download(
                 "cbs_output.yaml",
                 "application/x-yaml",
-                &scenario_files::to_cbs_output(plan),
+                &scenario_files::to_cbs_output(plan, record),
             ) {
                 dispatch.emit(Action::ImportFailed(m));
             }

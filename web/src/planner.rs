@@ -11,7 +11,7 @@ use planlab::plan::Plan;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, Cbs, CbsEvent, CbsOptions, ConflictView, NodeView};
 use planlab::search::distance::{AgentTask, SearchGrid, SearchInstance};
-use planlab::search::outcome::Outcome;
+use planlab::search::outcome::{Outcome, Statistics};
 use planlab::search::planner::{self as front, Planner as FrontDoor, PlannerOptions};
 use planlab::search::space_time_astar::SpaceTimeAstar;
 use planlab::stepper::{Step, Stepper};
@@ -45,6 +45,17 @@ impl Algorithm {
             Algorithm::Cbs(_) => "CBS",
             Algorithm::Staged => "CBS per stage",
             Algorithm::Prioritised => "prioritised",
+        }
+    }
+
+    /// The same planner in the core's front door (`planlab plan --algo NAME`), if it is one:
+    /// the page's A* is space-time A* for one robot, not the CLI's per-robot grid A*.
+    pub fn front_door(&self) -> Option<front::Algorithm> {
+        match self {
+            Algorithm::AStar => None,
+            Algorithm::Cbs(_) => Some(front::Algorithm::Cbs),
+            Algorithm::Staged => Some(front::Algorithm::CbsStaged),
+            Algorithm::Prioritised => Some(front::Algorithm::Prioritised),
         }
     }
 }
@@ -129,6 +140,9 @@ pub struct Planner {
     pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
     /// The plan found, or why there is none (in plain words).
     pub result: Option<Result<Rc<Plan>, String>>,
+    /// The search's statistics when it found a plan through the core's front door (written
+    /// into the downloaded cbs_output.yaml as `planlab plan` writes them).
+    pub statistics: Option<Statistics>,
     /// Set once the page has found a plan and until Reset or another planner is chosen:
     /// edits of a small scenario then replan at once.
     pub live: bool,
@@ -178,6 +192,7 @@ impl Default for Planner {
             picked: None,
             node_paths: None,
             result: None,
+            statistics: None,
             live: false,
             version: 0,
         }
@@ -422,6 +437,7 @@ impl Planner {
         self.result = Some(match outcome {
             Outcome::Solved(solution) => {
                 self.live = true;
+                self.statistics = Some(solution.statistics);
                 Ok(Rc::new(solution.plan))
             }
             other => Err(other.describe()),

@@ -6,6 +6,7 @@ use crate::browser::TextFile;
 use planlab::io::{self, Document};
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
+use planlab::search::outcome::Statistics;
 
 /// Robots taken from a MovingAI `.scen` (its first rows), as the CLI's `--agents` default
 /// would for a classroom-sized problem.
@@ -144,9 +145,25 @@ fn lonely(document: &Document) -> String {
     }
 }
 
-/// cbs_output.yaml text of a plan, exactly what the CLI writes.
-pub fn to_cbs_output(plan: &Plan) -> String {
-    io::write_plan(plan, &[])
+/// How a plan was found, for the `statistics` section `planlab plan` writes after it.
+pub struct PlanningRecord<'a> {
+    /// The command-line name of the planner (`cbs`, `cbs-staged`, `prioritised`).
+    pub algorithm: &'a str,
+    pub statistics: &'a Statistics,
+    /// The page's own measurement of the planning time.
+    pub runtime_s: f64,
+}
+
+/// cbs_output.yaml text of a plan, exactly what the CLI writes: `planlab plan` (but for
+/// `runtime_s`) for a plan found here, the schedule alone for one that was opened.
+pub fn to_cbs_output(plan: &Plan, found: Option<PlanningRecord>) -> String {
+    match found {
+        Some(r) => io::write_plan(
+            plan,
+            &[io::grid_statistics(r.algorithm, r.statistics, r.runtime_s)],
+        ),
+        None => io::write_plan(plan, &[]),
+    }
 }
 
 /// The per-stage files the robot script loads (`cbs_output_fetch_1.yaml`, ...), named and

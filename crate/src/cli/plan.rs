@@ -56,18 +56,7 @@ pub fn run(args: Args) -> ExitCode {
         }
     };
     let st = &solution.statistics;
-    let mut stats = Mapping::new();
-    let mut put = |k: &str, v: Value| {
-        stats.insert(Value::String(k.into()), v);
-    };
-    put("algorithm", Value::String(algorithm_name(&args)));
-    put("sum_of_costs", st.sum_of_costs.into());
-    put("lab_cost", st.lab_cost.into());
-    put("makespan", st.makespan.into());
-    put("high_level_expanded", st.high_level_expanded.into());
-    put("high_level_generated", st.high_level_generated.into());
-    put("low_level_expanded", st.low_level_expanded.into());
-    put("runtime_s", took.as_secs_f64().into());
+    let stats = io::grid_statistics(&algorithm_name(&args), st, took.as_secs_f64());
     if let Err(e) = write(&args, &solution.plan, stats) {
         return report_problems(&[e]);
     }
@@ -95,8 +84,8 @@ fn algorithm_name(args: &Args) -> String {
 }
 
 /// Writes the plan with its statistics section.
-fn write(args: &Args, plan: &Plan, stats: Mapping) -> Result<(), String> {
-    let text = io::write_plan(plan, &[("statistics", Value::Mapping(stats))]);
+fn write(args: &Args, plan: &Plan, stats: (&str, Value)) -> Result<(), String> {
+    let text = io::write_plan(plan, &[stats]);
     write_text(&args.output, &text)
 }
 
@@ -130,7 +119,7 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
     put("tree_nodes", st.nodes.into());
     put("cbs_nodes", st.cbs_nodes.into());
     put("runtime_s", took.into());
-    if let Err(e) = write(args, &plan, stats) {
+    if let Err(e) = write(args, &plan, ("statistics", Value::Mapping(stats))) {
         return report_problems(&[e]);
     }
     if args.output != std::path::Path::new("-") {

@@ -6,6 +6,7 @@
 
 use super::{emit, node, LoadError};
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
+use crate::search::outcome::Statistics;
 use serde_yaml::{Mapping, Value};
 use std::fmt::Write as _;
 
@@ -138,4 +139,24 @@ pub fn write_plan(plan: &Plan, extra: &[(&str, Value)]) -> String {
         out.push_str(&serde_yaml::to_string(&rest).unwrap_or_default());
     }
     out
+}
+
+/// The `statistics` entry `planlab plan` writes after a grid plan, built here so that the CLI
+/// and the playground's download write the same keys in the same order. `algorithm` is the
+/// command-line name (`cbs`, `cbs-staged`, ...); `runtime_s` is the caller's own measurement
+/// of the planning time (the core never reads a clock).
+pub fn grid_statistics(algorithm: &str, st: &Statistics, runtime_s: f64) -> (&'static str, Value) {
+    let mut stats = Mapping::new();
+    let mut put = |k: &str, v: Value| {
+        stats.insert(Value::String(k.into()), v);
+    };
+    put("algorithm", Value::String(algorithm.into()));
+    put("sum_of_costs", st.sum_of_costs.into());
+    put("lab_cost", st.lab_cost.into());
+    put("makespan", st.makespan.into());
+    put("high_level_expanded", st.high_level_expanded.into());
+    put("high_level_generated", st.high_level_generated.into());
+    put("low_level_expanded", st.low_level_expanded.into());
+    put("runtime_s", runtime_s.into());
+    ("statistics", Value::Mapping(stats))
 }

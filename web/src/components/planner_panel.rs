@@ -45,13 +45,15 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
     };
     let finished = current && p.result.is_some();
     let choose = d.reform(|e: Event| {
-        let astar = e
+        let value = e
             .target_dyn_into::<HtmlSelectElement>()
-            .is_some_and(|s| s.value() == "astar");
-        PlannerAction::Choose(if astar {
-            Algorithm::AStar
-        } else {
-            Algorithm::Cbs(default_cbs())
+            .map(|s| s.value())
+            .unwrap_or_default();
+        PlannerAction::Choose(match value.as_str() {
+            "astar" => Algorithm::AStar,
+            "staged" => Algorithm::Staged,
+            "prioritised" => Algorithm::Prioritised,
+            _ => Algorithm::Cbs(default_cbs()),
         })
     });
     let options = match p.algorithm {
