@@ -2,7 +2,7 @@
 // with the searched cells drawn, the outcome in plain words and the plan played back.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { serveDist, launchBrowser, openPlayground, screenshot, eventually } from './harness.mjs';
+import { serveDist, launchBrowser, openPlayground, screenshot, eventually, fixture } from './harness.mjs';
 
 let server, browser;
 before(async () => {
@@ -96,6 +96,35 @@ test('the final challenge with the staged lab variant and with prioritised plann
     await page.locator('.timeline').waitFor();
     await page.click('[data-cmd=plan-reset]');
   }
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+test('the staged plan of the lab pair: its seam conflict marked on the timeline and listed; a click seeks there', async () => {
+  const stages = 'lab/student/turtlebot_simulation_pybullet/final_challenge';
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#file-input', [fixture(`${stages}/env_2.yaml`), fixture(`${stages}/env_2_stage.yaml`)]);
+  await page.waitForFunction(() => /env_2\.yaml \+ env_2_stage\.yaml/.test(document.querySelector('.source').innerText));
+  await page.selectOption('select[aria-label="Planner"]', 'staged');
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
+  // `planlab check` finds the same one: "t = 24: robots 1 and 2 are both at (6, 0)".
+  const items = page.locator('.plan-conflicts li');
+  await items.first().waitFor();
+  assert.equal(await items.count(), 1);
+  assert.equal(await items.first().innerText(), 't = 24: robots 1 and 2 both at (6, 0)');
+  assert.equal(await page.locator('.conflict-tick').count(), 1);
+  await screenshot(page, '24-staged-seam-conflict');
+  await page.click('.plan-conflicts li button');
+  await eventually(async () => assert.match(await page.locator('.timeline .time').innerText(), /^t = 24\.0 \//));
+  await page.click('[data-cmd=reset]');
+  await page.click('.conflict-tick');
+  await eventually(async () => assert.match(await page.locator('.timeline .time').innerText(), /^t = 24\.0 \//));
+  // The optimal plan of the same scenario has none.
+  await page.selectOption('select[aria-label="Planner"]', 'cbs');
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
+  await eventually(async () => assert.equal(await page.locator('.plan-conflicts').count(), 0));
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

@@ -167,20 +167,42 @@ fn check_one_robot(
     }
 }
 
-fn check_conflicts(scenario: &Scenario, paths: &[Vec<Cell>], violations: &mut Vec<Violation>) {
-    let name = |i: usize| &scenario.agents[i].name;
+/// Where two robots meet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConflictPlace {
+    /// Both in this cell at `time`.
+    Vertex(Cell),
+    /// The first robot goes from the first cell to the second between `time - 1` and `time`
+    /// while the second robot goes the other way.
+    Swap(Cell, Cell),
+}
+
+/// One robot-robot conflict of a grid plan, by robot index in the scenario's order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GridConflict {
+    pub robots: (usize, usize),
+    /// The time step it happens at (for a swap, the step the robots arrive at).
+    pub time: usize,
+    pub place: ConflictPlace,
+}
+
+/// Every vertex and swap conflict between the robots' cell paths (one cell per time step, in
+/// the scenario's order; a robot stays on its last cell after its path ends), by time.
+pub fn grid_conflicts(paths: &[Vec<Cell>]) -> Vec<GridConflict> {
+    let mut conflicts = Vec::new();
     // Robots stay on their last cell after their path ends.
-    let at = |i: usize, t: usize| paths[i][t.min(paths[i].len() - 1)];
+    let at = |i: usize, t: usize| paths[i].get(t).or(paths[i].last()).copied();
     let horizon = paths.iter().map(Vec::len).max().unwrap_or(0);
     for t in 0..horizon {
         let mut occupied: HashMap<Cell, usize> = HashMap::new();
         for i in 0..paths.len() {
-            let c = at(i, t);
+            let Some(c) = at(i, t) else { continue };
             if let Some(&j) = occupied.get(&c) {
-                violations.push(Violation::new(
-                    format!("t = {t}"),
-                    format!("robots {} and {} are both at {c}", name(j), name(i)),
-                ));
+                conflicts.push(GridConflict {
+                    robots: (j, i),
+                    time: t,
+                    place: ConflictPlace::Vertex(c),
+                });
             } else {
                 occupied.insert(c, i);
             }
@@ -191,18 +213,50 @@ fn check_conflicts(scenario: &Scenario, paths: &[Vec<Cell>], violations: &mut Ve
         // A swap: i goes a -> b while some j goes b -> a.
         let mut moves: HashMap<(Cell, Cell), usize> = HashMap::new();
         for i in 0..paths.len() {
-            let (a, b) = (at(i, t - 1), at(i, t));
+            let (Some(a), Some(b)) = (at(i, t - 1), at(i, t)) else {
+                continue;
+            };
             if a == b {
                 continue;
             }
             if let Some(&j) = moves.get(&(b, a)) {
-                violations.push(Violation::new(
-                    format!("t = {} → {t}", t - 1),
-                    format!("robots {} and {} swap cells {b} and {a}", name(j), name(i)),
-                ));
+                conflicts.push(GridConflict {
+                    robots: (j, i),
+                    time: t,
+                    place: ConflictPlace::Swap(b, a),
+                });
             }
             moves.insert((a, b), i);
         }
+    }
+    conflicts
+}
+
+/// The conflicts of a plan on a scenario's robots, or `None` when the plan's waypoints are
+/// not one grid cell per robot (see [`check_grid_plan`] for why).
+pub fn plan_conflicts(scenario: &Scenario, plan: &Plan) -> Option<Vec<GridConflict>> {
+    let paths = scenario
+        .agents
+        .iter()
+        .map(|a| as_cells(&plan.agent(&a.name)?.waypoints))
+        .collect::<Option<Vec<_>>>()?;
+    Some(grid_conflicts(&paths))
+}
+
+fn check_conflicts(scenario: &Scenario, paths: &[Vec<Cell>], violations: &mut Vec<Violation>) {
+    let name = |i: usize| &scenario.agents[i].name;
+    for c in grid_conflicts(paths) {
+        let (j, i) = c.robots;
+        violations.push(match c.place {
+            ConflictPlace::Vertex(cell) => Violation::new(
+                format!("t = {}", c.time),
+                format!("robots {} and {} are both at {cell}", name(j), name(i)),
+            ),
+            ConflictPlace::Swap(b, a) => Violation::new(
+                format!("t = {} → {}", c.time - 1, c.time),
+                format!("robots {} and {} swap cells {b} and {a}", name(j), name(i)),
+            ),
+        });
     }
 }
 
@@ -275,6 +329,35 @@ mod tests {
         );
         assert!(messages(&check_grid_plan(&s, &p))
             .contains(&"t = 2: robots 1 and 2 are both at (2, 0)".to_string()));
+    }
+
+    #[test]
+    fn the_structured_conflicts_name_robots_time_and_place() {
+        let s = corridor();
+        // 1 and 2 swap (1, 0) and (2, 0) arriving at t = 2, then meet at (1, 0) at t = 3,
+        // where 1 has stopped.
+        let p = plan(
+            &s,
+            &[
+                &[(0, 0), (1, 0), (2, 0), (1, 0)],
+                &[(3, 0), (2, 0), (1, 0), (1, 0)],
+            ],
+        );
+        assert_eq!(
+            plan_conflicts(&s, &p),
+            Some(vec![
+                GridConflict {
+                    robots: (0, 1),
+                    time: 2,
+                    place: ConflictPlace::Swap(Cell::new(1, 0), Cell::new(2, 0)),
+                },
+                GridConflict {
+                    robots: (0, 1),
+                    time: 3,
+                    place: ConflictPlace::Vertex(Cell::new(1, 0)),
+                },
+            ])
+        );
     }
 
     #[test]
