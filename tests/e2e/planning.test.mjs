@@ -117,7 +117,11 @@ test('the staged plan of the lab pair: its seam conflict marked on the timeline 
   await screenshot(page, '24-staged-seam-conflict');
   await page.click('.plan-conflicts li button');
   await eventually(async () => assert.match(await page.locator('.timeline .time').innerText(), /^t = 24\.0 \//));
+  // At that time the grid marks the cell.
+  await eventually(async () => assert.equal(await page.locator('.conflict-mark').count(), 1));
+  await screenshot(page, '25-staged-seam-conflict-on-grid');
   await page.click('[data-cmd=reset]');
+  await eventually(async () => assert.equal(await page.locator('.conflict-mark').count(), 0));
   await page.click('.conflict-tick');
   await eventually(async () => assert.match(await page.locator('.timeline .time').innerText(), /^t = 24\.0 \//));
   // The optimal plan of the same scenario has none.

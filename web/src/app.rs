@@ -24,8 +24,10 @@ use crate::planner::{replans_live, Mode, Planner, PlannerAction, DRAWN_NODES};
 use crate::playback::{Playback, PlaybackAction};
 use crate::scenario_files::{self, Imported};
 use gloo_events::{EventListener, EventListenerOptions};
+use planlab::check::grid::{plan_conflicts, ConflictPlace};
 use planlab::grid::Cell;
 use planlab::scenario::Scenario;
+use planlab::search::cbs::{BanView, ConflictView};
 use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use web_sys::{DragEvent, KeyboardEvent};
@@ -68,6 +70,34 @@ pub fn App(props: &AppProps) -> Html {
         .plan
         .clone()
         .filter(|_| playback.scenario.as_deref() == Some(&*editor.scenario));
+    // The shown plan's robot-robot conflicts, by the core's independent checker.
+    let plan_conflicts = use_memo(
+        (playback.plan.clone(), playback.scenario.clone()),
+        |(plan, scenario)| match (plan, scenario) {
+            (Some(plan), Some(scenario)) => plan_conflicts(scenario, plan).unwrap_or_default(),
+            _ => Vec::new(),
+        },
+    );
+    // The one at the playback time, drawn on the grid as a CBS node's conflict is.
+    let conflict_now = plan_conflicts
+        .iter()
+        .find(|c| (c.time as f64 - playback.time).abs() < 0.5)
+        .map(|c| ConflictView {
+            a: c.robots.0,
+            b: c.robots.1,
+            at: match c.place {
+                ConflictPlace::Vertex(cell) => BanView::Vertex {
+                    cell,
+                    t: c.time as u32,
+                },
+                ConflictPlace::Swap(from, to) => BanView::Edge {
+                    from,
+                    to,
+                    t: c.time as u32,
+                },
+            },
+            class: None,
+        });
     let share_url = use_state(|| None::<AttrValue>);
     let grid_ref = use_node_ref();
     let dispatch = {
@@ -355,7 +385,7 @@ pub fn App(props: &AppProps) -> Html {
                         </div>
                     }
                     if let Some(_) = &shown_plan {
-                        <Timeline playback={(*playback).clone()} dispatch={{
+                        <Timeline playback={(*playback).clone()} conflicts={plan_conflicts.clone()} dispatch={{
                             let play = playback.dispatcher();
                             Callback::from(move |a: PlaybackAction| play.dispatch(a))
                         }} />
@@ -365,7 +395,8 @@ pub fn App(props: &AppProps) -> Html {
                               node_paths={planner_current.then(|| planner.node_paths.clone()).flatten()
                                   .filter(|_| planner.result.is_none() || planner.picked.is_some())}
                               conflict={planner_current.then(|| planner.shown_node().and_then(|n| n.conflict)).flatten()
-                                  .filter(|_| planner.result.is_none() || planner.picked.is_some())}
+                                  .filter(|_| planner.result.is_none() || planner.picked.is_some())
+                                  .or(shown_plan.as_ref().and(conflict_now))}
                               searched={planner_current
                                   .then(|| SearchedCells { closed: planner.closed.clone(), open: planner.open.clone() })}
                               selected={editor.selected} node_ref={grid_ref}

@@ -1,11 +1,13 @@
 //! Play-back controls for a plan: reset, step back, play / pause, step forward, a seek
 //! slider and the speed, with the keys in the tooltips. Shown only when there is a plan.
 //! Robot-robot conflicts of the plan (the staged variant's seams), found by the core's
-//! independent checker, are marked on the time axis and listed; clicking one seeks there.
+//! independent checker, are marked on the time axis and listed; clicking one seeks there
+//! (and the grid marks it while playback is at that time).
 
 use crate::playback::{Playback, PlaybackAction};
-use planlab::check::grid::{plan_conflicts, ConflictPlace, GridConflict};
+use planlab::check::grid::{ConflictPlace, GridConflict};
 use planlab::scenario::Scenario;
+use std::rc::Rc;
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
 
@@ -13,6 +15,8 @@ use yew::prelude::*;
 pub struct TimelineProps {
     pub playback: Playback,
     pub dispatch: Callback<PlaybackAction>,
+    /// The plan's robot-robot conflicts, by time.
+    pub conflicts: Rc<Vec<GridConflict>>,
 }
 
 #[function_component]
@@ -27,13 +31,7 @@ pub fn Timeline(props: &TimelineProps) -> Html {
             .unwrap_or(0.0);
         PlaybackAction::Seek(value)
     });
-    let conflicts = use_memo(
-        (p.plan.clone(), p.scenario.clone()),
-        |(plan, scenario)| match (plan, scenario) {
-            (Some(plan), Some(scenario)) => plan_conflicts(scenario, plan).unwrap_or_default(),
-            _ => Vec::new(),
-        },
-    );
+    let conflicts = &props.conflicts;
     let jump = |c: &GridConflict| {
         let time = c.time as f64;
         d.reform(move |_: MouseEvent| PlaybackAction::Seek(time))
