@@ -116,7 +116,7 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   await page.uncheck('.cbs-options input[name=prioritize]');
   await page.uncheck('.cbs-options input[name=bypass]');
   await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
-  await page.fill('.cbs-options input[name=max-nodes]', '100000');
+  await page.fill('.cbs-options input[name=max-nodes]', '1000000');
   await page.locator('.cbs-options input[name=max-nodes]').dispatchEvent('change');
   // Record, in the page, the gaps between animation frames while CBS runs, and the main
   // thread's long tasks (over 50 ms). The first frame after the loop starts is left out (its
@@ -142,7 +142,7 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   await page.locator('.robot-row[data-robot="2"].selected').waitFor();
   const answerMs = Date.now() - clicked;
   // Let it run a while longer, so the measurement covers many frames of planning.
-  await new Promise((r) => setTimeout(r, 1000));
+  await new Promise((r) => setTimeout(r, 600));
   const running = await page.locator('[data-outcome]').count() === 0;
   const gaps = await page.evaluate(() => { window.stopFrames = true; return window.gaps; });
   const longTasks = await page.evaluate(() => window.longTasks);
