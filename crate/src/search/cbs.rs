@@ -6,6 +6,7 @@
 //! One step expands one constraint-tree node. The whole tree is kept, so a view can show any
 //! node's paths and how it came about.
 
+use super::budget::{self, OverBudget};
 use super::constraints::Constraint;
 use super::distance::SearchInstance;
 use super::heuristic::{min_weighted_cover, Heuristic};
@@ -154,6 +155,11 @@ impl AgentPath {
     fn cost(&self) -> u64 {
         self.cells.len() as u64 - 1
     }
+
+    /// Memory a path of `cells` takes, with its shared-pointer box.
+    fn bytes(cells: &[u32]) -> u64 {
+        (std::mem::size_of::<AgentPath>() + 16 + std::mem::size_of_val(cells)) as u64
+    }
 }
 
 #[derive(Debug)]
@@ -184,6 +190,16 @@ enum CoreStep {
     /// No node left: every resolution was infeasible.
     Exhausted,
     OutOfNodes,
+    /// A low-level search would not fit in memory; the node is back on the open list.
+    OverBudget(OverBudget),
+}
+
+/// Why the root could not be planned.
+enum RootFailure {
+    /// This (local) robot has no path at all.
+    NoPath(usize),
+    /// Planning this (local) robot would not fit in memory.
+    OverBudget(usize, OverBudget),
 }
 
 struct Child {
@@ -208,6 +224,8 @@ struct CbsCore {
     mdd_builder: MddBuilder,
     mdds: HashMap<(usize, u32), Rc<Mdd>>,
     pair_weights: HashMap<(usize, usize, u32, u32), u64>,
+    /// Memory held by the constraint tree's nodes and paths, kept under the limit.
+    tree_bytes: u64,
     statistics: Statistics,
 }
 
@@ -229,13 +247,14 @@ impl CbsCore {
             mdd_builder: MddBuilder::default(),
             mdds: HashMap::new(),
             pair_weights: HashMap::new(),
+            tree_bytes: 0,
             statistics: Statistics::default(),
         }
     }
 
     /// Plans the root: each robot alone (avoiding those planned before it where free to),
-    /// or the paths given. `Err(robot)` if a robot has no path at all.
-    fn root(&mut self, given: Option<Vec<Rc<AgentPath>>>) -> Result<(), usize> {
+    /// or the paths given.
+    fn root(&mut self, given: Option<Vec<Rc<AgentPath>>>) -> Result<(), RootFailure> {
         let paths = match given {
             Some(p) => p,
             None => {
@@ -251,7 +270,8 @@ impl CbsCore {
                             &self.base[i],
                             others,
                         )
-                        .ok_or(i)?;
+                        .map_err(|e| RootFailure::OverBudget(i, e))?
+                        .ok_or(RootFailure::NoPath(i))?;
                     self.statistics.low_level_expanded += self.low.expanded();
                     paths.push(Rc::new(AgentPath { cells, origin: 0 }));
                 }
@@ -266,7 +286,11 @@ impl CbsCore {
         }
         conflicts.sort_by_key(Conflict::order_key);
         let cost = paths.iter().map(|p| p.cost()).sum();
-        self.nodes.push(CtNode {
+        self.tree_bytes += paths
+            .iter()
+            .map(|p| AgentPath::bytes(&p.cells))
+            .sum::<u64>();
+        self.add_node(CtNode {
             parent: None,
             constraint: None,
             paths,
@@ -278,6 +302,15 @@ impl CbsCore {
         self.statistics.high_level_generated = 1;
         self.push(0);
         Ok(())
+    }
+
+    /// Stores a new node, counting its memory (its paths are counted by the caller).
+    fn add_node(&mut self, node: CtNode) {
+        self.tree_bytes += (std::mem::size_of::<CtNode>()
+            + node.paths.len() * std::mem::size_of::<Rc<AgentPath>>()
+            + node.conflicts.len() * std::mem::size_of::<Conflict>())
+            as u64;
+        self.nodes.push(node);
     }
 
     fn push(&mut self, id: u32) {
@@ -446,7 +479,9 @@ impl CbsCore {
             Ok(()) => loop {
                 match sub.expand() {
                     CoreStep::Solved(n) => break Some(sub.nodes[n as usize].cost),
-                    CoreStep::OutOfNodes => break Some(sub.lower_bound()),
+                    CoreStep::OutOfNodes | CoreStep::OverBudget(_) => {
+                        break Some(sub.lower_bound())
+                    }
                     CoreStep::Exhausted => break None,
                     _ => {}
                 }
@@ -477,6 +512,15 @@ impl CbsCore {
         if self.statistics.high_level_expanded >= self.options.max_nodes {
             return CoreStep::OutOfNodes;
         }
+        let n = self.nodes.len();
+        if let Err(too_big) = budget::check(
+            || format!("the constraint tree ({n} nodes so far)"),
+            self.tree_bytes,
+            &self.instance.grid,
+            None,
+        ) {
+            return CoreStep::OverBudget(too_big);
+        }
         self.open.pop();
         self.statistics.high_level_expanded += 1;
         let (conflict, class) = self.choose_conflict(id);
@@ -499,7 +543,13 @@ impl CbsCore {
                 others,
             );
             self.statistics.low_level_expanded += self.low.expanded();
-            planned.push((agent, constraint, path));
+            match path {
+                Ok(path) => planned.push((agent, constraint, path)),
+                Err(too_big) => {
+                    self.push(id);
+                    return CoreStep::OverBudget(too_big);
+                }
+            }
         }
         let node_cost = self.nodes[id as usize].cost;
         if self.options.bypass && class != Some(ConflictClass::Cardinal) {
@@ -516,6 +566,7 @@ impl CbsCore {
                 });
                 let conflicts = Self::updated_conflicts(&node.conflicts, &paths, *agent);
                 if conflicts.len() < node.conflicts.len() {
+                    self.tree_bytes += AgentPath::bytes(cells);
                     let node = &mut self.nodes[id as usize];
                     node.paths = paths;
                     node.conflicts = conflicts;
@@ -548,7 +599,8 @@ impl CbsCore {
                 origin: child_id,
             });
             let conflicts = Self::updated_conflicts(&parent.conflicts, &paths, agent);
-            self.nodes.push(CtNode {
+            self.tree_bytes += AgentPath::bytes(&paths[agent].cells);
+            self.add_node(CtNode {
                 parent: Some(id),
                 constraint: Some((agent, constraint)),
                 paths,
@@ -747,11 +799,19 @@ impl Stepper for Cbs {
         if self.core.nodes.is_empty() {
             return match self.core.root(None) {
                 Ok(()) => Step::Working(CbsEvent::Root(self.view(0))),
-                Err(agent) => {
+                Err(RootFailure::NoPath(agent)) => {
                     let name = &self.core.instance.names[agent];
                     self.finish(Outcome::Unsolvable(format!(
                         "robot {name} has no path to its goal"
                     )))
+                }
+                Err(RootFailure::OverBudget(agent, too_big)) => {
+                    let name = &self.core.instance.names[agent];
+                    let lower_bound = self.core.instance.lower_bound();
+                    self.finish(Outcome::BudgetExhausted {
+                        message: format!("planning robot {name} for the root: {too_big}"),
+                        lower_bound,
+                    })
                 }
             };
         }
@@ -807,6 +867,13 @@ impl Stepper for Cbs {
                         "no solution within {n} nodes (any solution costs at least {bound})"
                     ),
                     lower_bound: bound,
+                })
+            }
+            CoreStep::OverBudget(too_big) => {
+                let lower_bound = self.core.lower_bound();
+                self.finish(Outcome::BudgetExhausted {
+                    message: format!("{too_big} (any solution costs at least {lower_bound})"),
+                    lower_bound,
                 })
             }
         }

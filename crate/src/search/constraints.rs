@@ -71,6 +71,12 @@ fn get_bit(bits: &[u64], i: usize) -> bool {
 }
 
 impl ConstraintTable {
+    /// Bytes the table takes for constraints up to (not including) time `horizon`.
+    pub fn bytes_needed(grid: &SearchGrid, horizon: u32) -> u64 {
+        let cells = grid.cell_count() as u64;
+        (u64::from(horizon) * cells * 5).div_ceil(8) + cells * 4
+    }
+
     pub fn rebuild<'a>(
         &mut self,
         grid: &SearchGrid,
@@ -155,6 +161,12 @@ pub struct ConflictTable {
 }
 
 impl ConflictTable {
+    /// Bytes the table takes for paths up to `horizon` steps long.
+    pub fn bytes_needed(grid: &SearchGrid, horizon: u32) -> u64 {
+        let cells = grid.cell_count() as u64;
+        u64::from(horizon) * cells * 2 + cells * 4
+    }
+
     /// Records `paths` (cell per time step; the last cell is where the robot stays).
     pub fn rebuild<'a>(
         &mut self,

@@ -2,6 +2,7 @@
 //! built on them: a robot's stops (fetch points in order, then its goal) with one distance
 //! map per stop, so the exact remaining distance from any (cell, stage) is two table reads.
 
+use super::budget::{self, OverBudget};
 use crate::grid::{Cell, Grid};
 use crate::scenario::{Agent, AgentName, Scenario};
 use std::collections::VecDeque;
@@ -116,8 +117,36 @@ impl fmt::Display for Unreachable {
     }
 }
 
+/// Why the searches cannot take a robot's task: it is cut off, or its tables are too big.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TaskError {
+    Unreachable(Unreachable),
+    OverBudget(OverBudget),
+}
+
+impl fmt::Display for TaskError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TaskError::Unreachable(u) => u.fmt(f),
+            TaskError::OverBudget(b) => b.fmt(f),
+        }
+    }
+}
+
+/// Bytes of the distance maps for `stops` stops in all (one map of every cell per stop).
+fn distance_map_bytes(grid: &SearchGrid, stops: usize) -> u64 {
+    stops as u64 * grid.cell_count() as u64 * std::mem::size_of::<u32>() as u64
+}
+
 impl AgentTask {
-    pub fn new(grid: &SearchGrid, agent: &Agent) -> Result<AgentTask, Unreachable> {
+    pub fn new(grid: &SearchGrid, agent: &Agent) -> Result<AgentTask, TaskError> {
+        budget::check(
+            || format!("the distance maps of robot {}", agent.name),
+            distance_map_bytes(grid, agent.fetch.len() + 1),
+            grid,
+            None,
+        )
+        .map_err(TaskError::OverBudget)?;
         let start = grid.index(agent.start);
         let stops: Vec<u32> = agent
             .fetch
@@ -135,11 +164,11 @@ impl AgentTask {
                 } else {
                     format!("fetch point {} {}", k + 1, agent.fetch[k])
                 };
-                return Err(Unreachable {
+                return Err(TaskError::Unreachable(Unreachable {
                     agent: agent.name.clone(),
                     stop,
                     from: grid.cell(from),
-                });
+                }));
             }
             from = stops[k];
         }
@@ -205,10 +234,19 @@ pub struct SearchInstance {
 }
 
 impl SearchInstance {
-    /// Builds the tables; the first robot that cannot reach one of its stops is reported.
+    /// Builds the tables; the first robot that cannot reach one of its stops is reported,
+    /// and so are distance maps too big for the memory limit (checked before building any).
     /// The scenario must already be valid ([`Scenario::validate`] empty).
-    pub fn new(scenario: &Scenario) -> Result<SearchInstance, Unreachable> {
+    pub fn new(scenario: &Scenario) -> Result<SearchInstance, TaskError> {
         let grid = SearchGrid::new(&scenario.grid);
+        let stops = scenario.agents.iter().map(|a| a.fetch.len() + 1).sum();
+        budget::check(
+            || format!("the distance maps of {} robots", scenario.agents.len()),
+            distance_map_bytes(&grid, stops),
+            &grid,
+            None,
+        )
+        .map_err(TaskError::OverBudget)?;
         let tasks = scenario
             .agents
             .iter()
@@ -219,6 +257,11 @@ impl SearchInstance {
             tasks,
             names: scenario.agents.iter().map(|a| a.name.clone()).collect(),
         })
+    }
+
+    /// Σ of every robot's cost alone: no plan costs less.
+    pub fn lower_bound(&self) -> u64 {
+        self.tasks.iter().map(|t| u64::from(t.lower_bound())).sum()
     }
 
     pub fn cells(&self, path: &[u32]) -> Vec<Cell> {

@@ -1,6 +1,7 @@
 //! Grid search: single-robot A*, space-time A* and conflict-based search for many robots.
 
 pub mod astar;
+pub mod budget;
 pub mod cbs;
 pub mod constraints;
 pub mod distance;

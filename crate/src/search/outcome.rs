@@ -1,6 +1,6 @@
 //! What every planner ends with: a plan with its statistics, or why there is none.
 
-use super::distance::SearchInstance;
+use super::distance::{SearchInstance, TaskError};
 use crate::grid::Cell;
 use crate::plan::Plan;
 use serde::Serialize;
@@ -62,6 +62,20 @@ pub enum Outcome {
         message: String,
         lower_bound: u64,
     },
+}
+
+impl From<TaskError> for Outcome {
+    /// A task the searches cannot take: unsolvable if a robot is cut off, out of budget
+    /// (bound unknown, so 0) if the tables would be too big.
+    fn from(e: TaskError) -> Outcome {
+        match e {
+            TaskError::Unreachable(u) => Outcome::Unsolvable(u.to_string()),
+            TaskError::OverBudget(b) => Outcome::BudgetExhausted {
+                message: b.to_string(),
+                lower_bound: 0,
+            },
+        }
+    }
 }
 
 impl Outcome {

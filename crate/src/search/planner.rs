@@ -81,7 +81,8 @@ impl<S: Stepper<Outcome = Outcome>, F: Fn(S::Event) -> PlanEvent> Stepper for Wr
     }
 }
 
-/// A planner that knew its outcome before doing any work (a robot cut off from a stop).
+/// A planner that knew its outcome before doing any work (a robot cut off from a stop,
+/// tables too big for the memory limit).
 struct Decided(Outcome);
 
 impl Stepper for Decided {
@@ -94,8 +95,8 @@ impl Stepper for Decided {
 }
 
 /// A stepper for `algorithm` on `scenario`. A scenario with problems is refused (every
-/// problem listed); a robot that cannot reach a stop makes a planner whose first step says
-/// so, naming the robot and the stop.
+/// problem listed); a robot that cannot reach a stop, or distance maps too big for memory,
+/// make a planner whose first step says so.
 pub fn planner(
     scenario: &Scenario,
     algorithm: Algorithm,
@@ -107,7 +108,7 @@ pub fn planner(
     }
     let instance = match SearchInstance::new(scenario) {
         Ok(i) => Rc::new(i),
-        Err(e) => return Ok(Box::new(Decided(Outcome::Unsolvable(e.to_string())))),
+        Err(e) => return Ok(Box::new(Decided(e.into()))),
     };
     Ok(match algorithm {
         Algorithm::Astar => Box::new(Wrap {

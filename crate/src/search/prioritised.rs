@@ -135,6 +135,17 @@ impl Stepper for Prioritised {
         );
         self.statistics.low_level_expanded += self.low.expanded();
         self.statistics.high_level_expanded += 1;
+        let found = match found {
+            Ok(found) => found,
+            Err(too_big) => {
+                let outcome = Outcome::BudgetExhausted {
+                    message: format!("planning robot {}: {too_big}", inst.names[agent]),
+                    lower_bound: inst.lower_bound(),
+                };
+                self.outcome = Some(outcome.clone());
+                return Step::Finished(outcome);
+            }
+        };
         match found {
             Some(path) => {
                 self.reserve(&path);
@@ -166,7 +177,7 @@ impl Stepper for Prioritised {
                         "no solution within {tries} robot orders (robot {} was last to find no path)",
                         inst.names[agent]
                     ),
-                    lower_bound: inst.tasks.iter().map(|t| t.lower_bound() as u64).sum(),
+                    lower_bound: inst.lower_bound(),
                 };
                 self.outcome = Some(outcome.clone());
                 Step::Finished(outcome)

@@ -10,7 +10,12 @@
 //! Past the last time anything is constrained or recorded, an earlier arrival at a (cell,
 //! stage) dominates a later one, so times are capped there for duplicate detection: the
 //! state space is finite and a robot that cannot finish is reported, not searched forever.
+//!
+//! The tables are sized (cells × capped times × stages) against [`SEARCH_MEMORY_LIMIT`]
+//! before they are allocated, and the node list is bounded by what is left, so a huge map
+//! with long paths ends the search with [`OverBudget`] instead of exhausting memory.
 
+use super::budget::{self, OverBudget, SEARCH_MEMORY_LIMIT};
 use super::constraints::{ConflictTable, Constraint, ConstraintTable};
 use super::distance::{AgentTask, SearchGrid, NONE};
 use crate::grid::Cell;
@@ -31,6 +36,13 @@ struct Node {
 /// (deepest first), then node id.
 type OpenEntry = (Reverse<(u32, u32)>, u32, u32);
 
+/// Bytes per (cell, time, stage) slot: the closed and seen stamps and the seen conflicts.
+const SLOT_BYTES: u64 = 3 * std::mem::size_of::<u32>() as u64;
+
+/// Bytes per generated node at worst: the node and its open-list entry, with room for the
+/// vectors' doubling.
+const NODE_BYTES: u64 = 2 * (std::mem::size_of::<Node>() + std::mem::size_of::<OpenEntry>()) as u64;
+
 /// A state put on the open list by an expansion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Opened {
@@ -48,6 +60,8 @@ pub enum Expansion {
     Found(Vec<u32>),
     /// The open list ran dry: no path satisfies the constraints.
     Exhausted,
+    /// The search would need more memory than the limit; it stopped without an answer.
+    OverBudget(OverBudget),
 }
 
 /// The reusable workspace of space-time A*: tables and lists keep their memory between
@@ -63,23 +77,52 @@ pub struct SpaceTimeSearch {
     seen_conflicts: Vec<u32>,
     generation: u32,
     time_cap: u32,
+    /// Most nodes this search may generate within the memory limit.
+    node_limit: usize,
+    /// Set when this search ran out of memory budget; it then ends with that.
+    over_budget: Option<OverBudget>,
     expanded: u64,
 }
 
 impl SpaceTimeSearch {
     /// Starts a search for `task` under `constraints`, avoiding `others` where it is free to.
+    /// Refuses (and the search then ends at once with the same reason) if its tables would
+    /// not fit in the memory limit.
     pub fn begin<'a>(
         &mut self,
         grid: &SearchGrid,
         task: &AgentTask,
         constraints: &[Constraint],
         others: impl Iterator<Item = &'a [u32]> + Clone,
-    ) {
+    ) -> Result<(), OverBudget> {
+        self.nodes.clear();
+        self.open.clear();
+        self.expanded = 0;
+        self.over_budget = None;
+        let constraint_horizon = constraints.iter().map(|c| c.time() + 1).max();
+        let avoid_horizon = others.clone().map(|p| p.len() as u32).max();
+        self.time_cap = constraint_horizon
+            .unwrap_or(0)
+            .max(avoid_horizon.unwrap_or(0));
+        let cells = grid.cell_count() as u64;
+        let slots = cells * (u64::from(self.time_cap) + 1) * u64::from(task.stage_count());
+        let tables = slots * SLOT_BYTES
+            + ConstraintTable::bytes_needed(grid, constraint_horizon.unwrap_or(0))
+            + ConflictTable::bytes_needed(grid, avoid_horizon.unwrap_or(0));
+        if let Err(e) = budget::check(
+            || "the space-time search".into(),
+            tables,
+            grid,
+            Some(self.time_cap),
+        ) {
+            self.over_budget = Some(e.clone());
+            return Err(e);
+        }
+        self.node_limit = ((SEARCH_MEMORY_LIMIT - tables) / NODE_BYTES) as usize;
         self.constraints
             .rebuild(grid, task.goal(), constraints.iter());
         self.avoid.rebuild(grid, others);
-        self.time_cap = self.constraints.horizon().max(self.avoid.horizon());
-        let slots = grid.cell_count() * (self.time_cap as usize + 1) * task.stage_count() as usize;
+        let slots = slots as usize;
         if self.closed.len() < slots {
             self.closed.resize(slots, 0);
             self.seen.resize(slots, 0);
@@ -91,14 +134,12 @@ impl SpaceTimeSearch {
             self.seen.iter_mut().for_each(|g| *g = 0);
             self.generation = 1;
         }
-        self.nodes.clear();
-        self.open.clear();
-        self.expanded = 0;
         let stage = task.start_stage();
         let h = task.remaining(task.start, stage);
         if h != NONE && !self.constraints.vertex_banned(task.start, 0) {
             self.push(grid, task.start, 0, stage, 0, NONE, h);
         }
+        Ok(())
     }
 
     fn key(&self, grid: &SearchGrid, cell: u32, t: u32, stage: u32) -> usize {
@@ -124,6 +165,16 @@ impl SpaceTimeSearch {
         {
             return false;
         }
+        if self.nodes.len() >= self.node_limit {
+            self.over_budget = Some(OverBudget {
+                what: format!("the space-time search ({} states)", self.nodes.len()),
+                bytes: SEARCH_MEMORY_LIMIT + NODE_BYTES,
+                width: grid.width,
+                height: grid.height,
+                steps: Some(self.time_cap),
+            });
+            return false;
+        }
         self.seen[k] = self.generation;
         self.seen_conflicts[k] = conflicts;
         let id = self.nodes.len() as u32;
@@ -146,6 +197,9 @@ impl SpaceTimeSearch {
         task: &AgentTask,
         mut opened: Option<&mut Vec<Opened>>,
     ) -> Expansion {
+        if let Some(e) = &self.over_budget {
+            return Expansion::OverBudget(e.clone());
+        }
         loop {
             let Some((_, _, id)) = self.open.pop() else {
                 break Expansion::Exhausted;
@@ -211,20 +265,22 @@ impl SpaceTimeSearch {
         path
     }
 
-    /// Runs a whole search: the shortest path (fewest conflicts among those), or `None`.
+    /// Runs a whole search: the shortest path (fewest conflicts among those), `None` if
+    /// there is none, or why it would not fit in memory.
     pub fn plan<'a>(
         &mut self,
         grid: &SearchGrid,
         task: &AgentTask,
         constraints: &[Constraint],
         others: impl Iterator<Item = &'a [u32]> + Clone,
-    ) -> Option<Vec<u32>> {
-        self.begin(grid, task, constraints, others);
+    ) -> Result<Option<Vec<u32>>, OverBudget> {
+        self.begin(grid, task, constraints, others)?;
         loop {
             match self.expand(grid, task, None) {
                 Expansion::Expanded { .. } => {}
-                Expansion::Found(path) => return Some(path),
-                Expansion::Exhausted => return None,
+                Expansion::Found(path) => return Ok(Some(path)),
+                Expansion::Exhausted => return Ok(None),
+                Expansion::OverBudget(e) => return Err(e),
             }
         }
     }
@@ -257,7 +313,8 @@ pub struct SpaceTimeAstar {
 impl SpaceTimeAstar {
     pub fn new(grid: SearchGrid, task: &AgentTask, constraints: &[Constraint]) -> Self {
         let mut search = SpaceTimeSearch::default();
-        search.begin(&grid, task, constraints, std::iter::empty());
+        // Too big a search is kept as its first expansion's answer; see `over_budget`.
+        let _ = search.begin(&grid, task, constraints, std::iter::empty());
         SpaceTimeAstar {
             grid,
             task: task.clone(),
@@ -267,9 +324,17 @@ impl SpaceTimeAstar {
     }
 }
 
+impl SpaceTimeAstar {
+    /// Why the search stopped without an answer, if it ran out of memory budget.
+    pub fn over_budget(&self) -> Option<&OverBudget> {
+        self.search.over_budget.as_ref()
+    }
+}
+
 impl Stepper for SpaceTimeAstar {
     type Event = SpaceTimeEvent;
-    /// The path, or `None` if the constraints leave none.
+    /// The path, or `None` if the constraints leave none or the search would not fit in
+    /// memory ([`SpaceTimeAstar::over_budget`] says which).
     type Outcome = Option<Vec<Cell>>;
 
     fn step(&mut self) -> Step<SpaceTimeEvent, Option<Vec<Cell>>> {
@@ -295,7 +360,7 @@ impl Stepper for SpaceTimeAstar {
                 self.outcome = Some(Some(cells));
                 self.step()
             }
-            Expansion::Exhausted => {
+            Expansion::Exhausted | Expansion::OverBudget(_) => {
                 self.outcome = Some(None);
                 self.step()
             }
@@ -328,6 +393,7 @@ mod tests {
                 &[Constraint::Vertex { cell: 2, t: 2 }],
                 std::iter::empty(),
             )
+            .unwrap()
             .unwrap();
         assert_eq!(path.len(), 6);
         assert_ne!(path[2], 2);
@@ -345,6 +411,7 @@ mod tests {
                 &[Constraint::Vertex { cell: 4, t: 7 }],
                 std::iter::empty(),
             )
+            .unwrap()
             .unwrap();
         // It must be off the goal at t = 7 and finish at 8.
         assert_eq!(path.len(), 9);
@@ -364,7 +431,7 @@ mod tests {
                 &[Constraint::Vertex { cell: 0, t: 3 }],
                 std::iter::empty()
             ),
-            None
+            Ok(None)
         );
     }
 

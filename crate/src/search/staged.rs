@@ -96,7 +96,7 @@ impl Stepper for StagedCbs {
             }
             match SearchInstance::new(&s) {
                 Ok(inst) => self.current = Some(Cbs::new(Rc::new(inst), self.options)),
-                Err(e) => return self.finish(Outcome::Unsolvable(e.to_string())),
+                Err(e) => return self.finish(e.into()),
             }
         }
         let cbs = self.current.as_mut().expect("made above");
@@ -124,13 +124,12 @@ impl Stepper for StagedCbs {
                     .iter()
                     .map(|p| p.iter().map(|&c| grid.index(c)).collect())
                     .collect();
-                let instance = SearchInstance::new(&self.scenario).map_err(|e| e.to_string());
-                match instance {
+                match SearchInstance::new(&self.scenario) {
                     Ok(inst) => {
                         let solution = Solution::new(&inst, &paths, self.statistics.clone());
                         self.finish(Outcome::Solved(solution))
                     }
-                    Err(e) => self.finish(Outcome::Unsolvable(e)),
+                    Err(e) => self.finish(e.into()),
                 }
             }
             Step::Finished(Outcome::Unsolvable(m)) => {

@@ -1,0 +1,137 @@
+//! Huge maps and huge instances end cleanly: on a 512 × 512 map with 200 robots crossing it,
+//! every planner either plans (a plan that checks) or says which table would not fit in
+//! memory, within a bounded number of steps, and 1000 robots are refused before any big
+//! table is built. The same checks run natively and in the browser, where running out of
+//! memory would kill the page.
+//!
+//! In the browser:
+//! CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+//! CHROMEDRIVER=/usr/bin/chromedriver \
+//! cargo test -p planlab --target wasm32-unknown-unknown --no-default-features --test big_maps
+
+use planlab::check::grid::check_grid_plan;
+use planlab::grid::{Cell, Grid, MAX_SIDE};
+use planlab::scenario::{Agent, Scenario};
+use planlab::search::outcome::Outcome;
+use planlab::search::planner::{planner, Algorithm, PlannerOptions};
+use planlab::stepper::Step;
+
+/// A planner that takes more steps than this is treated as frozen (grid A* takes one step
+/// per expansion: about 1000 per robot here).
+const STEP_LIMIT: u32 = 2_000_000;
+
+/// `robots` robots on an open MAX_SIDE × MAX_SIDE map, robot k from the left edge at row k
+/// (the next column after 512 robots) to the point mirrored through the centre: every path
+/// crosses the map (500 steps or more).
+fn crossing(robots: i32) -> Scenario {
+    let side = MAX_SIDE as i32;
+    let agents = (0..robots)
+        .map(|k| {
+            let start = Cell::new(k / side, k % side);
+            let goal = Cell::new(side - 1 - start.x, side - 1 - start.y);
+            Agent::new(i64::from(k) + 1, start, goal)
+        })
+        .collect();
+    Scenario::new(Grid::new(MAX_SIDE.into(), MAX_SIDE.into()).unwrap(), agents)
+}
+
+/// Runs `algorithm` to its end, failing the test if it takes more than [`STEP_LIMIT`] steps.
+fn outcome(s: &Scenario, algorithm: Algorithm) -> Outcome {
+    let mut p = planner(s, algorithm, PlannerOptions::default()).unwrap();
+    for _ in 0..STEP_LIMIT {
+        if let Step::Finished(o) = p.step() {
+            return o;
+        }
+    }
+    panic!("{} took more than {STEP_LIMIT} steps", algorithm.name());
+}
+
+/// A plan that checks (conflicts allowed only where the algorithm ignores other robots), or
+/// a memory refusal naming the map size and the limit.
+fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm) {
+    match outcome(s, algorithm) {
+        Outcome::Solved(sol) => {
+            assert_eq!(sol.plan.agents.len(), s.agents.len());
+            if matches!(algorithm, Algorithm::Cbs | Algorithm::Prioritised) {
+                let v = check_grid_plan(s, &sol.plan);
+                assert!(v.is_empty(), "{}: {v:?}", algorithm.name());
+            }
+        }
+        Outcome::BudgetExhausted { message, .. } => {
+            assert!(
+                message.contains("MB for a 512 × 512 map") && message.contains("the limit is"),
+                "{}: {message}",
+                algorithm.name()
+            );
+        }
+        Outcome::Unsolvable(m) => panic!("{}: unsolvable: {m}", algorithm.name()),
+    }
+}
+
+fn every_planner_ends_cleanly_on_200_robots_crossing_a_512_map() {
+    let s = crossing(200);
+    for algorithm in Algorithm::ALL {
+        assert_plans_or_refuses(&s, algorithm);
+    }
+}
+
+fn long_paths_are_refused_with_the_memory_they_would_need() {
+    // Two robots crossing: the second one's space-time table spans the first one's path.
+    let s = crossing(2);
+    let Outcome::BudgetExhausted { message, .. } = outcome(&s, Algorithm::Prioritised) else {
+        panic!("expected a memory refusal");
+    };
+    assert!(
+        message.starts_with("planning robot 2: the space-time search would need")
+            && message.ends_with("MB for a 512 × 512 map over 1023 steps; the limit is 512 MB"),
+        "{message}"
+    );
+}
+
+fn a_thousand_robots_are_refused_before_any_big_table_is_built() {
+    let s = crossing(1000);
+    for algorithm in [Algorithm::Cbs, Algorithm::Prioritised] {
+        let Outcome::BudgetExhausted { message, .. } = outcome(&s, algorithm) else {
+            panic!("expected a memory refusal");
+        };
+        assert_eq!(
+            message,
+            "the distance maps of 1000 robots would need 1000 MB for a 512 × 512 map; \
+             the limit is 512 MB"
+        );
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod native {
+    #[test]
+    fn every_planner_ends_cleanly_on_200_robots_crossing_a_512_map() {
+        super::every_planner_ends_cleanly_on_200_robots_crossing_a_512_map();
+    }
+
+    #[test]
+    fn long_paths_are_refused_with_the_memory_they_would_need() {
+        super::long_paths_are_refused_with_the_memory_they_would_need();
+    }
+
+    #[test]
+    fn a_thousand_robots_are_refused_before_any_big_table_is_built() {
+        super::a_thousand_robots_are_refused_before_any_big_table_is_built();
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+mod browser {
+    use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+    wasm_bindgen_test_configure!(run_in_browser);
+
+    #[wasm_bindgen_test]
+    fn every_planner_ends_cleanly_on_200_robots_crossing_a_512_map() {
+        super::every_planner_ends_cleanly_on_200_robots_crossing_a_512_map();
+    }
+
+    #[wasm_bindgen_test]
+    fn a_thousand_robots_are_refused_before_any_big_table_is_built() {
+        super::a_thousand_robots_are_refused_before_any_big_table_is_built();
+    }
+}
