@@ -272,7 +272,8 @@ impl Planner {
         };
         match search {
             Ok(search) => next.search = Some(Rc::new(RefCell::new(search))),
-            Err(unreachable) => next.result = Some(Err(format!("unsolvable: {unreachable}"))),
+            // "unsolvable: …" for a robot cut off, the memory budget's own words otherwise.
+            Err(task_error) => next.result = Some(Err(Outcome::from(task_error).describe())),
         }
         next
     }
@@ -327,10 +328,14 @@ impl Planner {
                             scenario.agents.iter().map(|a| &a.name),
                             &[path],
                         ))),
-                        None => Err(format!(
-                            "unsolvable: robot {} has no path through its fetch points to its goal",
-                            scenario.agents[0].name
-                        )),
+                        None => Err(match astar.over_budget() {
+                            Some(over) => over.to_string(),
+                            None => format!(
+                                "unsolvable: robot {} has no path through its fetch points to \
+                                 its goal",
+                                scenario.agents[0].name
+                            ),
+                        }),
                     });
                     self.mode = Mode::Paused;
                     break;
