@@ -12,7 +12,7 @@ use super::distance::SearchInstance;
 use super::heuristic::{min_weighted_cover, Heuristic};
 use super::mdd::{Mdd, MddBuilder};
 use super::outcome::{Outcome, Solution, Statistics};
-use super::space_time_astar::SpaceTimeSearch;
+use super::space_time_astar::{SpaceTimeAstar, SpaceTimeSearch};
 use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
 use std::cmp::Reverse;
@@ -731,6 +731,29 @@ impl Cbs {
                 .map(|p| self.core.instance.cells(&p.cells))
                 .collect(),
         )
+    }
+
+    /// The low-level search that made node `id`: the robot it replanned, and a fresh
+    /// space-time A* for that robot under the node's constraints, avoiding the parent's other
+    /// paths, as CBS ran it (so it finds the path the node was made with; a later bypass at
+    /// the node may have swapped that path for an equally cheap one). `None` for the root
+    /// (it replanned no single robot) and for ids not in the tree.
+    pub fn node_search(&self, id: u32) -> Option<(usize, SpaceTimeAstar)> {
+        let node = self.core.nodes.get(id as usize)?;
+        let ((agent, _), parent) = node.constraint.zip(node.parent)?;
+        let others = &self.core.nodes[parent as usize].paths;
+        let instance = &self.core.instance;
+        let search = SpaceTimeAstar::avoiding(
+            instance.grid.clone(),
+            &instance.tasks[self.core.agents[agent]],
+            &self.core.constraints_of(id, agent),
+            others
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| i != agent)
+                .map(|(_, p)| p.cells.as_slice()),
+        );
+        Some((agent, search))
     }
 
     /// The work counters so far.

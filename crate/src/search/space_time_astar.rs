@@ -312,9 +312,20 @@ pub struct SpaceTimeAstar {
 
 impl SpaceTimeAstar {
     pub fn new(grid: SearchGrid, task: &AgentTask, constraints: &[Constraint]) -> Self {
+        Self::avoiding(grid, task, constraints, std::iter::empty())
+    }
+
+    /// As [`SpaceTimeAstar::new`], preferring among shortest paths those with the fewest
+    /// conflicts with `others` (grid cell indices per time step), as CBS's low level does.
+    pub fn avoiding<'a>(
+        grid: SearchGrid,
+        task: &AgentTask,
+        constraints: &[Constraint],
+        others: impl Iterator<Item = &'a [u32]> + Clone,
+    ) -> Self {
         let mut search = SpaceTimeSearch::default();
         // Too big a search is kept as its first expansion's answer; see `over_budget`.
-        let _ = search.begin(&grid, task, constraints, std::iter::empty());
+        let _ = search.begin(&grid, task, constraints, others);
         SpaceTimeAstar {
             grid,
             task: task.clone(),
