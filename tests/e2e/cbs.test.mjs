@@ -73,6 +73,18 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
   const child = page.locator('.ct-node').nth(1);
   await child.click();
   await eventually(async () => assert.ok((await page.locator('.constraints li').count()) >= 1));
+  // The child's low-level search: the replanned robot's space-time A* under the child's
+  // constraints, its cells coloured as the A* view colours them. None before the button.
+  assert.equal(await page.locator('rect.closed').count(), 0);
+  await page.click('.node-details .show-search');
+  await eventually(async () => assert.ok((await page.locator('rect.closed').count()) > 0));
+  assert.match(await page.locator('.node-search').innerText(), /robot [12]'s search: [1-9]\d* states expanded/);
+  await screenshot(page, '30b-cbs-node-search');
+  // Picking another node clears it.
+  await page.locator('.ct-node[data-node="0"]').click();
+  await eventually(async () => assert.equal(await page.locator('rect.closed').count(), 0));
+  assert.equal(await page.locator('.show-search').count(), 0, 'the root replanned no single robot');
+  await child.click();
 
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });

@@ -418,7 +418,11 @@ pub fn App(props: &AppProps) -> Html {
                                     }} />
                             if let Some(node) = planner.shown_node() {
                                 <NodeDetails constraints={planner.constraints_at(node.view.id)} {node}
-                                             scenario={editor.scenario.clone()} />
+                                             scenario={editor.scenario.clone()} search={planner.node_search}
+                                             on_show_search={{
+                                                 let d = planner.dispatcher();
+                                                 Callback::from(move |id: u32| d.dispatch(PlannerAction::ShowSearch(id)))
+                                             }} />
                             }
                         </section>
                     }

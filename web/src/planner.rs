@@ -13,7 +13,7 @@ use planlab::search::cbs::{BanView, Cbs, CbsEvent, CbsOptions, ConflictView, Nod
 use planlab::search::distance::{AgentTask, SearchGrid, SearchInstance};
 use planlab::search::outcome::{Outcome, Statistics};
 use planlab::search::planner::{self as front, Planner as FrontDoor, PlannerOptions};
-use planlab::search::space_time_astar::SpaceTimeAstar;
+use planlab::search::space_time_astar::{SpaceTimeAstar, SpaceTimeEvent};
 use planlab::stepper::{Step, Stepper};
 use std::cell::RefCell;
 use std::collections::HashSet;
@@ -94,6 +94,53 @@ pub struct TreeNode {
     pub conflict: Option<ConflictView>,
 }
 
+/// Cells a space-time A* has expanded (at any time step), and cells on its open list that
+/// it has not expanded at any time, as the grid colours them.
+struct SearchedSets {
+    closed: HashSet<Cell>,
+    open: HashSet<Cell>,
+}
+
+impl SearchedSets {
+    fn new(closed: &[Cell], open: &[Cell]) -> Self {
+        SearchedSets {
+            closed: closed.iter().copied().collect(),
+            open: open.iter().copied().collect(),
+        }
+    }
+
+    fn record(&mut self, event: &SpaceTimeEvent) {
+        self.closed.insert(event.cell);
+        self.open.remove(&event.cell);
+        let closed = &self.closed;
+        self.open.extend(
+            event
+                .opened
+                .iter()
+                .map(|&(c, _, _)| c)
+                .filter(|c| !closed.contains(c)),
+        );
+    }
+
+    /// The closed and open cells, sorted.
+    fn into_lists(self) -> (Rc<Vec<Cell>>, Rc<Vec<Cell>>) {
+        let sorted = |set: HashSet<Cell>| {
+            let mut v: Vec<Cell> = set.into_iter().collect();
+            v.sort();
+            Rc::new(v)
+        };
+        (sorted(self.closed), sorted(self.open))
+    }
+}
+
+/// A constraint-tree node's low-level search, re-run to show its cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NodeSearchShown {
+    pub node: u32,
+    pub agent: usize,
+    pub expanded: u64,
+}
+
 /// The running search.
 enum Search {
     AStar(Box<SpaceTimeAstar>),
@@ -124,7 +171,8 @@ pub struct Planner {
     pub expansions: u64,
     pub elapsed_ms: f64,
     /// Cells expanded so far (any time step), and cells put on the open list but not yet
-    /// expanded, for colouring the grid.
+    /// expanded, for colouring the grid: A*'s own, or those of a CBS node's low-level search
+    /// (see `node_search`).
     pub closed: Rc<Vec<Cell>>,
     pub open: Rc<Vec<Cell>>,
     /// CBS's constraint tree so far, by node id; the node expanded last; the node picked.
@@ -138,6 +186,9 @@ pub struct Planner {
     pub picked: Option<u32>,
     /// The paths of the picked node (or of the node expanded last), one per robot.
     pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
+    /// The CBS node whose low-level search `closed` and `open` show, with the robot it
+    /// replanned and the states that search expanded.
+    pub node_search: Option<NodeSearchShown>,
     /// The plan found, or why there is none (in plain words).
     pub result: Option<Result<Rc<Plan>, String>>,
     /// The search's statistics when it found a plan through the core's front door (written
@@ -163,6 +214,8 @@ pub enum PlannerAction {
     Choose(Algorithm),
     /// Show this constraint-tree node's paths and conflict.
     Pick(u32),
+    /// Re-run the low-level search that made this constraint-tree node and colour its cells.
+    ShowSearch(u32),
     SetMode(Mode),
     /// One step (pauses first).
     Step,
@@ -191,6 +244,7 @@ impl Default for Planner {
             expanded: None,
             picked: None,
             node_paths: None,
+            node_search: None,
             result: None,
             statistics: None,
             live: false,
@@ -305,21 +359,12 @@ impl Planner {
         budget_ms: f64,
         started: f64,
     ) {
-        let mut closed: HashSet<Cell> = self.closed.iter().copied().collect();
-        let mut open: HashSet<Cell> = self.open.iter().copied().collect();
+        let mut searched = SearchedSets::new(&self.closed, &self.open);
         for _ in 0..max_steps {
             match astar.step() {
                 Step::Working(event) => {
                     self.expansions += 1;
-                    closed.insert(event.cell);
-                    open.remove(&event.cell);
-                    open.extend(
-                        event
-                            .opened
-                            .iter()
-                            .map(|&(c, _, _)| c)
-                            .filter(|c| !closed.contains(c)),
-                    );
+                    searched.record(&event);
                 }
                 Step::Finished(outcome) => {
                     self.live |= outcome.is_some();
@@ -345,13 +390,7 @@ impl Planner {
                 break;
             }
         }
-        let sorted = |set: HashSet<Cell>| {
-            let mut v: Vec<Cell> = set.into_iter().collect();
-            v.sort();
-            Rc::new(v)
-        };
-        self.closed = sorted(closed);
-        self.open = sorted(open);
+        (self.closed, self.open) = searched.into_lists();
     }
 
     fn advance_cbs(&mut self, cbs: &mut Cbs, max_steps: u32, budget_ms: f64, started: f64) {
@@ -482,6 +521,34 @@ impl Planner {
             if let Search::Cbs(cbs) = &*search.borrow() {
                 next.picked = Some(id);
                 next.node_paths = cbs.node_paths(id).map(Rc::new);
+                next.node_search = None;
+                next.closed = Rc::default();
+                next.open = Rc::default();
+            }
+        }
+        next
+    }
+
+    /// Picks node `id` and colours the cells of the low-level search that made it, run to
+    /// its end at once: it is one of the searches a single CBS step already ran.
+    fn show_search(&self, id: u32) -> Planner {
+        let mut next = self.pick(id);
+        if let Some(search) = &self.search {
+            if let Search::Cbs(cbs) = &*search.borrow() {
+                if let Some((agent, mut astar)) = cbs.node_search(id) {
+                    let mut searched = SearchedSets::new(&[], &[]);
+                    let mut expanded = 0;
+                    while let Step::Working(event) = astar.step() {
+                        expanded += 1;
+                        searched.record(&event);
+                    }
+                    (next.closed, next.open) = searched.into_lists();
+                    next.node_search = Some(NodeSearchShown {
+                        node: id,
+                        agent,
+                        expanded,
+                    });
+                }
             }
         }
         next
@@ -497,6 +564,7 @@ impl Planner {
                 ..Planner::default()
             },
             PlannerAction::Pick(id) => self.pick(id),
+            PlannerAction::ShowSearch(id) => self.show_search(id),
             PlannerAction::SetMode(mode) => Planner {
                 mode,
                 ..self.clone()

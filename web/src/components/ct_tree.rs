@@ -5,7 +5,7 @@
 //! continuous CBS (CBS-RRT / CBS-RRT*) draw the same tree.
 
 use crate::components::marker::fmt;
-use crate::planner::TreeNode;
+use crate::planner::{NodeSearchShown, TreeNode};
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, ConflictView};
 use std::rc::Rc;
@@ -71,11 +71,16 @@ pub struct CtTreeProps {
 }
 
 /// "robot 2 may not be at (3, 4) at t = 5", shortened for an edge label.
-pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
-    let name = scenario
+/// A robot's name by its index, or the index if the scenario has no such robot.
+fn robot_name(scenario: &Scenario, agent: usize) -> String {
+    scenario
         .agents
         .get(agent)
-        .map_or_else(|| agent.to_string(), |a| a.name.to_string());
+        .map_or_else(|| agent.to_string(), |a| a.name.to_string())
+}
+
+pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
+    let name = robot_name(scenario, agent);
     match ban {
         BanView::Vertex { cell, t } => format!("R{name} ∉ {cell} @{t}"),
         BanView::Edge { from, to, t } => format!("R{name} ∉ {from}→{to} @{t}"),
@@ -187,6 +192,10 @@ pub struct NodeDetailsProps {
     /// The constraints that hold at the node, from the root down.
     pub constraints: Vec<(usize, BanView)>,
     pub scenario: Rc<Scenario>,
+    /// The low-level search shown on the grid, if any (for this node or another).
+    pub search: Option<NodeSearchShown>,
+    /// Asks to re-run and draw the low-level search that made node `id`.
+    pub on_show_search: Callback<u32>,
 }
 
 #[function_component]
@@ -206,6 +215,19 @@ pub fn NodeDetails(props: &NodeDetailsProps) -> Html {
                 <ul class="constraints">
                     { for props.constraints.iter().map(|(agent, ban)| html! { <li>{ ban_text(&props.scenario, *agent, ban) }</li> }) }
                 </ul>
+            }
+            if let Some((agent, _)) = node.view.constraint {
+                <p class="node-search">
+                    <button class="show-search" title="re-run the space-time A* that replanned this node's robot under its constraints, and colour its open and closed cells on the grid"
+                            onclick={{
+                                let (on_show, id) = (props.on_show_search.clone(), node.view.id);
+                                Callback::from(move |_: MouseEvent| on_show.emit(id))
+                            }}>{ "Show its search" }</button>
+                    if let Some(shown) = props.search.filter(|s| s.node == node.view.id) {
+                        <span class="note">{ format!(" robot {}'s search: {} states expanded",
+                            robot_name(&props.scenario, agent), shown.expanded) }</span>
+                    }
+                </p>
             }
         </div>
     }
