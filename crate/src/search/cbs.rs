@@ -887,7 +887,8 @@ impl Stepper for Cbs {
                 let bound = self.core.lower_bound();
                 self.finish(Outcome::BudgetExhausted {
                     message: format!(
-                        "no solution within {n} nodes (any solution costs at least {bound})"
+                        "no solution within {n} nodes (any solution costs at least {bound}) \
+                         — try the suboptimal mode (prioritised)"
                     ),
                     lower_bound: bound,
                 })
