@@ -522,11 +522,7 @@ impl NmpcController {
             robots: self
                 .robots
                 .iter()
-                .map(|r| RobotOutcome {
-                    name: r.name.clone(),
-                    finished: r.finish_time_s.is_some(),
-                    finish_time_s: r.finish_time_s,
-                })
+                .map(|r| RobotOutcome::new(r.name.clone(), r.finish_time_s))
                 .collect(),
             collisions: self.collisions.clone(),
             score: Score::new(&finish, &self.collisions),

@@ -146,6 +146,17 @@ pub struct RobotOutcome {
     pub finish_time_s: Option<f64>,
 }
 
+impl RobotOutcome {
+    /// `finished` is kept beside the time because the JSON reports both keys.
+    pub fn new(name: AgentName, finish_time_s: Option<f64>) -> Self {
+        RobotOutcome {
+            name,
+            finished: finish_time_s.is_some(),
+            finish_time_s,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RolloutReport {
     pub mode: &'static str,
@@ -438,11 +449,7 @@ impl Rollout {
             robots: self
                 .robots
                 .iter()
-                .map(|r| RobotOutcome {
-                    name: r.name.clone(),
-                    finished: r.finish_time_s.is_some(),
-                    finish_time_s: r.finish_time_s,
-                })
+                .map(|r| RobotOutcome::new(r.name.clone(), r.finish_time_s))
                 .collect(),
             score: Score::new(&finish, &self.collisions),
             collisions: self.collisions.clone(),
