@@ -16,7 +16,7 @@ use std::time::Instant;
 
 const FINAL: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge"
+    "/../tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge"
 );
 
 fn main() {

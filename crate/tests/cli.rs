@@ -7,7 +7,7 @@ use planlab::io;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/lab");
+const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab");
 const FINAL: &str = "student/turtlebot_simulation_pybullet/final_challenge";
 
 fn planlab(args: &[&str]) -> Output {

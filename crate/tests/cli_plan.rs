@@ -6,7 +6,7 @@ use std::process::{Command, Output};
 
 const BENCH: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/fixtures/benchmark"
+    "/../tests/fixtures/benchmark"
 );
 
 fn planlab(args: &[&str]) -> Output {

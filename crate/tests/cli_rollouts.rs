@@ -8,7 +8,7 @@ use std::process::Command;
 
 const LAB: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/fixtures/lab/student"
+    "/../tests/fixtures/lab/student"
 );
 
 fn lab(rel: &str) -> String {

@@ -8,7 +8,7 @@ use planlab::grid::{Cell, Grid};
 use planlab::io;
 use planlab::scenario::{Agent, Scenario};
 
-const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/lab");
+const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab");
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../static/scenarios");
 
 fn lab(path: &str) -> String {

@@ -8,7 +8,7 @@ use planlab::io::{self, Document, LoadError};
 use planlab::plan::{AgentPlan, Coords, Plan, Waypoint};
 use planlab::scenario::{Agent, AgentName, Scenario};
 
-const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/lab");
+const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab");
 const FINAL: &str = "student/turtlebot_simulation_pybullet/final_challenge";
 
 fn lab(path: &str) -> String {

@@ -17,7 +17,7 @@ use planlab::search::outcome::Outcome;
 use planlab::stepper::{Step, Stepper};
 use std::rc::Rc;
 
-const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/fixtures/lab");
+const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab");
 
 fn read(path: &str) -> String {
     std::fs::read_to_string(format!("{LAB}/{path}")).unwrap_or_else(|e| panic!("{path}: {e}"))

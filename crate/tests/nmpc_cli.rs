@@ -6,7 +6,7 @@ use std::process::{Command, Output};
 
 const FINAL: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge"
+    "/../tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge"
 );
 
 fn planlab(args: &[&str]) -> Output {

@@ -15,7 +15,7 @@ use planlab::stepper::Step;
 fn lab_scenario() -> Scenario {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/fixtures/lab/student/env_2.yaml"
+        "/../tests/fixtures/lab/student/env_2.yaml"
     ))
     .unwrap();
     let grid = io::read_scenario(&text).unwrap().grid;
@@ -173,7 +173,7 @@ fn cbs_steps_report_the_root_then_nodes_with_their_children() {
 fn prioritised_planning_solves_a_benchmark_instance_validly() {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex0.yaml"
+        "/../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex0.yaml"
     ))
     .unwrap();
     let s = io::read_scenario(&text).unwrap();

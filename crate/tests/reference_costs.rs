@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 const BENCHMARK: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/fixtures/benchmark"
+    "/../tests/fixtures/benchmark"
 );
 
 #[test]

@@ -17,12 +17,12 @@ use planlab::robot::rollout::{join_stages, Rollout, RolloutConfig, RolloutReport
 use planlab::stepper::Stepper;
 
 const ENV: &str = include_str!(
-    "../../../shared/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2.yaml"
+    "../../tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2.yaml"
 );
 const STAGE_1: &str =
-    include_str!("../../../shared/fixtures/lab/student/real_world/cbs_output_1_fetch.yaml");
+    include_str!("../../tests/fixtures/lab/student/real_world/cbs_output_1_fetch.yaml");
 const STAGE_2: &str =
-    include_str!("../../../shared/fixtures/lab/student/real_world/cbs_output_rrt_2.yaml");
+    include_str!("../../tests/fixtures/lab/student/real_world/cbs_output_rrt_2.yaml");
 const GOLDEN: &str = include_str!("golden/rollout_on_the_day.json");
 
 /// One control tick: the most two platforms' runs may drift apart in time.

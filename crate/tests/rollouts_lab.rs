@@ -12,13 +12,13 @@ use planlab::stepper::Stepper;
 
 const STUDENT: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/fixtures/lab/student"
+    "/../tests/fixtures/lab/student"
 );
 
 fn text(rel: &str) -> String {
     let path = format!("{STUDENT}/{rel}");
     std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("cannot read {path} ({e}); is shared/ beside the repository?"))
+        .unwrap_or_else(|e| panic!("cannot read {path} ({e}); tests/fixtures/ is part of the repository"))
 }
 
 fn final_challenge_world() -> World {

@@ -11,7 +11,8 @@ import { chromium } from 'playwright-core';
 const here = path.dirname(fileURLToPath(import.meta.url));
 export const repoRoot = path.resolve(here, '../..');
 export const distDir = path.join(repoRoot, 'dist');
-export const sharedDir = path.resolve(repoRoot, '../shared');
+// The lab files and benchmarks the tests import live in the repository (tests/fixtures/).
+export const fixturesDir = path.join(repoRoot, 'tests', 'fixtures');
 export const screenshotDir = path.join(here, 'screenshots');
 
 const MIME = {
@@ -112,7 +113,7 @@ export async function screenshot(page, name) {
 }
 
 export function fixture(relative) {
-  return path.join(sharedDir, 'fixtures', relative);
+  return path.join(fixturesDir, relative);
 }
 
 /** The centre of grid cell (x, y) in page pixels. */

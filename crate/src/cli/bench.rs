@@ -13,7 +13,7 @@ use std::process::ExitCode;
 /// count and median time. Costs are compared with DIR/reference_costs.csv when present.
 #[derive(clap::Args)]
 #[command(after_help = "Example:\n  \
-    planlab bench ../shared/fixtures/benchmark --algo cbs --time-limit 30")]
+    planlab bench tests/fixtures/benchmark --algo cbs --time-limit 30")]
 pub struct Args {
     pub dir: PathBuf,
     #[command(flatten)]

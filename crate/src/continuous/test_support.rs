@@ -8,7 +8,7 @@ use crate::grid::{Cell, Grid};
 pub fn lab_grid() -> Grid {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../shared/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2.yaml"
+        "/../tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2.yaml"
     );
     let text = std::fs::read_to_string(path).expect("the lab fixture is there");
     let doc: serde_yaml::Value = serde_yaml::from_str(&text).expect("the fixture is YAML");
