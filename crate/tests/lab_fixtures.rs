@@ -14,8 +14,8 @@ const GOLDEN: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/golden/lab_fixtures.digest"
 );
-/// Files in the fixture folder that are documentation, not data.
-const DOCUMENTATION: &[&str] = &["README.md"];
+/// Files in the fixture folders that are documentation (provenance notes), not data.
+const DOCUMENTATION: &str = "README.md";
 
 /// Set to 1 to rewrite the generated list and the golden digest after fixtures change.
 fn blessing() -> bool {
@@ -52,7 +52,7 @@ fn fixture_paths() -> Vec<String> {
                 .to_string_lossy()
                 .replace('\\', "/")
         })
-        .filter(|p| !DOCUMENTATION.contains(&p.as_str()))
+        .filter(|p| Path::new(p).file_name().is_none_or(|name| name != DOCUMENTATION))
         .collect();
     names.sort();
     names

@@ -111,6 +111,38 @@ pub const LAB_FIXTURES: &[(&str, &str)] = &[
         include_str!("../../../tests/fixtures/lab/course/turtlebot_simulation_pybullet/test_cases/input_9.yaml"),
     ),
     (
+        "reference_runs/plans/cbs_output.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/cbs_output.yaml"),
+    ),
+    (
+        "reference_runs/plans/cbs_output_fetch_1.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/cbs_output_fetch_1.yaml"),
+    ),
+    (
+        "reference_runs/plans/cbs_output_fetch_2.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/cbs_output_fetch_2.yaml"),
+    ),
+    (
+        "reference_runs/plans/cbs_output_rrt-star.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/cbs_output_rrt-star.yaml"),
+    ),
+    (
+        "reference_runs/plans/cbs_output_rrt-star_fetch_1.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/cbs_output_rrt-star_fetch_1.yaml"),
+    ),
+    (
+        "reference_runs/plans/cbs_output_rrt-star_fetch_2.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/cbs_output_rrt-star_fetch_2.yaml"),
+    ),
+    (
+        "reference_runs/plans/course/cbs_output.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/course/cbs_output.yaml"),
+    ),
+    (
+        "reference_runs/plans/final_challenge.yaml",
+        include_str!("../../../tests/fixtures/lab/reference_runs/plans/final_challenge.yaml"),
+    ),
+    (
         "student/cbs/cbs_output.yaml",
         include_str!("../../../tests/fixtures/lab/student/cbs/cbs_output.yaml"),
     ),
