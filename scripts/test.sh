@@ -18,9 +18,14 @@ stage() {
 
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
 export CHROMEDRIVER=/usr/bin/chromedriver
+# wasm-bindgen-test-runner gives a whole test binary 20 s by default; on a busy machine the
+# browser tests take longer than that without anything being wrong. A guard against a hang,
+# not a speed check.
+export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-900}"
 
 stage "native tests" cargo test --workspace --exclude planlab-web
-stage "reference costs (release)" cargo test --release -p planlab --test reference_costs
+stage "reference costs and README commands (release)" \
+  cargo test --release -p planlab --test reference_costs --test readme_commands
 stage "nmpc on the course maps (release)" cargo test --release -p planlab --test nmpc
 # Every core test file that runs in the browser declares it (wasm_bindgen_test_configure!).
 wasm_tests=()

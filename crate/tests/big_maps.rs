@@ -15,7 +15,7 @@ use planlab::check::grid::check_grid_plan;
 use planlab::grid::{Cell, Grid, MAX_SIDE};
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::outcome::Outcome;
-use planlab::search::planner::{planner, Algorithm, PlannerOptions};
+use planlab::search::planner::{planner, Algorithm, Planner, PlannerOptions};
 use planlab::stepper::Step;
 
 /// A planner that takes more steps than this is treated as frozen (grid A* takes one step
@@ -37,21 +37,59 @@ fn crossing(robots: i32) -> Scenario {
     Scenario::new(Grid::new(MAX_SIDE.into(), MAX_SIDE.into()).unwrap(), agents)
 }
 
+/// Steps per slice. In the browser the test yields to the event loop between slices, so the
+/// page (and the webdriver polling it) is never held for long, however busy the machine.
+const SLICE: u32 = 5_000;
+
+/// A planner being run to its end, a slice at a time.
+struct Run {
+    planner: Planner,
+    algorithm: Algorithm,
+    steps: u32,
+}
+
+impl Run {
+    fn new(s: &Scenario, algorithm: Algorithm) -> Self {
+        let planner = planner(s, algorithm, PlannerOptions::default()).unwrap();
+        Run {
+            planner,
+            algorithm,
+            steps: 0,
+        }
+    }
+
+    /// Up to [`SLICE`] more steps; the outcome once finished. Fails the test past
+    /// [`STEP_LIMIT`] steps.
+    fn slice(&mut self) -> Option<Outcome> {
+        for _ in 0..SLICE {
+            self.steps += 1;
+            assert!(
+                self.steps <= STEP_LIMIT,
+                "{} took more than {STEP_LIMIT} steps",
+                self.algorithm.name()
+            );
+            if let Step::Finished(o) = self.planner.step() {
+                return Some(o);
+            }
+        }
+        None
+    }
+}
+
 /// Runs `algorithm` to its end, failing the test if it takes more than [`STEP_LIMIT`] steps.
 fn outcome(s: &Scenario, algorithm: Algorithm) -> Outcome {
-    let mut p = planner(s, algorithm, PlannerOptions::default()).unwrap();
-    for _ in 0..STEP_LIMIT {
-        if let Step::Finished(o) = p.step() {
+    let mut run = Run::new(s, algorithm);
+    loop {
+        if let Some(o) = run.slice() {
             return o;
         }
     }
-    panic!("{} took more than {STEP_LIMIT} steps", algorithm.name());
 }
 
 /// A plan that checks (conflicts allowed only where the algorithm ignores other robots), or
 /// a memory refusal naming the map size and the limit.
-fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm) {
-    match outcome(s, algorithm) {
+fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm, outcome: Outcome) {
+    match outcome {
         Outcome::Solved(sol) => {
             assert_eq!(sol.plan.agents.len(), s.agents.len());
             if matches!(algorithm, Algorithm::Cbs | Algorithm::Prioritised) {
@@ -67,13 +105,6 @@ fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm) {
             );
         }
         Outcome::Unsolvable(m) => panic!("{}: unsolvable: {m}", algorithm.name()),
-    }
-}
-
-fn every_planner_ends_cleanly_on_robots_crossing_a_512_map(robots: i32) {
-    let s = crossing(robots);
-    for algorithm in Algorithm::ALL {
-        assert_plans_or_refuses(&s, algorithm);
     }
 }
 
@@ -106,15 +137,24 @@ fn a_thousand_robots_are_refused_before_any_big_table_is_built() {
 
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
+    use super::{assert_plans_or_refuses, crossing, outcome, Algorithm};
+
+    fn every_planner_ends_cleanly_on_robots_crossing_a_512_map(robots: i32) {
+        let s = crossing(robots);
+        for algorithm in Algorithm::ALL {
+            assert_plans_or_refuses(&s, algorithm, outcome(&s, algorithm));
+        }
+    }
+
     #[test]
     fn every_planner_ends_cleanly_on_20_robots_crossing_a_512_map() {
-        super::every_planner_ends_cleanly_on_robots_crossing_a_512_map(20);
+        every_planner_ends_cleanly_on_robots_crossing_a_512_map(20);
     }
 
     #[test]
     #[cfg_attr(debug_assertions, ignore = "a minute unoptimised: run with --release")]
     fn every_planner_ends_cleanly_on_200_robots_crossing_a_512_map() {
-        super::every_planner_ends_cleanly_on_robots_crossing_a_512_map(200);
+        every_planner_ends_cleanly_on_robots_crossing_a_512_map(200);
     }
 
     #[test]
@@ -130,12 +170,39 @@ mod native {
 
 #[cfg(target_arch = "wasm32")]
 mod browser {
+    use super::{assert_plans_or_refuses, crossing, Algorithm, Run};
+    use wasm_bindgen::{JsCast, JsValue};
     use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
     wasm_bindgen_test_configure!(run_in_browser);
 
+    /// Lets the browser run its event loop (a zero-delay timer, not a microtask: webdriver's
+    /// requests are answered only between tasks).
+    async fn yield_to_browser() {
+        let set_timeout: js_sys::Function =
+            js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("setTimeout"))
+                .unwrap()
+                .unchecked_into();
+        let promise = js_sys::Promise::new(&mut |resolve, _| {
+            set_timeout
+                .call2(&JsValue::NULL, &resolve, &JsValue::from(0))
+                .unwrap();
+        });
+        wasm_bindgen_futures::JsFuture::from(promise).await.unwrap();
+    }
+
     #[wasm_bindgen_test]
-    fn every_planner_ends_cleanly_on_20_robots_crossing_a_512_map() {
-        super::every_planner_ends_cleanly_on_robots_crossing_a_512_map(20);
+    async fn every_planner_ends_cleanly_on_20_robots_crossing_a_512_map() {
+        let s = crossing(20);
+        for algorithm in Algorithm::ALL {
+            let mut run = Run::new(&s, algorithm);
+            let outcome = loop {
+                if let Some(o) = run.slice() {
+                    break o;
+                }
+                yield_to_browser().await;
+            };
+            assert_plans_or_refuses(&s, algorithm, outcome);
+        }
     }
 
     #[wasm_bindgen_test]

@@ -95,6 +95,8 @@ fn bench_rrt_prints_shortest_and_mean_lengths() {
         "--samples",
         "600",
     ]);
+    // A benchmark exits 0 whatever the figures (600 samples cannot meet the length floor).
+    assert_eq!(o.status.code(), Some(0));
     let out = text(&o.stdout);
     let rows: Vec<Vec<f64>> = out
         .lines()

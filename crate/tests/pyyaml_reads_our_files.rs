@@ -2,8 +2,9 @@
 //! (`yaml.load(f, Loader=yaml.FullLoader)`; `yaml.safe_load` for good measure). This test
 //! writes both, loads them in python3, and compares every value and its Python type with
 //! what we meant (names stay int or str, grid coordinates int, continuous ones float).
-//! It needs python3 with PyYAML (`python3 -m pip install pyyaml==6.0.2`) and fails, not
-//! skips, without them.
+//! It needs PyYAML: `scripts/setup.sh` installs it into the project's own virtual environment
+//! (`.venv/`, never the user's interpreter), which this test uses; `PLANLAB_PYTHON` names
+//! another interpreter. It fails, not skips, without them.
 
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -215,9 +216,18 @@ fn pyyaml_reads_our_env_and_cbs_output_with_the_same_values_and_types() {
     assert_eq!(out, "ok");
 }
 
+/// The interpreter with the pinned PyYAML: `PLANLAB_PYTHON`, else the project's `.venv`.
+fn python() -> std::path::PathBuf {
+    if let Some(p) = std::env::var_os("PLANLAB_PYTHON") {
+        return p.into();
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python")
+}
+
 fn run_python(dir: &Path, input: &str) -> String {
     use std::io::Write;
-    let mut child = Command::new("python3")
+    let python = python();
+    let mut child = Command::new(&python)
         .args(["-c", CHECKER])
         .current_dir(dir)
         .stdin(std::process::Stdio::piped())
@@ -225,7 +235,11 @@ fn run_python(dir: &Path, input: &str) -> String {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap_or_else(|e| {
-            panic!("python3 is needed to check that the lab's PyYAML reads our files: {e}")
+            panic!(
+                "{} is needed to check that the lab's PyYAML reads our files ({e}); \
+                 scripts/setup.sh creates it",
+                python.display()
+            )
         });
     child
         .stdin
@@ -237,7 +251,8 @@ fn run_python(dir: &Path, input: &str) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         !stderr.contains("No module named 'yaml'"),
-        "PyYAML is missing: run `python3 -m pip install pyyaml==6.0.2`"
+        "PyYAML is missing from {}: run scripts/setup.sh",
+        python.display()
     );
     assert!(
         out.status.success(),
