@@ -3,7 +3,7 @@
 # scripts/versions.env (npm packages: package-lock.json). Idempotent: a second run
 # checks versions and installs nothing. Nothing here downloads a prebuilt binary from outside
 # the package registries: trunk and wasm-bindgen-cli are built from crates.io, Chromium comes
-# from Debian, PyYAML from PyPI, playwright-core and binaryen (wasm-opt) from npm.
+# from Debian, PyYAML from PyPI (into .venv), playwright-core and binaryen (wasm-opt) from npm.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 # shellcheck source=versions.env
@@ -39,10 +39,20 @@ if [ ${#need_apt[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${need_apt[@]}"
 fi
 
-# PyYAML: the tests load what we write with the lab's own loader.
-if ! python3 -c "import yaml; assert yaml.__version__ == '$PYYAML_VERSION'" 2>/dev/null; then
-  log "installing PyYAML $PYYAML_VERSION from PyPI"
-  python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore "pyyaml==$PYYAML_VERSION"
+# PyYAML: the tests load what we write with the lab's own loader. It goes into the project's
+# own virtual environment (.venv), never into the user's interpreter.
+venv="$root/.venv"
+if ! "$venv/bin/python" -c "import yaml; assert yaml.__version__ == '$PYYAML_VERSION'" 2>/dev/null; then
+  log "installing PyYAML $PYYAML_VERSION from PyPI into $venv"
+  if ! python3 -m venv --clear "$venv" >/dev/null 2>&1; then
+    # Debian's python3 needs python3-venv for venv's ensurepip.
+    log "installing Debian package python3-venv"
+    sudo_cmd=(); [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+    "${sudo_cmd[@]}" apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq python3-venv
+    python3 -m venv --clear "$venv"
+  fi
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "pyyaml==$PYYAML_VERSION"
 fi
 
 # playwright-core (drives /usr/bin/chromium; no browser download) and binaryen (wasm-opt),
