@@ -599,6 +599,7 @@ fn grid_statistics_writes_the_cli_keys_in_order() {
         high_level_expanded: 3,
         high_level_generated: 5,
         low_level_expanded: 40,
+        lower_bound: None,
     };
     let text = io::write_plan(
         &continuous_plan(),

@@ -5,6 +5,7 @@ use planlab::continuous::hybrid::StageChoice;
 use planlab::continuous::ContinuousAlgo;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::CbsOptions;
+use planlab::search::eecbs::Suboptimality;
 use planlab::search::heuristic::Heuristic;
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
@@ -18,6 +19,8 @@ pub enum AlgoArg {
     Astar,
     /// Optimal CBS, planning all fetch stages jointly.
     Cbs,
+    /// Bounded-suboptimal EECBS: cost at most --suboptimality times the optimum.
+    Eecbs,
     /// The lab's old way: CBS per stage, concatenated.
     CbsStaged,
     /// Prioritised planning: fast, suboptimal.
@@ -48,6 +51,15 @@ pub enum HeuristicArg {
     Wdg,
 }
 
+/// `--suboptimality W`: a number ≥ 1.
+fn parse_suboptimality(text: &str) -> Result<Suboptimality, String> {
+    let w: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("expected a number of at least 1, found {text:?}"))?;
+    Suboptimality::new(w)
+}
+
 /// Options every planning command takes.
 #[derive(clap::Args, Clone, Debug)]
 pub struct PlanningArgs {
@@ -65,6 +77,9 @@ pub struct PlanningArgs {
     /// CBS: never bypass a conflict.
     #[arg(long)]
     pub no_bypass: bool,
+    /// EECBS: the plan costs at most W times the optimum (W ≥ 1).
+    #[arg(long, default_value = "1.2", value_name = "W", value_parser = parse_suboptimality)]
+    pub suboptimality: Suboptimality,
     /// CBS high-level heuristic.
     #[arg(long, value_enum, default_value = "wdg")]
     pub heuristic: HeuristicArg,
@@ -81,6 +96,7 @@ impl PlanningArgs {
         match self.algo {
             AlgoArg::Astar => Choice::Grid(Algorithm::Astar),
             AlgoArg::Cbs => Choice::Grid(Algorithm::Cbs),
+            AlgoArg::Eecbs => Choice::Grid(Algorithm::Eecbs),
             AlgoArg::CbsStaged => Choice::Grid(Algorithm::CbsStaged),
             AlgoArg::Prioritised => Choice::Grid(Algorithm::Prioritised),
             AlgoArg::Rrt => Choice::Continuous(ContinuousAlgo::Rrt),
@@ -117,6 +133,7 @@ impl PlanningArgs {
                 },
                 max_nodes: self.max_nodes,
             },
+            suboptimality: self.suboptimality,
             prioritised: PrioritisedOptions {
                 max_restarts: self.restarts,
                 seed: self.seed,

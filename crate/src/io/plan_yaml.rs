@@ -157,6 +157,10 @@ pub fn grid_statistics(algorithm: &str, st: &Statistics, runtime_s: f64) -> (&'s
     put("high_level_expanded", st.high_level_expanded.into());
     put("high_level_generated", st.high_level_generated.into());
     put("low_level_expanded", st.low_level_expanded.into());
+    if let (Some(bound), Some(ratio)) = (st.lower_bound, st.suboptimality_ratio()) {
+        put("lower_bound", bound.into());
+        put("suboptimality_ratio", ratio.into());
+    }
     put("runtime_s", runtime_s.into());
     ("statistics", Value::Mapping(stats))
 }

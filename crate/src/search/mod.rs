@@ -5,6 +5,7 @@ pub mod budget;
 pub mod cbs;
 pub mod constraints;
 pub mod distance;
+pub mod eecbs;
 pub mod heuristic;
 pub mod mdd;
 pub mod outcome;

@@ -20,6 +20,19 @@ pub struct Statistics {
     pub high_level_generated: u64,
     /// States expanded by all low-level (single-robot) searches.
     pub low_level_expanded: u64,
+    /// For bounded-suboptimal planners (EECBS): the proven lower bound on the optimal sum of
+    /// costs, so `sum_of_costs / lower_bound` is at most the suboptimality factor.
+    pub lower_bound: Option<u64>,
+}
+
+impl Statistics {
+    /// `sum_of_costs / lower_bound`, for bounded-suboptimal plans (1 when both are 0).
+    pub fn suboptimality_ratio(&self) -> Option<f64> {
+        self.lower_bound.map(|lb| match lb {
+            0 => 1.0,
+            lb => self.sum_of_costs as f64 / lb as f64,
+        })
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

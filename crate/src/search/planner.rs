@@ -4,6 +4,7 @@
 use super::astar::{Astar, AstarEvent};
 use super::cbs::{Cbs, CbsEvent, CbsOptions};
 use super::distance::SearchInstance;
+use super::eecbs::{Eecbs, Suboptimality};
 use super::outcome::Outcome;
 use super::prioritised::{Prioritised, PrioritisedEvent, PrioritisedOptions};
 use super::staged::{StagedCbs, StagedEvent};
@@ -17,6 +18,8 @@ pub enum Algorithm {
     Astar,
     /// Optimal CBS, all fetch stages planned jointly.
     Cbs,
+    /// Bounded-suboptimal EECBS: within a factor w of the optimum.
+    Eecbs,
     /// The lab's two-stage way: CBS per stage, concatenated.
     CbsStaged,
     /// Prioritised planning: fast, suboptimal.
@@ -24,9 +27,10 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
-    pub const ALL: [Algorithm; 4] = [
+    pub const ALL: [Algorithm; 5] = [
         Algorithm::Astar,
         Algorithm::Cbs,
+        Algorithm::Eecbs,
         Algorithm::CbsStaged,
         Algorithm::Prioritised,
     ];
@@ -36,6 +40,7 @@ impl Algorithm {
         match self {
             Algorithm::Astar => "astar",
             Algorithm::Cbs => "cbs",
+            Algorithm::Eecbs => "eecbs",
             Algorithm::CbsStaged => "cbs-staged",
             Algorithm::Prioritised => "prioritised",
         }
@@ -46,10 +51,12 @@ impl Algorithm {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlannerOptions {
-    /// For `cbs` and `cbs-staged`.
+    /// For `cbs`, `eecbs` and `cbs-staged`.
     pub cbs: CbsOptions,
+    /// For `eecbs`: the plan costs at most this factor times the optimum.
+    pub suboptimality: Suboptimality,
     pub prioritised: PrioritisedOptions,
 }
 
@@ -117,6 +124,10 @@ pub fn planner(
         }),
         Algorithm::Cbs => Box::new(Wrap {
             inner: Cbs::new(instance, options.cbs),
+            event: PlanEvent::Cbs,
+        }),
+        Algorithm::Eecbs => Box::new(Wrap {
+            inner: Eecbs::new(instance, options.cbs, options.suboptimality),
             event: PlanEvent::Cbs,
         }),
         Algorithm::CbsStaged => Box::new(Wrap {

@@ -11,6 +11,13 @@
 //! stage) dominates a later one, so times are capped there for duplicate detection: the
 //! state space is finite and a robot that cannot finish is reported, not searched forever.
 //!
+//! With a suboptimality factor w > 1 it is the focal search EECBS's low level uses (Li, Ruml
+//! and Koenig 2021): among the open states whose f is within w of the least f, expand the one
+//! with the fewest conflicts, and report the least f as a lower bound on the robot's shortest
+//! path, so the path found costs at most w times that bound. A state reached again with a
+//! lower f (past the time cap) or as low an f with fewer conflicts is reopened, which keeps
+//! the bound sound.
+//!
 //! The tables are sized (cells × capped times × stages) against [`SEARCH_MEMORY_LIMIT`]
 //! before they are allocated, and the node list is bounded by what is left, so a huge map
 //! with long paths ends the search with [`OverBudget`] instead of exhausting memory.
@@ -27,6 +34,8 @@ use std::collections::BinaryHeap;
 struct Node {
     cell: u32,
     t: u32,
+    /// t + the exact remaining distance.
+    f: u32,
     stage: u32,
     conflicts: u32,
     parent: u32,
@@ -36,8 +45,13 @@ struct Node {
 /// (deepest first), then node id.
 type OpenEntry = (Reverse<(u32, u32)>, u32, u32);
 
-/// Bytes per (cell, time, stage) slot: the closed and seen stamps and the seen conflicts.
+/// Bytes per (cell, time, stage) slot: the closed and seen stamps and the seen conflicts;
+/// focal searches add the seen f.
 const SLOT_BYTES: u64 = 3 * std::mem::size_of::<u32>() as u64;
+const FOCAL_SLOT_BYTES: u64 = SLOT_BYTES + std::mem::size_of::<u32>() as u64;
+
+/// A focal-list entry: fewest conflicts, then least f, then latest time, then node id.
+type FocalEntry = Reverse<(u32, u32, Reverse<u32>, u32)>;
 
 /// Bytes per generated node at worst: the node and its open-list entry, with room for the
 /// vectors' doubling.
@@ -75,6 +89,17 @@ pub struct SpaceTimeSearch {
     closed: Vec<u32>,
     seen: Vec<u32>,
     seen_conflicts: Vec<u32>,
+    /// Focal searches: the f of the best node seen per slot.
+    seen_f: Vec<u32>,
+    /// The suboptimality factor w (1: plain A*).
+    w: f64,
+    /// Focal searches: every open node by f (for the least f), those not yet within w of it,
+    /// and the focal list.
+    by_f: BinaryHeap<Reverse<(u32, u32)>>,
+    waiting: BinaryHeap<Reverse<(u32, u32)>>,
+    focal: BinaryHeap<FocalEntry>,
+    /// The least f of an open node: a lower bound on the path's cost.
+    f_min: u32,
     generation: u32,
     time_cap: u32,
     /// Most nodes this search may generate within the memory limit.
@@ -85,18 +110,23 @@ pub struct SpaceTimeSearch {
 }
 
 impl SpaceTimeSearch {
-    /// Starts a search for `task` under `constraints`, avoiding `others` where it is free to.
-    /// Refuses (and the search then ends at once with the same reason) if its tables would
-    /// not fit in the memory limit.
+    /// Starts a search for `task` under `constraints`, avoiding `others` where it is free to,
+    /// for a path within `w` (≥ 1) of the shortest. Refuses (and the search then ends at once
+    /// with the same reason) if its tables would not fit in the memory limit.
     pub fn begin<'a>(
         &mut self,
         grid: &SearchGrid,
         task: &AgentTask,
         constraints: &[Constraint],
         others: impl Iterator<Item = &'a [u32]> + Clone,
+        w: f64,
     ) -> Result<(), OverBudget> {
         self.nodes.clear();
         self.open.clear();
+        self.by_f.clear();
+        self.waiting.clear();
+        self.focal.clear();
+        self.w = w.max(1.0);
         self.expanded = 0;
         self.over_budget = None;
         let constraint_horizon = constraints.iter().map(|c| c.time() + 1).max();
@@ -106,7 +136,12 @@ impl SpaceTimeSearch {
             .max(avoid_horizon.unwrap_or(0));
         let cells = grid.cell_count() as u64;
         let slots = cells * (u64::from(self.time_cap) + 1) * u64::from(task.stage_count());
-        let tables = slots * SLOT_BYTES
+        let slot_bytes = if self.focal_search() {
+            FOCAL_SLOT_BYTES
+        } else {
+            SLOT_BYTES
+        };
+        let tables = slots * slot_bytes
             + ConstraintTable::bytes_needed(grid, constraint_horizon.unwrap_or(0))
             + ConflictTable::bytes_needed(grid, avoid_horizon.unwrap_or(0));
         if let Err(e) = budget::check(
@@ -128,6 +163,9 @@ impl SpaceTimeSearch {
             self.seen.resize(slots, 0);
             self.seen_conflicts.resize(slots, 0);
         }
+        if self.focal_search() && self.seen_f.len() < slots {
+            self.seen_f.resize(slots, 0);
+        }
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
             self.closed.iter_mut().for_each(|g| *g = 0);
@@ -136,10 +174,78 @@ impl SpaceTimeSearch {
         }
         let stage = task.start_stage();
         let h = task.remaining(task.start, stage);
+        self.f_min = h;
         if h != NONE && !self.constraints.vertex_banned(task.start, 0) {
             self.push(grid, task.start, 0, stage, 0, NONE, h);
         }
         Ok(())
+    }
+
+    fn focal_search(&self) -> bool {
+        self.w > 1.0
+    }
+
+    /// Is node `id` still the best of its slot, and not expanded?
+    fn live(&self, grid: &SearchGrid, id: u32) -> bool {
+        let n = self.nodes[id as usize];
+        let k = self.key(grid, n.cell, n.t, n.stage);
+        self.closed[k] != self.generation
+            && self.seen_f[k] == n.f
+            && self.seen_conflicts[k] == n.conflicts
+    }
+
+    /// Takes the next node to expand off the open list and closes its slot.
+    fn pop_next(&mut self, grid: &SearchGrid) -> Option<u32> {
+        if !self.focal_search() {
+            loop {
+                let (Reverse((f, _)), _, id) = self.open.pop()?;
+                let node = self.nodes[id as usize];
+                let k = self.key(grid, node.cell, node.t, node.stage);
+                if self.closed[k] != self.generation {
+                    self.closed[k] = self.generation;
+                    self.f_min = f;
+                    return Some(id);
+                }
+            }
+        }
+        // Raise the least f (and with it the focal bound) past expanded or beaten nodes.
+        while let Some(&Reverse((_, id))) = self.by_f.peek() {
+            if self.live(grid, id) {
+                break;
+            }
+            self.by_f.pop();
+        }
+        let &Reverse((f_min, _)) = self.by_f.peek()?;
+        if f_min > self.f_min {
+            self.f_min = f_min;
+            let bound = self.w * f64::from(f_min);
+            while let Some(&Reverse((f, id))) = self.waiting.peek() {
+                if f64::from(f) > bound {
+                    break;
+                }
+                self.waiting.pop();
+                if self.live(grid, id) {
+                    let n = self.nodes[id as usize];
+                    self.focal
+                        .push(Reverse((n.conflicts, n.f, Reverse(n.t), id)));
+                }
+            }
+        }
+        loop {
+            let Reverse((_, _, _, id)) = self.focal.pop()?;
+            if self.live(grid, id) {
+                let n = self.nodes[id as usize];
+                let k = self.key(grid, n.cell, n.t, n.stage);
+                self.closed[k] = self.generation;
+                return Some(id);
+            }
+        }
+    }
+
+    /// The least f among the open states when the last path was found: no path under these
+    /// constraints is shorter.
+    pub fn lower_bound(&self) -> u32 {
+        self.f_min
     }
 
     fn key(&self, grid: &SearchGrid, cell: u32, t: u32, stage: u32) -> usize {
@@ -160,7 +266,15 @@ impl SpaceTimeSearch {
         h: u32,
     ) -> bool {
         let k = self.key(grid, cell, t, stage);
-        if self.closed[k] == self.generation
+        let f = t + h;
+        if self.focal_search() {
+            // Reopen or replace only what this node beats.
+            if self.seen[k] == self.generation
+                && (self.seen_f[k], self.seen_conflicts[k]) <= (f, conflicts)
+            {
+                return false;
+            }
+        } else if self.closed[k] == self.generation
             || (self.seen[k] == self.generation && self.seen_conflicts[k] <= conflicts)
         {
             return false;
@@ -181,11 +295,25 @@ impl SpaceTimeSearch {
         self.nodes.push(Node {
             cell,
             t,
+            f,
             stage,
             conflicts,
             parent,
         });
-        self.open.push((Reverse((t + h, conflicts)), t, id));
+        if self.focal_search() {
+            self.seen_f[k] = f;
+            if self.closed[k] == self.generation {
+                self.closed[k] = 0;
+            }
+            self.by_f.push(Reverse((f, id)));
+            if f64::from(f) <= self.w * f64::from(self.f_min) {
+                self.focal.push(Reverse((conflicts, f, Reverse(t), id)));
+            } else {
+                self.waiting.push(Reverse((f, id)));
+            }
+        } else {
+            self.open.push((Reverse((f, conflicts)), t, id));
+        }
         true
     }
 
@@ -200,22 +328,17 @@ impl SpaceTimeSearch {
         if let Some(e) = &self.over_budget {
             return Expansion::OverBudget(e.clone());
         }
-        loop {
-            let Some((_, _, id)) = self.open.pop() else {
-                break Expansion::Exhausted;
+        {
+            let Some(id) = self.pop_next(grid) else {
+                return Expansion::Exhausted;
             };
             let node = self.nodes[id as usize];
-            let k = self.key(grid, node.cell, node.t, node.stage);
-            if self.closed[k] == self.generation {
-                continue;
-            }
-            self.closed[k] = self.generation;
             self.expanded += 1;
             if node.stage == task.final_stage()
                 && node.cell == task.goal()
                 && self.constraints.may_finish_at(node.t)
             {
-                break Expansion::Found(self.path_to(id));
+                return Expansion::Found(self.path_to(id));
             }
             let t = node.t + 1;
             let moves = grid.neighbours[node.cell as usize];
@@ -247,11 +370,11 @@ impl SpaceTimeSearch {
                     }
                 }
             }
-            break Expansion::Expanded {
+            Expansion::Expanded {
                 cell: node.cell,
                 t: node.t,
                 stage: node.stage,
-            };
+            }
         }
     }
 
@@ -274,11 +397,28 @@ impl SpaceTimeSearch {
         constraints: &[Constraint],
         others: impl Iterator<Item = &'a [u32]> + Clone,
     ) -> Result<Option<Vec<u32>>, OverBudget> {
-        self.begin(grid, task, constraints, others)?;
+        Ok(self
+            .plan_bounded(grid, task, constraints, others, 1.0)?
+            .map(|(path, _)| path))
+    }
+
+    /// Runs a whole focal search: a path costing at most `w` times the returned lower bound
+    /// on the shortest one (with few conflicts), `None` if there is none, or why it would not
+    /// fit in memory. With `w = 1` this is [`SpaceTimeSearch::plan`] and the bound is the
+    /// path's own cost.
+    pub fn plan_bounded<'a>(
+        &mut self,
+        grid: &SearchGrid,
+        task: &AgentTask,
+        constraints: &[Constraint],
+        others: impl Iterator<Item = &'a [u32]> + Clone,
+        w: f64,
+    ) -> Result<Option<(Vec<u32>, u32)>, OverBudget> {
+        self.begin(grid, task, constraints, others, w)?;
         loop {
             match self.expand(grid, task, None) {
                 Expansion::Expanded { .. } => {}
-                Expansion::Found(path) => return Ok(Some(path)),
+                Expansion::Found(path) => return Ok(Some((path, self.f_min))),
                 Expansion::Exhausted => return Ok(None),
                 Expansion::OverBudget(e) => return Err(e),
             }
@@ -323,9 +463,21 @@ impl SpaceTimeAstar {
         constraints: &[Constraint],
         others: impl Iterator<Item = &'a [u32]> + Clone,
     ) -> Self {
+        Self::avoiding_within(grid, task, constraints, others, 1.0)
+    }
+
+    /// As [`SpaceTimeAstar::avoiding`], as a focal search within `w` of the shortest path
+    /// (EECBS's low level).
+    pub fn avoiding_within<'a>(
+        grid: SearchGrid,
+        task: &AgentTask,
+        constraints: &[Constraint],
+        others: impl Iterator<Item = &'a [u32]> + Clone,
+        w: f64,
+    ) -> Self {
         let mut search = SpaceTimeSearch::default();
         // Too big a search is kept as its first expansion's answer; see `over_budget`.
-        let _ = search.begin(&grid, task, constraints, others);
+        let _ = search.begin(&grid, task, constraints, others, w);
         SpaceTimeAstar {
             grid,
             task: task.clone(),

@@ -1,0 +1,573 @@
+//! The search proper, shared by optimal CBS and bounded-suboptimal EECBS: expanding a node
+//! (choose a conflict, replan each of its two robots under one more constraint, bypass or
+//! split), the MDDs that classify conflicts, and the CG / WDG heuristics. What differs
+//! between the two is which node is expanded next (a [`Frontier`]) and the suboptimality
+//! factor the low level may use (1 for CBS, w for EECBS's focal searches).
+
+use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass, ConflictKind};
+use super::tree::{AgentPath, ConstraintTree, CtNode};
+use super::CbsOptions;
+use crate::search::budget::{self, OverBudget};
+use crate::search::constraints::Constraint;
+use crate::search::distance::SearchInstance;
+use crate::search::heuristic::{min_weighted_cover, Heuristic};
+use crate::search::mdd::{Mdd, MddBuilder};
+use crate::search::outcome::Statistics;
+use crate::search::space_time_astar::SpaceTimeSearch;
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// Nodes a two-robot search for one WDG edge weight may expand before settling for its
+/// lower bound.
+const PAIR_SEARCH_NODES: u64 = 16;
+
+/// The WDG weight of a pair that has no joint plan: larger than any real extra cost, small
+/// enough that sums over a thousand robots cannot overflow.
+const INFEASIBLE_PAIR: u64 = 1 << 20;
+
+/// The high level's choice of the next node to expand.
+pub(crate) trait Frontier {
+    /// Node `id` (new, bypassed or given back) may be chosen.
+    fn push(&mut self, tree: &ConstraintTree, id: u32);
+    /// The next node to expand, taken off the lists, and whether it still needs its
+    /// admissible heuristic computed before it may be expanded.
+    fn pop(&mut self, tree: &ConstraintTree) -> Option<Chosen>;
+    /// No solution costs less than this.
+    fn lower_bound(&self, tree: &ConstraintTree) -> u64;
+    /// Node `parent` was split into `children`: learn from how their estimates changed.
+    fn expanded(&mut self, _tree: &ConstraintTree, _parent: u32, _children: &[u32]) {}
+    /// The nodes it would choose among first, best first (EECBS's focal list).
+    fn focal(&self, _tree: &ConstraintTree) -> Vec<u32> {
+        Vec::new()
+    }
+}
+
+/// A node the frontier chose.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Chosen {
+    pub id: u32,
+    /// Its `h` is not computed yet: compute it and give the node back instead of expanding it.
+    pub needs_h: bool,
+    /// It may adopt a bypass (EECBS never bypasses at nodes chosen to raise the bound).
+    pub may_bypass: bool,
+}
+
+/// What the core did in one step.
+pub(crate) enum CoreStep {
+    Split {
+        node: u32,
+        conflict: Conflict,
+        class: Option<ConflictClass>,
+        children: Vec<Child>,
+    },
+    Bypass {
+        node: u32,
+        conflict: Conflict,
+        agent: usize,
+    },
+    Solved(u32),
+    /// No node left: every resolution was infeasible.
+    Exhausted,
+    OutOfNodes,
+    /// A low-level search would not fit in memory; the node is back on the open list.
+    OverBudget(OverBudget),
+}
+
+/// Why the root could not be planned.
+pub(crate) enum RootFailure {
+    /// This (local) robot has no path at all.
+    NoPath(usize),
+    /// Planning this (local) robot would not fit in memory.
+    OverBudget(usize, OverBudget),
+}
+
+pub(crate) struct Child {
+    pub agent: usize,
+    pub constraint: Constraint,
+    /// The new node, or `None` when the robot has no path under the new constraint.
+    pub node: Option<u32>,
+}
+
+/// The search over a subset of the instance's robots (all of them for the user's search; two
+/// for a WDG edge weight) with extra constraints given up front.
+pub(crate) struct CbsCore {
+    pub instance: Rc<SearchInstance>,
+    /// Instance robot index for each local robot.
+    pub agents: Vec<usize>,
+    pub base: Vec<Vec<Constraint>>,
+    pub options: CbsOptions,
+    /// The low level's suboptimality factor: 1 for optimal CBS.
+    pub suboptimality: f64,
+    pub tree: ConstraintTree,
+    pub frontier: Box<dyn Frontier>,
+    pub low: SpaceTimeSearch,
+    mdd_builder: MddBuilder,
+    mdds: HashMap<(usize, u32), Rc<Mdd>>,
+    pair_weights: HashMap<(usize, usize, u32, u32), u64>,
+    /// Shortest cost of a robot under the constraints of the node its path came from (learnt
+    /// by EECBS's pair searches, whose own paths may be longer).
+    shortest: HashMap<(usize, u32), u64>,
+    pub statistics: Statistics,
+}
+
+impl CbsCore {
+    pub fn new(
+        instance: Rc<SearchInstance>,
+        agents: Vec<usize>,
+        base: Vec<Vec<Constraint>>,
+        options: CbsOptions,
+        suboptimality: f64,
+        frontier: Box<dyn Frontier>,
+    ) -> Self {
+        CbsCore {
+            instance,
+            agents,
+            base,
+            options,
+            suboptimality,
+            tree: ConstraintTree::default(),
+            frontier,
+            low: SpaceTimeSearch::default(),
+            mdd_builder: MddBuilder::default(),
+            mdds: HashMap::new(),
+            pair_weights: HashMap::new(),
+            shortest: HashMap::new(),
+            statistics: Statistics::default(),
+        }
+    }
+
+    fn optimal(&self) -> bool {
+        self.suboptimality <= 1.0
+    }
+
+    /// Robot `local`'s path under `constraints`, avoiding `others` where it is free to;
+    /// `origin` is the node it is planned for.
+    fn plan<'a>(
+        &mut self,
+        local: usize,
+        constraints: &[Constraint],
+        others: impl Iterator<Item = &'a [u32]> + Clone,
+        origin: u32,
+    ) -> Result<Option<AgentPath>, OverBudget> {
+        let inst = Rc::clone(&self.instance);
+        let task = &inst.tasks[self.agents[local]];
+        let found =
+            self.low
+                .plan_bounded(&inst.grid, task, constraints, others, self.suboptimality);
+        self.statistics.low_level_expanded += self.low.expanded();
+        Ok(found?.map(|(cells, lower_bound)| AgentPath {
+            cells,
+            origin,
+            lower_bound: u64::from(lower_bound),
+        }))
+    }
+
+    /// Plans the root: each robot alone (avoiding those planned before it where free to),
+    /// or the paths given.
+    pub fn root(&mut self, given: Option<Vec<Rc<AgentPath>>>) -> Result<(), RootFailure> {
+        let paths = match given {
+            Some(p) => p,
+            None => {
+                let mut paths: Vec<Rc<AgentPath>> = Vec::with_capacity(self.agents.len());
+                for i in 0..self.agents.len() {
+                    let base = self.base[i].clone();
+                    let planned: Vec<Rc<AgentPath>> = paths.clone();
+                    let others = planned.iter().map(|p| p.cells.as_slice());
+                    let path = self
+                        .plan(i, &base, others, 0)
+                        .map_err(|e| RootFailure::OverBudget(i, e))?
+                        .ok_or(RootFailure::NoPath(i))?;
+                    paths.push(Rc::new(path));
+                }
+                paths
+            }
+        };
+        let cells: Vec<&[u32]> = paths.iter().map(|p| p.cells.as_slice()).collect();
+        let conflicts = all_conflicts(&cells);
+        let root = CtNode {
+            parent: None,
+            constraint: None,
+            cost: paths.iter().map(|p| p.cost()).sum(),
+            path_bound: paths.iter().map(|p| p.lower_bound).sum(),
+            new_paths: paths.into_iter().enumerate().collect(),
+            h: 0,
+            h_computed: false,
+            conflicts,
+        };
+        self.tree.add(root);
+        if self.optimal() {
+            self.compute_h(0);
+        }
+        self.statistics.high_level_generated = 1;
+        self.frontier.push(&self.tree, 0);
+        Ok(())
+    }
+
+    fn mdd(&mut self, id: u32, agent: usize) -> Rc<Mdd> {
+        let path = Rc::clone(self.tree.path(id, agent));
+        if let Some(m) = self.mdds.get(&(agent, path.origin)) {
+            return Rc::clone(m);
+        }
+        let constraints = self.tree.constraints_of(id, agent, &self.base[agent]);
+        let inst = Rc::clone(&self.instance);
+        let mdd = Rc::new(self.mdd_builder.build(
+            &inst.grid,
+            &inst.tasks[self.agents[agent]],
+            &constraints,
+            path.cost() as u32,
+        ));
+        self.mdds.insert((agent, path.origin), Rc::clone(&mdd));
+        mdd
+    }
+
+    fn classify(&mut self, id: u32, c: &Conflict) -> ConflictClass {
+        let (ma, mb) = (self.mdd(id, c.a), self.mdd(id, c.b));
+        let (ca, cb) = match c.kind {
+            ConflictKind::Vertex { cell, t } => (
+                ma.single_cell(t) == Some(cell),
+                mb.single_cell(t) == Some(cell),
+            ),
+            ConflictKind::Edge { from, to, t } => (
+                ma.single_cell(t - 1) == Some(from) && ma.single_cell(t) == Some(to),
+                mb.single_cell(t - 1) == Some(to) && mb.single_cell(t) == Some(from),
+            ),
+        };
+        match (ca, cb) {
+            (true, true) => ConflictClass::Cardinal,
+            (false, false) => ConflictClass::NonCardinal,
+            _ => ConflictClass::SemiCardinal,
+        }
+    }
+
+    /// Are both robots of `c` on shortest paths at node `id`? Only then do MDDs of their
+    /// path costs say what a resolution costs (as EECBS classifies).
+    fn on_shortest_paths(&self, id: u32, c: &Conflict) -> bool {
+        [c.a, c.b].iter().any(|&r| {
+            let p = self.tree.path(id, r);
+            p.cost() == p.lower_bound
+        })
+    }
+
+    /// The conflict to split on: the earliest cardinal one, else the earliest semi-cardinal,
+    /// else the earliest (just the earliest without prioritisation).
+    fn choose_conflict(&mut self, id: u32) -> (Conflict, Option<ConflictClass>) {
+        let conflicts = self.tree.node(id).conflicts.clone();
+        if !self.options.prioritize_conflicts {
+            return (conflicts[0], None);
+        }
+        let mut best: Option<(ConflictClass, Conflict)> = None;
+        for c in conflicts {
+            let class = if self.on_shortest_paths(id, &c) {
+                self.classify(id, &c)
+            } else {
+                ConflictClass::NonCardinal
+            };
+            if class == ConflictClass::Cardinal {
+                return (c, Some(class));
+            }
+            if best.is_none_or(|(b, _)| class < b) {
+                best = Some((class, c));
+            }
+        }
+        let (class, c) = best.expect("a node with conflicts was chosen");
+        (c, Some(class))
+    }
+
+    /// Sets node `id`'s admissible heuristic (never below what its parent promised).
+    fn compute_h(&mut self, id: u32) {
+        let h = self.heuristic(id);
+        let node = self.tree.node(id);
+        let parent_bound = node.parent.map_or(0, |p| self.tree.node(p).lower_bound());
+        let h = h.max(parent_bound.saturating_sub(node.path_bound));
+        let node = &mut self.tree.nodes[id as usize];
+        node.h = h;
+        node.h_computed = true;
+    }
+
+    fn heuristic(&mut self, id: u32) -> u64 {
+        if self.options.heuristic == Heuristic::None {
+            return 0;
+        }
+        let conflicts = self.tree.node(id).conflicts.clone();
+        let mut pairs: Vec<(usize, usize)> = conflicts.iter().map(|c| (c.a, c.b)).collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut edges = Vec::new();
+        let mut raised = 0;
+        for (a, b) in pairs {
+            if self.optimal() {
+                let cardinal = conflicts
+                    .iter()
+                    .filter(|c| c.a == a && c.b == b)
+                    .any(|c| self.classify(id, c) == ConflictClass::Cardinal);
+                // Only pairs known to cost at least one more are worth a two-robot search;
+                // leaving the others out keeps the bound admissible.
+                if cardinal {
+                    let w = match self.options.heuristic {
+                        Heuristic::Wdg => self.pair_weight(id, a, b).max(1),
+                        _ => 1,
+                    };
+                    edges.push((a, b, w as u32));
+                }
+            } else if self.options.heuristic == Heuristic::Wdg {
+                // Suboptimal paths say nothing about cardinality: every conflicting pair gets
+                // a two-robot search, from which each robot's shortest cost is learnt too.
+                let w = self.pair_weight(id, a, b);
+                if w > 0 {
+                    edges.push((a, b, w as u32));
+                }
+            }
+        }
+        if !self.optimal() {
+            raised = self.raised_path_bounds(id);
+        }
+        min_weighted_cover(self.agents.len(), &edges) as u64 + raised
+    }
+
+    /// How much the shortest costs learnt by pair searches raise node `id`'s path bounds.
+    fn raised_path_bounds(&self, id: u32) -> u64 {
+        let paths = self.tree.paths(id, self.agents.len());
+        paths
+            .iter()
+            .enumerate()
+            .filter_map(|(r, p)| {
+                let s = self.shortest.get(&(r, p.origin))?;
+                Some(s.saturating_sub(p.lower_bound))
+            })
+            .sum()
+    }
+
+    /// How much more robots a and b must pay together than alone (on shortest paths) under
+    /// node `id`'s constraints: a two-robot CBS, or its lower bound if that runs out of nodes.
+    fn pair_weight(&mut self, id: u32, a: usize, b: usize) -> u64 {
+        let (pa, pb) = (
+            Rc::clone(self.tree.path(id, a)),
+            Rc::clone(self.tree.path(id, b)),
+        );
+        let key = (a, b, pa.origin, pb.origin);
+        if let Some(&w) = self.pair_weights.get(&key) {
+            return w;
+        }
+        let base = vec![
+            self.tree.constraints_of(id, a, &self.base[a]),
+            self.tree.constraints_of(id, b, &self.base[b]),
+        ];
+        let options = CbsOptions {
+            prioritize_conflicts: true,
+            bypass: true,
+            heuristic: Heuristic::Cg,
+            max_nodes: PAIR_SEARCH_NODES,
+        };
+        let mut sub = CbsCore::new(
+            Rc::clone(&self.instance),
+            vec![self.agents[a], self.agents[b]],
+            base,
+            options,
+            1.0,
+            Box::new(super::BestFirst::default()),
+        );
+        sub.low = std::mem::take(&mut self.low);
+        sub.mdd_builder = std::mem::take(&mut self.mdd_builder);
+        // Optimal CBS's paths are shortest already; EECBS's may not be, so the pair search
+        // plans its own.
+        let given = self.optimal().then(|| {
+            [&pa, &pb]
+                .map(|p| Rc::new(AgentPath::optimal(p.cells.clone(), 0)))
+                .to_vec()
+        });
+        let together = match sub.root(given) {
+            Err(_) => None,
+            Ok(()) => loop {
+                match sub.expand() {
+                    CoreStep::Solved(n) => break Some(sub.tree.node(n).cost),
+                    CoreStep::OutOfNodes | CoreStep::OverBudget(_) => {
+                        break Some(sub.frontier.lower_bound(&sub.tree))
+                    }
+                    CoreStep::Exhausted => break None,
+                    _ => {}
+                }
+            },
+        };
+        let alone = if sub.tree.len() > 0 {
+            let root = sub.tree.paths(0, 2);
+            self.shortest.insert((a, pa.origin), root[0].cost());
+            self.shortest.insert((b, pb.origin), root[1].cost());
+            root[0].cost() + root[1].cost()
+        } else {
+            pa.cost() + pb.cost()
+        };
+        self.low = std::mem::take(&mut sub.low);
+        self.mdd_builder = std::mem::take(&mut sub.mdd_builder);
+        self.statistics.low_level_expanded += sub.statistics.low_level_expanded;
+        // No joint plan for the pair means none below this node at all: weigh it so the
+        // node is never chosen before a real one.
+        let w = together.map_or(INFEASIBLE_PAIR, |t| t.saturating_sub(alone));
+        self.pair_weights.insert(key, w);
+        w
+    }
+
+    /// May node `id` adopt `path` for `agent` (its conflicts would be `conflicts`) instead of
+    /// splitting? Optimal CBS: same cost, fewer conflicts. EECBS: fewer conflicts, and the
+    /// node and the path stay within the bound.
+    fn bypass_allowed(&self, id: u32, agent: usize, path: &AgentPath, conflicts: usize) -> bool {
+        let node = self.tree.node(id);
+        let old = self.tree.path(id, agent);
+        if conflicts >= node.conflicts.len() {
+            return false;
+        }
+        if self.optimal() {
+            return path.cost() == old.cost();
+        }
+        let w = self.suboptimality;
+        let cost = node.cost - old.cost() + path.cost();
+        cost as f64 <= w * self.frontier.lower_bound(&self.tree) as f64
+            && path.cost() as f64 <= w * old.lower_bound as f64
+    }
+
+    pub fn expand(&mut self) -> CoreStep {
+        let chosen = loop {
+            let Some(chosen) = self.frontier.pop(&self.tree) else {
+                return CoreStep::Exhausted;
+            };
+            let id = chosen.id;
+            if self.tree.node(id).conflicts.is_empty() {
+                return CoreStep::Solved(id);
+            }
+            if chosen.needs_h && !self.tree.node(id).h_computed {
+                self.compute_h(id);
+                self.frontier.push(&self.tree, id);
+                continue;
+            }
+            break chosen;
+        };
+        let id = chosen.id;
+        if self.statistics.high_level_expanded >= self.options.max_nodes {
+            self.frontier.push(&self.tree, id);
+            return CoreStep::OutOfNodes;
+        }
+        let n = self.tree.len();
+        if let Err(too_big) = budget::check(
+            || format!("the constraint tree ({n} nodes so far)"),
+            self.tree.bytes,
+            &self.instance.grid,
+            None,
+        ) {
+            self.frontier.push(&self.tree, id);
+            return CoreStep::OverBudget(too_big);
+        }
+        self.statistics.high_level_expanded += 1;
+        let (conflict, class) = self.choose_conflict(id);
+        let paths = self.tree.paths(id, self.agents.len());
+        let mut planned = Vec::with_capacity(2);
+        for (agent, constraint) in conflict.resolutions() {
+            let mut constraints = self.tree.constraints_of(id, agent, &self.base[agent]);
+            constraints.push(constraint);
+            let others = paths
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| i != agent)
+                .map(|(_, p)| p.cells.as_slice());
+            // The path's origin is the child made for it, set once the child exists.
+            match self.plan(agent, &constraints, others, u32::MAX) {
+                Ok(mut path) => {
+                    // Constraints only grow down the tree: the parent's bound still holds.
+                    if let Some(p) = &mut path {
+                        p.lower_bound = p.lower_bound.max(paths[agent].lower_bound);
+                    }
+                    planned.push((agent, constraint, path));
+                }
+                Err(too_big) => {
+                    self.frontier.push(&self.tree, id);
+                    return CoreStep::OverBudget(too_big);
+                }
+            }
+        }
+        let cells: Vec<&[u32]> = paths.iter().map(|p| p.cells.as_slice()).collect();
+        let parent_conflicts = &self.tree.node(id).conflicts;
+        let child_conflicts: Vec<Option<Vec<Conflict>>> = planned
+            .iter()
+            .map(|(agent, _, path)| {
+                let path = path.as_ref()?;
+                let mut cells = cells.clone();
+                cells[*agent] = &path.cells;
+                Some(updated_conflicts(parent_conflicts, &cells, *agent))
+            })
+            .collect();
+        if self.options.bypass && chosen.may_bypass && class != Some(ConflictClass::Cardinal) {
+            for ((agent, _, path), conflicts) in planned.iter().zip(&child_conflicts) {
+                let (Some(path), Some(conflicts)) = (path, conflicts) else {
+                    continue;
+                };
+                if self.bypass_allowed(id, *agent, path, conflicts.len()) {
+                    let old = self.tree.path(id, *agent);
+                    // The node's constraints are unchanged: so are the path's origin and bound.
+                    let adopted = Rc::new(AgentPath {
+                        cells: path.cells.clone(),
+                        origin: old.origin,
+                        lower_bound: old.lower_bound,
+                    });
+                    self.tree.adopt(id, *agent, adopted, conflicts.clone());
+                    self.frontier.push(&self.tree, id);
+                    return CoreStep::Bypass {
+                        node: id,
+                        conflict,
+                        agent: *agent,
+                    };
+                }
+            }
+        }
+        let node_cost = self.tree.node(id).cost;
+        let node_bound = self.tree.node(id).path_bound;
+        let mut children = Vec::with_capacity(2);
+        let mut made = Vec::with_capacity(2);
+        for ((agent, constraint, path), conflicts) in planned.into_iter().zip(child_conflicts) {
+            let (Some(mut path), Some(conflicts)) = (path, conflicts) else {
+                children.push(Child {
+                    agent,
+                    constraint,
+                    node: None,
+                });
+                continue;
+            };
+            let old = &paths[agent];
+            path.origin = self.tree.len() as u32;
+            let child = CtNode {
+                parent: Some(id),
+                constraint: Some((agent, constraint)),
+                cost: node_cost - old.cost() + path.cost(),
+                path_bound: node_bound - old.lower_bound + path.lower_bound,
+                new_paths: vec![(agent, Rc::new(path))],
+                h: 0,
+                h_computed: false,
+                conflicts,
+            };
+            let child_id = self.tree.add(child);
+            if self.optimal() {
+                self.compute_h(child_id);
+            } else {
+                // EECBS computes h only for nodes chosen to raise the bound; until then the
+                // parent's bound is the child's (path-max).
+                let parent_bound = self.tree.node(id).lower_bound();
+                let node = &mut self.tree.nodes[child_id as usize];
+                node.h = parent_bound.saturating_sub(node.path_bound);
+            }
+            self.statistics.high_level_generated += 1;
+            self.frontier.push(&self.tree, child_id);
+            made.push(child_id);
+            children.push(Child {
+                agent,
+                constraint,
+                node: Some(child_id),
+            });
+        }
+        if !made.is_empty() {
+            self.frontier.expanded(&self.tree, id, &made);
+        }
+        CoreStep::Split {
+            node: id,
+            conflict,
+            class,
+            children,
+        }
+    }
+}

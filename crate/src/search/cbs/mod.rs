@@ -1,0 +1,319 @@
+//! Conflict-based search (Sharon et al. 2015), optimal in sum of costs, over vertex and edge
+//! (swap) conflicts, with finished robots parked on their goals. The improvements, each
+//! switchable: conflict prioritisation by MDDs (cardinal, then semi-cardinal), bypassing
+//! (Boyarski et al. 2015) and the CG / WDG admissible heuristics (see
+//! [`crate::search::heuristic`]). The same core, with another [`core::Frontier`] and a focal
+//! low level, is bounded-suboptimal EECBS ([`crate::search::eecbs`]).
+//!
+//! One step expands one constraint-tree node. The whole tree is kept, so a view can show any
+//! node's paths and how it came about; a node stores only the paths it replanned
+//! ([`tree`]), the rest are its ancestors'.
+//!
+//! The environment contract, as libMultiRobotPlanning's `cbs.hpp` lists what CBS needs of
+//! its environment, and where planlab provides each:
+//!
+//! | cbs.hpp environment             | planlab                                              |
+//! |---------------------------------|------------------------------------------------------|
+//! | `setLowLevelContext(agent, constraints)` | the constraints of a node, [`tree::ConstraintTree::constraints_of`] |
+//! | `admissibleHeuristic(state)`    | exact remaining distance through the fetch points, [`crate::search::distance::AgentTask::remaining`] |
+//! | `isSolution(state)`             | final stage, on the goal, no later ban on the goal ([`crate::search::constraints::ConstraintTable::may_finish_at`]) |
+//! | `getNeighbors(state)`           | wait or the four free neighbours, minus banned moves ([`crate::search::space_time_astar`]) |
+//! | `getFirstConflict(solution)`    | every conflict, sorted ([`conflict`]); the one split on is chosen by class |
+//! | `createConstraintsFromConflict` | [`Conflict`]'s two resolutions, one constraint per robot |
+//! | `onExpandHighLevelNode` / `onExpandLowLevelNode` | the statistics' expansion counters and the stepper's events |
+
+mod conflict;
+pub(crate) mod core;
+pub(crate) mod tree;
+mod view;
+
+pub use conflict::{Conflict, ConflictClass, ConflictKind};
+pub use view::{BanView, CbsEvent, ChildView, ConflictView, NodeView};
+
+use self::core::{CbsCore, Chosen, CoreStep, Frontier, RootFailure};
+use self::tree::ConstraintTree;
+use super::distance::SearchInstance;
+use super::heuristic::Heuristic;
+use super::outcome::{Outcome, Solution, Statistics};
+use super::space_time_astar::SpaceTimeAstar;
+use crate::grid::Cell;
+use crate::stepper::{Step, Stepper};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::rc::Rc;
+
+/// The improvements CBS (and EECBS) may use, each switchable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct CbsOptions {
+    /// Choose cardinal conflicts first, then semi-cardinal (needs MDDs).
+    pub prioritize_conflicts: bool,
+    /// Adopt a child's path instead of splitting when it is as good and conflicts less.
+    pub bypass: bool,
+    pub heuristic: Heuristic,
+    /// Stop after expanding this many nodes.
+    pub max_nodes: u64,
+}
+
+impl Default for CbsOptions {
+    fn default() -> Self {
+        CbsOptions {
+            prioritize_conflicts: true,
+            bypass: true,
+            heuristic: Heuristic::Wdg,
+            max_nodes: 1_000_000,
+        }
+    }
+}
+
+/// Optimal CBS's open list: least lower bound f, then fewest conflicts, then oldest.
+#[derive(Default)]
+pub(crate) struct BestFirst {
+    open: BinaryHeap<Reverse<(u64, usize, u32)>>,
+}
+
+impl Frontier for BestFirst {
+    fn push(&mut self, tree: &ConstraintTree, id: u32) {
+        let n = tree.node(id);
+        self.open
+            .push(Reverse((n.lower_bound(), n.conflicts.len(), id)));
+    }
+
+    fn pop(&mut self, _tree: &ConstraintTree) -> Option<Chosen> {
+        let Reverse((_, _, id)) = self.open.pop()?;
+        Some(Chosen {
+            id,
+            needs_h: false,
+            may_bypass: true,
+        })
+    }
+
+    fn lower_bound(&self, _tree: &ConstraintTree) -> u64 {
+        self.open.peek().map_or(0, |Reverse((f, _, _))| *f)
+    }
+}
+
+/// CBS as a stepper over a whole instance (EECBS is this with its own frontier).
+pub struct Cbs {
+    core: CbsCore,
+    outcome: Option<Outcome>,
+    /// What to suggest when the node budget runs out.
+    budget_hint: &'static str,
+    /// Whether the plan's statistics carry the proven lower bound (bounded-suboptimal).
+    reports_bound: bool,
+}
+
+impl Cbs {
+    pub fn new(instance: Rc<SearchInstance>, options: CbsOptions) -> Cbs {
+        Cbs::with_frontier(
+            instance,
+            options,
+            1.0,
+            Box::new(BestFirst::default()),
+            "try the suboptimal mode (prioritised)",
+            false,
+        )
+    }
+
+    /// A search over every robot of `instance`, choosing nodes by `frontier`, its low level
+    /// within `suboptimality` of the shortest paths.
+    pub(crate) fn with_frontier(
+        instance: Rc<SearchInstance>,
+        options: CbsOptions,
+        suboptimality: f64,
+        frontier: Box<dyn Frontier>,
+        budget_hint: &'static str,
+        reports_bound: bool,
+    ) -> Cbs {
+        let n = instance.tasks.len();
+        Cbs {
+            core: CbsCore::new(
+                instance,
+                (0..n).collect(),
+                vec![Vec::new(); n],
+                options,
+                suboptimality,
+                frontier,
+            ),
+            outcome: None,
+            budget_hint,
+            reports_bound,
+        }
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.core.tree.len()
+    }
+
+    pub fn node(&self, id: u32) -> Option<NodeView> {
+        (id < self.core.tree.len() as u32).then(|| self.view(id))
+    }
+
+    /// Every robot's path at node `id` (each ends where the robot stays).
+    pub fn node_paths(&self, id: u32) -> Option<Vec<Vec<Cell>>> {
+        if id as usize >= self.core.tree.len() {
+            return None;
+        }
+        let paths = self.core.tree.paths(id, self.core.agents.len());
+        Some(
+            paths
+                .iter()
+                .map(|p| self.core.instance.cells(&p.cells))
+                .collect(),
+        )
+    }
+
+    /// The low-level search that made node `id`: the robot it replanned, and a fresh
+    /// space-time A* for that robot under the node's constraints, avoiding the parent's other
+    /// paths, as the search ran it (so it finds the path the node was made with; a later
+    /// bypass at the node may have swapped that path for another). `None` for the root (it
+    /// replanned no single robot) and for ids not in the tree.
+    pub fn node_search(&self, id: u32) -> Option<(usize, SpaceTimeAstar)> {
+        let tree = &self.core.tree;
+        let node = tree.nodes.get(id as usize)?;
+        let ((agent, _), parent) = node.constraint.zip(node.parent)?;
+        let others = tree.paths(parent, self.core.agents.len());
+        let instance = &self.core.instance;
+        let search = SpaceTimeAstar::avoiding_within(
+            instance.grid.clone(),
+            &instance.tasks[self.core.agents[agent]],
+            &tree.constraints_of(id, agent, &self.core.base[agent]),
+            others
+                .iter()
+                .enumerate()
+                .filter(|&(i, _)| i != agent)
+                .map(|(_, p)| p.cells.as_slice()),
+            self.core.suboptimality,
+        );
+        Some((agent, search))
+    }
+
+    /// The work counters so far.
+    pub fn statistics(&self) -> &Statistics {
+        &self.core.statistics
+    }
+
+    /// No solution costs less than this (so far).
+    pub fn lower_bound(&self) -> u64 {
+        self.core.frontier.lower_bound(&self.core.tree)
+    }
+
+    /// The nodes the frontier would choose among first, best first (EECBS's focal list;
+    /// empty for optimal CBS).
+    pub fn focal_nodes(&self) -> Vec<u32> {
+        self.core.frontier.focal(&self.core.tree)
+    }
+
+    fn view(&self, id: u32) -> NodeView {
+        view::node_view(&self.core.instance.grid, &self.core.tree, id)
+    }
+
+    fn finish(&mut self, outcome: Outcome) -> Step<CbsEvent, Outcome> {
+        self.outcome = Some(outcome.clone());
+        Step::Finished(outcome)
+    }
+
+    fn solved(&mut self, id: u32) -> Step<CbsEvent, Outcome> {
+        let paths: Vec<Vec<u32>> = self
+            .core
+            .tree
+            .paths(id, self.core.agents.len())
+            .iter()
+            .map(|p| p.cells.clone())
+            .collect();
+        let mut statistics = self.core.statistics.clone();
+        if self.reports_bound {
+            // The bound proven when the solution was chosen (never above its cost).
+            let cost = self.core.tree.node(id).cost;
+            statistics.lower_bound = Some(self.lower_bound().min(cost));
+        }
+        let solution = Solution::new(&self.core.instance, &paths, statistics);
+        self.finish(Outcome::Solved(solution))
+    }
+}
+
+impl Stepper for Cbs {
+    type Event = CbsEvent;
+    type Outcome = Outcome;
+
+    fn step(&mut self) -> Step<CbsEvent, Outcome> {
+        if let Some(o) = &self.outcome {
+            return Step::Finished(o.clone());
+        }
+        if self.core.tree.len() == 0 {
+            return match self.core.root(None) {
+                Ok(()) => Step::Working(CbsEvent::Root(self.view(0))),
+                Err(RootFailure::NoPath(agent)) => {
+                    let name = &self.core.instance.names[agent];
+                    self.finish(Outcome::Unsolvable(format!(
+                        "robot {name} has no path to its goal"
+                    )))
+                }
+                Err(RootFailure::OverBudget(agent, too_big)) => {
+                    let name = &self.core.instance.names[agent];
+                    let lower_bound = self.core.instance.lower_bound();
+                    self.finish(Outcome::BudgetExhausted {
+                        message: format!("planning robot {name} for the root: {too_big}"),
+                        lower_bound,
+                    })
+                }
+            };
+        }
+        let step = self.core.expand();
+        let g = &self.core.instance.grid;
+        match step {
+            CoreStep::Split {
+                node,
+                conflict,
+                class,
+                children,
+            } => {
+                let children = children
+                    .into_iter()
+                    .map(|c| ChildView {
+                        agent: c.agent,
+                        constraint: view::ban(g, c.constraint),
+                        node: c.node.map(|id| (id, self.core.tree.node(id).cost)),
+                    })
+                    .collect();
+                Step::Working(CbsEvent::Split {
+                    node: self.view(node),
+                    conflict: view::conflict_view(g, conflict, class),
+                    children,
+                })
+            }
+            CoreStep::Bypass {
+                node,
+                conflict,
+                agent,
+            } => Step::Working(CbsEvent::Bypass {
+                node: self.view(node),
+                conflict: view::conflict_view(g, conflict, None),
+                agent,
+            }),
+            CoreStep::Solved(id) => self.solved(id),
+            CoreStep::Exhausted => self.finish(Outcome::Unsolvable(
+                "no conflict-free plan exists: every way of resolving the conflicts was ruled out"
+                    .into(),
+            )),
+            CoreStep::OutOfNodes => {
+                let n = self.core.options.max_nodes;
+                let bound = self.lower_bound();
+                let hint = self.budget_hint;
+                self.finish(Outcome::BudgetExhausted {
+                    message: format!(
+                        "no solution within {n} nodes (any solution costs at least {bound}) \
+                         — {hint}"
+                    ),
+                    lower_bound: bound,
+                })
+            }
+            CoreStep::OverBudget(too_big) => {
+                let lower_bound = self.lower_bound();
+                self.finish(Outcome::BudgetExhausted {
+                    message: format!("{too_big} (any solution costs at least {lower_bound})"),
+                    lower_bound,
+                })
+            }
+        }
+    }
+}
