@@ -1,11 +1,13 @@
 //! CBS's sum of costs equals a brute-force joint search's optimum on random tiny instances,
-//! with every combination of its improvements.
+//! with every combination of its improvements; EECBS's is within its factor of it, with a
+//! lower bound that is at most the optimum.
 
 use planlab::check::check_grid_plan;
 use planlab::grid::{Cell, Grid};
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::cbs::{Cbs, CbsOptions};
 use planlab::search::distance::SearchInstance;
+use planlab::search::eecbs::{Eecbs, Suboptimality};
 use planlab::search::heuristic::Heuristic;
 use planlab::search::outcome::Outcome;
 use planlab::stepper::Stepper;
@@ -212,6 +214,42 @@ proptest! {
                 }
                 (_, Some(best)) => prop_assert!(false, "CBS gave {:?}, optimum {}", outcome, best),
                 (_, None) => {}
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 120,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(2027),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+    #[test]
+    fn eecbs_is_within_its_factor_of_the_joint_optimum(s in scenario_strategy()) {
+        prop_assume!(!s.agents.is_empty() && s.validate().is_empty());
+        let Some(optimum) = joint_optimum(&s) else { return Ok(()) };
+        let instance = Rc::new(SearchInstance::new(&s).expect("a solvable instance"));
+        for w in [1.0, 1.1, 1.5, 3.0] {
+            for heuristic in [Heuristic::None, Heuristic::Wdg] {
+                let options = CbsOptions { heuristic, ..strongest() };
+                let w = Suboptimality::new(w).unwrap();
+                let outcome = Eecbs::new(Rc::clone(&instance), options, w).run_to_end();
+                let Outcome::Solved(sol) = &outcome else {
+                    return Err(TestCaseError::fail(format!("EECBS w = {w} gave {outcome:?}, optimum {optimum}")));
+                };
+                prop_assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
+                let st = &sol.statistics;
+                let bound = st.lower_bound.expect("EECBS reports its bound");
+                prop_assert!(bound <= optimum, "bound {} above optimum {}", bound, optimum);
+                prop_assert!(st.sum_of_costs >= optimum);
+                prop_assert!(st.sum_of_costs as f64 <= w.get() * bound as f64 + 1e-9,
+                    "w = {}: cost {} above w × bound {}", w, st.sum_of_costs, bound);
+                prop_assert!(st.suboptimality_ratio().unwrap() <= w.get() + 1e-9);
+                if w.get() == 1.0 {
+                    prop_assert_eq!(st.sum_of_costs, optimum);
+                }
             }
         }
     }

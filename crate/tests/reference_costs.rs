@@ -1,11 +1,13 @@
 //! Every benchmark instance the reference optimal CBS solved must get exactly its
-//! reference sum of costs, with a plan that passes the independent checker.
+//! reference sum of costs, with a plan that passes the independent checker; EECBS with
+//! w = 1.2 must stay within 1.2 × that optimum, with a proven bound at most the optimum.
 //! Run with `cargo test --release --test reference_costs` (ignored in debug builds).
 
 use planlab::check::check_grid_plan;
 use planlab::io;
 use planlab::search::cbs::{Cbs, CbsOptions};
 use planlab::search::distance::SearchInstance;
+use planlab::search::eecbs::{Eecbs, Suboptimality};
 use planlab::search::outcome::Outcome;
 use planlab::stepper::run_with_time_limit;
 use std::rc::Rc;
@@ -52,6 +54,52 @@ fn every_reference_instance_gets_its_optimal_cost() {
         "{checked} reference instances in {:.1} s",
         clock.elapsed().as_secs_f64()
     );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(checked, 95);
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
+fn eecbs_stays_within_its_factor_on_every_reference_instance() {
+    let csv = std::fs::read_to_string(format!("{BENCHMARK}/reference_costs.csv")).unwrap();
+    let w = Suboptimality::new(1.2).unwrap();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for line in csv.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let (file, reference): (&str, u64) = (fields[0], fields[2].parse().unwrap());
+        let text = std::fs::read_to_string(format!("{BENCHMARK}/{file}")).unwrap();
+        let scenario = io::read_scenario(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let instance = Rc::new(SearchInstance::new(&scenario).unwrap());
+        let mut eecbs = Eecbs::new(instance, CbsOptions::default(), w);
+        match run_with_time_limit(&mut eecbs, Duration::from_secs(60)) {
+            Some(Outcome::Solved(sol)) => {
+                let st = &sol.statistics;
+                let violations = check_grid_plan(&scenario, &sol.plan);
+                let bound = st.lower_bound.unwrap_or(0);
+                let ratio = st.suboptimality_ratio().unwrap_or(f64::INFINITY);
+                if !violations.is_empty() {
+                    failures.push(format!("{file}: invalid plan: {}", violations[0]));
+                }
+                if st.sum_of_costs < reference || st.sum_of_costs as f64 > 1.2 * reference as f64 {
+                    failures.push(format!(
+                        "{file}: cost {} outside [{reference}, 1.2 × {reference}]",
+                        st.sum_of_costs
+                    ));
+                }
+                if bound > reference || ratio > 1.2 + 1e-9 {
+                    failures.push(format!(
+                        "{file}: bound {bound} (ratio {ratio:.3}) against optimum {reference}"
+                    ));
+                }
+            }
+            other => failures.push(format!(
+                "{file}: not solved: {:?}",
+                other.map(|o| o.describe())
+            )),
+        }
+        checked += 1;
+    }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert_eq!(checked, 95);
 }

@@ -11,11 +11,29 @@ use std::process::ExitCode;
 /// Plan every scenario (*.yaml) under DIR (recursively) and print, per instance, whether it
 /// was solved, its sum of costs, time and expansions, and per (folder, robot count) the solved
 /// count and median time. Costs are compared with DIR/reference_costs.csv when present.
+/// With --map and --scen instead of DIR: the MovingAI benchmark, the first k tasks of each
+/// scen file per k, one row per k (solved, median time, sum of costs) as CSV or JSON.
 #[derive(clap::Args)]
-#[command(after_help = "Example:\n  \
-    planlab bench tests/fixtures/benchmark --algo cbs --time-limit 30")]
+#[command(after_help = "Examples:\n  \
+    planlab bench tests/fixtures/benchmark --algo cbs --time-limit 30\n  \
+    planlab bench --map random-32-32-20.map --scen random-32-32-20-random-1.scen \\\n      \
+    --agents 10,20,30 --algo eecbs --suboptimality 1.2 --time-limit 30 --format csv")]
 pub struct Args {
-    pub dir: PathBuf,
+    /// A folder of scenarios (not with --map).
+    #[arg(required_unless_present = "map", conflicts_with = "map")]
+    pub dir: Option<PathBuf>,
+    /// A MovingAI .map file (with --scen).
+    #[arg(long, requires = "scen", value_name = "F.map")]
+    pub map: Option<PathBuf>,
+    /// MovingAI .scen files for --map (repeat for several).
+    #[arg(long, requires = "map", value_name = "F.scen")]
+    pub scen: Vec<PathBuf>,
+    /// Robot counts k for --map (default 10, 20, … up to the scen files' tasks).
+    #[arg(long, value_name = "K,K,…", value_parser = super::bench_movingai::parse_agent_counts)]
+    pub agents: Option<super::bench_movingai::AgentCounts>,
+    /// Row format for --map.
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: super::bench_movingai::Format,
     #[command(flatten)]
     pub planning: PlanningArgs,
     /// Only instances whose path contains this text.
@@ -74,15 +92,32 @@ pub fn run(args: Args) -> ExitCode {
     if let Err(problems) = args.planning.grid_algorithm() {
         return super::files::report_problems(&problems);
     }
+    let dir = match (&args.dir, &args.map) {
+        (_, Some(map)) => {
+            return super::bench_movingai::run(
+                map,
+                &args.scen,
+                args.agents.as_ref().map(|a| a.0.as_slice()),
+                &args.planning,
+                args.format,
+            )
+        }
+        (Some(dir), None) => dir.clone(),
+        (None, None) => {
+            return super::files::report_problems(
+                &["give a folder DIR, or --map and --scen".into()],
+            )
+        }
+    };
     let mut files = Vec::new();
-    yaml_files(&args.dir, &mut files);
+    yaml_files(&dir, &mut files);
     files.retain(|f| {
         args.filter
             .as_ref()
             .is_none_or(|t| f.to_string_lossy().contains(t.as_str()))
     });
     files.sort_by_key(|f| natural_key(f));
-    let refs = references(&args.dir);
+    let refs = references(&dir);
     // (folder, robots) → (solved, total, times of solved).
     let mut buckets: BTreeMap<(String, usize), (usize, usize, Vec<f64>)> = BTreeMap::new();
     let mut failures = 0;
@@ -92,7 +127,7 @@ pub fn run(args: Args) -> ExitCode {
     );
     for file in &files {
         let rel = file
-            .strip_prefix(&args.dir)
+            .strip_prefix(&dir)
             .unwrap_or(file)
             .to_string_lossy()
             .to_string();
@@ -123,6 +158,13 @@ pub fn run(args: Args) -> ExitCode {
                 if !violations.is_empty() {
                     note = format!("  INVALID: {}", violations[0]);
                     failures += 1;
+                }
+                if let (Some(bound), Some(ratio)) = (st.lower_bound, st.suboptimality_ratio()) {
+                    note.push_str(&format!("  lb {bound} ratio {ratio:.3}"));
+                    if ratio > args.planning.suboptimality.get() + 1e-9 {
+                        note.push_str("  ABOVE ITS FACTOR");
+                        failures += 1;
+                    }
                 }
                 if let Some(r) = reference {
                     if st.sum_of_costs < r {

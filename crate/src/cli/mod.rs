@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod bench;
+mod bench_movingai;
 mod bench_rollout;
 mod bench_rrt;
 mod check;
