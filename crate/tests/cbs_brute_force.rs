@@ -155,6 +155,7 @@ fn strongest() -> CbsOptions {
         prioritize_conflicts: true,
         bypass: true,
         heuristic: Heuristic::Wdg,
+        target_reasoning: true,
         max_nodes: 5_000,
     }
 }
@@ -164,12 +165,15 @@ fn all_options() -> Vec<CbsOptions> {
     for pc in [false, true] {
         for bypass in [false, true] {
             for heuristic in [Heuristic::None, Heuristic::Cg, Heuristic::Wdg] {
-                v.push(CbsOptions {
-                    prioritize_conflicts: pc,
-                    bypass,
-                    heuristic,
-                    max_nodes: 5_000,
-                });
+                for target_reasoning in [false, true] {
+                    v.push(CbsOptions {
+                        prioritize_conflicts: pc,
+                        bypass,
+                        heuristic,
+                        target_reasoning,
+                        max_nodes: 5_000,
+                    });
+                }
             }
         }
     }

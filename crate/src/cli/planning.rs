@@ -77,6 +77,9 @@ pub struct PlanningArgs {
     /// CBS: never bypass a conflict.
     #[arg(long)]
     pub no_bypass: bool,
+    /// CBS: split target conflicts as plain vertex conflicts.
+    #[arg(long)]
+    pub no_target_reasoning: bool,
     /// EECBS: the plan costs at most W times the optimum (W ≥ 1).
     #[arg(long, default_value = "1.2", value_name = "W", value_parser = parse_suboptimality)]
     pub suboptimality: Suboptimality,
@@ -126,6 +129,7 @@ impl PlanningArgs {
             cbs: CbsOptions {
                 prioritize_conflicts: !self.no_prioritize,
                 bypass: !self.no_bypass,
+                target_reasoning: !self.no_target_reasoning,
                 heuristic: match self.heuristic {
                     HeuristicArg::None => Heuristic::None,
                     HeuristicArg::Cg => Heuristic::Cg,

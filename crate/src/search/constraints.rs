@@ -25,6 +25,12 @@ pub enum Constraint {
         cell: u32,
         t: u32,
     },
+    /// May not finish (stay on its goal `goal` for good) at or before `t`: target
+    /// reasoning's branch for the robot another one meets on its goal after it arrived.
+    Unfinished {
+        goal: u32,
+        t: u32,
+    },
 }
 
 impl Constraint {
@@ -32,7 +38,8 @@ impl Constraint {
         match *self {
             Constraint::Vertex { t, .. }
             | Constraint::Edge { t, .. }
-            | Constraint::From { t, .. } => t,
+            | Constraint::From { t, .. }
+            | Constraint::Unfinished { t, .. } => t,
         }
     }
 }
@@ -109,6 +116,9 @@ impl ConstraintTable {
                             (t as usize * self.cells + from as usize) * 4 + d,
                         );
                     }
+                }
+                Constraint::Unfinished { t, .. } => {
+                    self.goal_banned_until = Some(self.goal_banned_until.map_or(t, |g| g.max(t)));
                 }
                 Constraint::From { cell, t } => {
                     let slot = &mut self.banned_from[cell as usize];

@@ -85,6 +85,7 @@ pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
         BanView::Vertex { cell, t } => format!("R{name} ∉ {cell} @{t}"),
         BanView::Edge { from, to, t } => format!("R{name} ∉ {from}→{to} @{t}"),
         BanView::From { cell, t } => format!("R{name} ∉ {cell} @{t}…"),
+        BanView::Unfinished { cell, t } => format!("R{name} stays on {cell} only after {t}"),
     }
 }
 
@@ -97,7 +98,9 @@ pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
     };
     let (a, b) = (name(c.a), name(c.b));
     match c.at {
-        BanView::Vertex { cell, t } => format!("robots {a} and {b} both at {cell} at t = {t}"),
+        BanView::Vertex { cell, t } | BanView::Unfinished { cell, t } => {
+            format!("robots {a} and {b} both at {cell} at t = {t}")
+        }
         BanView::Edge { from, to, t } => {
             format!("robots {a} and {b} swap {from} ↔ {to} at t = {t}")
         }

@@ -7,8 +7,22 @@ use crate::search::constraints::Constraint;
 /// edge conflict, `from → to` is robot a's move; robot b moves `to → from`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ConflictKind {
-    Vertex { cell: u32, t: u32 },
-    Edge { from: u32, to: u32, t: u32 },
+    Vertex {
+        cell: u32,
+        t: u32,
+    },
+    Edge {
+        from: u32,
+        to: u32,
+        t: u32,
+    },
+    /// Robot `parked` (a or b) finished on its goal `cell` by `t`, and the other one is there
+    /// at `t` (target reasoning, Li et al. 2021).
+    Target {
+        cell: u32,
+        t: u32,
+        parked: usize,
+    },
 }
 
 /// Two robots in one cell at once, or swapping cells.
@@ -23,7 +37,9 @@ impl Conflict {
     /// The (arrival) time step of the conflict.
     pub fn time(&self) -> u32 {
         match self.kind {
-            ConflictKind::Vertex { t, .. } | ConflictKind::Edge { t, .. } => t,
+            ConflictKind::Vertex { t, .. }
+            | ConflictKind::Edge { t, .. }
+            | ConflictKind::Target { t, .. } => t,
         }
     }
 
@@ -32,9 +48,18 @@ impl Conflict {
         (self.time(), self.a, self.b, self.kind)
     }
 
-    /// The two ways out: ban robot a, or ban robot b.
+    /// The two ways out: ban robot a, or ban robot b. A target conflict's: the parked robot
+    /// finishes later, or the other keeps off that goal from `t` on; every solution is in
+    /// one of them, so the split keeps CBS optimal.
     pub(super) fn resolutions(&self) -> [(usize, Constraint); 2] {
         match self.kind {
+            ConflictKind::Target { cell, t, parked } => {
+                let other = if parked == self.a { self.b } else { self.a };
+                [
+                    (parked, Constraint::Unfinished { goal: cell, t }),
+                    (other, Constraint::From { cell, t }),
+                ]
+            }
             ConflictKind::Vertex { cell, t } => [
                 (self.a, Constraint::Vertex { cell, t }),
                 (self.b, Constraint::Vertex { cell, t }),
@@ -71,19 +96,32 @@ fn at(path: &[u32], t: usize) -> u32 {
 }
 
 /// Every conflict between robot `a`'s and robot `b`'s paths (`a < b`), appended to `out`.
-pub(super) fn pair_conflicts(a: usize, pa: &[u32], b: usize, pb: &[u32], out: &mut Vec<Conflict>) {
+/// With `targets`, meeting a robot parked on its goal is a target conflict.
+pub(super) fn pair_conflicts(
+    a: usize,
+    pa: &[u32],
+    b: usize,
+    pb: &[u32],
+    targets: bool,
+    out: &mut Vec<Conflict>,
+) {
     let end = pa.len().max(pb.len());
     for t in 0..end {
         let (ca, cb) = (at(pa, t), at(pb, t));
         if ca == cb {
-            out.push(Conflict {
-                a,
-                b,
-                kind: ConflictKind::Vertex {
-                    cell: ca,
-                    t: t as u32,
-                },
-            });
+            let parked = if t + 1 >= pa.len() {
+                Some(a)
+            } else if t + 1 >= pb.len() {
+                Some(b)
+            } else {
+                None
+            };
+            let (cell, t) = (ca, t as u32);
+            let kind = match parked {
+                Some(parked) if targets => ConflictKind::Target { cell, t, parked },
+                _ => ConflictKind::Vertex { cell, t },
+            };
+            out.push(Conflict { a, b, kind });
         } else if t > 0 {
             let (pa0, pb0) = (at(pa, t - 1), at(pb, t - 1));
             if pa0 == cb && pb0 == ca {
@@ -102,11 +140,11 @@ pub(super) fn pair_conflicts(a: usize, pa: &[u32], b: usize, pb: &[u32], out: &m
 }
 
 /// Every conflict among `paths`, sorted.
-pub(super) fn all_conflicts(paths: &[&[u32]]) -> Vec<Conflict> {
+pub(super) fn all_conflicts(paths: &[&[u32]], targets: bool) -> Vec<Conflict> {
     let mut out = Vec::new();
     for a in 0..paths.len() {
         for b in a + 1..paths.len() {
-            pair_conflicts(a, paths[a], b, paths[b], &mut out);
+            pair_conflicts(a, paths[a], b, paths[b], targets, &mut out);
         }
     }
     out.sort_by_key(Conflict::order_key);
@@ -114,7 +152,12 @@ pub(super) fn all_conflicts(paths: &[&[u32]]) -> Vec<Conflict> {
 }
 
 /// The conflicts of `paths` after robot `agent`'s path changed, from the old list (sorted).
-pub(super) fn updated_conflicts(old: &[Conflict], paths: &[&[u32]], agent: usize) -> Vec<Conflict> {
+pub(super) fn updated_conflicts(
+    old: &[Conflict],
+    paths: &[&[u32]],
+    agent: usize,
+    targets: bool,
+) -> Vec<Conflict> {
     let mut out: Vec<Conflict> = old
         .iter()
         .filter(|c| c.a != agent && c.b != agent)
@@ -123,7 +166,7 @@ pub(super) fn updated_conflicts(old: &[Conflict], paths: &[&[u32]], agent: usize
     for other in 0..paths.len() {
         if other != agent {
             let (a, b) = (agent.min(other), agent.max(other));
-            pair_conflicts(a, paths[a], b, paths[b], &mut out);
+            pair_conflicts(a, paths[a], b, paths[b], targets, &mut out);
         }
     }
     out.sort_by_key(Conflict::order_key);
@@ -139,7 +182,7 @@ mod tests {
         // Robot 0 parks on cell 2 at t = 1; robot 1 passes through it at t = 3.
         let parked: &[u32] = &[1, 2];
         let passing: &[u32] = &[5, 4, 3, 2, 1];
-        let c = all_conflicts(&[parked, passing]);
+        let c = all_conflicts(&[parked, passing], false);
         assert_eq!(
             c,
             vec![Conflict {
@@ -148,7 +191,23 @@ mod tests {
                 kind: ConflictKind::Vertex { cell: 2, t: 3 }
             }]
         );
-        let swap = all_conflicts(&[&[0, 1], &[1, 0]]);
+        let target = all_conflicts(&[parked, passing], true);
+        assert_eq!(
+            target[0].kind,
+            ConflictKind::Target {
+                cell: 2,
+                t: 3,
+                parked: 0
+            }
+        );
+        assert_eq!(
+            target[0].resolutions(),
+            [
+                (0, Constraint::Unfinished { goal: 2, t: 3 }),
+                (1, Constraint::From { cell: 2, t: 3 })
+            ]
+        );
+        let swap = all_conflicts(&[&[0, 1], &[1, 0]], false);
         assert_eq!(
             swap[0].kind,
             ConflictKind::Edge {
@@ -158,7 +217,7 @@ mod tests {
             }
         );
         // Replanning robot 1 away from the swap keeps the others' conflicts only.
-        let updated = updated_conflicts(&swap, &[&[0, 1], &[1, 2]], 1);
+        let updated = updated_conflicts(&swap, &[&[0, 1], &[1, 2]], 1, false);
         assert!(updated.is_empty());
     }
 }

@@ -183,7 +183,7 @@ impl CbsCore {
             }
         };
         let cells: Vec<&[u32]> = paths.iter().map(|p| p.cells.as_slice()).collect();
-        let conflicts = all_conflicts(&cells);
+        let conflicts = all_conflicts(&cells, self.options.target_reasoning);
         let root = CtNode {
             parent: None,
             constraint: None,
@@ -223,6 +223,16 @@ impl CbsCore {
     fn classify(&mut self, id: u32, c: &Conflict) -> ConflictClass {
         let (ma, mb) = (self.mdd(id, c.a), self.mdd(id, c.b));
         let (ca, cb) = match c.kind {
+            // The parked robot must finish later: it always pays.
+            ConflictKind::Target { cell, t, parked } => {
+                let other = if parked == c.a { &mb } else { &ma };
+                let other_pays = other.single_cell(t) == Some(cell);
+                if parked == c.a {
+                    (true, other_pays)
+                } else {
+                    (other_pays, true)
+                }
+            }
             ConflictKind::Vertex { cell, t } => (
                 ma.single_cell(t) == Some(cell),
                 mb.single_cell(t) == Some(cell),
@@ -357,6 +367,7 @@ impl CbsCore {
             bypass: true,
             heuristic: Heuristic::Cg,
             max_nodes: PAIR_SEARCH_NODES,
+            ..self.options
         };
         let mut sub = CbsCore::new(
             Rc::clone(&self.instance),
@@ -490,7 +501,12 @@ impl CbsCore {
                 let path = path.as_ref()?;
                 let mut cells = cells.clone();
                 cells[*agent] = &path.cells;
-                Some(updated_conflicts(parent_conflicts, &cells, *agent))
+                Some(updated_conflicts(
+                    parent_conflicts,
+                    &cells,
+                    *agent,
+                    self.options.target_reasoning,
+                ))
             })
             .collect();
         if self.options.bypass && chosen.may_bypass && class != Some(ConflictClass::Cardinal) {

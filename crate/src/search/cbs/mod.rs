@@ -50,6 +50,9 @@ pub struct CbsOptions {
     /// Adopt a child's path instead of splitting when it is as good and conflicts less.
     pub bypass: bool,
     pub heuristic: Heuristic,
+    /// Target reasoning: a robot met on its goal after it arrived is split on as "it
+    /// finishes later" / "the other keeps off that goal from then on".
+    pub target_reasoning: bool,
     /// Stop after expanding this many nodes.
     pub max_nodes: u64,
 }
@@ -60,6 +63,7 @@ impl Default for CbsOptions {
             prioritize_conflicts: true,
             bypass: true,
             heuristic: Heuristic::Wdg,
+            target_reasoning: true,
             max_nodes: 1_000_000,
         }
     }

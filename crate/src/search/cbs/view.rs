@@ -24,6 +24,11 @@ pub enum BanView {
         cell: Cell,
         t: u32,
     },
+    /// May not finish on its goal `cell` at or before `t`.
+    Unfinished {
+        cell: Cell,
+        t: u32,
+    },
 }
 
 /// A conflict as the views show it (robots by scenario index).
@@ -96,6 +101,10 @@ pub(super) fn ban(g: &SearchGrid, c: Constraint) -> BanView {
             cell: g.cell(cell),
             t,
         },
+        Constraint::Unfinished { goal, t } => BanView::Unfinished {
+            cell: g.cell(goal),
+            t,
+        },
     }
 }
 
@@ -118,7 +127,9 @@ pub(super) fn conflict_view(
     class: Option<ConflictClass>,
 ) -> ConflictView {
     let at = match c.kind {
-        ConflictKind::Vertex { cell, t } => ban(g, Constraint::Vertex { cell, t }),
+        ConflictKind::Vertex { cell, t } | ConflictKind::Target { cell, t, .. } => {
+            ban(g, Constraint::Vertex { cell, t })
+        }
         ConflictKind::Edge { from, to, t } => ban(g, Constraint::Edge { from, to, t }),
     };
     ConflictView {
