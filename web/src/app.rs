@@ -412,6 +412,7 @@ pub fn App(props: &AppProps) -> Html {
                             </div>
                             <CtTree tree={Rc::new(grid_ct_nodes(&editor.scenario, &planner.drawn_tree))} total={planner.tree_len()}
                                     expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
+                                    focal={planner.focal.clone()}
                                     on_pick={{
                                         let d = planner.dispatcher();
                                         Callback::from(move |id: u32| d.dispatch(PlannerAction::Pick(id)))

@@ -11,6 +11,7 @@ use planlab::plan::Plan;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, Cbs, CbsEvent, CbsOptions, ConflictView, NodeView};
 use planlab::search::distance::{AgentTask, SearchGrid, SearchInstance};
+use planlab::search::eecbs::{Eecbs, Suboptimality};
 use planlab::search::outcome::{Outcome, Statistics};
 use planlab::search::planner::{self as front, Planner as FrontDoor, PlannerOptions};
 use planlab::search::space_time_astar::{SpaceTimeAstar, SpaceTimeEvent};
@@ -26,12 +27,14 @@ pub const FRAME_BUDGET_MS: f64 = 6.0;
 pub const WATCH_SPEEDS: [u32; 6] = [1, 2, 5, 20, 100, 1000];
 
 /// The planners the page offers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Algorithm {
     /// Space-time A* for a single robot (its open and closed cells are shown).
     AStar,
     /// Conflict-based search, optimal for any number of robots (its tree is shown).
     Cbs(CbsOptions),
+    /// EECBS: CBS within a factor w of the optimum (its tree and focal list are shown).
+    Eecbs(CbsOptions, Suboptimality),
     /// The lab's way: CBS per fetch stage, the stages concatenated.
     Staged,
     /// Prioritised planning: fast, suboptimal.
@@ -43,6 +46,7 @@ impl Algorithm {
         match self {
             Algorithm::AStar => "A*",
             Algorithm::Cbs(_) => "CBS",
+            Algorithm::Eecbs(..) => "EECBS",
             Algorithm::Staged => "CBS per stage",
             Algorithm::Prioritised => "prioritised",
         }
@@ -54,6 +58,7 @@ impl Algorithm {
         match self {
             Algorithm::AStar => None,
             Algorithm::Cbs(_) => Some(front::Algorithm::Cbs),
+            Algorithm::Eecbs(..) => Some(front::Algorithm::Eecbs),
             Algorithm::Staged => Some(front::Algorithm::CbsStaged),
             Algorithm::Prioritised => Some(front::Algorithm::Prioritised),
         }
@@ -184,6 +189,8 @@ pub struct Planner {
     pub drawn_tree: Rc<Vec<TreeNode>>,
     pub expanded: Option<u32>,
     pub picked: Option<u32>,
+    /// EECBS's focal list after the last step, best first (empty for CBS).
+    pub focal: Rc<Vec<u32>>,
     /// The paths of the picked node (or of the node expanded last), one per robot.
     pub node_paths: Option<Rc<Vec<Vec<Cell>>>>,
     /// The CBS node whose low-level search `closed` and `open` show, with the robot it
@@ -243,6 +250,7 @@ impl Default for Planner {
             drawn_tree: Rc::default(),
             expanded: None,
             picked: None,
+            focal: Rc::default(),
             node_paths: None,
             node_search: None,
             result: None,
@@ -302,6 +310,9 @@ impl Planner {
             }
             Algorithm::Cbs(options) => SearchInstance::new(&scenario)
                 .map(|instance| Search::Cbs(Box::new(Cbs::new(Rc::new(instance), options)))),
+            Algorithm::Eecbs(options, w) => SearchInstance::new(&scenario).map(|instance| {
+                Search::Cbs(Box::new(Eecbs::new(Rc::new(instance), options, w).into()))
+            }),
             Algorithm::Staged | Algorithm::Prioritised => {
                 let which = if self.algorithm == Algorithm::Staged {
                     front::Algorithm::CbsStaged
@@ -454,6 +465,7 @@ impl Planner {
         drop(tree);
         let shown = self.picked.or(self.expanded);
         self.node_paths = shown.and_then(|id| cbs.node_paths(id)).map(Rc::new);
+        self.focal = Rc::new(cbs.focal_nodes());
     }
 
     fn advance_front(

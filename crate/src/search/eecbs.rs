@@ -255,6 +255,13 @@ impl Eecbs {
     }
 }
 
+impl From<Eecbs> for Cbs {
+    /// The CT stepper inside, for drivers that handle any constraint-tree search alike.
+    fn from(e: Eecbs) -> Cbs {
+        e.0
+    }
+}
+
 impl Deref for Eecbs {
     type Target = Cbs;
     fn deref(&self) -> &Cbs {

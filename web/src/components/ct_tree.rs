@@ -68,7 +68,13 @@ pub struct CtTreeProps {
     /// Horizontal distance between neighbouring nodes, wider for longer edge labels.
     #[prop_or(SPACING)]
     pub spacing: f64,
+    /// EECBS's focal list, best first: those nodes are outlined and listed.
+    #[prop_or_default]
+    pub focal: Rc<Vec<u32>>,
 }
+
+/// Focal-list entries named below the tree.
+const FOCAL_LISTED: usize = 12;
 
 /// "robot 2 may not be at (3, 4) at t = 5", shortened for an edge label.
 /// A robot's name by its index, or the index if the scenario has no such robot.
@@ -164,16 +170,18 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                     let id = n.id;
                     let is_shown = shown == Some(id);
                     let is_expanded = props.expanded == Some(id);
+                    let in_focal = props.focal.contains(&id);
                     let onclick = props.on_pick.reform(move |_: MouseEvent| id);
                     html! {
-                        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"), n.split.then_some("split"))}
+                        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"), n.split.then_some("split"), in_focal.then_some("focal"))}
                            data-node={id.to_string()} data-cost={n.cost.to_string()} {onclick}
                            style="cursor: pointer">
                             <title>{ n.title.clone() }</title>
                             <rect x={fmt(x - 0.6)} y={fmt(y - 0.4)} width="1.2" height="0.8" rx="0.2"
                                   fill={if is_shown { ACCENT } else { "#ffffff" }}
                                   stroke={if is_expanded { "#c2410c" } else { ACCENT }}
-                                  stroke-width={if is_expanded { "0.12" } else { "0.05" }} />
+                                  stroke-width={if is_expanded { "0.12" } else { "0.05" }}
+                                  stroke-dasharray={in_focal.then_some("0.12 0.06")} />
                             <text x={fmt(x)} y={fmt(y)} dy="0.12" font-size="0.36" font-weight="700"
                                   text-anchor="middle" fill={if is_shown { "#ffffff" } else { "#1f2630" }}
                                   font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.cost }</text>
@@ -181,6 +189,13 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                     }
                 }) }
             </svg>
+            if !props.focal.is_empty() {
+                <p class="note focal-list" data-focal={props.focal.len().to_string()}>
+                    { format!("focal list ({} nodes, dashed; best first): {}{}", props.focal.len(),
+                        props.focal.iter().take(FOCAL_LISTED).map(|id| format!("#{id}")).collect::<Vec<_>>().join(" "),
+                        if props.focal.len() > FOCAL_LISTED { " …" } else { "" }) }
+                </p>
+            }
             if props.total > nodes.len() {
                 <p class="note">{ format!("the first {} nodes are drawn; {} more are not", nodes.len(), props.total - nodes.len()) }</p>
             }
@@ -207,7 +222,7 @@ pub fn NodeDetails(props: &NodeDetailsProps) -> Html {
     html! {
         <div class="node-details" data-node={node.view.id.to_string()}>
             <p><strong>{ format!("Node {}", node.view.id) }</strong>
-               { format!(" · cost {} · lower bound {} · {} conflict{}", node.view.cost, node.view.cost + node.view.h,
+               { format!(" · cost {} · lower bound {} · {} conflict{}", node.view.cost, node.view.lower_bound,
                          node.view.conflicts, if node.view.conflicts == 1 { "" } else { "s" }) }</p>
             if let Some(c) = &node.conflict {
                 <p class="node-conflict">{ format!("split on: {}", conflict_text(&props.scenario, c)) }</p>

@@ -4,6 +4,8 @@
 
 use crate::planner::{cannot_plan, default_cbs, Algorithm, Mode, Planner, PlannerAction};
 use planlab::scenario::Scenario;
+use planlab::search::cbs::CbsOptions;
+use planlab::search::eecbs::Suboptimality;
 use planlab::search::heuristic::Heuristic;
 use std::rc::Rc;
 use web_sys::{HtmlInputElement, HtmlSelectElement};
@@ -53,6 +55,7 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
             "astar" => Algorithm::AStar,
             "staged" => Algorithm::Staged,
             "prioritised" => Algorithm::Prioritised,
+            "eecbs" => Algorithm::Eecbs(default_cbs(), Suboptimality::default()),
             _ => Algorithm::Cbs(default_cbs()),
         })
     });
@@ -66,49 +69,8 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
         Algorithm::Prioritised => html! {
             <p class="note">{ "Robots planned one after another, each avoiding those before it: fast on big instances, not optimal." }</p>
         },
-        Algorithm::Cbs(o) => {
-            let set = |f: fn(&mut planlab::search::cbs::CbsOptions, &HtmlInputElement)| {
-                d.reform(move |e: Event| {
-                    let mut o = o;
-                    if let Some(input) = e.target_dyn_into::<HtmlInputElement>() {
-                        f(&mut o, &input);
-                    }
-                    PlannerAction::Choose(Algorithm::Cbs(o))
-                })
-            };
-            let heuristic = d.reform(move |e: Event| {
-                let mut o = o;
-                o.heuristic = match e
-                    .target_dyn_into::<HtmlSelectElement>()
-                    .map(|s| s.value())
-                    .as_deref()
-                {
-                    Some("none") => Heuristic::None,
-                    Some("cg") => Heuristic::Cg,
-                    _ => Heuristic::Wdg,
-                };
-                PlannerAction::Choose(Algorithm::Cbs(o))
-            });
-            html! {
-                <div class="cbs-options">
-                    <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
-                        onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
-                    <label><input type="checkbox" checked={o.bypass} name="bypass"
-                        onchange={set(|o, i| o.bypass = i.checked())} />{ " bypass" }</label>
-                    <label>{ "heuristic " }
-                        <select onchange={heuristic} aria-label="CBS heuristic">
-                            <option value="wdg" selected={o.heuristic == Heuristic::Wdg}>{ "WDG" }</option>
-                            <option value="cg" selected={o.heuristic == Heuristic::Cg}>{ "CG" }</option>
-                            <option value="none" selected={o.heuristic == Heuristic::None}>{ "none" }</option>
-                        </select>
-                    </label>
-                    <label>{ "node limit " }
-                        <input type="number" min="1" value={o.max_nodes.to_string()} name="max-nodes" aria-label="CBS node limit"
-                            onchange={set(|o, i| if let Ok(n) = i.value().trim().parse::<u64>() { o.max_nodes = n.max(1) })} />
-                    </label>
-                </div>
-            }
-        }
+        Algorithm::Cbs(o) => cbs_options(d, o, None),
+        Algorithm::Eecbs(o, w) => cbs_options(d, o, Some(w)),
     };
     let disabled = blocked.is_some() || finished;
     let outcome = match (&p.result, current) {
@@ -128,6 +90,7 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                 <h2>{ "Planner" }</h2>
                 <select aria-label="Planner" data-cmd="choose-planner" onchange={choose}>
                     <option value="cbs" selected={matches!(p.algorithm, Algorithm::Cbs(_))}>{ "CBS (optimal, many robots)" }</option>
+                    <option value="eecbs" selected={matches!(p.algorithm, Algorithm::Eecbs(..))}>{ "EECBS (within w of optimal)" }</option>
                     <option value="staged" selected={p.algorithm == Algorithm::Staged}>{ "CBS per stage (the lab's way)" }</option>
                     <option value="prioritised" selected={p.algorithm == Algorithm::Prioritised}>{ "Prioritised (fast, suboptimal)" }</option>
                     <option value="astar" selected={p.algorithm == Algorithm::AStar}>{ "A* (one robot)" }</option>
@@ -155,7 +118,7 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                 <p class="planner-progress" aria-live="off">
                     <span data-stat="expansions">{ p.expansions }</span>
                     { match p.algorithm {
-                        Algorithm::Cbs(_) => " CT nodes expanded · ",
+                        Algorithm::Cbs(_) | Algorithm::Eecbs(..) => " CT nodes expanded · ",
                         Algorithm::AStar => " expansions · ",
                         Algorithm::Staged | Algorithm::Prioritised => " steps · ",
                     } }
@@ -167,5 +130,69 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                 <p class="note" data-outcome="blocked">{ why }</p>
             }
         </section>
+    }
+}
+
+/// CBS's switches (and EECBS's factor w when `w` is given), as the page's controls.
+fn cbs_options(d: &Callback<PlannerAction>, o: CbsOptions, w: Option<Suboptimality>) -> Html {
+    let wrap = move |o: CbsOptions, w: Option<Suboptimality>| match w {
+        Some(w) => Algorithm::Eecbs(o, w),
+        None => Algorithm::Cbs(o),
+    };
+    let set = |f: fn(&mut CbsOptions, &HtmlInputElement)| {
+        d.reform(move |e: Event| {
+            let mut o = o;
+            if let Some(input) = e.target_dyn_into::<HtmlInputElement>() {
+                f(&mut o, &input);
+            }
+            PlannerAction::Choose(wrap(o, w))
+        })
+    };
+    let factor = d.reform(move |e: Event| {
+        let typed = e
+            .target_dyn_into::<HtmlInputElement>()
+            .and_then(|i| i.value().trim().parse::<f64>().ok())
+            .and_then(|v| Suboptimality::new(v).ok());
+        PlannerAction::Choose(wrap(o, typed.or(w)))
+    });
+    let heuristic = d.reform(move |e: Event| {
+        let mut o = o;
+        o.heuristic = match e
+            .target_dyn_into::<HtmlSelectElement>()
+            .map(|s| s.value())
+            .as_deref()
+        {
+            Some("none") => Heuristic::None,
+            Some("cg") => Heuristic::Cg,
+            _ => Heuristic::Wdg,
+        };
+        PlannerAction::Choose(wrap(o, w))
+    });
+    html! {
+        <div class="cbs-options">
+            <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
+                onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
+            <label><input type="checkbox" checked={o.bypass} name="bypass"
+                onchange={set(|o, i| o.bypass = i.checked())} />{ " bypass" }</label>
+            <label><input type="checkbox" checked={o.target_reasoning} name="target-reasoning"
+                onchange={set(|o, i| o.target_reasoning = i.checked())} />{ " target reasoning" }</label>
+            if let Some(w) = w {
+                <label>{ format!("w = {:.2} ", w.get()) }
+                    <input type="range" min="1" max="3" step="0.05" value={w.to_string()} name="suboptimality"
+                        aria-label="EECBS suboptimality factor w" onchange={factor} />
+                </label>
+            }
+            <label>{ "heuristic " }
+                <select onchange={heuristic} aria-label="CBS heuristic">
+                    <option value="wdg" selected={o.heuristic == Heuristic::Wdg}>{ "WDG" }</option>
+                    <option value="cg" selected={o.heuristic == Heuristic::Cg}>{ "CG" }</option>
+                    <option value="none" selected={o.heuristic == Heuristic::None}>{ "none" }</option>
+                </select>
+            </label>
+            <label>{ "node limit " }
+                <input type="number" min="1" value={o.max_nodes.to_string()} name="max-nodes" aria-label="CBS node limit"
+                    onchange={set(|o, i| if let Ok(n) = i.value().trim().parse::<u64>() { o.max_nodes = n.max(1) })} />
+            </label>
+        </div>
     }
 }
