@@ -277,3 +277,57 @@ impl Stepper for Eecbs {
         self.0.step()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Cell, Grid};
+    use crate::scenario::{Agent, Scenario};
+
+    /// Two robots swapping ends of a corridor with one passing pocket: conflicts to split on.
+    fn crossing() -> Rc<SearchInstance> {
+        let mut grid = Grid::new(5, 2).unwrap();
+        for x in [0, 1, 3, 4] {
+            grid.set_blocked(Cell::new(x, 1), true);
+        }
+        let agents = vec![
+            Agent::new(1, Cell::new(0, 0), Cell::new(4, 0)),
+            Agent::new(2, Cell::new(4, 0), Cell::new(0, 0)),
+        ];
+        Rc::new(SearchInstance::new(&Scenario::new(grid, agents)).unwrap())
+    }
+
+    #[test]
+    fn the_factor_must_be_a_number_of_at_least_one() {
+        assert!(Suboptimality::new(1.0).is_ok());
+        for bad in [0.99, -1.0, f64::NAN, f64::INFINITY] {
+            let err = Suboptimality::new(bad).unwrap_err();
+            assert!(err.contains("at least 1"), "{err}");
+        }
+    }
+
+    #[test]
+    fn the_focal_list_names_tree_nodes_and_the_plan_keeps_its_bound() {
+        let w = Suboptimality::new(1.5).unwrap();
+        let mut eecbs = Eecbs::new(crossing(), CbsOptions::default(), w);
+        let mut saw_focal = false;
+        let outcome = loop {
+            match eecbs.step() {
+                Step::Working(_) => {
+                    let focal = eecbs.focal_nodes();
+                    saw_focal |= !focal.is_empty();
+                    assert!(focal.iter().all(|&id| (id as usize) < eecbs.node_count()));
+                }
+                Step::Finished(o) => break o,
+            }
+        };
+        assert!(saw_focal, "EECBS chose from a focal list");
+        let st = outcome.solution().expect("solved").statistics.clone();
+        let bound = st.lower_bound.unwrap();
+        assert!(bound <= st.sum_of_costs);
+        assert!(st.sum_of_costs as f64 <= 1.5 * bound as f64);
+        // Same input, same tree and plan.
+        let again = Eecbs::new(crossing(), CbsOptions::default(), w).run_to_end();
+        assert_eq!(again, outcome);
+    }
+}
