@@ -54,7 +54,10 @@ fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm) {
     match outcome(s, algorithm) {
         Outcome::Solved(sol) => {
             assert_eq!(sol.plan.agents.len(), s.agents.len());
-            if matches!(algorithm, Algorithm::Cbs | Algorithm::Prioritised) {
+            if matches!(
+                algorithm,
+                Algorithm::Cbs | Algorithm::Eecbs | Algorithm::Prioritised
+            ) {
                 let v = check_grid_plan(s, &sol.plan);
                 assert!(v.is_empty(), "{}: {v:?}", algorithm.name());
             }
@@ -104,8 +107,55 @@ fn a_thousand_robots_are_refused_before_any_big_table_is_built() {
     }
 }
 
+/// 100 robots across a 256 × 256 map with 10 % seeded random walls (the two edge columns on
+/// each side kept free), robot k from the left edge to the right edge at the mirrored row:
+/// paths of 255 to over 500 steps.
+fn wide_crossing() -> Scenario {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(256);
+    let side = 256;
+    let mut grid = Grid::new(side, side).unwrap();
+    for y in 0..side as i32 {
+        for x in 2..side as i32 - 2 {
+            if rng.random_bool(0.1) {
+                grid.set_blocked(Cell::new(x, y), true);
+            }
+        }
+    }
+    let agents = (0..100)
+        .map(|k: i32| {
+            let row = (k * 37) % side as i32;
+            let start = Cell::new(0, row);
+            let goal = Cell::new(side as i32 - 1, side as i32 - 1 - row);
+            Agent::new(i64::from(k) + 1, start, goal)
+        })
+        .collect();
+    Scenario::new(grid, agents)
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
+    use super::*;
+
+    /// CBS keeps 100 robots with 500-step paths on a 256 × 256 map inside the memory limit:
+    /// a plan that checks, not a budget message.
+    #[test]
+    #[cfg_attr(debug_assertions, ignore = "slow unoptimised: run with --release")]
+    fn cbs_plans_100_robots_with_500_step_paths_on_a_256_map() {
+        let s = wide_crossing();
+        match outcome(&s, Algorithm::Cbs) {
+            Outcome::Solved(sol) => {
+                assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
+                assert!(
+                    sol.statistics.makespan >= 500,
+                    "{}",
+                    sol.statistics.makespan
+                );
+            }
+            other => panic!("{}", other.describe()),
+        }
+    }
+
     #[test]
     fn every_planner_ends_cleanly_on_20_robots_crossing_a_512_map() {
         super::every_planner_ends_cleanly_on_robots_crossing_a_512_map(20);
