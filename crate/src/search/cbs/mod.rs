@@ -113,7 +113,7 @@ impl Cbs {
             options,
             1.0,
             Box::new(BestFirst::default()),
-            "try the suboptimal mode (prioritised)",
+            "try the bounded-suboptimal mode (eecbs) or prioritised planning",
             false,
         )
     }
