@@ -203,6 +203,7 @@ fn config(args: &Args, cell_size_m: f64, holds: Vec<Hold>) -> RolloutConfig {
                 latency_s: args.latency,
                 seed: args.seed,
             },
+            ..ControllerConfig::default()
         },
         dt: args.dt,
         time_limit_s: args.time_limit,

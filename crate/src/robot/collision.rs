@@ -18,6 +18,9 @@ pub type Point = (f64, f64);
 /// without it a robot grazing a wall would be counted again on every tick.
 pub const RELEASE_MARGIN_M: f64 = 0.005;
 
+/// Disks the contact step left exactly touching count as touching despite rounding.
+const TOUCH_SLOP_M: f64 = 1e-9;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct World {
     grid: Grid,
@@ -214,6 +217,8 @@ pub struct CollisionMonitor {
     radius_m: f64,
     robots: usize,
     touching_wall: Vec<bool>,
+    /// False where the obstacles are only marks on the floor: no robot–wall contacts.
+    walls_are_solid: bool,
     /// Upper triangle of the pair matrix, row-major.
     touching_pair: Vec<bool>,
 }
@@ -224,8 +229,16 @@ impl CollisionMonitor {
             radius_m,
             robots,
             touching_wall: vec![false; robots],
+            walls_are_solid: true,
             touching_pair: vec![false; robots * robots],
         }
+    }
+
+    /// A monitor that reports robot–robot contacts only (an arena whose obstacles are
+    /// drawn, not built).
+    pub fn without_walls(mut self) -> Self {
+        self.walls_are_solid = false;
+        self
     }
 
     /// Checks the tick from `t0` to `t0 + dt` in which robot i moved from `from[i]` to
@@ -239,9 +252,9 @@ impl CollisionMonitor {
         from: &[Point],
         to: &[Point],
     ) -> Vec<Collision> {
-        let r = self.radius_m;
+        let r = self.radius_m + TOUCH_SLOP_M;
         let mut begun = Vec::new();
-        for i in 0..self.robots {
+        for i in (0..self.robots).filter(|_| self.walls_are_solid) {
             let (a, b) = (from[i], to[i]);
             if self.touching_wall[i] {
                 if world.wall_clearance(b, b).0 > r + RELEASE_MARGIN_M {
@@ -411,11 +424,12 @@ mod tests {
         assert_eq!(robot_hits.len(), 2, "{all:?}");
         // First contact when the centres are 0.21 m apart: x = 4.79, 15.8 ticks in.
         assert!(
-            (robot_hits[0].time_s - 1.58).abs() < 1e-9,
+            // The 1e-9 m touch slop moves it by nanoseconds.
+            (robot_hits[0].time_s - 1.58).abs() < 1e-6,
             "{:?}",
             robot_hits[0]
         );
-        assert!((robot_hits[0].x - 4.895).abs() < 1e-9);
+        assert!((robot_hits[0].x - 4.895).abs() < 1e-6);
         assert_eq!(
             robot_hits[0].who,
             vec![AgentName::Int(1), AgentName::Int(2)]

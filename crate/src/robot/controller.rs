@@ -86,14 +86,33 @@ impl Default for Disturbance {
     }
 }
 
+/// The shape of the "reached" test around a waypoint.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReachedShape {
+    /// Within `tolerance_m` of the waypoint (a disk).
+    #[default]
+    Disk,
+    /// Both |dx| and |dy| below `tolerance_m`: the square the course's scripts test
+    /// (`checkPosWithBias`, `check_goal_reached`), which reaches diagonal points from
+    /// farther away than a disk does.
+    Square,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerConfig {
     pub law: FollowerLaw,
-    /// The lab's caps on the commands (m/s, rad/s), below the robot's own limits.
+    /// The script's caps on the commands (m/s, rad/s), below the robot's own limits.
     pub max_linear: f64,
     pub max_angular: f64,
-    /// A waypoint counts as reached within this distance (m).
+    /// A waypoint counts as reached within this distance (m): the disk's radius or the
+    /// square's half-width, by `reached_shape`.
     pub tolerance_m: f64,
+    pub reached_shape: ReachedShape,
+    /// Test "reached" against the pose of the previous tick, as the lab's ROS follower does
+    /// (it checks the last pose message before waiting for the next one), so a robot turns
+    /// away from a waypoint one tick later.
+    pub reached_on_previous_pose: bool,
     pub disturbance: Disturbance,
 }
 
@@ -104,6 +123,8 @@ impl Default for ControllerConfig {
             max_linear: 0.2,
             max_angular: 1.0,
             tolerance_m: 0.05,
+            reached_shape: ReachedShape::Disk,
+            reached_on_previous_pose: false,
             disturbance: Disturbance::default(),
         }
     }
@@ -235,8 +256,15 @@ impl Follower {
         }
     }
 
+    /// Whether `seen` passes the configured "reached" test for `target`.
     pub fn reached(&self, seen: Pose, target: (f64, f64)) -> bool {
-        distance(seen, target) <= self.config.tolerance_m
+        let tol = self.config.tolerance_m;
+        match self.config.reached_shape {
+            ReachedShape::Disk => distance(seen, target) <= tol,
+            ReachedShape::Square => {
+                (seen.x - target.0).abs() < tol && (seen.y - target.1).abs() < tol
+            }
+        }
     }
 
     /// The law's command toward `target` from the sensed pose, capped.

@@ -174,7 +174,7 @@ pub fn find_holds(
 ) -> Result<Fix, FixError> {
     let mut search_config = config.clone();
     search_config.mode = Mode::Async;
-    search_config.robot.radius_m += options.margin_m / 2.0;
+    search_config.detection_margin_m += options.margin_m / 2.0;
     let mut search = Search {
         world,
         plan,

@@ -1,12 +1,15 @@
-//! Robots in motion: the robot model, the lab's waypoint follower, rollouts of a plan in three
-//! execution modes, collision detection, the challenge's score, the fix (holds that remove
-//! robot–robot collisions) and the real arena's perspective transform.
+//! Robots in motion: named robot presets, the robot model, the lab's waypoint followers,
+//! rollouts of a plan in three execution modes, collision detection and a contact step
+//! (robots slide along or jam on walls and shove each other), the challenge's score, the fix
+//! (holds that remove robot–robot collisions) and the real arena's perspective transform.
 
 pub mod arena;
 pub mod collision;
+pub mod contact;
 pub mod controller;
 pub mod export;
 pub mod fix;
 pub mod model;
+pub mod preset;
 pub mod rollout;
 pub mod score;

@@ -15,6 +15,7 @@
 use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
+use crate::robot::contact;
 use crate::robot::controller::{ControllerConfig, Follower};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
@@ -84,6 +85,14 @@ pub struct RolloutConfig {
     pub holds: Vec<Hold>,
     /// Keep per-tick samples for plots (costs memory; searches turn it off).
     pub record_trace: bool,
+    /// Coulomb friction between a robot and a wall in the contact step.
+    pub wall_friction: f64,
+    /// Whether blocked cells and the border are bodies the robots hit. False for an arena
+    /// whose obstacles are marks on the floor: then only robots touch robots.
+    pub solid_walls: bool,
+    /// Contacts are reported this much (m) before the disks meet; the bodies still meet at
+    /// their true radius. The fix searches with a margin so its holds leave a gap.
+    pub detection_margin_m: f64,
 }
 
 impl Default for RolloutConfig {
@@ -97,6 +106,9 @@ impl Default for RolloutConfig {
             initial_heading: None,
             holds: Vec::new(),
             record_trace: false,
+            wall_friction: 0.5,
+            solid_walls: true,
+            detection_margin_m: 0.0,
         }
     }
 }
@@ -210,6 +222,8 @@ struct RobotRun {
     /// Per waypoint: extra pause after arriving (holds).
     pause_s: Vec<f64>,
     pose: Pose,
+    /// The pose the follower sensed on the previous tick (for a "reached" test that lags).
+    last_seen: Option<Pose>,
     twist: Twist,
     follower: Follower,
     target: usize,
@@ -266,6 +280,14 @@ impl Rollout {
                 return problem(format!(
                     "seconds per step must be a positive number, got {seconds_per_step}"
                 ));
+            }
+        }
+        for (name, v) in [
+            ("wall friction", config.wall_friction),
+            ("detection margin", config.detection_margin_m),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return problem(format!("{name} must be zero or more, got {v}"));
             }
         }
         if let Some(limit) = config.time_limit_s {
@@ -370,6 +392,7 @@ impl Rollout {
                         heading,
                     },
                     path,
+                    last_seen: None,
                     not_before_s,
                     wait_for,
                     pause_s,
@@ -388,8 +411,16 @@ impl Rollout {
         let time_limit_s = config
             .time_limit_s
             .unwrap_or_else(|| generous_time_limit(&robots, &config, plan.makespan()));
+        let monitor = CollisionMonitor::new(
+            robots.len(),
+            config.robot.radius_m + config.detection_margin_m,
+        );
         Ok(Rollout {
-            monitor: CollisionMonitor::new(robots.len(), config.robot.radius_m),
+            monitor: if config.solid_walls {
+                monitor
+            } else {
+                monitor.without_walls()
+            },
             trace: vec![Vec::new(); robots.len()],
             world,
             config,
@@ -530,7 +561,13 @@ impl Stepper for Rollout {
             let truth = self.robots[i].pose;
             let seen = self.robots[i].follower.sense(truth);
             self.robots[i].blocked_by = None;
-            let stay = self.advance_targets(i, seen);
+            let check = if self.config.controller.reached_on_previous_pose {
+                self.robots[i].last_seen.unwrap_or(seen)
+            } else {
+                seen
+            };
+            self.robots[i].last_seen = Some(seen);
+            let stay = self.advance_targets(i, check);
             let robot = &mut self.robots[i];
             let target = robot.path[robot.target];
             let decision = robot.follower.decide(seen, target, dt);
@@ -560,7 +597,24 @@ impl Stepper for Rollout {
                 });
             }
         }
-        let to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        let mut to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        contact::resolve(
+            self.config.solid_walls.then_some(&self.world),
+            self.config.robot.radius_m,
+            self.config.wall_friction,
+            &from,
+            &mut to,
+        );
+        for (i, &(x, y)) in to.iter().enumerate() {
+            self.robots[i].pose.x = x;
+            self.robots[i].pose.y = y;
+            if self.config.record_trace {
+                if let Some(last) = self.trace[i].last_mut() {
+                    last.pose.x = x;
+                    last.pose.y = y;
+                }
+            }
+        }
         let new_collisions =
             self.monitor
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
