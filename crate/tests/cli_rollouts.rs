@@ -50,8 +50,8 @@ fn simulate_json_fix_and_the_holds_read_back() {
         &env,
         &s1,
         &s2,
-        "--controller",
-        "real",
+        "--preset",
+        "burger-real",
         "--json",
         "--fix",
         "-o",
@@ -70,9 +70,10 @@ fn simulate_json_fix_and_the_holds_read_back() {
     for v in &lines {
         assert_eq!(
             keys(v),
-            ["collisions", "holds", "mode", "robots", "score_s"]
+            ["collisions", "holds", "mode", "preset", "robots", "score_s"]
         );
         assert_eq!(v["mode"], "async");
+        assert_eq!(v["preset"], "burger-real");
         for r in v["robots"].as_array().unwrap() {
             assert_eq!(keys(r), ["finish_time_s", "finished", "name"]);
         }
@@ -95,8 +96,8 @@ fn simulate_json_fix_and_the_holds_read_back() {
         "simulate",
         &env,
         fixed.to_str().unwrap(),
-        "--controller",
-        "real",
+        "--preset",
+        "burger-real",
         "--json",
     ]);
     assert!(ok, "{err}");
@@ -128,6 +129,46 @@ fn simulate_reports_bad_input_clearly() {
     let (ok, _, err) = planlab(&["simulate", &env, &plan, "--pid-linear", "1,2"]);
     assert!(!ok);
     assert!(err.contains("expected KP,KI,KD"), "{err}");
+    // A gain of another law than the preset's is refused, naming the preset.
+    let (ok, _, err) = planlab(&[
+        "simulate",
+        &env,
+        &plan,
+        "--preset",
+        "turtlebot3-lab",
+        "--k1",
+        "0.3",
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains(
+            "--k1/--k2 set the sim law's gains, but preset turtlebot3-lab uses another law"
+        ),
+        "{err}"
+    );
+    let (ok, _, err) = planlab(&["simulate", &env, &plan, "--preset", "pybullet"]);
+    assert!(!ok);
+    assert!(
+        err.contains("pybullet-course"),
+        "the choices are listed: {err}"
+    );
+}
+
+#[test]
+fn simulate_with_each_preset_names_it_and_the_course_preset_is_the_default() {
+    let env = lab("turtlebot_simulation_pybullet/final_challenge/env_2.yaml");
+    let plan = lab("turtlebot_simulation_pybullet/final_challenge/cbs_output.yaml");
+    let (ok, out, err) = planlab(&["simulate", &env, &plan]);
+    assert!(ok, "{err}");
+    assert!(
+        out.starts_with("preset pybullet-course: the course's PyBullet scripts"),
+        "{out}"
+    );
+    let (ok, help, _) = planlab(&["simulate", "--help"]);
+    assert!(ok);
+    for p in planlab::robot::preset::RobotPreset::ALL {
+        assert!(help.contains(p.name()), "--help lists {p}: {help}");
+    }
 }
 
 #[test]
@@ -179,5 +220,45 @@ fn export_real_writes_the_whole_plan_and_each_stage_in_metres() {
     assert!(dir.join("cbs_output_real_fetch_2.yaml").exists());
     let whole = io::read_plan(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert!(whole.agents[0].waypoints.len() > stage1.agents[0].waypoints.len());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn plan_with_a_preset_plans_its_clearance_and_rolls_the_plan_out() {
+    let dir = scratch("preset-plan");
+    let out = dir.join("rrt.yaml");
+    let env = lab("turtlebot_simulation_pybullet/final_challenge/env_2.yaml");
+    let args = |preset: &'static str| {
+        [
+            "plan",
+            &env,
+            "--algo",
+            "rrt-star",
+            "--samples",
+            "4000",
+            "--preset",
+            preset,
+            "-o",
+            out.to_str().unwrap(),
+        ]
+        .map(str::to_owned)
+    };
+    let run = |a: &[String]| planlab(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let (ok, _, err) = run(&args("pybullet-student"));
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("rolled out with pybullet-student: no contact"),
+        "{err}"
+    );
+    let written = std::fs::read_to_string(&out).unwrap();
+    let radius = planlab::robot::preset::RobotPreset::PybulletStudent.planning_radius_cells();
+    assert!(written.contains(&format!("radius: {radius}")), "{written}");
+    // On the lab's arena a robot is wider than a cell: said, with the figures.
+    let (ok, _, err) = run(&args("turtlebot3-lab"));
+    assert!(!ok);
+    assert!(
+        err.contains("--preset turtlebot3-lab: its planning radius is 0.135 m = 1.49 cells"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -1,10 +1,10 @@
 //! `planlab bench-rollout`: how fast rollouts and the fix search run on this machine
 //! (native), in ticks per second and simulated seconds per wall-clock second.
 
-use super::simulate::{load, ControllerArg};
+use super::simulate::load;
 use planlab::robot::collision::World;
-use planlab::robot::controller::{ControllerConfig, FollowerLaw};
 use planlab::robot::fix::{find_holds, FixOptions};
+use planlab::robot::preset::RobotPreset;
 use planlab::robot::rollout::{Mode, Rollout, RolloutConfig};
 use planlab::stepper::Stepper;
 use std::path::PathBuf;
@@ -19,8 +19,9 @@ pub struct Args {
     /// Schedule file(s), joined as stages.
     #[arg(required = true, num_args = 1..)]
     pub plan: Vec<PathBuf>,
-    #[arg(long, value_enum, default_value = "sim")]
-    pub controller: ControllerArg,
+    /// The robots and their follower (tick, speeds, contacts).
+    #[arg(long, value_parser = super::preset_arg::parser(), default_value = "pybullet-course")]
+    pub preset: RobotPreset,
     /// Rollouts per mode.
     #[arg(long, default_value_t = 20)]
     pub repeat: u32,
@@ -38,26 +39,17 @@ pub fn run(args: Args) -> ExitCode {
 
 fn bench(args: &Args) -> Result<(), String> {
     let (grid, plan, _) = load(&args.env, &args.plan)?;
-    let world = World::new(grid, 1.0)?;
-    let law = match args.controller {
-        ControllerArg::Sim => FollowerLaw::sim(),
-        ControllerArg::Real => FollowerLaw::real(),
-        ControllerArg::Pid => FollowerLaw::pid(),
-    };
-    let base = RolloutConfig {
-        controller: ControllerConfig {
-            law,
-            ..ControllerConfig::default()
-        },
-        ..RolloutConfig::default()
-    };
+    let cell_size_m = args.preset.parameters().cell_size_m;
+    let world = World::new(grid, cell_size_m)?;
+    let base: RolloutConfig = args.preset.rollout_config();
     let timed = Mode::Timed {
-        seconds_per_step: base.default_seconds_per_step(1.0),
+        seconds_per_step: base.default_seconds_per_step(cell_size_m),
     };
     println!(
-        "{} robots, {} rollouts per mode, tick {} s",
+        "{} robots, {} rollouts per mode, preset {}, tick {:.4} s",
         plan.agents.len(),
         args.repeat,
+        args.preset,
         base.dt
     );
     for mode in [Mode::Async, timed, Mode::Dependency] {

@@ -5,9 +5,10 @@ use planlab::continuous::Params;
 
 #[derive(clap::Args, Clone, Debug)]
 pub struct ContinuousArgs {
-    /// Robot radius in cells (0 < R < 0.5).
-    #[arg(long, value_name = "R", default_value_t = Params::default().radius)]
-    pub radius: f64,
+    /// Robot radius in cells (0 < R < 0.5) [default: 0.2, or for `plan --preset` the
+    /// preset's planning radius: footprint + tracking margin].
+    #[arg(long, value_name = "R")]
+    pub radius: Option<f64>,
     /// Longest tree edge, in cells.
     #[arg(long, default_value_t = Params::default().step)]
     pub step: f64,
@@ -32,7 +33,7 @@ pub struct ContinuousArgs {
 impl ContinuousArgs {
     pub fn params(&self) -> Params {
         Params {
-            radius: self.radius,
+            radius: self.radius.unwrap_or(Params::default().radius),
             step: self.step,
             goal_bias: self.goal_bias,
             gamma: self.gamma,

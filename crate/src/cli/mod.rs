@@ -15,6 +15,7 @@ mod files;
 mod nmpc;
 mod plan;
 mod planning;
+mod preset_arg;
 mod simulate;
 mod validate;
 

@@ -10,7 +10,7 @@ use planlab::nmpc::controller::{NmpcController, NmpcReport, NmpcSettings};
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
 use planlab::robot::collision::World;
-use planlab::robot::model::RobotModel;
+use planlab::robot::preset::RobotPreset;
 use planlab::scenario::Scenario;
 use planlab::search::outcome::Outcome;
 use planlab::stepper::{Step, Stepper};
@@ -58,9 +58,12 @@ pub struct Args {
     /// time at full speed; 5.7 s per cell for a grid plan].
     #[arg(long)]
     pub seconds_per_step: Option<f64>,
-    /// Metres per grid cell.
-    #[arg(long, default_value_t = 1.0)]
-    pub cell_size: f64,
+    /// The robots: body radius and the speed and turn-rate limits NMPC plans within.
+    #[arg(long, value_parser = super::preset_arg::parser(), default_value = "burger-sim")]
+    pub preset: RobotPreset,
+    /// Metres per grid cell [default: the preset's arena].
+    #[arg(long)]
+    pub cell_size: Option<f64>,
     /// Stop the run after this many simulated seconds [default: twice the longest
     /// reference plus a minute].
     #[arg(long, value_name = "S")]
@@ -114,12 +117,15 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         time_limit_s: args.max_time,
         ..NmpcSettings::default()
     };
-    let world = World::new(scenario.grid.clone(), args.cell_size).map_err(|e| vec![e])?;
+    let cell_size = args
+        .cell_size
+        .unwrap_or(args.preset.parameters().cell_size_m);
+    let world = World::new(scenario.grid.clone(), cell_size).map_err(|e| vec![e])?;
     let mut controller = NmpcController::new(
         &scenario,
         world,
         plan.as_ref(),
-        RobotModel::default(),
+        args.preset.parameters().robot,
         settings,
     )
     .map_err(|e| e.0)?;

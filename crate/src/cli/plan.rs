@@ -6,8 +6,12 @@ use super::planning::{Choice, PlanningArgs};
 use planlab::continuous::ContinuousAlgo;
 use planlab::io;
 use planlab::plan::Plan;
+use planlab::robot::collision::{CollisionKind, World};
+use planlab::robot::preset::RobotPreset;
+use planlab::robot::rollout::Rollout;
 use planlab::scenario::Scenario;
 use planlab::search::outcome::Outcome;
+use planlab::stepper::Stepper;
 use serde_yaml::{Mapping, Value};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,7 +24,8 @@ use std::time::Instant;
     planlab plan env.yaml -o cbs_output.yaml\n  \
     planlab plan map.yaml --agents actors.yaml --algo cbs-staged -o staged.yaml\n  \
     planlab plan big.yaml --algo prioritised --time-limit 5 -o -\n  \
-    planlab plan env.yaml --algo hybrid --seed 7 --radius 0.2 -o cbs_output_rrt.yaml")]
+    planlab plan env.yaml --algo hybrid --seed 7 --radius 0.2 -o cbs_output_rrt.yaml\n  \
+    planlab plan env.yaml --algo rrt-star --preset pybullet-course -o cbs_output_rrt.yaml")]
 pub struct Args {
     /// The scenario (or its map, with --agents).
     pub env: PathBuf,
@@ -31,6 +36,11 @@ pub struct Args {
     pub planning: PlanningArgs,
     #[command(flatten)]
     pub continuous: ContinuousArgs,
+    /// Sampling planners: plan for these robots (the default --radius is the preset's
+    /// footprint + tracking margin) and roll the plan out with them afterwards, reporting
+    /// any contact.
+    #[arg(long, value_parser = super::preset_arg::parser())]
+    pub preset: Option<RobotPreset>,
     /// Where to write the plan (`-` for standard output).
     #[arg(short, long, default_value = "cbs_output.yaml")]
     pub output: PathBuf,
@@ -91,9 +101,24 @@ fn write(args: &Args, plan: &Plan, stats: (&str, Value)) -> Result<(), String> {
 
 /// The RRT family: float waypoints, one per time step, robots as disks of `--radius`.
 fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> ExitCode {
-    let params = match args.continuous.checked_params() {
+    let mut continuous = args.continuous.clone();
+    if let (None, Some(preset)) = (continuous.radius, args.preset) {
+        continuous.radius = Some(preset.planning_radius_cells());
+    }
+    let params = match continuous.checked_params() {
         Ok(p) => p,
-        Err(problems) => return report_problems(&problems),
+        Err(mut problems) => {
+            if let (None, Some(preset)) = (args.continuous.radius, args.preset) {
+                problems.push(format!(
+                    "--preset {preset}: its planning radius is {:.3} m = {:.2} cells of {:.3} m; \
+                     give --radius to plan with less clearance",
+                    preset.planning_radius_m(),
+                    preset.planning_radius_cells(),
+                    preset.parameters().cell_size_m
+                ));
+            }
+            return report_problems(&problems);
+        }
     };
     let clock = Instant::now();
     let (plan, st) = match planlab::continuous::plan(scenario, algo, &params, args.planning.seed) {
@@ -133,5 +158,56 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
             took
         );
     }
-    ExitCode::SUCCESS
+    match args.preset {
+        Some(preset) => roll_out_with(preset, scenario, &plan),
+        None => ExitCode::SUCCESS,
+    }
+}
+
+/// The continuous plan driven by the preset's robots: every contact reported on stderr (the
+/// plan is written either way; contacts make the exit status 1 so scripts notice).
+fn roll_out_with(preset: RobotPreset, scenario: &Scenario, plan: &Plan) -> ExitCode {
+    let world = match World::new(scenario.grid.clone(), preset.parameters().cell_size_m) {
+        Ok(w) => w,
+        Err(e) => return report_problems(&[e]),
+    };
+    let report = match Rollout::new(world, plan, preset.rollout_config()) {
+        Ok(mut r) => r.run_to_end(),
+        Err(e) => return report_problems(&[e.to_string()]),
+    };
+    let unfinished: Vec<String> = report
+        .robots
+        .iter()
+        .filter(|r| !r.finished)
+        .map(|r| r.name.to_string())
+        .collect();
+    for c in &report.collisions {
+        let who: Vec<String> = c.who.iter().map(|n| n.to_string()).collect();
+        eprintln!(
+            "rolled out with {preset}: {} contact at {:.1} s, robot(s) {}, at ({:.2}, {:.2})",
+            match c.kind {
+                CollisionKind::Wall => "wall",
+                CollisionKind::Robot => "robot–robot",
+            },
+            c.time_s,
+            who.join(" and "),
+            c.x,
+            c.y
+        );
+    }
+    if !unfinished.is_empty() {
+        eprintln!(
+            "rolled out with {preset}: robot(s) {} did not finish",
+            unfinished.join(", ")
+        );
+    }
+    if report.collisions.is_empty() && unfinished.is_empty() {
+        eprintln!(
+            "rolled out with {preset}: no contact, last robot at its goal at {:.1} s",
+            report.score.finish_time_s.unwrap_or(report.end_time_s)
+        );
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }

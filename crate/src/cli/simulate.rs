@@ -7,8 +7,9 @@ use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
 use planlab::robot::collision::{Collision, CollisionKind, World};
-use planlab::robot::controller::{ControllerConfig, Disturbance, FollowerLaw, PidGains};
+use planlab::robot::controller::{Disturbance, FollowerLaw, PidGains};
 use planlab::robot::fix::{self, FixGoal, FixOptions};
+use planlab::robot::preset::RobotPreset;
 use planlab::robot::rollout::{join_stages, Hold, Mode, Rollout, RolloutConfig, RolloutReport};
 use planlab::stepper::Stepper;
 use std::path::{Path, PathBuf};
@@ -24,16 +25,6 @@ pub enum ModeArg {
     Dependency,
     /// All three, one after the other.
     All,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum ControllerArg {
-    /// linear = K1·cos θ, angular = K2·θ (the PyBullet script).
-    Sim,
-    /// linear = k·d·cos θ, angular = k_θ·θ (the real-robot script).
-    Real,
-    /// PID on distance and heading error (I = 0 gives the report's P+D).
-    Pid,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -59,47 +50,50 @@ pub struct Args {
     /// Seconds per plan step in timed mode [default: 1.25 × cell size / linear cap].
     #[arg(long)]
     pub step_seconds: Option<f64>,
-    #[arg(long, value_enum, default_value = "sim")]
-    pub controller: ControllerArg,
-    /// Sim controller: K1 in linear = K1·cos θ (m/s).
-    #[arg(long, default_value_t = 0.2)]
-    pub k1: f64,
-    /// Sim controller: K2 in angular = K2·θ (1/s).
-    #[arg(long, default_value_t = 2.0)]
-    pub k2: f64,
-    /// Real controller: k in linear = k·d·cos θ (1/s).
-    #[arg(long, default_value_t = 0.5)]
-    pub k_linear: f64,
-    /// Real controller: k_θ in angular = k_θ·θ (1/s).
-    #[arg(long, default_value_t = 2.0)]
-    pub k_angular: f64,
-    /// PID gains on the distance, as KP,KI,KD.
-    #[arg(long, value_parser = parse_gains, default_value = "0.5,0,0.1")]
-    pub pid_linear: PidGains,
-    /// PID gains on the heading error, as KP,KI,KD.
-    #[arg(long, value_parser = parse_gains, default_value = "2,0,0.2")]
-    pub pid_angular: PidGains,
+    /// The robots and their follower: sets every parameter below that is not given.
+    #[arg(long, value_parser = super::preset_arg::parser(), default_value = "pybullet-course")]
+    pub preset: RobotPreset,
+    /// Sim law (pybullet-*, burger-sim): K1 in linear = K1·cos θ (m/s).
+    #[arg(long)]
+    pub k1: Option<f64>,
+    /// Sim law: K2 in angular = K2·θ (1/s).
+    #[arg(long)]
+    pub k2: Option<f64>,
+    /// Real law (turtlebot3-lab, burger-real): k in linear = k·d·cos θ (1/s).
+    #[arg(long)]
+    pub k_linear: Option<f64>,
+    /// Real law: k_θ in angular = k_θ·θ (1/s).
+    #[arg(long)]
+    pub k_angular: Option<f64>,
+    /// PID law (burger-pid): gains on the distance, as KP,KI,KD.
+    #[arg(long, value_parser = parse_gains)]
+    pub pid_linear: Option<PidGains>,
+    /// PID law: gains on the heading error, as KP,KI,KD.
+    #[arg(long, value_parser = parse_gains)]
+    pub pid_angular: Option<PidGains>,
     /// Cap on the commanded forward speed (m/s).
-    #[arg(long, default_value_t = 0.2)]
-    pub max_linear: f64,
+    #[arg(long)]
+    pub max_linear: Option<f64>,
     /// Cap on the commanded turn rate (rad/s).
-    #[arg(long, default_value_t = 1.0)]
-    pub max_angular: f64,
-    /// A waypoint counts as reached within this distance (m).
-    #[arg(long, default_value_t = 0.05)]
-    pub tolerance: f64,
+    #[arg(long)]
+    pub max_angular: Option<f64>,
+    /// A waypoint counts as reached within this distance (m; the square's half-width for
+    /// the presets that test a square).
+    #[arg(long)]
+    pub tolerance: Option<f64>,
     /// Robot footprint radius (m).
-    #[arg(long, default_value_t = 0.105)]
-    pub radius: f64,
-    /// Metres per cell [default: 1.0, or from --markers].
+    #[arg(long)]
+    pub radius: Option<f64>,
+    /// Metres per cell [default: the preset's arena (1 m in PyBullet, 1/11 m in the lab), or
+    /// from --markers].
     #[arg(long)]
     pub cell_size: Option<f64>,
     /// Corner-marker file: run at the real arena's scale (cell size from the markers).
     #[arg(long)]
     pub markers: Option<PathBuf>,
-    /// Control tick (s).
-    #[arg(long, default_value_t = 0.05)]
-    pub dt: f64,
+    /// Control tick (s) [default: the preset's, 1/240 s in PyBullet, 0.05 s on ROS].
+    #[arg(long)]
+    pub dt: Option<f64>,
     /// Stop after this much simulated time (s) [default: generous, from the plan].
     #[arg(long)]
     pub time_limit: Option<f64>,
@@ -163,7 +157,11 @@ pub(crate) fn load(
     Ok((grid, plan, holds))
 }
 
-pub(crate) fn cell_size(explicit: Option<f64>, markers: Option<&Path>) -> Result<f64, String> {
+pub(crate) fn cell_size(
+    explicit: Option<f64>,
+    markers: Option<&Path>,
+    preset: RobotPreset,
+) -> Result<f64, String> {
     match (explicit, markers) {
         (Some(s), _) => Ok(s),
         (None, Some(path)) => {
@@ -172,52 +170,71 @@ pub(crate) fn cell_size(explicit: Option<f64>, markers: Option<&Path>) -> Result
             let arena = Arena::new(real, sim).map_err(|e| format!("{}: {e}", path.display()))?;
             Ok(arena.cell_size_m())
         }
-        (None, None) => Ok(1.0),
+        (None, None) => Ok(preset.parameters().cell_size_m),
     }
 }
 
-fn config(args: &Args, cell_size_m: f64, holds: Vec<Hold>) -> RolloutConfig {
-    let law = match args.controller {
-        ControllerArg::Sim => FollowerLaw::Sim {
-            k1: args.k1,
-            k2: args.k2,
-        },
-        ControllerArg::Real => FollowerLaw::Real {
-            k_linear: args.k_linear,
-            k_angular: args.k_angular,
-        },
-        ControllerArg::Pid => FollowerLaw::Pid {
-            linear: args.pid_linear,
-            angular: args.pid_angular,
-        },
+/// The preset's configuration with every option given on the command line applied.
+fn config(args: &Args, cell_size_m: f64, holds: Vec<Hold>) -> Result<RolloutConfig, String> {
+    let mut c = args.preset.rollout_config();
+    let wrong_law = |flags: &str, law: &str| {
+        format!(
+            "{flags} set the {law} law's gains, but preset {} uses another law",
+            args.preset
+        )
     };
-    let mut c = RolloutConfig {
-        controller: ControllerConfig {
-            law,
-            max_linear: args.max_linear,
-            max_angular: args.max_angular,
-            tolerance_m: args.tolerance,
-            disturbance: Disturbance {
-                position_sigma_m: args.noise_position,
-                heading_sigma_rad: args.noise_heading,
-                latency_s: args.latency,
-                seed: args.seed,
-            },
-            ..ControllerConfig::default()
-        },
-        dt: args.dt,
-        time_limit_s: args.time_limit,
-        holds,
-        ..RolloutConfig::default()
+    match &mut c.controller.law {
+        FollowerLaw::Sim { k1, k2 } => {
+            *k1 = args.k1.unwrap_or(*k1);
+            *k2 = args.k2.unwrap_or(*k2);
+        }
+        FollowerLaw::Real {
+            k_linear,
+            k_angular,
+        } => {
+            *k_linear = args.k_linear.unwrap_or(*k_linear);
+            *k_angular = args.k_angular.unwrap_or(*k_angular);
+        }
+        FollowerLaw::Pid { linear, angular } => {
+            *linear = args.pid_linear.unwrap_or(*linear);
+            *angular = args.pid_angular.unwrap_or(*angular);
+        }
+    }
+    let law = c.controller.law;
+    if !matches!(law, FollowerLaw::Sim { .. }) && (args.k1.is_some() || args.k2.is_some()) {
+        return Err(wrong_law("--k1/--k2", "sim"));
+    }
+    if !matches!(law, FollowerLaw::Real { .. })
+        && (args.k_linear.is_some() || args.k_angular.is_some())
+    {
+        return Err(wrong_law("--k-linear/--k-angular", "real"));
+    }
+    if !matches!(law, FollowerLaw::Pid { .. })
+        && (args.pid_linear.is_some() || args.pid_angular.is_some())
+    {
+        return Err(wrong_law("--pid-linear/--pid-angular", "PID"));
+    }
+    let ctl = &mut c.controller;
+    ctl.max_linear = args.max_linear.unwrap_or(ctl.max_linear);
+    ctl.max_angular = args.max_angular.unwrap_or(ctl.max_angular);
+    ctl.tolerance_m = args.tolerance.unwrap_or(ctl.tolerance_m);
+    ctl.disturbance = Disturbance {
+        position_sigma_m: args.noise_position,
+        heading_sigma_rad: args.noise_heading,
+        latency_s: args.latency,
+        seed: args.seed,
     };
-    c.robot.radius_m = args.radius;
+    c.robot.radius_m = args.radius.unwrap_or(c.robot.radius_m);
+    c.dt = args.dt.unwrap_or(c.dt);
+    c.time_limit_s = args.time_limit;
+    c.holds = holds;
     let step = args
         .step_seconds
         .unwrap_or_else(|| c.default_seconds_per_step(cell_size_m));
     c.mode = Mode::Timed {
         seconds_per_step: step,
     };
-    c
+    Ok(c)
 }
 
 fn modes(arg: ModeArg, timed: Mode) -> Vec<Mode> {
@@ -241,9 +258,12 @@ pub fn run(args: Args) -> ExitCode {
 
 fn simulate(args: &Args) -> Result<(), String> {
     let (grid, plan, holds) = load(&args.env, &args.plan)?;
-    let cell_size_m = cell_size(args.cell_size, args.markers.as_deref())?;
+    let cell_size_m = cell_size(args.cell_size, args.markers.as_deref(), args.preset)?;
     let world = World::new(grid, cell_size_m)?;
-    let base = config(args, cell_size_m, holds);
+    let base = config(args, cell_size_m, holds)?;
+    if !args.json {
+        println!("preset {}: {}", args.preset, args.preset.help());
+    }
     let timed = base.mode;
     for mode in modes(args.mode, timed) {
         let report = Rollout::new(
@@ -256,7 +276,7 @@ fn simulate(args: &Args) -> Result<(), String> {
         )
         .map_err(|e| e.to_string())?
         .run_to_end();
-        print_report(args.json, &report, &base.holds, mode);
+        print_report(args, &report, &base.holds, mode);
     }
     if !args.fix {
         return Ok(());
@@ -287,7 +307,7 @@ fn simulate(args: &Args) -> Result<(), String> {
             println!("with the fix, re-run from scratch:");
         }
     }
-    print_report(args.json, &found.verified, &all_holds, Mode::Async);
+    print_report(args, &found.verified, &all_holds, Mode::Async);
     if let Some(out) = &args.output {
         let text = io::write_plan(&plan, &[(fix::HOLDS_KEY, fix::holds_to_yaml(&all_holds))]);
         write_text(out, &text)?;
@@ -308,9 +328,10 @@ fn simulate(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-fn print_report(json: bool, report: &RolloutReport, holds: &[Hold], mode: Mode) {
-    if json {
+fn print_report(args: &Args, report: &RolloutReport, holds: &[Hold], mode: Mode) {
+    if args.json {
         let value = serde_json::json!({
+            "preset": args.preset.name(),
             "mode": report.mode,
             "score_s": report.score.total_s,
             "robots": report.robots,
