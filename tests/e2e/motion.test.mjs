@@ -28,20 +28,20 @@ after(async () => {
   await server?.close();
 });
 
-/** Opens the playground (final challenge), loads the two stage files, picks the real robot's
- * follower and waits until every mode's rollout is in the score table. */
+/** Opens the playground (final challenge), loads the two stage files, picks the Burger with
+ * the real robot's follower and waits until every mode's rollout is in the score table. */
 async function loadDayPlan() {
   const page = await openPlayground(browser.context, server.url);
   await page.setInputFiles('#plan-input', STAGES);
   await page.waitForSelector('.motion-arena');
-  await page.check('input[name=motion-controller][value=real]');
+  await page.check('input[name=motion-preset][value=burger-real]');
   await page.waitForFunction(() => {
     const rows = document.querySelectorAll('.score-table tbody tr');
     return rows.length === 3 && !document.querySelector('.motion-panel .progress');
   }, null, { timeout: 30000 });
   // The settings change re-runs; wait until the shown run is the real controller's.
   await page.waitForFunction(() =>
-    document.querySelector('.score-table tr[data-mode=async] [data-cell=score]')?.innerText.includes('259.2'),
+    document.querySelector('.score-table tr[data-mode=async] [data-cell=score]')?.innerText.includes('260.1'),
     null, { timeout: 30000 });
   return page;
 }
@@ -54,10 +54,11 @@ test('async rollout of the day\'s plan collides; the fix removes it; modes and p
   const page = await loadDayPlan();
   const computed = await page.locator('.compute-time').getAttribute('data-ms');
   console.log(`browser: three rollouts (async, timed, dependency) of the day's plan computed in ${computed} ms`);
-  // As the CLI says (docs/rollouts.md): one robot–robot collision at 141.1 s, score 259.2 s.
+  // As the CLI says (planlab simulate --preset burger-real): one robot–robot collision at
+  // 141.1 s, which shoves robot 1 (it finishes at 240.2 s), score 260.1 s.
   assert.equal(await cell(page, 'async', 'robot-collisions'), '1');
-  assert.equal(await cell(page, 'async', 'score'), '259.2 s');
-  assert.match(await page.locator('.collision-list').innerText(), /141\.1 s\s+robots 1 and 2 collide at \(5\.44, 4\.35\)/);
+  assert.equal(await cell(page, 'async', 'score'), '260.1 s');
+  assert.match(await page.locator('.collision-list').innerText(), /141\.1 s\s+robots 1 and 2 collide at \(5\.44, 4\.34\)/);
   // Jump to the collision: the flash is drawn and both robots are within reach of it.
   await page.click('.collision-list button');
   await page.selectOption('.playback select', '1');
@@ -222,6 +223,41 @@ test('a file that is not a plan is named in the message, and a plan for other ro
   await page.locator('.plan-mismatch').waitFor();
   assert.match(await page.locator('.plan-mismatch').innerText(), /no schedule for robot 2/);
   fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+test('the preset picks the robots: PyBullet by default, the lab robots collide where PyBullet does not', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#plan-input', STAGES);
+  await page.waitForSelector('.motion-arena');
+  const settled = () => page.waitForFunction(() => {
+    const rows = document.querySelectorAll('.score-table tbody tr');
+    return rows.length === 3 && !document.querySelector('.motion-panel .progress');
+  }, null, { timeout: 30000 });
+  await settled();
+  // The default is the course's PyBullet scripts, and the page says so and why.
+  assert.ok(await page.isChecked('input[name=motion-preset][value=pybullet-course]'));
+  assert.match(await page.locator('[data-note=preset]').innerText(), /Predicted with pybullet-course: the course's PyBullet scripts/);
+  // As planlab simulate (default preset): no collision, last robot at 39.2 s.
+  assert.equal(await cell(page, 'async', 'robot-collisions'), '0');
+  assert.equal(await cell(page, 'async', 'score'), '39.2 s');
+  await page.click('.preset-comparison summary');
+  assert.equal(await page.locator('.preset-comparison tbody tr').count(), 6);
+  assert.equal(await page.locator('.preset-comparison tr.shown').getAttribute('data-preset'), 'pybullet-course');
+  assert.match(await page.locator('.preset-comparison').innerText(), /wider than a cell/);
+  // The lab robots on the real arena's scale: the robot–robot contacts the CLI predicts.
+  await page.check('input[name=motion-preset][value=turtlebot3-lab]');
+  await page.waitForFunction(() =>
+    document.querySelector('[data-note=preset]')?.innerText.includes('turtlebot3-lab'),
+    null, { timeout: 10000 });
+  await settled();
+  await page.waitForFunction(() =>
+    document.querySelector('.score-table tr[data-mode=async] [data-cell=robot-collisions]')?.innerText === '3',
+    null, { timeout: 30000 });
+  assert.equal(await cell(page, 'async', 'score'), '94.5 s');
+  assert.equal(await page.locator('.preset-comparison tr.shown').getAttribute('data-preset'), 'turtlebot3-lab');
+  await screenshot(page, 'motion-05-preset-lab');
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

@@ -1,9 +1,10 @@
-//! The rollout's settings as the user sets them (controller law and gains, caps, tolerance,
-//! timed mode's pace, cell size) and the form of pickers and sliders that edits them. The
+//! The rollout's settings as the user sets them (a robot preset, then its gains, caps,
+//! tolerance, timed mode's pace, cell size) and the form of pickers and sliders that edits them. The
 //! settings are a thin layer over the core's [`RolloutConfig`]: [`RolloutSettings::config`]
 //! is the only translation.
 
-use planlab::robot::controller::{ControllerConfig, FollowerLaw, PidGains};
+use planlab::robot::controller::{ControllerConfig, FollowerLaw, ReachedShape};
+use planlab::robot::preset::RobotPreset;
 use planlab::robot::rollout::{Hold, Mode, RolloutConfig};
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
@@ -39,48 +40,23 @@ impl ModeChoice {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ControllerChoice {
-    Sim,
-    Real,
-    Pid,
-}
-
-impl ControllerChoice {
-    pub const ALL: [ControllerChoice; 3] = [
-        ControllerChoice::Sim,
-        ControllerChoice::Real,
-        ControllerChoice::Pid,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ControllerChoice::Sim => "sim",
-            ControllerChoice::Real => "real",
-            ControllerChoice::Pid => "pid",
-        }
-    }
-
-    pub fn explain(self) -> &'static str {
-        match self {
-            ControllerChoice::Sim => "simulation script: v = K1·cos θ, ω = K2·θ",
-            ControllerChoice::Real => "robot script: v = k·d·cos θ, ω = kθ·θ",
-            ControllerChoice::Pid => "PID on distance and heading (ki = 0 is the report's P+D)",
-        }
+/// What a preset's follower law is called in the page, for the gain sliders shown.
+fn law_name(law: &FollowerLaw) -> &'static str {
+    match law {
+        FollowerLaw::Sim { .. } => "v = K1·cos θ, ω = K2·θ",
+        FollowerLaw::Real { .. } => "v = k·d·cos θ, ω = kθ·θ",
+        FollowerLaw::Pid { .. } => "PID on distance and heading (ki = 0 is the report's P+D)",
     }
 }
 
-/// Everything the user can change about a rollout. Gains of every law are kept, so going
-/// back to a controller finds its sliders where they were.
+/// Everything the user can change about a rollout: a preset (the core's [`RobotPreset`],
+/// the same list as `planlab simulate --preset`) and the values the sliders moved away from
+/// it. Choosing a preset resets every slider to the preset's values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RolloutSettings {
-    pub controller: ControllerChoice,
-    pub k1: f64,
-    pub k2: f64,
-    pub k_linear: f64,
-    pub k_angular: f64,
-    pub pid_linear: PidGains,
-    pub pid_angular: PidGains,
+    pub preset: RobotPreset,
+    /// The preset's follower law with the gains as the sliders set them.
+    pub law: FollowerLaw,
     pub max_linear: f64,
     pub max_angular: f64,
     pub tolerance_m: f64,
@@ -91,65 +67,43 @@ pub struct RolloutSettings {
 
 impl Default for RolloutSettings {
     fn default() -> Self {
-        let c = ControllerConfig::default();
-        let (
-            FollowerLaw::Sim { k1, k2 },
-            FollowerLaw::Real {
-                k_linear,
-                k_angular,
-            },
-            FollowerLaw::Pid { linear, angular },
-        ) = (FollowerLaw::sim(), FollowerLaw::real(), FollowerLaw::pid())
-        else {
-            unreachable!("the core's named laws are of their own kind")
-        };
-        RolloutSettings {
-            controller: ControllerChoice::Sim,
-            k1,
-            k2,
-            k_linear,
-            k_angular,
-            pid_linear: linear,
-            pid_angular: angular,
-            max_linear: c.max_linear,
-            max_angular: c.max_angular,
-            tolerance_m: c.tolerance_m,
-            seconds_per_step: None,
-            cell_size_m: 1.0,
-        }
+        RolloutSettings::of(RobotPreset::PybulletCourse)
     }
 }
 
 impl RolloutSettings {
+    /// The preset's own values.
+    pub fn of(preset: RobotPreset) -> Self {
+        let p = preset.parameters();
+        RolloutSettings {
+            preset,
+            law: p.controller.law,
+            max_linear: p.controller.max_linear,
+            max_angular: p.controller.max_angular,
+            tolerance_m: p.controller.tolerance_m,
+            seconds_per_step: None,
+            cell_size_m: p.cell_size_m,
+        }
+    }
+
+    /// True while no slider has moved the settings away from the preset.
+    pub fn is_the_preset(&self) -> bool {
+        *self == RolloutSettings::of(self.preset)
+    }
+
     /// The core's configuration for one mode, with the holds applied and the trace kept for
     /// the plots.
     pub fn config(&self, mode: ModeChoice, holds: &[Hold]) -> RolloutConfig {
-        let law = match self.controller {
-            ControllerChoice::Sim => FollowerLaw::Sim {
-                k1: self.k1,
-                k2: self.k2,
-            },
-            ControllerChoice::Real => FollowerLaw::Real {
-                k_linear: self.k_linear,
-                k_angular: self.k_angular,
-            },
-            ControllerChoice::Pid => FollowerLaw::Pid {
-                linear: self.pid_linear,
-                angular: self.pid_angular,
-            },
+        let mut config = self.preset.rollout_config();
+        config.controller = ControllerConfig {
+            law: self.law,
+            max_linear: self.max_linear,
+            max_angular: self.max_angular,
+            tolerance_m: self.tolerance_m,
+            ..config.controller
         };
-        let mut config = RolloutConfig {
-            controller: ControllerConfig {
-                law,
-                max_linear: self.max_linear,
-                max_angular: self.max_angular,
-                tolerance_m: self.tolerance_m,
-                ..ControllerConfig::default()
-            },
-            holds: holds.to_vec(),
-            record_trace: true,
-            ..RolloutConfig::default()
-        };
+        config.holds = holds.to_vec();
+        config.record_trace = true;
         config.mode = match mode {
             ModeChoice::Async => Mode::Async,
             ModeChoice::Dependency => Mode::Dependency,
@@ -226,22 +180,48 @@ pub fn SettingsForm(props: &SettingsFormProps) -> Html {
             on_change.emit(next);
         }
     };
-    let gains = match s.controller {
-        ControllerChoice::Sim => html! { <>
-            { slider(Slider { id: "k1", label: "K1", unit: "m/s", min: 0.0, max: 0.5, step: 0.01 }, s.k1, edit(|s, v| s.k1 = v)) }
-            { slider(Slider { id: "k2", label: "K2", unit: "1/s", min: 0.0, max: 6.0, step: 0.1 }, s.k2, edit(|s, v| s.k2 = v)) }
+    // Each gain slider edits one gain of the preset's law.
+    let gain = |id: &'static str,
+                label: &'static str,
+                unit: &'static str,
+                max: f64,
+                step: f64,
+                get: fn(&FollowerLaw) -> f64,
+                set: fn(&mut FollowerLaw, f64)| {
+        let (settings, on_change) = (s.clone(), props.on_change.clone());
+        slider(
+            Slider {
+                id,
+                label,
+                unit,
+                min: 0.0,
+                max,
+                step,
+            },
+            get(&s.law),
+            move |v| {
+                let mut next = settings.clone();
+                set(&mut next.law, v);
+                on_change.emit(next);
+            },
+        )
+    };
+    let gains = match s.law {
+        FollowerLaw::Sim { .. } => html! { <>
+            { gain("k1", "K1", "m/s", 1.0, 0.01, |l| match l { FollowerLaw::Sim { k1, .. } => *k1, _ => 0.0 }, |l, v| if let FollowerLaw::Sim { k1, .. } = l { *k1 = v }) }
+            { gain("k2", "K2", "1/s", 6.0, 0.01, |l| match l { FollowerLaw::Sim { k2, .. } => *k2, _ => 0.0 }, |l, v| if let FollowerLaw::Sim { k2, .. } = l { *k2 = v }) }
         </> },
-        ControllerChoice::Real => html! { <>
-            { slider(Slider { id: "k-linear", label: "k (linear)", unit: "1/s", min: 0.0, max: 2.0, step: 0.05 }, s.k_linear, edit(|s, v| s.k_linear = v)) }
-            { slider(Slider { id: "k-angular", label: "kθ (angular)", unit: "1/s", min: 0.0, max: 6.0, step: 0.1 }, s.k_angular, edit(|s, v| s.k_angular = v)) }
+        FollowerLaw::Real { .. } => html! { <>
+            { gain("k-linear", "k (linear)", "1/s", 2.0, 0.05, |l| match l { FollowerLaw::Real { k_linear, .. } => *k_linear, _ => 0.0 }, |l, v| if let FollowerLaw::Real { k_linear, .. } = l { *k_linear = v }) }
+            { gain("k-angular", "kθ (angular)", "1/s", 6.0, 0.1, |l| match l { FollowerLaw::Real { k_angular, .. } => *k_angular, _ => 0.0 }, |l, v| if let FollowerLaw::Real { k_angular, .. } = l { *k_angular = v }) }
         </> },
-        ControllerChoice::Pid => html! { <>
-            { slider(Slider { id: "pid-linear-kp", label: "linear kp", unit: "", min: 0.0, max: 2.0, step: 0.05 }, s.pid_linear.kp, edit(|s, v| s.pid_linear.kp = v)) }
-            { slider(Slider { id: "pid-linear-ki", label: "linear ki", unit: "", min: 0.0, max: 1.0, step: 0.01 }, s.pid_linear.ki, edit(|s, v| s.pid_linear.ki = v)) }
-            { slider(Slider { id: "pid-linear-kd", label: "linear kd", unit: "", min: 0.0, max: 1.0, step: 0.01 }, s.pid_linear.kd, edit(|s, v| s.pid_linear.kd = v)) }
-            { slider(Slider { id: "pid-angular-kp", label: "angular kp", unit: "", min: 0.0, max: 6.0, step: 0.1 }, s.pid_angular.kp, edit(|s, v| s.pid_angular.kp = v)) }
-            { slider(Slider { id: "pid-angular-ki", label: "angular ki", unit: "", min: 0.0, max: 1.0, step: 0.01 }, s.pid_angular.ki, edit(|s, v| s.pid_angular.ki = v)) }
-            { slider(Slider { id: "pid-angular-kd", label: "angular kd", unit: "", min: 0.0, max: 1.0, step: 0.01 }, s.pid_angular.kd, edit(|s, v| s.pid_angular.kd = v)) }
+        FollowerLaw::Pid { .. } => html! { <>
+            { gain("pid-linear-kp", "linear kp", "", 2.0, 0.05, |l| match l { FollowerLaw::Pid { linear, .. } => linear.kp, _ => 0.0 }, |l, v| if let FollowerLaw::Pid { linear, .. } = l { linear.kp = v }) }
+            { gain("pid-linear-ki", "linear ki", "", 1.0, 0.01, |l| match l { FollowerLaw::Pid { linear, .. } => linear.ki, _ => 0.0 }, |l, v| if let FollowerLaw::Pid { linear, .. } = l { linear.ki = v }) }
+            { gain("pid-linear-kd", "linear kd", "", 1.0, 0.01, |l| match l { FollowerLaw::Pid { linear, .. } => linear.kd, _ => 0.0 }, |l, v| if let FollowerLaw::Pid { linear, .. } = l { linear.kd = v }) }
+            { gain("pid-angular-kp", "angular kp", "", 6.0, 0.1, |l| match l { FollowerLaw::Pid { angular, .. } => angular.kp, _ => 0.0 }, |l, v| if let FollowerLaw::Pid { angular, .. } = l { angular.kp = v }) }
+            { gain("pid-angular-ki", "angular ki", "", 1.0, 0.01, |l| match l { FollowerLaw::Pid { angular, .. } => angular.ki, _ => 0.0 }, |l, v| if let FollowerLaw::Pid { angular, .. } = l { angular.ki = v }) }
+            { gain("pid-angular-kd", "angular kd", "", 1.0, 0.01, |l| match l { FollowerLaw::Pid { angular, .. } => angular.kd, _ => 0.0 }, |l, v| if let FollowerLaw::Pid { angular, .. } = l { angular.kd = v }) }
         </> },
     };
     let pace = s.seconds_per_step(&s.config(ModeChoice::Timed, &[]));
@@ -257,28 +237,84 @@ pub fn SettingsForm(props: &SettingsFormProps) -> Html {
                     </label>
                 }) }
             </fieldset>
-            <fieldset class="picker" data-picker="controller">
-                <legend>{ "Controller" }</legend>
-                { for ControllerChoice::ALL.into_iter().map(|c| {
-                    let (settings, on_change) = (s.clone(), props.on_change.clone());
+            <fieldset class="picker" data-picker="preset">
+                <legend>{ "Robots (preset)" }</legend>
+                { for RobotPreset::ALL.into_iter().map(|p| {
+                    let on_change = props.on_change.clone();
                     html! {
-                        <label title={c.explain()}>
-                            <input type="radio" name="motion-controller" value={c.name()} checked={c == s.controller}
-                                   onchange={Callback::from(move |_: Event| on_change.emit(RolloutSettings { controller: c, ..settings.clone() }))} />
-                            { c.name() }
+                        <label title={p.help()}>
+                            <input type="radio" name="motion-preset" value={p.name()} checked={p == s.preset}
+                                   onchange={Callback::from(move |_: Event| on_change.emit(RolloutSettings::of(p)))} />
+                            { p.name() }
                         </label>
                     }
                 }) }
             </fieldset>
-            <p class="note">{ props.mode.explain() }{ "; " }{ s.controller.explain() }</p>
+            <p class="note" data-note="preset">
+                { format!("Predicted with {}{}: {}. ", s.preset, if s.is_the_preset() { "" } else { " (sliders moved)" }, s.preset.help()) }
+                { props.mode.explain() }{ "; " }{ law_name(&s.law) }
+            </p>
+            <PresetComparison shown={s.preset} />
             <div class="sliders">
                 { gains }
-                { slider(Slider { id: "max-linear", label: "linear cap", unit: "m/s", min: 0.02, max: 0.22, step: 0.01 }, s.max_linear, edit(|s, v| s.max_linear = v)) }
-                { slider(Slider { id: "max-angular", label: "angular cap", unit: "rad/s", min: 0.1, max: 2.84, step: 0.01 }, s.max_angular, edit(|s, v| s.max_angular = v)) }
-                { slider(Slider { id: "tolerance", label: "waypoint tolerance", unit: "m", min: 0.01, max: 0.2, step: 0.01 }, s.tolerance_m, edit(|s, v| s.tolerance_m = v)) }
+                { slider(Slider { id: "max-linear", label: "linear cap", unit: "m/s", min: 0.02, max: 1.0, step: 0.01 }, s.max_linear, edit(|s, v| s.max_linear = v)) }
+                { slider(Slider { id: "max-angular", label: "angular cap", unit: "rad/s", min: 0.1, max: 5.0, step: 0.01 }, s.max_angular, edit(|s, v| s.max_angular = v)) }
+                { slider(Slider { id: "tolerance", label: "waypoint tolerance", unit: "m", min: 0.01, max: 0.5, step: 0.01 }, s.tolerance_m, edit(|s, v| s.tolerance_m = v)) }
                 { slider(Slider { id: "cell-size", label: "cell size", unit: "m", min: 0.05, max: 1.0, step: 0.005 }, s.cell_size_m, edit(|s, v| s.cell_size_m = v)) }
                 { slider(Slider { id: "step-seconds", label: "timed: s per step", unit: "s", min: 0.5, max: 20.0, step: 0.05 }, pace, edit(|s, v| s.seconds_per_step = Some(v))) }
             </div>
         </div>
+    }
+}
+
+#[derive(Properties, PartialEq)]
+pub struct PresetComparisonProps {
+    pub shown: RobotPreset,
+}
+
+/// Why predictions differ between presets: each preset's speed, turning, "reached" test,
+/// footprint, tick and walls side by side, the one in use highlighted.
+#[function_component]
+pub fn PresetComparison(props: &PresetComparisonProps) -> Html {
+    html! {
+        <details class="preset-comparison">
+            <summary>{ "Why the presets predict differently" }</summary>
+            <table>
+                <thead><tr>
+                    <th>{ "preset" }</th><th>{ "top speed" }</th><th>{ "turn cap" }</th>
+                    <th>{ "reached" }</th><th>{ "radius" }</th><th>{ "tick" }</th>
+                    <th>{ "cell" }</th><th>{ "walls" }</th>
+                </tr></thead>
+                <tbody>
+                { for RobotPreset::ALL.into_iter().map(|p| {
+                    let q = p.parameters();
+                    let c = q.controller;
+                    let reached = match (c.reached_shape, c.reached_on_previous_pose) {
+                        (ReachedShape::Square, lag) => format!("{:.2} m square{}", 2.0 * c.tolerance_m, if lag { ", previous pose" } else { "" }),
+                        (ReachedShape::Disk, _) => format!("within {:.2} m", c.tolerance_m),
+                    };
+                    html! {
+                        <tr class={classes!((p == props.shown).then_some("shown"))} data-preset={p.name()}>
+                            <td>{ p.name() }</td>
+                            <td>{ format!("{:.2} m/s", c.max_linear.min(q.robot.max_linear)) }</td>
+                            <td>{ format!("{:.2} rad/s", c.max_angular.min(q.robot.max_angular)) }</td>
+                            <td>{ reached }</td>
+                            <td>{ format!("{:.3} m", q.robot.radius_m) }</td>
+                            <td>{ format!("{:.0} Hz", 1.0 / q.dt) }</td>
+                            <td>{ format!("{:.3} m", q.cell_size_m) }</td>
+                            <td>{ if q.solid_walls { "solid" } else { "drawn only" } }</td>
+                        </tr>
+                    }
+                }) }
+                </tbody>
+            </table>
+            <p class="note">
+                { "The course's PyBullet robots drive 3.5× faster than the real ones and count a \
+                   waypoint reached 0.4 m early, so they cut corners; the lab's ROS follower \
+                   slows into every waypoint and, on the real arena's 9 cm cells, its robots are \
+                   wider than a cell, so plans that are clear in PyBullet touch there. \
+                   Contacts are simulated: a robot that hits a cube slides along it or jams." }
+            </p>
+        </details>
     }
 }
