@@ -66,9 +66,9 @@ fn the_students_two_stage_plan_rolled_out_async() {
     ]);
     let world = final_challenge_world();
     let report = roll(&world, &plan, RolloutConfig::default());
-    assert!(report.robots.iter().all(|r| r.finished), "{report:?}");
     // Stage 1 leaves robot 1 at (8, 6) but its stage 2 starts at (6, 8), an obstacle: it
-    // drives past the corner of (7, 6) and into (6, 8). Those are its wall contacts.
+    // drives past the corner of (7, 6) and into (6, 8). Contacts are simulated, so it
+    // stays pinned against that cube and never finishes; robot 2 does.
     let walls: Vec<_> = report
         .collisions
         .iter()
@@ -82,14 +82,15 @@ fn the_students_two_stage_plan_rolled_out_async() {
             "{c:?}"
         );
     }
+    assert!(!report.robots[0].finished, "{report:?}");
+    assert!(report.robots[1].finished, "{report:?}");
+    assert!(report.timed_out);
+    // The challenge gives no score to an unfinished run, whatever the penalties.
+    assert_eq!(report.score.total_s, None);
+    assert_eq!(report.score.wall_collisions, walls.len());
     // With the sim controller at the caps, robot 2 is through the shared corridor before
     // robot 1 arrives: no robot–robot contact, so the fix has nothing to do.
     assert_eq!(robot_collisions(&report), 0);
-    let finish = report.score.finish_time_s.unwrap();
-    assert_eq!(
-        report.score.total_s,
-        Some(finish + 10.0 * walls.len() as f64)
-    );
     let fix = find_holds(
         &world,
         &plan,

@@ -16,7 +16,7 @@ use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
 use crate::robot::contact;
-use crate::robot::controller::{ControllerConfig, Follower};
+use crate::robot::controller::{ControllerConfig, Follower, FollowerLaw};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
 use crate::scenario::AgentName;
@@ -114,10 +114,28 @@ impl Default for RolloutConfig {
 }
 
 impl RolloutConfig {
-    /// The default seconds per plan step for timed mode: the time a cell takes at the
-    /// controller's speed cap, plus a quarter for turning.
+    /// The default seconds per plan step for timed mode: the time one cell takes under the
+    /// follower's law, plus a quarter for turning. A law that slows into the waypoint
+    /// (v = k·d, capped) drives at the cap until d = cap / k, then closes in exponentially
+    /// down to the tolerance; a constant-speed law drives the whole cell at the cap.
     pub fn default_seconds_per_step(&self, cell_size_m: f64) -> f64 {
-        1.25 * cell_size_m / self.controller.max_linear
+        let c = &self.controller;
+        let cap = c.max_linear.min(self.robot.max_linear);
+        let k = match c.law {
+            FollowerLaw::Sim { .. } => None,
+            FollowerLaw::Real { k_linear, .. } => Some(k_linear),
+            FollowerLaw::Pid { linear, .. } => Some(linear.kp),
+        };
+        let drive = match k.filter(|k| *k > 0.0) {
+            Some(k) => {
+                let slowing_from = (cap / k).min(cell_size_m);
+                let capped = (cell_size_m - slowing_from) / cap;
+                let closing = (slowing_from / c.tolerance_m.min(slowing_from)).ln() / k;
+                capped + closing
+            }
+            None => cell_size_m / cap,
+        };
+        1.25 * drive
     }
 }
 
@@ -809,6 +827,17 @@ mod tests {
         assert!(report.collisions.is_empty());
         assert_eq!(report.score.total_s, Some(t));
         assert_eq!(report.mode, "async");
+    }
+
+    #[test]
+    fn the_default_pace_is_the_time_a_cell_takes_under_the_law() {
+        let sim = RolloutConfig::default();
+        assert!((sim.default_seconds_per_step(1.0) - 1.25 * 1.0 / 0.2).abs() < 1e-12);
+        // v = 0.5·d capped at 0.2: 0.6 m at the cap (3 s), then 0.4 m → 0.05 m at rate 0.5.
+        let mut real = RolloutConfig::default();
+        real.controller.law = FollowerLaw::real();
+        let want = 1.25 * (3.0 + (0.4f64 / 0.05).ln() / 0.5);
+        assert!((real.default_seconds_per_step(1.0) - want).abs() < 1e-12);
     }
 
     #[test]
