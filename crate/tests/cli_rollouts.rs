@@ -262,3 +262,83 @@ fn plan_with_a_preset_plans_its_clearance_and_rolls_the_plan_out() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn export_real_and_split_write_the_lab_ros_names_course_corners_and_sorted_robots() {
+    let dir = scratch("lab-ros");
+    let markers = dir.join("markers.yaml");
+    // A skewed marker set: the homography maps every point, no cell size is assumed.
+    std::fs::write(
+        &markers,
+        "id500: [-0.41, 0.47]\nid501: [0.40, 0.49]\nid502: [0.44, -0.52]\nid503: [-0.39, -0.48]\n",
+    )
+    .unwrap();
+    let out = dir.join("real.yaml");
+    let env = lab("turtlebot_simulation_pybullet/final_challenge/env_2.yaml");
+    let (s1, s2) = (
+        lab("turtlebot_simulation_pybullet/final_challenge/cbs_output_fetch_1.yaml"),
+        lab("turtlebot_simulation_pybullet/final_challenge/cbs_output_fetch_2.yaml"),
+    );
+    let (ok, stdout, err) = planlab(&[
+        "export-real",
+        &env,
+        &s1,
+        &s2,
+        "--markers",
+        markers.to_str().unwrap(),
+        "--corners",
+        "course",
+        "--stage-names",
+        "lab-ros",
+        "--sort-by-name",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("BL (0.0, 0.0)"), "{stdout}");
+    let course = planlab::robot::export::CornerPreset::Course.sim_corners();
+    let (real, _) = parse_markers(&std::fs::read_to_string(&markers).unwrap()).unwrap();
+    let arena = Arena::new(real, course).unwrap();
+    let stage1 = io::read_plan(&std::fs::read_to_string(&s1).unwrap()).unwrap();
+    let first =
+        io::read_plan(&std::fs::read_to_string(dir.join("cbs_output_1_fetch.yaml")).unwrap())
+            .unwrap();
+    let w = stage1.agents[0].waypoints[0];
+    let want = arena.to_real((w.x, w.y));
+    let got = first.agents[0].waypoints[0];
+    assert!((got.x - want.0).abs() < 1e-9 && (got.y - want.1).abs() < 1e-9);
+    assert!(dir.join("cbs_output_rrt_2.yaml").exists());
+    assert!(!dir.join("real_fetch_1.yaml").exists());
+    // convert --split names its stage files the same way.
+    let joined = dir.join("joined.yaml");
+    let joined = joined.to_str().unwrap();
+    let scenario = dir.join("challenge.yaml");
+    let (ok, _, err) = planlab(&[
+        "convert",
+        "--stages",
+        &lab("turtlebot_simulation_pybullet/final_challenge/env_2.yaml"),
+        &lab("turtlebot_simulation_pybullet/final_challenge/env_2_stage.yaml"),
+        "-o",
+        scenario.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = planlab(&["plan", scenario.to_str().unwrap(), "-o", joined]);
+    assert!(ok, "{err}");
+    let split_dir = dir.join("split");
+    std::fs::create_dir_all(&split_dir).unwrap();
+    let (ok, _, err) = planlab(&[
+        "convert",
+        "--split",
+        joined,
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--stage-names",
+        "lab-ros",
+        "-o",
+        split_dir.join("cbs_output.yaml").to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(split_dir.join("cbs_output_1_fetch.yaml").exists());
+    assert!(split_dir.join("cbs_output_rrt_2.yaml").exists());
+    let _ = std::fs::remove_dir_all(dir);
+}

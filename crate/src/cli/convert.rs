@@ -5,6 +5,7 @@ use super::files::{located, read_text, write_text};
 use super::validate::checked;
 use clap::ArgGroup;
 use planlab::io;
+use planlab::robot::export::StageNames;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -60,11 +61,15 @@ pub struct Args {
     /// named after it: `-o cbs_output.yaml` writes cbs_output_fetch_1.yaml, ...
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,
+    /// With --split: `planlab` (OUT_fetch_k.yaml) or `lab-ros` (cbs_output_1_fetch.yaml and
+    /// cbs_output_rrt_2.yaml beside OUT, the names the student's ROS script opens).
+    #[arg(long, value_parser = super::stage_names_parser(), default_value = "planlab", requires = "split")]
+    pub stage_names: StageNames,
 }
 
 pub fn run(args: Args) -> ExitCode {
     let outcome = if let (Some(plan), Some(scenario)) = (&args.split, &args.scenario) {
-        split(plan, scenario, &args.output)
+        split(plan, scenario, &args.output, args.stage_names)
     } else {
         convert(&args)
     };
@@ -118,7 +123,12 @@ fn convert(args: &Args) -> Result<String, Vec<String>> {
     Ok(format!("wrote {target} ({summary})"))
 }
 
-fn split(plan_file: &Path, scenario_file: &Path, output: &Path) -> Result<String, Vec<String>> {
+fn split(
+    plan_file: &Path,
+    scenario_file: &Path,
+    output: &Path,
+    names: StageNames,
+) -> Result<String, Vec<String>> {
     let one = |e: String| vec![e];
     let scenario = io::read_scenario(&read_text(scenario_file).map_err(one)?)
         .map_err(|e| one(located(scenario_file, e)))?;
@@ -131,10 +141,13 @@ fn split(plan_file: &Path, scenario_file: &Path, output: &Path) -> Result<String
             "--split writes one file per stage; give -o a file name to name them after".to_owned(),
         ));
     }
-    let stem = output.with_extension("");
+    let stem = output
+        .file_stem()
+        .map_or_else(|| "cbs_output".into(), |s| s.to_string_lossy().into_owned());
     let mut written = Vec::new();
     for (k, stage) in stages.iter().enumerate() {
-        let path = PathBuf::from(format!("{}_fetch_{}.yaml", stem.display(), k + 1));
+        let name = names.file_name(&stem, k + 1, stages.len()).map_err(one)?;
+        let path = output.with_file_name(name);
         write_text(&path, &io::write_plan(stage, &[])).map_err(one)?;
         written.push(path.display().to_string());
     }

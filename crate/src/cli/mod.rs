@@ -54,6 +54,15 @@ enum Command {
     Nmpc(nmpc::Args),
 }
 
+/// `--stage-names`: the choices of [`planlab::robot::export::StageNames`].
+fn stage_names_parser(
+) -> impl clap::builder::TypedValueParser<Value = planlab::robot::export::StageNames> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    use planlab::robot::export::StageNames;
+    PossibleValuesParser::new(StageNames::ALL.map(|n| PossibleValue::new(n.name()).help(n.help())))
+        .map(|name| StageNames::from_name(&name).expect("clap accepts only the listed names"))
+}
+
 impl Cli {
     pub fn run(self) -> ExitCode {
         match self.command {

@@ -5,10 +5,108 @@
 
 use crate::io;
 use crate::plan::Plan;
-use crate::robot::arena::Arena;
+use crate::robot::arena::{Arena, LAB_SIM_CORNERS};
+use crate::robot::collision::Point;
 use crate::robot::fix;
 use crate::robot::rollout::Hold;
-use crate::scenario::Scenario;
+use crate::scenario::{AgentName, Scenario};
+
+/// How the per-stage files are named.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StageNames {
+    /// `<stem>_fetch_1.yaml`, `<stem>_fetch_2.yaml`, … (planlab's default; the course's
+    /// PyBullet scripts are pointed at them by hand).
+    Planlab,
+    /// The two names the student's ROS main() opens: `cbs_output_1_fetch.yaml` (stage 1)
+    /// and `cbs_output_rrt_2.yaml` (stage 2), whatever the output's stem.
+    LabRos,
+}
+
+impl StageNames {
+    pub const ALL: [StageNames; 2] = [StageNames::Planlab, StageNames::LabRos];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            StageNames::Planlab => "planlab",
+            StageNames::LabRos => "lab-ros",
+        }
+    }
+
+    pub fn help(self) -> &'static str {
+        match self {
+            StageNames::Planlab => "<stem>_fetch_1.yaml, <stem>_fetch_2.yaml, …",
+            StageNames::LabRos => {
+                "cbs_output_1_fetch.yaml and cbs_output_rrt_2.yaml, the files the student's \
+                 ROS script (goal_pose_solution_multi.py) opens"
+            }
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<StageNames> {
+        StageNames::ALL.into_iter().find(|n| n.name() == name)
+    }
+
+    /// The file name of stage `k` (from 1) of `count`, beside an output whose file stem is
+    /// `stem`.
+    pub fn file_name(self, stem: &str, k: usize, count: usize) -> Result<String, String> {
+        match self {
+            StageNames::Planlab => Ok(format!("{stem}_fetch_{k}.yaml")),
+            StageNames::LabRos if count == 2 => Ok(if k == 1 {
+                "cbs_output_1_fetch.yaml".to_owned()
+            } else {
+                "cbs_output_rrt_2.yaml".to_owned()
+            }),
+            StageNames::LabRos => Err(format!(
+                "the lab's ROS script reads exactly two stage files; this plan has {count} stage(s)"
+            )),
+        }
+    }
+}
+
+/// Where the corner markers sit in simulation coordinates (TL, TR, BR, BL).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CornerPreset {
+    /// The course's Week_08 script: (0, 10), (10, 10), (10, 0), (0, 0).
+    Course,
+    /// The student's ROS scripts: (−1, 10), (10, 10), (10, −1), (−1, −1).
+    Student,
+}
+
+impl CornerPreset {
+    pub const ALL: [CornerPreset; 2] = [CornerPreset::Course, CornerPreset::Student];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            CornerPreset::Course => "course",
+            CornerPreset::Student => "student",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<CornerPreset> {
+        CornerPreset::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    pub fn sim_corners(self) -> [Point; 4] {
+        match self {
+            CornerPreset::Course => [(0.0, 10.0), (10.0, 10.0), (10.0, 0.0), (0.0, 0.0)],
+            CornerPreset::Student => LAB_SIM_CORNERS,
+        }
+    }
+}
+
+/// The plan with its robots in name order, as the course's scripts write it (PyYAML's
+/// `safe_dump` sorts mapping keys: numbers by value, then text) — the ROS script assigns
+/// robots by file order.
+pub fn sorted_by_name(plan: &Plan) -> Plan {
+    let mut sorted = plan.clone();
+    sorted.agents.sort_by(|a, b| match (&a.name, &b.name) {
+        (AgentName::Int(x), AgentName::Int(y)) => x.cmp(y),
+        (AgentName::Int(_), AgentName::Str(_)) => std::cmp::Ordering::Less,
+        (AgentName::Str(_), AgentName::Int(_)) => std::cmp::Ordering::Greater,
+        (AgentName::Str(x), AgentName::Str(y)) => x.cmp(y),
+    });
+    sorted
+}
 
 /// The files' texts; `stages[k]` is stage k + 1 (`<stem>_fetch_<k+1>.yaml`).
 #[derive(Clone, Debug, PartialEq)]
@@ -77,6 +175,40 @@ mod tests {
         assert_eq!(fix::holds_from_yaml(&files.whole).unwrap(), holds);
         assert_eq!(files.stages.len(), 1);
         assert!(fix::holds_from_yaml(&files.stages[0]).unwrap().is_empty());
+    }
+
+    #[test]
+    fn stage_names_and_corner_presets() {
+        assert_eq!(
+            StageNames::Planlab.file_name("out", 2, 2).unwrap(),
+            "out_fetch_2.yaml"
+        );
+        assert_eq!(
+            StageNames::LabRos.file_name("out", 1, 2).unwrap(),
+            "cbs_output_1_fetch.yaml"
+        );
+        assert_eq!(
+            StageNames::LabRos.file_name("out", 2, 2).unwrap(),
+            "cbs_output_rrt_2.yaml"
+        );
+        assert!(StageNames::LabRos.file_name("out", 1, 3).is_err());
+        assert_eq!(CornerPreset::Student.sim_corners(), LAB_SIM_CORNERS);
+        assert_eq!(CornerPreset::Course.sim_corners()[3], (0.0, 0.0));
+        for n in StageNames::ALL {
+            assert_eq!(StageNames::from_name(n.name()), Some(n));
+        }
+    }
+
+    #[test]
+    fn robots_sort_by_name_numbers_first() {
+        let text = "schedule:\n  b:\n  - {t: 0, x: 0, y: 0}\n  10:\n  - {t: 0, x: 1, y: 0}\n  2:\n  - {t: 0, x: 2, y: 0}\n";
+        let plan = io::read_plan(text).unwrap();
+        let names: Vec<String> = sorted_by_name(&plan)
+            .agents
+            .iter()
+            .map(|a| a.name.to_string())
+            .collect();
+        assert_eq!(names, ["2", "10", "b"]);
     }
 
     #[test]
