@@ -58,6 +58,14 @@ impl World {
     /// The closest any point of the segment `a → b` comes to a wall, and the wall point
     /// where that happens. Distance 0 means the segment touches or enters a wall.
     pub fn wall_clearance(&self, a: Point, b: Point) -> (f64, Point) {
+        self.wall_clearance_within(a, b, 2.0 * self.cell_size_m)
+    }
+
+    /// As [`World::wall_clearance`], but only walls within `limit` of the segment are looked
+    /// at: a clearance of `limit` or more may be reported as any value ≥ `limit`. Contact
+    /// checks need only "closer than the radius?", and the few cells that can answer that
+    /// are far cheaper than the two-cell neighbourhood.
+    pub fn wall_clearance_within(&self, a: Point, b: Point, limit: f64) -> (f64, Point) {
         let s = self.cell_size_m;
         let (lo_x, lo_y) = (-0.5 * s, -0.5 * s);
         let hi_x = (self.grid.width() as f64 - 0.5) * s;
@@ -78,7 +86,7 @@ impl World {
             }
         }
         // Only blocked cells near the segment can be closer than the border already is.
-        let reach = best.0.min(2.0 * s);
+        let reach = best.0.min(limit);
         let cell_range = |u0: f64, u1: f64| {
             let lo = ((u0.min(u1) - reach) / s).round() as i64 - 1;
             let hi = ((u0.max(u1) + reach) / s).round() as i64 + 1;
@@ -256,18 +264,19 @@ impl CollisionMonitor {
         let mut begun = Vec::new();
         for i in (0..self.robots).filter(|_| self.walls_are_solid) {
             let (a, b) = (from[i], to[i]);
+            let release = r + RELEASE_MARGIN_M;
             if self.touching_wall[i] {
-                if world.wall_clearance(b, b).0 > r + RELEASE_MARGIN_M {
+                if world.wall_clearance_within(b, b, 2.0 * release).0 > release {
                     self.touching_wall[i] = false;
                 }
                 continue;
             }
-            if world.wall_clearance(a, b).0 > r {
+            if world.wall_clearance_within(a, b, 2.0 * r).0 > r {
                 continue;
             }
             // Clearance over a growing prefix of the segment only falls, so bisection finds
             // the first moment of contact.
-            let touches = |s: f64| world.wall_clearance(a, lerp(a, b, s)).0 <= r;
+            let touches = |s: f64| world.wall_clearance_within(a, lerp(a, b, s), 2.0 * r).0 <= r;
             let s = if touches(0.0) {
                 0.0
             } else {
