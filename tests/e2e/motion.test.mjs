@@ -261,3 +261,20 @@ test('the preset picks the robots: PyBullet by default, the lab robots collide w
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
+
+test('the export panel offers the corner presets, the ROS script\'s stage names, and says which file goes where', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#plan-input', STAGES);
+  await page.waitForSelector('.motion-arena');
+  await page.click('.motion-calibration summary');
+  assert.equal(await page.locator('.corner-presets').getAttribute('data-corners'), 'student');
+  await page.click('[data-cmd=corners-course]');
+  await page.waitForSelector('.corner-presets[data-corners=course]');
+  assert.equal(await page.locator('[data-corner="503"][data-side=sim][data-axis=x]').inputValue(), '0');
+  await page.selectOption('[data-setting=stage-names]', 'lab-ros');
+  await page.waitForSelector('[data-download="cbs_output_1_fetch.yaml"]');
+  assert.equal(await page.locator('[data-download="cbs_output_rrt_2.yaml"]').count(), 1);
+  assert.match(await page.locator('[data-note=which-script]').innerText(), /transformed twice/);
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});

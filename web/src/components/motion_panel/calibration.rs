@@ -7,7 +7,7 @@ use super::plan_source::LoadedPlan;
 use crate::browser;
 use planlab::robot::arena::{parse_markers, Arena, CORNER_IDS, LAB_SIM_CORNERS};
 use planlab::robot::collision::Point;
-use planlab::robot::export::{real_arena_files, stages_of};
+use planlab::robot::export::{real_arena_files, stages_of, CornerPreset, StageNames};
 use planlab::robot::rollout::Hold;
 use planlab::scenario::Scenario;
 use std::rc::Rc;
@@ -17,8 +17,17 @@ use yew::prelude::*;
 /// Marker positions (m) until the user gives the arena's own: about a 1.1 m × 0.8 m arena.
 const EXAMPLE_REAL: [Point; 4] = [(-0.52, 0.41), (0.55, 0.43), (0.57, -0.38), (-0.50, -0.40)];
 const CORNER_NAMES: [&str; 4] = ["top left", "top right", "bottom right", "bottom left"];
-/// File name of the whole plan; stages are `<stem>_fetch_<k>.yaml` beside it, as the CLI names them.
+/// File name of the whole plan; stages are named by the chosen [`StageNames`], as the CLI
+/// names them.
 const WHOLE_FILE: &str = "cbs_output_real.yaml";
+
+/// The corner preset whose simulation corners these are, or "custom".
+fn corner_choice(sim: &[Point; 4]) -> &'static str {
+    CornerPreset::ALL
+        .into_iter()
+        .find(|c| c.sim_corners() == *sim)
+        .map_or("custom", CornerPreset::name)
+}
 
 #[derive(Clone, Copy, PartialEq)]
 struct Corners {
@@ -42,6 +51,7 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
         sim: LAB_SIM_CORNERS,
     });
     let message = use_state(|| None::<String>);
+    let stage_names = use_state(|| StageNames::Planlab);
     let paste_ref = use_node_ref();
     let arena = Arena::new(corners.real, corners.sim);
 
@@ -104,15 +114,19 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
                 Ok(stages) => {
                     let files = real_arena_files(arena, &loaded.joined, &stages, &props.holds);
                     let stem = WHOLE_FILE.trim_end_matches(".yaml");
+                    let count = files.stages.len();
                     let mut all = vec![(WHOLE_FILE.to_owned(), files.whole)];
-                    all.extend(
-                        files
-                            .stages
-                            .into_iter()
-                            .enumerate()
-                            .map(|(k, text)| (format!("{stem}_fetch_{}.yaml", k + 1), text)),
-                    );
-                    html! {
+                    let mut naming_problem = None;
+                    for (k, text) in files.stages.into_iter().enumerate() {
+                        match stage_names.file_name(stem, k + 1, count) {
+                            Ok(name) => all.push((name, text)),
+                            Err(e) => naming_problem = Some(e),
+                        }
+                    }
+                    html! { <>
+                        if let Some(problem) = naming_problem {
+                            <p class="note bad">{ format!("stage names: {problem}") }</p>
+                        }
                         <div class="button-row">
                         { for all.into_iter().map(|(name, text)| {
                             let message = message.clone();
@@ -127,7 +141,7 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
                             }
                         }) }
                         </div>
-                    }
+                    </> }
                 }
                 Err(e) => html! { <p class="note bad">{ format!("stages: {e}") }</p> },
             }
@@ -153,6 +167,24 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
                 }) }
                 </tbody>
             </table>
+            <p class="corner-presets" data-corners={corner_choice(&corners.sim)}>
+                { "Simulation corners: " }
+                { for CornerPreset::ALL.into_iter().map(|c| {
+                    let corners = corners.clone();
+                    let label = match c {
+                        CornerPreset::Course => "course (0, 0)…(10, 10), Week_08 script",
+                        CornerPreset::Student => "student (−1, −1)…(10, 10), ROS scripts",
+                    };
+                    html! {
+                        <button class={classes!("small", (corner_choice(&corners.sim) == c.name()).then_some("chosen"))}
+                                data-cmd={format!("corners-{}", c.name())}
+                                onclick={Callback::from(move |_: MouseEvent| corners.set(Corners { sim: c.sim_corners(), ..*corners }))}>
+                            { label }
+                        </button>
+                    }
+                }) }
+                { format!(" · in use: {}", corner_choice(&corners.sim)) }
+            </p>
             <details class="paste">
                 <summary>{ "Paste markers" }</summary>
                 <textarea ref={paste_ref} rows="5" aria-label="Marker positions to read"
@@ -174,7 +206,32 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
                             <button class="small" data-cmd="use-arena-scale" title="Roll out at the real arena's scale"
                                     onclick={props.on_cell_size.reform(move |_: MouseEvent| cell)}>{ "Roll out at this scale" }</button>
                         </p>
+                        <p class="stage-names">
+                            <label>{ "Stage files named " }
+                                <select data-setting="stage-names" onchange={{
+                                    let stage_names = stage_names.clone();
+                                    Callback::from(move |e: Event| {
+                                        if let Some(n) = e.target_dyn_into::<web_sys::HtmlSelectElement>().and_then(|s| StageNames::from_name(&s.value())) {
+                                            stage_names.set(n);
+                                        }
+                                    })
+                                }}>
+                                { for StageNames::ALL.into_iter().map(|n| html! {
+                                    <option value={n.name()} selected={n == *stage_names} title={n.help()}>{ format!("{}: {}", n.name(), n.help()) }</option>
+                                }) }
+                                </select>
+                            </label>
+                        </p>
                         { downloads }
+                        <p class="note which-script" data-note="which-script">
+                            { "Which file goes where: the lab's ROS scripts (goal_pose_solution_multi.py) read the \
+                               simulation stage files — cbs_output_1_fetch.yaml and cbs_output_rrt_2.yaml, from \
+                               planlab convert --split --stage-names lab-ros or the files panel — and transform them \
+                               to the camera frame themselves, so these real-arena files would be transformed twice; \
+                               they are for a follower that takes metres, or to check the transform. The PyBullet \
+                               scripts read the simulation cbs_output.yaml (final_challenge.py: \
+                               ./final_challenge/cbs_output.yaml)." }
+                        </p>
                     </> }
                 }
                 Err(e) => html! { <p class="note bad" role="alert">{ format!("markers: {e}") }</p> },
