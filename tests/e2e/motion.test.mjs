@@ -268,8 +268,13 @@ test('the export panel offers the corner presets, the ROS script\'s stage names,
   await page.waitForSelector('.motion-arena');
   await page.click('.motion-calibration summary');
   assert.equal(await page.locator('.corner-presets').getAttribute('data-corners'), 'student');
+  // The markers are drawn on the arena where the simulation side puts them.
+  assert.equal(await page.locator('.marker-arena .corner-marker').count(), 4);
+  const before = await page.locator('.marker-arena .corner-marker[data-corner="503"] rect').getAttribute('x');
   await page.click('[data-cmd=corners-course]');
   await page.waitForSelector('.corner-presets[data-corners=course]');
+  const after = await page.locator('.marker-arena .corner-marker[data-corner="503"] rect').getAttribute('x');
+  assert.notEqual(before, after, 'id503 moves from (−1, −1) to (0, 0)');
   assert.equal(await page.locator('[data-corner="503"][data-side=sim][data-axis=x]').inputValue(), '0');
   await page.selectOption('[data-setting=stage-names]', 'lab-ros');
   await page.waitForSelector('[data-download="cbs_output_1_fetch.yaml"]');

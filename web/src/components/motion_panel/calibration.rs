@@ -3,8 +3,10 @@
 //! perspective transform they give, and the real-arena waypoint files for download — whole
 //! and per stage, exactly as `planlab export-real` writes them.
 
+use super::arena_view::floor;
 use super::plan_source::LoadedPlan;
 use crate::browser;
+use crate::components::marker::fmt;
 use planlab::robot::arena::{parse_markers, Arena, CORNER_IDS, LAB_SIM_CORNERS};
 use planlab::robot::collision::Point;
 use planlab::robot::export::{real_arena_files, stages_of, CornerPreset, StageNames};
@@ -20,6 +22,49 @@ const CORNER_NAMES: [&str; 4] = ["top left", "top right", "bottom right", "botto
 /// File name of the whole plan; stages are named by the chosen [`StageNames`], as the CLI
 /// names them.
 const WHOLE_FILE: &str = "cbs_output_real.yaml";
+
+/// The arena with the four corner markers where the simulation side puts them, so a corner
+/// preset's effect is seen: the course's (0, 0)…(10, 10) sit on cell centres, the student's
+/// (−1, −1)…(10, 10) one cell outside the map.
+fn markers_on_the_arena(scenario: &Scenario, sim: &[Point; 4]) -> Html {
+    let grid = &scenario.grid;
+    let (w, h) = (grid.width() as f64, grid.height() as f64);
+    // Grid units to the floor's SVG frame (cell centres at integers, y up).
+    let to_svg = |p: Point| (p.0 + 0.5, h - 0.5 - p.1);
+    let pts: Vec<Point> = sim.iter().map(|&p| to_svg(p)).collect();
+    let (mut lo_x, mut lo_y, mut hi_x, mut hi_y) = (0.0f64, 0.0f64, w, h);
+    for p in &pts {
+        lo_x = lo_x.min(p.0);
+        lo_y = lo_y.min(p.1);
+        hi_x = hi_x.max(p.0);
+        hi_y = hi_y.max(p.1);
+    }
+    let pad = 0.8;
+    let view = format!(
+        "{} {} {} {}",
+        fmt(lo_x - pad),
+        fmt(lo_y - pad),
+        fmt(hi_x - lo_x + 2.0 * pad),
+        fmt(hi_y - lo_y + 2.0 * pad)
+    );
+    let outline: Vec<String> = pts
+        .iter()
+        .map(|p| format!("{},{}", fmt(p.0), fmt(p.1)))
+        .collect();
+    html! {
+        <svg class="marker-arena" viewBox={view} width="220" role="img"
+             aria-label="Corner markers on the arena">
+            { floor(grid) }
+            <polygon points={outline.join(" ")} fill="none" stroke="#1565c0" stroke-width="0.06" stroke-dasharray="0.2 0.12" />
+            { for pts.iter().zip(CORNER_IDS).map(|(p, id)| html! {
+                <g class="corner-marker" data-corner={id.to_string()}>
+                    <rect x={fmt(p.0 - 0.3)} y={fmt(p.1 - 0.3)} width="0.6" height="0.6" fill="#1565c0" />
+                    <text x={fmt(p.0)} y={fmt(p.1 - 0.45)} font-size="0.55" text-anchor="middle">{ id.to_string() }</text>
+                </g>
+            }) }
+        </svg>
+    }
+}
 
 /// The corner preset whose simulation corners these are, or "custom".
 fn corner_choice(sim: &[Point; 4]) -> &'static str {
@@ -185,6 +230,7 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
                 }) }
                 { format!(" · in use: {}", corner_choice(&corners.sim)) }
             </p>
+            { markers_on_the_arena(&props.scenario, &corners.sim) }
             <details class="paste">
                 <summary>{ "Paste markers" }</summary>
                 <textarea ref={paste_ref} rows="5" aria-label="Marker positions to read"
