@@ -174,8 +174,12 @@ fn lerp(a: Point, b: Point, t: f64) -> Point {
     (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t)
 }
 
-fn dist(a: Point, b: Point) -> f64 {
-    (a.0 - b.0).hypot(a.1 - b.1)
+/// Euclidean distance. The plain square root of the sum of squares, not `hypot`: glibc's
+/// correctly rounded hypot was a third of a rollout's time, and at arena scale (metres)
+/// the squares can neither overflow nor underflow.
+pub fn dist(a: Point, b: Point) -> f64 {
+    let (dx, dy) = (a.0 - b.0, a.1 - b.1);
+    (dx * dx + dy * dy).sqrt()
 }
 
 /// The first fraction s ∈ [0, 1] of the tick at which two points moving linearly from

@@ -12,7 +12,7 @@
 //! one slides. A few passes settle the corners where two contacts meet.
 
 use crate::grid::Cell;
-use crate::robot::collision::{Point, World};
+use crate::robot::collision::{dist, Point, World};
 
 /// Passes over all contacts per tick; two walls and a robot at once settle in three.
 const PASSES: usize = 4;
@@ -39,7 +39,7 @@ pub fn resolve(
         for i in 0..to.len() {
             for j in i + 1..to.len() {
                 let (a, b) = (to[i], to[j]);
-                let gap = (b.0 - a.0).hypot(b.1 - a.1);
+                let gap = dist(a, b);
                 let depth = 2.0 * radius_m - gap;
                 if depth <= 0.0 {
                     continue;
@@ -69,7 +69,7 @@ fn push_with_friction(from: Point, p: Point, normal: Point, depth: f64, friction
     let motion = (out.0 - from.0, out.1 - from.1);
     let along = motion.0 * normal.0 + motion.1 * normal.1;
     let tangent = (motion.0 - along * normal.0, motion.1 - along * normal.1);
-    let slide = tangent.0.hypot(tangent.1);
+    let slide = dist(tangent, (0.0, 0.0));
     if slide == 0.0 {
         return out;
     }
@@ -126,7 +126,7 @@ fn deepest_wall_contact(world: &World, p: Point, radius_m: f64) -> Option<(Point
 fn disk_box_contact(p: Point, r: f64, lo: Point, hi: Point) -> Option<(Point, f64)> {
     let q = (p.0.clamp(lo.0, hi.0), p.1.clamp(lo.1, hi.1));
     let (dx, dy) = (p.0 - q.0, p.1 - q.1);
-    let d = dx.hypot(dy);
+    let d = dist((dx, dy), (0.0, 0.0));
     if d > 0.0 {
         return (d < r).then(|| ((dx / d, dy / d), r - d));
     }

@@ -331,7 +331,7 @@ impl Follower {
 }
 
 fn distance(p: Pose, target: (f64, f64)) -> f64 {
-    (target.0 - p.x).hypot(target.1 - p.y)
+    crate::robot::collision::dist((p.x, p.y), target)
 }
 
 fn cap(v: f64, limit: f64) -> f64 {
