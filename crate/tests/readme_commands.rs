@@ -23,6 +23,8 @@ fn readme_commands(readme: &str) -> (Vec<String>, usize) {
     let mut in_block = false;
     let mut skip_block = false;
     let mut previous = "";
+    // The first lines of a command continued with a trailing backslash.
+    let mut continued: Option<String> = None;
     for line in readme.lines() {
         let trimmed = line.trim();
         if trimmed.starts_with("```") {
@@ -32,10 +34,16 @@ fn readme_commands(readme: &str) -> (Vec<String>, usize) {
                 in_block = true;
                 skip_block = previous.trim().starts_with(SKIP_MARK);
             }
-        } else if in_block && trimmed.starts_with("planlab ") {
+        } else if in_block && (trimmed.starts_with("planlab ") || continued.is_some()) {
             // A trailing comment is the README's explanation, not part of the command.
-            let command = trimmed.split("  #").next().unwrap().trim().to_string();
-            if skip_block {
+            let words = trimmed.split("  #").next().unwrap().trim();
+            let command = match continued.take() {
+                Some(start) => format!("{start} {words}"),
+                None => words.to_string(),
+            };
+            if let Some(start) = command.strip_suffix('\\') {
+                continued = Some(start.trim_end().to_string());
+            } else if skip_block {
                 skipped += 1;
             } else {
                 commands.push(command);
@@ -50,13 +58,15 @@ fn readme_commands(readme: &str) -> (Vec<String>, usize) {
 
 #[test]
 fn the_parser_finds_commands_and_honours_the_skip_mark() {
-    let readme = "text\n```sh\nplanlab a x.yaml   # why\ncargo b\n```\n\
+    let readme =
+        "text\n```sh\nplanlab a x.yaml   # why\ncargo b\nplanlab e \\\n  --f 1  # g\n```\n\
                   <!-- readme-commands: skip (slow) -->\n```sh\nplanlab c\n```\n\
                   ```yaml\nplanlab d\n```\n";
-    assert_eq!(
-        readme_commands(readme),
-        (vec!["planlab a x.yaml".to_string()], 1)
-    );
+    let expected = vec![
+        "planlab a x.yaml".to_string(),
+        "planlab e --f 1".to_string(),
+    ];
+    assert_eq!(readme_commands(readme), (expected, 1));
 }
 
 #[test]

@@ -16,6 +16,7 @@ mod files;
 mod nmpc;
 mod plan;
 mod planning;
+mod preset_arg;
 mod simulate;
 mod validate;
 
@@ -52,6 +53,15 @@ enum Command {
     /// Drive the robots with model-predictive control: finish times, collisions, score,
     /// solve time.
     Nmpc(nmpc::Args),
+}
+
+/// `--stage-names`: the choices of [`planlab::robot::export::StageNames`].
+fn stage_names_parser(
+) -> impl clap::builder::TypedValueParser<Value = planlab::robot::export::StageNames> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    use planlab::robot::export::StageNames;
+    PossibleValuesParser::new(StageNames::ALL.map(|n| PossibleValue::new(n.name()).help(n.help())))
+        .map(|name| StageNames::from_name(&name).expect("clap accepts only the listed names"))
 }
 
 impl Cli {

@@ -18,6 +18,9 @@ pub type Point = (f64, f64);
 /// without it a robot grazing a wall would be counted again on every tick.
 pub const RELEASE_MARGIN_M: f64 = 0.005;
 
+/// Disks the contact step left exactly touching count as touching despite rounding.
+const TOUCH_SLOP_M: f64 = 1e-9;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct World {
     grid: Grid,
@@ -55,6 +58,14 @@ impl World {
     /// The closest any point of the segment `a → b` comes to a wall, and the wall point
     /// where that happens. Distance 0 means the segment touches or enters a wall.
     pub fn wall_clearance(&self, a: Point, b: Point) -> (f64, Point) {
+        self.wall_clearance_within(a, b, 2.0 * self.cell_size_m)
+    }
+
+    /// As [`World::wall_clearance`], but only walls within `limit` of the segment are looked
+    /// at: a clearance of `limit` or more may be reported as any value ≥ `limit`. Contact
+    /// checks need only "closer than the radius?", and the few cells that can answer that
+    /// are far cheaper than the two-cell neighbourhood.
+    pub fn wall_clearance_within(&self, a: Point, b: Point, limit: f64) -> (f64, Point) {
         let s = self.cell_size_m;
         let (lo_x, lo_y) = (-0.5 * s, -0.5 * s);
         let hi_x = (self.grid.width() as f64 - 0.5) * s;
@@ -75,7 +86,7 @@ impl World {
             }
         }
         // Only blocked cells near the segment can be closer than the border already is.
-        let reach = best.0.min(2.0 * s);
+        let reach = best.0.min(limit);
         let cell_range = |u0: f64, u1: f64| {
             let lo = ((u0.min(u1) - reach) / s).round() as i64 - 1;
             let hi = ((u0.max(u1) + reach) / s).round() as i64 + 1;
@@ -163,8 +174,12 @@ fn lerp(a: Point, b: Point, t: f64) -> Point {
     (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t)
 }
 
-fn dist(a: Point, b: Point) -> f64 {
-    (a.0 - b.0).hypot(a.1 - b.1)
+/// Euclidean distance. The plain square root of the sum of squares, not `hypot`: glibc's
+/// correctly rounded hypot was a third of a rollout's time, and at arena scale (metres)
+/// the squares can neither overflow nor underflow.
+pub fn dist(a: Point, b: Point) -> f64 {
+    let (dx, dy) = (a.0 - b.0, a.1 - b.1);
+    (dx * dx + dy * dy).sqrt()
 }
 
 /// The first fraction s ∈ [0, 1] of the tick at which two points moving linearly from
@@ -214,6 +229,8 @@ pub struct CollisionMonitor {
     radius_m: f64,
     robots: usize,
     touching_wall: Vec<bool>,
+    /// False where the obstacles are only marks on the floor: no robot–wall contacts.
+    walls_are_solid: bool,
     /// Upper triangle of the pair matrix, row-major.
     touching_pair: Vec<bool>,
 }
@@ -224,8 +241,16 @@ impl CollisionMonitor {
             radius_m,
             robots,
             touching_wall: vec![false; robots],
+            walls_are_solid: true,
             touching_pair: vec![false; robots * robots],
         }
+    }
+
+    /// A monitor that reports robot–robot contacts only (an arena whose obstacles are
+    /// drawn, not built).
+    pub fn without_walls(mut self) -> Self {
+        self.walls_are_solid = false;
+        self
     }
 
     /// Checks the tick from `t0` to `t0 + dt` in which robot i moved from `from[i]` to
@@ -239,22 +264,23 @@ impl CollisionMonitor {
         from: &[Point],
         to: &[Point],
     ) -> Vec<Collision> {
-        let r = self.radius_m;
+        let r = self.radius_m + TOUCH_SLOP_M;
         let mut begun = Vec::new();
-        for i in 0..self.robots {
+        for i in (0..self.robots).filter(|_| self.walls_are_solid) {
             let (a, b) = (from[i], to[i]);
+            let release = r + RELEASE_MARGIN_M;
             if self.touching_wall[i] {
-                if world.wall_clearance(b, b).0 > r + RELEASE_MARGIN_M {
+                if world.wall_clearance_within(b, b, 2.0 * release).0 > release {
                     self.touching_wall[i] = false;
                 }
                 continue;
             }
-            if world.wall_clearance(a, b).0 > r {
+            if world.wall_clearance_within(a, b, 2.0 * r).0 > r {
                 continue;
             }
             // Clearance over a growing prefix of the segment only falls, so bisection finds
             // the first moment of contact.
-            let touches = |s: f64| world.wall_clearance(a, lerp(a, b, s)).0 <= r;
+            let touches = |s: f64| world.wall_clearance_within(a, lerp(a, b, s), 2.0 * r).0 <= r;
             let s = if touches(0.0) {
                 0.0
             } else {
@@ -411,11 +437,12 @@ mod tests {
         assert_eq!(robot_hits.len(), 2, "{all:?}");
         // First contact when the centres are 0.21 m apart: x = 4.79, 15.8 ticks in.
         assert!(
-            (robot_hits[0].time_s - 1.58).abs() < 1e-9,
+            // The 1e-9 m touch slop moves it by nanoseconds.
+            (robot_hits[0].time_s - 1.58).abs() < 1e-6,
             "{:?}",
             robot_hits[0]
         );
-        assert!((robot_hits[0].x - 4.895).abs() < 1e-9);
+        assert!((robot_hits[0].x - 4.895).abs() < 1e-6);
         assert_eq!(
             robot_hits[0].who,
             vec![AgentName::Int(1), AgentName::Int(2)]

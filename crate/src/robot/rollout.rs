@@ -15,7 +15,8 @@
 use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
-use crate::robot::controller::{ControllerConfig, Follower};
+use crate::robot::contact;
+use crate::robot::controller::{ControllerConfig, Follower, FollowerLaw};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
 use crate::scenario::AgentName;
@@ -84,6 +85,14 @@ pub struct RolloutConfig {
     pub holds: Vec<Hold>,
     /// Keep per-tick samples for plots (costs memory; searches turn it off).
     pub record_trace: bool,
+    /// Coulomb friction between a robot and a wall in the contact step.
+    pub wall_friction: f64,
+    /// Whether blocked cells and the border are bodies the robots hit. False for an arena
+    /// whose obstacles are marks on the floor: then only robots touch robots.
+    pub solid_walls: bool,
+    /// Contacts are reported this much (m) before the disks meet; the bodies still meet at
+    /// their true radius. The fix searches with a margin so its holds leave a gap.
+    pub detection_margin_m: f64,
 }
 
 impl Default for RolloutConfig {
@@ -97,15 +106,36 @@ impl Default for RolloutConfig {
             initial_heading: None,
             holds: Vec::new(),
             record_trace: false,
+            wall_friction: 0.5,
+            solid_walls: true,
+            detection_margin_m: 0.0,
         }
     }
 }
 
 impl RolloutConfig {
-    /// The default seconds per plan step for timed mode: the time a cell takes at the
-    /// controller's speed cap, plus a quarter for turning.
+    /// The default seconds per plan step for timed mode: the time one cell takes under the
+    /// follower's law, plus a quarter for turning. A law that slows into the waypoint
+    /// (v = k·d, capped) drives at the cap until d = cap / k, then closes in exponentially
+    /// down to the tolerance; a constant-speed law drives the whole cell at the cap.
     pub fn default_seconds_per_step(&self, cell_size_m: f64) -> f64 {
-        1.25 * cell_size_m / self.controller.max_linear
+        let c = &self.controller;
+        let cap = c.max_linear.min(self.robot.max_linear);
+        let k = match c.law {
+            FollowerLaw::Sim { .. } => None,
+            FollowerLaw::Real { k_linear, .. } => Some(k_linear),
+            FollowerLaw::Pid { linear, .. } => Some(linear.kp),
+        };
+        let drive = match k.filter(|k| *k > 0.0) {
+            Some(k) => {
+                let slowing_from = (cap / k).min(cell_size_m);
+                let capped = (cell_size_m - slowing_from) / cap;
+                let closing = (slowing_from / c.tolerance_m.min(slowing_from)).ln() / k;
+                capped + closing
+            }
+            None => cell_size_m / cap,
+        };
+        1.25 * drive
     }
 }
 
@@ -210,6 +240,8 @@ struct RobotRun {
     /// Per waypoint: extra pause after arriving (holds).
     pause_s: Vec<f64>,
     pose: Pose,
+    /// The pose the follower sensed on the previous tick (for a "reached" test that lags).
+    last_seen: Option<Pose>,
     twist: Twist,
     follower: Follower,
     target: usize,
@@ -266,6 +298,14 @@ impl Rollout {
                 return problem(format!(
                     "seconds per step must be a positive number, got {seconds_per_step}"
                 ));
+            }
+        }
+        for (name, v) in [
+            ("wall friction", config.wall_friction),
+            ("detection margin", config.detection_margin_m),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return problem(format!("{name} must be zero or more, got {v}"));
             }
         }
         if let Some(limit) = config.time_limit_s {
@@ -370,6 +410,7 @@ impl Rollout {
                         heading,
                     },
                     path,
+                    last_seen: None,
                     not_before_s,
                     wait_for,
                     pause_s,
@@ -388,8 +429,16 @@ impl Rollout {
         let time_limit_s = config
             .time_limit_s
             .unwrap_or_else(|| generous_time_limit(&robots, &config, plan.makespan()));
+        let monitor = CollisionMonitor::new(
+            robots.len(),
+            config.robot.radius_m + config.detection_margin_m,
+        );
         Ok(Rollout {
-            monitor: CollisionMonitor::new(robots.len(), config.robot.radius_m),
+            monitor: if config.solid_walls {
+                monitor
+            } else {
+                monitor.without_walls()
+            },
             trace: vec![Vec::new(); robots.len()],
             world,
             config,
@@ -530,7 +579,13 @@ impl Stepper for Rollout {
             let truth = self.robots[i].pose;
             let seen = self.robots[i].follower.sense(truth);
             self.robots[i].blocked_by = None;
-            let stay = self.advance_targets(i, seen);
+            let check = if self.config.controller.reached_on_previous_pose {
+                self.robots[i].last_seen.unwrap_or(seen)
+            } else {
+                seen
+            };
+            self.robots[i].last_seen = Some(seen);
+            let stay = self.advance_targets(i, check);
             let robot = &mut self.robots[i];
             let target = robot.path[robot.target];
             let decision = robot.follower.decide(seen, target, dt);
@@ -560,7 +615,24 @@ impl Stepper for Rollout {
                 });
             }
         }
-        let to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        let mut to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        contact::resolve(
+            self.config.solid_walls.then_some(&self.world),
+            self.config.robot.radius_m,
+            self.config.wall_friction,
+            &from,
+            &mut to,
+        );
+        for (i, &(x, y)) in to.iter().enumerate() {
+            self.robots[i].pose.x = x;
+            self.robots[i].pose.y = y;
+            if self.config.record_trace {
+                if let Some(last) = self.trace[i].last_mut() {
+                    last.pose.x = x;
+                    last.pose.y = y;
+                }
+            }
+        }
         let new_collisions =
             self.monitor
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
@@ -755,6 +827,17 @@ mod tests {
         assert!(report.collisions.is_empty());
         assert_eq!(report.score.total_s, Some(t));
         assert_eq!(report.mode, "async");
+    }
+
+    #[test]
+    fn the_default_pace_is_the_time_a_cell_takes_under_the_law() {
+        let sim = RolloutConfig::default();
+        assert!((sim.default_seconds_per_step(1.0) - 1.25 * 1.0 / 0.2).abs() < 1e-12);
+        // v = 0.5·d capped at 0.2: 0.6 m at the cap (3 s), then 0.4 m → 0.05 m at rate 0.5.
+        let mut real = RolloutConfig::default();
+        real.controller.law = FollowerLaw::real();
+        let want = 1.25 * (3.0 + (0.4f64 / 0.05).ln() / 0.5);
+        assert!((real.default_seconds_per_step(1.0) - want).abs() < 1e-12);
     }
 
     #[test]
