@@ -1,6 +1,7 @@
 //! The continuous planners' settings as command-line options, shared by `compare`,
 //! `bench-rrt` (and `plan` for the RRT family).
 
+use planlab::continuous::roadmap::GridMoves;
 use planlab::continuous::Params;
 
 #[derive(clap::Args, Clone, Debug)]
@@ -27,6 +28,9 @@ pub struct ContinuousArgs {
     /// Most CBS high-level nodes before giving up (cbs-rrt, cbs-rrt-star, hybrid).
     #[arg(long, value_name = "N", default_value_t = Params::default().cbs_node_limit)]
     pub cbs_nodes: u32,
+    /// How hybrid's grid stages join cells for continuous CBS: 4 or 8 neighbours.
+    #[arg(long, value_name = "N", default_value = "4", value_parser = ["4", "8"])]
+    pub grid_moves: String,
 }
 
 impl ContinuousArgs {
@@ -39,6 +43,11 @@ impl ContinuousArgs {
             samples: self.samples,
             speed: self.speed,
             cbs_node_limit: self.cbs_nodes,
+            grid_moves: if self.grid_moves == "8" {
+                GridMoves::Eight
+            } else {
+                GridMoves::Four
+            },
         }
     }
 

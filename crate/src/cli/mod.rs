@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod bench;
+mod bench_ccbs;
 mod bench_rollout;
 mod bench_rrt;
 mod check;
@@ -42,6 +43,8 @@ enum Command {
     Compare(compare::Args),
     /// Measure RRT* against the exact shortest path, and its time per 10 000 samples.
     BenchRrt(bench_rrt::Args),
+    /// Time continuous CBS (cbs-rrt-star, cbs-rrt, hybrid) on generated lab-style maps.
+    BenchCcbs(bench_ccbs::Args),
     /// Roll a plan out with the lab's waypoint follower: finish times, collisions, score.
     Simulate(Box<simulate::Args>),
     /// Export the plan's waypoints in the real arena's frame from the corner markers.
@@ -63,6 +66,7 @@ impl Cli {
             Command::Check(args) => check::run(args),
             Command::Compare(args) => compare::run(args),
             Command::BenchRrt(args) => bench_rrt::run(args),
+            Command::BenchCcbs(args) => bench_ccbs::run(args),
             Command::Simulate(args) => simulate::run(*args),
             Command::ExportReal(args) => export_real::run(args),
             Command::BenchRollout(args) => bench_rollout::run(args),

@@ -7,25 +7,30 @@
 //! interpolation is exactly the motion that was checked.
 
 pub mod bench;
-pub mod cbs_continuous;
+pub mod bench_ccbs;
+pub mod ccbs;
 pub mod compare;
 pub mod geometry;
 pub mod hybrid;
+pub mod lab_scenarios;
 pub mod motion;
 pub mod roadmap;
 pub mod rrt;
 pub mod rrt_star;
+pub mod sipp;
 pub mod spatial;
 pub mod task;
+pub mod timed;
 pub mod tree;
 pub mod visibility;
 pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
 use crate::scenario::{Problem, Scenario};
-use cbs_continuous::{CbsContinuous, CbsFailure};
+use ccbs::{Ccbs, CbsFailure, CcbsSetup};
 use geometry::Point;
 use hybrid::{StageChoice, StagePlanner};
+use roadmap::GridMoves;
 use serde::Serialize;
 use std::fmt;
 use std::sync::Arc;
@@ -102,6 +107,8 @@ pub struct Params {
     pub speed: f64,
     /// Most CBS high-level nodes before giving up.
     pub cbs_node_limit: u32,
+    /// How a grid stage's cells are joined (hybrid's grid-A* stages).
+    pub grid_moves: GridMoves,
 }
 
 impl Default for Params {
@@ -114,6 +121,7 @@ impl Default for Params {
             samples: 10_000,
             speed: 0.5,
             cbs_node_limit: 200,
+            grid_moves: GridMoves::Four,
         }
     }
 }
@@ -276,12 +284,8 @@ impl fmt::Display for PlanFailure {
                     if let Some(c) = conflict {
                         write!(
                             f,
-                            "; robots {} and {} still come within {:.3} between t = {} and {}",
-                            names[c.a],
-                            names[c.b],
-                            c.distance,
-                            c.t,
-                            c.t + 1
+                            "; robots {} and {} still come within {:.3} at t = {:.2}",
+                            names[c.a], names[c.b], c.distance, c.t
                         )?;
                     }
                     write!(f, "; raise the node limit or give the robots more room")
@@ -339,14 +343,15 @@ pub fn plan(
         samples: cbs.totals().samples,
         nodes: cbs.totals().nodes,
         cbs_nodes: cbs.nodes().len() as u32,
-        trees: cbs.trees_of(solution.node),
+        trees: cbs.trees(),
         ..Stats::default()
     };
-    for m in &solution.motions {
+    let motions = solution.motions();
+    for m in &motions {
         stats.path_length += geometry::polyline_length(m);
         stats.turning += geometry::total_turning(m);
     }
-    Ok((plan_from_motions(scenario, &solution.motions), stats))
+    Ok((plan_from_motions(scenario, &motions), stats))
 }
 
 /// Every problem of the scenario and the settings, or none.
@@ -365,14 +370,15 @@ pub fn agent_names(scenario: &Scenario) -> Vec<String> {
     scenario.agents.iter().map(|a| a.name.to_string()).collect()
 }
 
-/// The continuous CBS search of `scenario` with the per-stage planners `choice`, ready to
-/// step: [`plan`] runs it to the end, the playground one constraint-tree node at a time.
+/// The continuous-time CBS (CCBS) search of `scenario` with the per-stage planners
+/// `choice`, ready to step: [`plan`] runs it to the end, the playground one constraint-tree
+/// node at a time (or one low-level search at a time, [`Ccbs::advance`]).
 pub fn cbs_search(
     scenario: &Scenario,
     choice: &StageChoice,
     params: &Params,
     seed: u64,
-) -> Result<CbsContinuous, PlanFailure> {
+) -> Result<Ccbs, PlanFailure> {
     check_inputs(scenario, params)?;
     let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
     let planners = choice
@@ -381,15 +387,16 @@ pub fn cbs_search(
     let stops = (0..scenario.agents.len())
         .map(|i| agent_stops(scenario, i))
         .collect();
-    Ok(CbsContinuous::new(
-        ws.clone(),
+    Ok(Ccbs::new(CcbsSetup {
+        tree_params: params.tree_params(&ws),
+        ws,
         stops,
         planners,
-        params.tree_params(&ws),
-        params.speed,
+        grid_moves: params.grid_moves,
+        speed: params.speed,
         seed,
-        params.cbs_node_limit,
-    ))
+        node_limit: params.cbs_node_limit,
+    }))
 }
 
 /// The stops of agent `i` as points: start, fetch points, goal.

@@ -1,271 +1,309 @@
-//! The low level of continuous CBS: a robot's roadmap for each stage (the stage's RRT / RRT*
-//! tree, or the grid for grid-A* stages) and a space-time A* over them that obeys keep-out
-//! constraints by waiting on roadmap nodes or by detouring along other roadmap edges (into a
-//! side branch of the tree, say, while another robot passes).
+//! A robot's roadmap for continuous-time CBS: a graph whose vertices are points and whose
+//! edges are straight moves the robot's disk can sweep without touching a wall, each taking
+//! a whole number of time steps (⌈length / speed⌉). The task's stages (start → fetch points →
+//! goal) each get a block of the graph made by the stage's planner:
 //!
-//! A move along an edge of length L takes ⌈L / speed⌉ whole steps and is never interrupted,
-//! so every position is at a whole time step and the motion between them is a straight line
-//! that was collision-checked when the edge was made.
+//! - RRT / RRT*: the stage's tree, thinned to vertices at least [`SPACING`] apart (the tree's
+//!   best path is kept whole, so the first plan is the tree's), plus connections between
+//!   nearby vertices, so the block is a graph with ways round another robot, not a tree;
+//! - grid: every free cell centre, 4- or 8-connected.
+//!
+//! Consecutive blocks share the stop between them (the fetch point is one vertex), and an
+//! edge belongs to one stage only, so the robot follows stage k's block until it reaches the
+//! stage's goal. Per stage, the exact number of steps to the stage's goal from every vertex
+//! (Dijkstra) is kept as the low level's heuristic, as the reference CCBS does.
 
-use super::cbs_continuous::Constraint;
 use super::geometry::Point;
-use super::motion::{push_segment, steps_for};
+use super::motion::steps_for;
+use super::spatial::BucketGrid;
 use super::tree::Tree;
 use super::workspace::Workspace;
 use crate::grid::Cell;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashSet};
-use std::sync::Arc;
 
-/// Where a stage's robot may go.
+/// Least distance between the tree vertices a block keeps (cells).
+pub const SPACING: f64 = 0.3;
+/// Vertices closer than this are joined when the straight move between them is free.
+pub const CONNECT_RADIUS: f64 = 1.0;
+/// Most connections tried from one vertex, nearest first.
+const CONNECT_NEAREST: usize = 10;
+
+/// An edge of the roadmap, stored at both its ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Edge {
+    pub to: u32,
+    /// Whole time steps the move takes.
+    pub steps: u32,
+    /// The stage whose block it belongs to.
+    pub stage: u16,
+}
+
+/// One stage's part of the graph in its own numbering: `start` and `goal` index `points`.
+#[derive(Clone, Debug, Default)]
+pub struct Block {
+    pub points: Vec<Point>,
+    pub edges: Vec<(u32, u32)>,
+    pub start: u32,
+    pub goal: u32,
+}
+
+/// How the grid's cells are joined in a grid block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum GridMoves {
+    Four,
+    /// Diagonal moves too, where the disk fits round the corner.
+    Eight,
+}
+
+/// One robot's roadmap over every stage of its task.
 #[derive(Clone, Debug)]
-pub enum Roadmap {
-    /// A stage's tree as an undirected graph.
-    Tree {
-        points: Vec<Point>,
-        /// Neighbours with the steps the edge takes.
-        adj: Vec<Vec<(u32, u32)>>,
-        start: u32,
-        goal: u32,
-        /// Fewest steps from each node to the goal (the heuristic; exact on a tree).
-        to_goal: Vec<u32>,
-    },
-    /// 4-connected free cells; edges between adjacent free cells.
-    Grid {
-        ws: Arc<Workspace>,
-        start: Cell,
-        goal: Cell,
-        steps_per_cell: u32,
-    },
+pub struct Roadmap {
+    points: Vec<Point>,
+    adj: Vec<Vec<Edge>>,
+    /// stops[k] is where stage k starts; the last one is the goal.
+    stops: Vec<u32>,
+    /// to_goal[k][v]: fewest steps from v to stops[k + 1] inside stage k's block.
+    to_goal: Vec<Vec<u32>>,
 }
 
 impl Roadmap {
-    /// The tree of a stage whose goal is node `goal`.
-    pub fn from_tree(tree: &Tree, goal: u32, speed: f64) -> Roadmap {
-        let points: Vec<Point> = tree.nodes().iter().map(|n| n.point).collect();
-        let mut adj = vec![Vec::new(); points.len()];
-        for (i, n) in tree.nodes().iter().enumerate() {
-            if let Some(p) = n.parent {
-                let steps = steps_for(points[i].dist(points[p as usize]), speed) as u32;
-                adj[i].push((p, steps));
-                adj[p as usize].push((i as u32, steps));
+    /// Joins one block per stage; block k's goal and block k + 1's start are the same point
+    /// and become one vertex. `speed` (cells per step) turns lengths into steps.
+    pub fn from_blocks(blocks: &[Block], speed: f64) -> Roadmap {
+        let mut points: Vec<Point> = Vec::new();
+        let mut adj: Vec<Vec<Edge>> = Vec::new();
+        let mut stops = Vec::new();
+        for (k, block) in blocks.iter().enumerate() {
+            let shared = stops.last().copied();
+            let mut ids = Vec::with_capacity(block.points.len());
+            for (i, &p) in block.points.iter().enumerate() {
+                match shared {
+                    Some(s) if i as u32 == block.start => ids.push(s),
+                    _ => {
+                        ids.push(points.len() as u32);
+                        points.push(p);
+                        adj.push(Vec::new());
+                    }
+                }
             }
+            if shared.is_none() {
+                stops.push(ids[block.start as usize]);
+            }
+            for &(a, b) in &block.edges {
+                let (a, b) = (ids[a as usize], ids[b as usize]);
+                if a == b {
+                    continue;
+                }
+                let steps = steps_for(points[a as usize].dist(points[b as usize]), speed) as u32;
+                let stage = k as u16;
+                adj[a as usize].push(Edge { to: b, steps, stage });
+                adj[b as usize].push(Edge { to: a, steps, stage });
+            }
+            stops.push(ids[block.goal as usize]);
         }
-        // Paths in a tree are unique: one walk from the goal gives every distance.
-        let mut to_goal = vec![u32::MAX; points.len()];
-        to_goal[goal as usize] = 0;
-        let mut stack = vec![goal];
-        while let Some(u) = stack.pop() {
-            for &(v, s) in &adj[u as usize] {
-                if to_goal[v as usize] == u32::MAX {
-                    to_goal[v as usize] = to_goal[u as usize] + s;
-                    stack.push(v);
+        let mut map = Roadmap {
+            points,
+            adj,
+            stops,
+            to_goal: Vec::new(),
+        };
+        map.to_goal = (0..blocks.len())
+            .map(|k| map.steps_to(map.stops[k + 1], k as u16))
+            .collect();
+        map
+    }
+
+    /// Dijkstra over stage `stage`'s edges from `target`: steps from every vertex.
+    fn steps_to(&self, target: u32, stage: u16) -> Vec<u32> {
+        let mut dist = vec![u32::MAX; self.points.len()];
+        let mut open = BinaryHeap::new();
+        dist[target as usize] = 0;
+        open.push(Reverse((0u32, target)));
+        while let Some(Reverse((d, v))) = open.pop() {
+            if d > dist[v as usize] {
+                continue;
+            }
+            for e in self.adj[v as usize].iter().filter(|e| e.stage == stage) {
+                let nd = d + e.steps;
+                if nd < dist[e.to as usize] {
+                    dist[e.to as usize] = nd;
+                    open.push(Reverse((nd, e.to)));
                 }
             }
         }
-        Roadmap::Tree {
-            points,
-            adj,
-            start: 0,
-            goal,
-            to_goal,
+        dist
+    }
+
+    pub fn point(&self, v: u32) -> Point {
+        self.points[v as usize]
+    }
+
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    pub fn edges_from(&self, v: u32) -> &[Edge] {
+        &self.adj[v as usize]
+    }
+
+    /// Start, fetch points, goal, as vertices.
+    pub fn stops(&self) -> &[u32] {
+        &self.stops
+    }
+
+    pub fn stages(&self) -> usize {
+        self.stops.len() - 1
+    }
+
+    /// Fewest steps from `v` to the end of stage `stage` and on through every later stage
+    /// (`u32::MAX` when unreachable): the low level's admissible, consistent heuristic.
+    pub fn steps_to_finish(&self, stage: usize, v: u32) -> u32 {
+        let mut total = self.to_goal[stage][v as usize];
+        for k in stage + 1..self.stages() {
+            total = total.saturating_add(self.to_goal[k][self.stops[k] as usize]);
         }
+        total
     }
 
-    pub fn grid(ws: Arc<Workspace>, start: Cell, goal: Cell, speed: f64) -> Roadmap {
-        Roadmap::Grid {
-            ws,
-            start,
-            goal,
-            steps_per_cell: steps_for(1.0, speed) as u32,
-        }
-    }
-
-    fn start(&self) -> u32 {
-        match self {
-            Roadmap::Tree { start, .. } => *start,
-            Roadmap::Grid { ws, start, .. } => cell_id(ws, *start),
-        }
-    }
-
-    fn goal(&self) -> u32 {
-        match self {
-            Roadmap::Tree { goal, .. } => *goal,
-            Roadmap::Grid { ws, goal, .. } => cell_id(ws, *goal),
-        }
-    }
-
-    fn point(&self, n: u32) -> Point {
-        match self {
-            Roadmap::Tree { points, .. } => points[n as usize],
-            Roadmap::Grid { ws, .. } => Workspace::cell_centre(ws.grid().cell_at(n as usize)),
-        }
-    }
-
-    /// A lower bound on the steps from `n` to the goal.
-    fn to_goal(&self, n: u32) -> u32 {
-        match self {
-            Roadmap::Tree { to_goal, .. } => to_goal[n as usize],
-            Roadmap::Grid {
-                ws,
-                goal,
-                steps_per_cell,
-                ..
-            } => ws.grid().cell_at(n as usize).manhattan(*goal) * steps_per_cell,
-        }
-    }
-
-    fn neighbours(&self, n: u32, out: &mut Vec<(u32, u32)>) {
-        out.clear();
-        match self {
-            Roadmap::Tree { adj, .. } => out.extend_from_slice(&adj[n as usize]),
-            Roadmap::Grid {
-                ws, steps_per_cell, ..
-            } => {
-                let g = ws.grid();
-                let c = g.cell_at(n as usize);
-                // Adjacent free cell centres are always a free move for a robot under half a
-                // cell wide.
-                out.extend(
-                    g.free_neighbours(c)
-                        .map(|m| (cell_id(ws, m), *steps_per_cell)),
-                );
-            }
-        }
-    }
-
-    /// Whether the stage's goal can be reached at all.
-    pub fn reaches_goal(&self) -> bool {
-        self.to_goal(self.start()) != u32::MAX
-    }
-}
-
-fn cell_id(ws: &Workspace, c: Cell) -> u32 {
-    // Stops are checked to be in the grid before any planning.
-    ws.grid().index(c).unwrap_or(0) as u32
-}
-
-/// A search state: stage k, roadmap node n, time t; `from` indexes the state it came from.
-#[derive(Clone, Copy)]
-struct State {
-    k: usize,
-    n: u32,
-    t: usize,
-    from: usize,
-}
-
-/// The earliest-arriving motion through `maps` (one roadmap per stage, in order) that obeys
-/// every constraint in `mine`, one position per time step; `None` when there is none within
-/// `max_expansions` expanded states.
-pub fn plan_in_time(
-    maps: &[Arc<Roadmap>],
-    mine: &[Constraint],
-    max_expansions: usize,
-) -> Option<Vec<Point>> {
-    let last = maps.len() - 1;
-    // Steps still needed after stage k at the least.
-    let mut after = vec![0u32; maps.len()];
-    for k in (0..last).rev() {
-        let next = &maps[k + 1];
-        after[k] = after[k + 1].saturating_add(next.to_goal(next.start()));
-    }
-    let h = |k: usize, n: u32| maps[k].to_goal(n).saturating_add(after[k]);
-    let clear =
-        |t: usize, a: Point, b: Point| mine.iter().all(|c| !c.active_at(t) || c.clear_of(a, b));
-    let move_ok = |t: usize, a: Point, b: Point, steps: u32| {
-        let mut prev = a;
-        (0..steps as usize).all(|i| {
-            let next = a.lerp(b, (i + 1) as f64 / steps as f64);
-            let ok = clear(t + i, prev, next);
-            prev = next;
-            ok
+    /// Every edge once, as points with its stage, for the views.
+    pub fn segments(&self) -> impl Iterator<Item = (Point, Point, u16)> + '_ {
+        self.adj.iter().enumerate().flat_map(move |(a, es)| {
+            es.iter()
+                .filter(move |e| e.to as usize > a)
+                .map(move |e| (self.points[a], self.points[e.to as usize], e.stage))
         })
-    };
-    let goal_point = maps[last].point(maps[last].goal());
-    let parked_ok = |t: usize| {
-        mine.iter()
-            .all(|c| c.until_t.is_some_and(|u| u < t) || c.clear_of(goal_point, goal_point))
-    };
-    // Reaching a stage's goal is being at the next stage's start (the same point).
-    let normalise = |mut k: usize, mut n: u32| {
-        while k < last && n == maps[k].goal() {
-            k += 1;
-            n = maps[k].start();
-        }
-        (k, n)
-    };
-    let settle = mine
-        .iter()
-        .map(|c| c.until_t.unwrap_or(c.from_t))
-        .max()
-        .unwrap_or(0);
-    let (k0, n0) = normalise(0, maps[0].start());
-    let h0 = h(k0, n0);
-    if h0 == u32::MAX {
-        return None;
     }
-    // Past every constraint nothing changes with time; a detour longer than this is not
-    // worth waiting for.
-    let horizon = settle + 3 * h0 as usize + 64;
+}
 
-    let mut states = vec![State {
-        k: k0,
-        n: n0,
-        t: 0,
-        from: usize::MAX,
-    }];
-    let mut seen: HashSet<(usize, u32, usize)> = HashSet::new();
-    seen.insert((k0, n0, 0));
-    // (f, −t, index): earliest arrival first, deeper states first among equals.
-    let mut open = BinaryHeap::new();
-    open.push(Reverse((h0 as usize, Reverse(0usize), 0usize)));
-    let mut neighbours = Vec::new();
-    let mut expansions = 0;
-    while let Some(Reverse((_, _, i))) = open.pop() {
-        let s = states[i];
-        if s.k == last && s.n == maps[last].goal() && parked_ok(s.t) {
-            return Some(unwind(maps, &states, i));
-        }
-        if s.t >= horizon || expansions >= max_expansions {
+/// A stage block from a tree whose stage goal is node `goal`: the best path kept whole, the
+/// other nodes thinned to [`SPACING`], tree edges between kept nodes, and free connections
+/// between kept nodes within [`CONNECT_RADIUS`] (nearest first, at most a few per vertex).
+pub fn tree_block(tree: &Tree, goal: u32, ws: &Workspace) -> Block {
+    let nodes = tree.nodes();
+    let mut keep = vec![u32::MAX; nodes.len()];
+    let mut points = Vec::new();
+    let mut index = BucketGrid::new(ws.bounds(), CONNECT_RADIUS);
+    let mut near = Vec::new();
+    let mut best_path = vec![goal];
+    while let Some(p) = nodes[*best_path.last().unwrap_or(&0) as usize].parent {
+        best_path.push(p);
+    }
+    best_path.reverse();
+    let add = |id: u32, keep: &mut [u32], points: &mut Vec<Point>, index: &mut BucketGrid| {
+        keep[id as usize] = points.len() as u32;
+        points.push(nodes[id as usize].point);
+        index.insert(nodes[id as usize].point);
+    };
+    for &id in &best_path {
+        add(id, &mut keep, &mut points, &mut index);
+    }
+    for (id, n) in nodes.iter().enumerate() {
+        if keep[id] != u32::MAX {
             continue;
         }
-        expansions += 1;
-        let map = &maps[s.k];
-        let p = map.point(s.n);
-        map.neighbours(s.n, &mut neighbours);
-        let waits = std::iter::once((s.n, 1u32));
-        for (m, steps) in waits.chain(neighbours.iter().copied()) {
-            let q = map.point(m);
-            if !move_ok(s.t, p, q, steps) {
-                continue;
-            }
-            let (k, n) = normalise(s.k, m);
-            let t = s.t + steps as usize;
-            let hn = h(k, n);
-            if hn == u32::MAX || !seen.insert((k, n, t)) {
-                continue;
-            }
-            states.push(State { k, n, t, from: i });
-            open.push(Reverse((t + hn as usize, Reverse(t), states.len() - 1)));
+        index.within(n.point, SPACING, &mut near);
+        if near.is_empty() {
+            add(id as u32, &mut keep, &mut points, &mut index);
         }
     }
-    None
+    let mut edges: HashSet<(u32, u32)> = HashSet::new();
+    let mut ordered = Vec::new();
+    let mut join = |a: u32, b: u32, ordered: &mut Vec<(u32, u32)>| {
+        let key = (a.min(b), a.max(b));
+        if a != b && edges.insert(key) {
+            ordered.push(key);
+        }
+    };
+    for (id, n) in nodes.iter().enumerate() {
+        if let Some(p) = n.parent {
+            let (a, b) = (keep[id], keep[p as usize]);
+            if a != u32::MAX && b != u32::MAX {
+                join(a, b, &mut ordered);
+            }
+        }
+    }
+    for (a, &p) in points.iter().enumerate() {
+        index.within(p, CONNECT_RADIUS, &mut near);
+        near.sort_by(|&x, &y| {
+            let (dx, dy) = (points[x as usize].dist2(p), points[y as usize].dist2(p));
+            dx.total_cmp(&dy).then(x.cmp(&y))
+        });
+        for &b in near.iter().filter(|&&b| b as usize != a).take(CONNECT_NEAREST) {
+            if ws.segment_free(p, points[b as usize]) {
+                join(a as u32, b, &mut ordered);
+            }
+        }
+    }
+    Block {
+        points,
+        edges: ordered,
+        start: 0,
+        goal: (best_path.len() - 1) as u32,
+    }
 }
 
-/// The motion that leads to state `end`: positions at every step, moves subdivided evenly.
-fn unwind(maps: &[Arc<Roadmap>], states: &[State], end: usize) -> Vec<Point> {
-    let mut chain = vec![end];
-    let mut at = end;
-    while states[at].from != usize::MAX {
-        at = states[at].from;
-        chain.push(at);
+/// A stage block of every free cell centre, joined to its 4 or 8 neighbours where the disk
+/// can make the move; `None` if `from` or `to` is off the grid.
+pub fn grid_block(ws: &Workspace, from: Cell, to: Cell, moves: GridMoves) -> Option<Block> {
+    let g = ws.grid();
+    let points: Vec<Point> = (0..g.cell_count())
+        .map(|i| Workspace::cell_centre(g.cell_at(i)))
+        .collect();
+    let mut edges = Vec::new();
+    let steps: &[(i32, i32)] = match moves {
+        GridMoves::Four => &[(1, 0), (0, 1)],
+        GridMoves::Eight => &[(1, 0), (0, 1), (1, 1), (1, -1)],
+    };
+    for i in 0..g.cell_count() {
+        let c = g.cell_at(i);
+        if !g.is_free(c) {
+            continue;
+        }
+        for &(dx, dy) in steps {
+            let n = Cell::new(c.x + dx, c.y + dy);
+            let Some(j) = g.index(n).filter(|_| g.is_free(n)) else {
+                continue;
+            };
+            if ws.segment_free(points[i], points[j]) {
+                edges.push((i as u32, j as u32));
+            }
+        }
     }
-    chain.reverse();
-    let point = |s: &State| maps[s.k].point(s.n);
-    let mut out = vec![point(&states[chain[0]])];
-    for w in chain.windows(2) {
-        let (a, b) = (&states[w[0]], &states[w[1]]);
-        push_segment(&mut out, point(a), point(b), b.t - a.t);
+    Some(Block {
+        points,
+        edges,
+        start: g.index(from)? as u32,
+        goal: g.index(to)? as u32,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Grid;
+
+    #[test]
+    fn blocks_share_their_stops_and_the_heuristic_is_exact() {
+        let mut g = Grid::new(4, 3).unwrap();
+        g.set_blocked(Cell::new(1, 1), true);
+        let ws = Workspace::new(&g, 0.2);
+        let a = grid_block(&ws, Cell::new(0, 0), Cell::new(2, 2), GridMoves::Four).unwrap();
+        let b = grid_block(&ws, Cell::new(2, 2), Cell::new(3, 0), GridMoves::Eight).unwrap();
+        let map = Roadmap::from_blocks(&[a, b], 0.5);
+        assert_eq!(map.stages(), 2);
+        let stops = map.stops();
+        assert_eq!(map.point(stops[1]), Point::new(2.0, 2.0));
+        // (0,0) → (2,2) is 4 cells round the wall, 2 steps each; (2,2) → (3,0) is one
+        // diagonal (⌈1.414 / 0.5⌉ = 3 steps) and one straight cell (2 steps).
+        assert_eq!(map.steps_to_finish(1, stops[1]), 5);
+        assert_eq!(map.steps_to_finish(0, stops[0]), 8 + 5);
+        // The blocked cell's centre is a vertex with no edges.
+        let blocked = g.index(Cell::new(1, 1)).unwrap() as u32;
+        assert!(map.edges_from(blocked).is_empty());
     }
-    out
 }

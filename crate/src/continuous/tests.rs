@@ -354,19 +354,19 @@ fn stepping_the_cbs_search_gives_the_plan_and_a_tree_of_conflicts() {
     let mut cbs = cbs_search(&scenario, &choice, &p, 3).unwrap();
     let solution = loop {
         match cbs.step() {
-            crate::stepper::Step::Working(cbs_continuous::CbsEvent::Expanded {
+            crate::stepper::Step::Working(ccbs::CbsEvent::Expanded {
                 node,
                 conflict,
                 ..
-            }) => assert_eq!(cbs.nodes()[node as usize].conflict, Some(conflict)),
+            }) => assert_eq!(cbs.nodes()[node as usize].conflict(), Some(conflict)),
             crate::stepper::Step::Working(_) => {}
             crate::stepper::Step::Finished(outcome) => break outcome.unwrap(),
         }
     };
     assert!(cbs.nodes().len() > 1);
-    assert!(cbs.nodes()[solution.node as usize].conflict.is_none());
+    assert!(cbs.nodes()[solution.node as usize].conflict().is_none());
     let (planned, _) = plan(&scenario, &algo, &p, 3).unwrap();
-    assert_eq!(plan_from_motions(&scenario, &solution.motions), planned);
+    assert_eq!(plan_from_motions(&scenario, &solution.motions()), planned);
     assert!(ContinuousAlgo::RrtStar.stage_choice().is_none());
     let bad = Params { radius: 0.7, ..p };
     assert!(matches!(

@@ -1,9 +1,13 @@
-//! Continuous CBS in the page: CBS-RRT, CBS-RRT* or hybrid (grid A* to the fetch points,
-//! RRT* after) on the current scenario, stepped one constraint-tree node per Step or a slice
-//! per animation frame while running. The constraint tree is drawn by the same [`CtTree`] as
-//! grid CBS; clicking a node draws that node's continuous paths on an arena of its own, with
-//! its conflict (the two robots, where, when) and the constraint disks it holds. The plan
-//! found is handed up to be played back on the main grid like any other plan.
+//! Continuous CBS (CCBS) in the page: CBS-RRT, CBS-RRT* or hybrid (grid A* to the fetch
+//! points, RRT* after) on the current scenario, one constraint-tree node per Step, or nodes
+//! one after another while running. Either way the work goes through
+//! [`Ccbs::advance`] a piece at a time (one robot's roadmap, one conflict's two low-level
+//! searches) with a time budget per animation frame, so no frame waits for a whole node's
+//! replanning. The constraint tree is drawn by the same [`CtTree`] as grid CBS; clicking a
+//! node draws that node's continuous paths on an arena of its own, with its conflict (the
+//! two robots' actions, where, when) and the constraints it holds (a forbidden move as a
+//! dashed arrow, an unsafe vertex as a dashed ring). The plan found is handed up to be
+//! played back on the main grid like any other plan.
 //!
 //! A seed gives the same tree as `planlab plan --algo <algo> --seed N --samples M`.
 
@@ -14,11 +18,9 @@ use crate::components::marker::{fmt, Marker, Role};
 use crate::frame_loop::FrameLoop;
 use crate::palette::robot_style;
 use crate::planner::{DRAWN_NODES, FRAME_BUDGET_MS};
-use planlab::continuous::cbs_continuous::{
-    CbsContinuous, CbsEvent, CbsNode, CbsSolution, Conflict, Constraint,
-};
+use planlab::continuous::ccbs::{Ccbs, CbsEvent, CbsNode, CbsSolution, Conflict, Progress};
 use planlab::continuous::geometry::Point;
-use planlab::continuous::motion::position_at;
+use planlab::continuous::sipp::Constraint;
 use planlab::continuous::{
     agent_names, cbs_search, plan_from_motions, ContinuousAlgo, Params, PlanFailure,
 };
@@ -35,8 +37,8 @@ const ALGOS: [&str; 3] = ["cbs-rrt-star", "cbs-rrt", "hybrid"];
 /// high-level node takes a fraction of a second in the browser.
 const DEFAULT_SAMPLES: u32 = 2_000;
 const CONFLICT: &str = "#c62828";
-/// Room between tree nodes for a disk constraint's label ("R1 ∉ (5.8, 3.7)±0.62 @36").
-const TREE_SPACING: f64 = 4.6;
+/// Room between tree nodes for a constraint's label ("R1 ↛ (5.0, 3.0)→(5.7, 3.4) @[36, 40)").
+const TREE_SPACING: f64 = 5.6;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Settings {
@@ -68,12 +70,22 @@ impl Settings {
     }
 }
 
+/// Whether the frame loop is driving the search, and for how long.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Run {
+    Paused,
+    /// Until the search ends.
+    ToEnd,
+    /// Until one more high-level step is complete (the Step button).
+    OneStep,
+}
+
 /// One search and what it was built from.
 struct Session {
     scenario: Rc<Scenario>,
     settings: Settings,
     generation: u32,
-    search: Result<CbsContinuous, String>,
+    search: Result<Ccbs, String>,
     /// How the search ended: the plan, or why there is none.
     outcome: Option<Result<Rc<Plan>, String>>,
     expanded: Option<u32>,
@@ -103,25 +115,35 @@ impl Session {
         self.search.is_err() || self.outcome.is_some()
     }
 
-    /// Up to `max_steps` high-level steps, stopping once `budget_ms` is spent (after at
-    /// least one). Returns the plan if the search has just found it.
-    fn advance(&mut self, max_steps: u32, budget_ms: f64) -> Option<Rc<Plan>> {
+    /// Pieces of work until `max_steps` high-level steps are complete or `budget_ms` is
+    /// spent (after at least one piece); a step cut short goes on at the next call. Returns
+    /// the plan if the search has just found it, and how many steps were completed.
+    fn advance(&mut self, max_steps: u32, budget_ms: f64) -> (Option<Rc<Plan>>, u32) {
         let Ok(search) = &mut self.search else {
-            return None;
+            return (None, 0);
         };
         if self.outcome.is_some() {
-            return None;
+            return (None, 0);
         }
         let started = now_ms();
         let mut found = None;
-        for _ in 0..max_steps {
-            match search.step() {
-                Step::Working(CbsEvent::Root { .. }) => self.expanded = None,
-                Step::Working(CbsEvent::Expanded { node, .. }) => self.expanded = Some(node),
-                Step::Finished(outcome) => {
+        let mut steps = 0;
+        while steps < max_steps {
+            match search.advance() {
+                Progress::Partial => {}
+                Progress::Step(Step::Working(CbsEvent::Root { .. })) => {
+                    self.expanded = None;
+                    steps += 1;
+                }
+                Progress::Step(Step::Working(CbsEvent::Expanded { node, .. })) => {
+                    self.expanded = Some(node);
+                    steps += 1;
+                }
+                Progress::Step(Step::Finished(outcome)) => {
+                    steps += 1;
                     let result = outcome
                         .map(|s: CbsSolution| {
-                            Rc::new(plan_from_motions(&self.scenario, &s.motions))
+                            Rc::new(plan_from_motions(&self.scenario, &s.motions()))
                         })
                         .map_err(|failure| {
                             PlanFailure::Cbs {
@@ -140,7 +162,7 @@ impl Session {
             }
         }
         self.elapsed_ms += now_ms() - started;
-        found
+        (found, steps)
     }
 
     fn nodes(&self) -> &[CbsNode] {
@@ -155,56 +177,78 @@ fn robot_name(scenario: &Scenario, i: usize) -> String {
         .map_or_else(|| i.to_string(), |a| a.name.to_string())
 }
 
-/// "R1 ∉ (2.0, 2.3)±0.65 @5", short for an edge label.
+/// "(5.2, 9.8)" or "(5.2, …)": a constraint's interval.
+fn interval(c: &Constraint) -> String {
+    let hi = c.hi.map_or("…".to_string(), |h| format!("{h:.1}"));
+    if c.is_vertex() {
+        format!("({:.1}, {hi})", c.lo)
+    } else {
+        format!("[{:.0}, {hi})", c.lo)
+    }
+}
+
+/// "R1 ↛ (2.0, 3.0)→(2.5, 3.0) @[5, 9)" or "R1 ∉ (2.0, 3.0) @(5.2, 9.8)", for an edge label.
 fn constraint_label(scenario: &Scenario, c: &Constraint) -> String {
-    let when = match c.until_t {
-        Some(u) if u == c.from_t => format!("@{}", c.from_t),
-        Some(u) => format!("@{}–{u}", c.from_t),
-        None => format!("@{}…", c.from_t),
-    };
-    format!(
-        "R{} ∉ ({:.1}, {:.1})±{:.2} {when}",
-        robot_name(scenario, c.agent),
-        c.centre.x,
-        c.centre.y,
-        c.radius
-    )
+    let robot = robot_name(scenario, c.agent);
+    if c.is_vertex() {
+        format!(
+            "R{robot} ∉ ({:.1}, {:.1}) @{}",
+            c.from.x,
+            c.from.y,
+            interval(c)
+        )
+    } else {
+        format!(
+            "R{robot} ↛ ({:.1}, {:.1})→({:.1}, {:.1}) @{}",
+            c.from.x,
+            c.from.y,
+            c.to.x,
+            c.to.y,
+            interval(c)
+        )
+    }
 }
 
 fn constraint_text(scenario: &Scenario, c: &Constraint) -> String {
-    let when = match c.until_t {
-        Some(u) if u == c.from_t => format!("during step {} → {}", c.from_t, c.from_t + 1),
-        Some(u) => format!("from t = {} to t = {}", c.from_t, u + 1),
-        None => format!("from t = {} on", c.from_t),
+    let robot = robot_name(scenario, c.agent);
+    let until = |h: Option<f64>, unit: &str| {
+        h.map_or(" on, for ever".to_string(), |h| format!(" to {unit}{h:.2}"))
     };
-    format!(
-        "robot {} keeps out of the disk at ({:.2}, {:.2}), radius {:.2}, {when}",
-        robot_name(scenario, c.agent),
-        c.centre.x,
-        c.centre.y,
-        c.radius
-    )
+    if c.is_vertex() {
+        format!(
+            "robot {robot} may not be on ({:.2}, {:.2}) from t = {:.2}{}",
+            c.from.x,
+            c.from.y,
+            c.lo,
+            until(c.hi, "t = ")
+        )
+    } else {
+        format!(
+            "robot {robot} may not start the move ({:.2}, {:.2}) → ({:.2}, {:.2}) from step {:.0}{} (exclusive)",
+            c.from.x,
+            c.from.y,
+            c.to.x,
+            c.to.y,
+            c.lo,
+            until(c.hi, "")
+        )
+    }
 }
 
-/// Where the conflict happens: midway between the two robots at its start.
-fn conflict_place(node: &CbsNode, c: &Conflict) -> Point {
-    let (a, b) = (
-        position_at(&node.motions[c.a], c.t),
-        position_at(&node.motions[c.b], c.t),
-    );
-    a.lerp(b, 0.5)
+/// Where the conflict happens: midway between the two robots at their closest.
+fn conflict_place(c: &Conflict) -> Point {
+    c.action_a.position(c.t).lerp(c.action_b.position(c.t), 0.5)
 }
 
-fn conflict_text(scenario: &Scenario, node: &CbsNode, c: &Conflict, radius: f64) -> String {
-    let at = conflict_place(node, c);
+fn conflict_text(scenario: &Scenario, c: &Conflict, radius: f64) -> String {
+    let at = conflict_place(c);
     format!(
-        "robots {} and {} come within {:.3} (less than 2r = {:.2}) between t = {} and t = {}, near ({:.2}, {:.2})",
+        "robots {} and {} come within {:.3} (less than 2r = {:.2}) at t = {:.2}, near ({:.2}, {:.2})",
         robot_name(scenario, c.a),
         robot_name(scenario, c.b),
         c.distance,
         2.0 * radius,
         c.t,
-        c.t + 1,
         at.x,
         at.y
     )
@@ -227,13 +271,13 @@ fn ct_nodes(scenario: &Scenario, nodes: &[CbsNode]) -> Vec<CtNode> {
                 "node {}: cost {}, {}",
                 n.id,
                 n.cost,
-                if n.conflict.is_some() {
-                    "has a conflict"
-                } else {
+                if n.conflicts.is_empty() {
                     "conflict-free"
+                } else {
+                    "has a conflict"
                 }
             ),
-            split: n.conflict.is_some(),
+            split: !n.conflicts.is_empty(),
         })
         .collect()
 }
@@ -249,7 +293,7 @@ pub struct ContinuousCbsPanelProps {
 pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
     let settings = use_state(Settings::default);
     let generation = use_state(|| 0u32);
-    let running = use_state(|| false);
+    let running = use_state(|| Run::Paused);
     let picked = use_state(|| None::<u32>);
     let held = use_mut_ref(|| None::<Session>);
     let redraw = use_force_update();
@@ -282,16 +326,21 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
             running.setter(),
             found.clone(),
         );
-        use_effect_with(*running, move |&running| {
-            let frames = running.then(|| {
+        use_effect_with(*running, move |&run| {
+            let frames = (run != Run::Paused).then(|| {
+                let mut steps_left = if run == Run::OneStep { 1 } else { u32::MAX };
                 FrameLoop::start(move |_| {
                     let (plan, done) = match held.borrow_mut().as_mut() {
-                        Some(s) => (s.advance(u32::MAX, FRAME_BUDGET_MS), s.is_finished()),
+                        Some(s) => {
+                            let (plan, steps) = s.advance(steps_left, FRAME_BUDGET_MS);
+                            steps_left = steps_left.saturating_sub(steps);
+                            (plan, s.is_finished() || steps_left == 0)
+                        }
                         None => (None, true),
                     };
                     found(plan);
                     if done {
-                        running_setter.set(false);
+                        running_setter.set(Run::Paused);
                     }
                     redraw.force_update();
                 })
@@ -306,7 +355,7 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
         Callback::from(move |e: Event| {
             let select: HtmlSelectElement = e.target_unchecked_into();
             if let Ok(algo) = select.value().parse::<usize>() {
-                running.set(false);
+                running.set(Run::Paused);
                 picked.set(None);
                 settings.set(Settings { algo, ..current });
             }
@@ -318,7 +367,7 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
         Callback::from(move |e: Event| {
             let input: HtmlInputElement = e.target_unchecked_into();
             if let Ok(v) = input.value().trim().parse::<u64>() {
-                running.set(false);
+                running.set(Run::Paused);
                 picked.set(None);
                 settings.set(apply(current, v));
             }
@@ -334,30 +383,27 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
         ..s
     });
     let on_step = {
-        let (held, redraw, running, found) = (
-            held.clone(),
-            redraw.clone(),
-            running.setter(),
-            found.clone(),
-        );
+        let running = running.clone();
         Callback::from(move |_: MouseEvent| {
-            running.set(false);
-            let plan = held
-                .borrow_mut()
-                .as_mut()
-                .and_then(|s| s.advance(1, f64::INFINITY));
-            found(plan);
-            redraw.force_update();
+            if *running == Run::Paused {
+                running.set(Run::OneStep);
+            }
         })
     };
     let on_run = {
         let running = running.clone();
-        Callback::from(move |_: MouseEvent| running.set(!*running))
+        Callback::from(move |_: MouseEvent| {
+            running.set(if *running == Run::ToEnd {
+                Run::Paused
+            } else {
+                Run::ToEnd
+            })
+        })
     };
     let on_reset = {
         let (generation, running, picked) = (generation.clone(), running.setter(), picked.setter());
         Callback::from(move |_: MouseEvent| {
-            running.set(false);
+            running.set(Run::Paused);
             picked.set(None);
             generation.set(generation.wrapping_add(1));
         })
@@ -405,8 +451,8 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
             <div class="ccbs-buttons" role="group" aria-label="Stepping">
                 <button id="ccbs-step" onclick={on_step} disabled={finished}
                         title="One high-level step: the root, or one node split on its conflict">{ "Step" }</button>
-                <button id="ccbs-run" onclick={on_run} disabled={finished} aria-pressed={running.to_string()}>
-                    { if *running { "Pause" } else { "Run" } }</button>
+                <button id="ccbs-run" onclick={on_run} disabled={finished} aria-pressed={(*running == Run::ToEnd).to_string()}>
+                    { if *running == Run::ToEnd { "Pause" } else { "Run" } }</button>
                 <button id="ccbs-reset" onclick={on_reset}>{ "Reset" }</button>
             </div>
             <p class="ccbs-status" aria-live="polite">
@@ -487,7 +533,7 @@ fn node_view(scenario: &Scenario, node: &CbsNode, radius: f64) -> Html {
         })
         .collect();
     let paths: Html = node
-        .motions
+        .motions()
         .iter()
         .enumerate()
         .map(|(i, m)| {
@@ -502,21 +548,31 @@ fn node_view(scenario: &Scenario, node: &CbsNode, radius: f64) -> Html {
         .constraints
         .iter()
         .map(|c| {
-            let (x, y) = to_svg(h, c.centre);
-            html! {
-                <circle class="ccbs-constraint" data-agent={c.agent.to_string()} cx={fmt(x)} cy={fmt(y)}
-                        r={fmt(c.radius)} fill="none" stroke={robot_style(c.agent).colour}
-                        stroke-width="2" stroke-dasharray="4 3" vector-effect="non-scaling-stroke" />
+            let colour = robot_style(c.agent).colour;
+            let (x0, y0) = to_svg(h, c.from);
+            let (x1, y1) = to_svg(h, c.to);
+            if c.is_vertex() {
+                html! {
+                    <circle class="ccbs-constraint vertex" data-agent={c.agent.to_string()} cx={fmt(x0)} cy={fmt(y0)}
+                            r={fmt(radius)} fill="none" stroke={colour}
+                            stroke-width="2" stroke-dasharray="4 3" vector-effect="non-scaling-stroke" />
+                }
+            } else {
+                html! {
+                    <line class="ccbs-constraint move" data-agent={c.agent.to_string()} x1={fmt(x0)} y1={fmt(y0)}
+                          x2={fmt(x1)} y2={fmt(y1)} stroke={colour} stroke-width="3"
+                          stroke-dasharray="4 3" vector-effect="non-scaling-stroke" />
+                }
             }
         })
         .collect();
-    let conflict = node.conflict.map(|c| {
-        let robots: Html = [c.a, c.b]
+    let conflict = node.conflict().map(|c| {
+        let robots: Html = [(c.a, c.action_a), (c.b, c.action_b)]
             .iter()
-            .map(|&i| {
-                let m = &node.motions[i];
-                let (x0, y0) = to_svg(h, position_at(m, c.t));
-                let (x1, y1) = to_svg(h, position_at(m, c.t + 1));
+            .map(|&(i, action)| {
+                // The robot's disk at the closest approach, on the action it was doing.
+                let (x0, y0) = to_svg(h, action.position(c.t));
+                let (x1, y1) = to_svg(h, action.to);
                 html! {
                     <g data-agent={i.to_string()}>
                         <circle cx={fmt(x0)} cy={fmt(y0)} r={fmt(radius)} fill={CONFLICT} fill-opacity="0.25"
@@ -550,8 +606,8 @@ fn node_details(scenario: &Scenario, node: &CbsNode, radius: f64) -> Html {
             <p><strong>{ format!("Node {}", node.id) }</strong>
                { format!(" · cost {} (time steps, summed over robots)", node.cost) }
                { node.parent.map(|p| format!(" · child of node {p}")).unwrap_or_default() }</p>
-            if let Some(c) = &node.conflict {
-                <p class="node-conflict">{ format!("conflict: {}", conflict_text(scenario, node, c, radius)) }</p>
+            if let Some(c) = &node.conflict() {
+                <p class="node-conflict">{ format!("conflict: {}", conflict_text(scenario, c, radius)) }</p>
             } else {
                 <p class="node-conflict none">{ "no conflict: the robots keep at least 2r apart at all times" }</p>
             }

@@ -1,0 +1,335 @@
+//! The low level of CCBS: Safe Interval Path Planning (Phillips & Likhachev 2011) over one
+//! robot's roadmap, through its stages in order, obeying CCBS constraints — as the reference
+//! CCBS's `sipp.cpp` does, with whole time steps.
+//!
+//! A vertex constraint makes a vertex unsafe during an interval of time; what is left of the
+//! time line at that vertex is its safe intervals. A move constraint forbids starting the
+//! move u → v at the steps of an interval. A search state is (vertex, safe interval, stage)
+//! with the earliest arrival time; from it the robot may wait at the vertex for any number
+//! of steps inside the interval, then take an edge of its stage's block, departing at the
+//! earliest step that no move constraint forbids and that lands inside a safe interval of
+//! the next vertex. Arriving on the stage's goal (a fetch point) moves the robot on to the
+//! next stage. The search ends on the task's goal in a safe interval that never ends, so
+//! the robot may park there for ever. A* with the roadmap's exact per-stage distances as
+//! heuristic returns the earliest possible arrival.
+
+use super::geometry::Point;
+use super::roadmap::Roadmap;
+use super::timed::Action;
+use serde::Serialize;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+
+/// One CCBS constraint on robot `agent`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Constraint {
+    pub agent: usize,
+    /// The move u → v it is about; u = v: being on vertex u.
+    pub u: u32,
+    pub v: u32,
+    /// Where u and v are, for the views.
+    pub from: Point,
+    pub to: Point,
+    /// A move may not start at the whole steps in [lo, hi); a robot may not be on the vertex
+    /// at any moment of the open interval (lo, hi). `hi = None`: for ever.
+    pub lo: f64,
+    pub hi: Option<f64>,
+}
+
+impl Constraint {
+    pub fn is_vertex(&self) -> bool {
+        self.u == self.v
+    }
+}
+
+/// A robot's timed path: its actions from t = 0 (moves and waits), ending with the park on
+/// its goal; `cost` is the step it arrives there for good.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TimedPath {
+    pub actions: Vec<Action>,
+    pub cost: u32,
+}
+
+impl TimedPath {
+    /// Positions at t = 0, 1, …, cost (linear in between, as the plan format means).
+    pub fn positions(&self) -> Vec<Point> {
+        let mut out = Vec::with_capacity(self.cost as usize + 1);
+        for a in &self.actions {
+            let Some(t1) = a.t1 else { break };
+            if out.is_empty() {
+                out.push(a.from);
+            }
+            for t in a.t0 + 1..=t1 {
+                out.push(a.position(f64::from(t)));
+            }
+        }
+        if out.is_empty() {
+            out.extend(self.actions.first().map(|a| a.from));
+        }
+        out
+    }
+}
+
+/// Safe whole-step intervals [start, end] of one vertex (`end = u32::MAX`: for ever).
+fn safe_intervals(unsafe_spans: &mut [(f64, f64)]) -> Vec<(u32, u32)> {
+    unsafe_spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = Vec::new();
+    let mut free_from = 0.0f64;
+    for &(lo, hi) in unsafe_spans.iter() {
+        // A stay [arrive, leave] must not meet (lo, hi): leave ≤ lo, arrive ≥ hi.
+        if lo.floor() >= free_from.ceil() && lo >= 0.0 {
+            out.push((free_from.ceil() as u32, lo.floor() as u32));
+        }
+        free_from = free_from.max(hi);
+    }
+    if free_from.is_finite() {
+        out.push((free_from.ceil() as u32, u32::MAX));
+    }
+    out
+}
+
+#[derive(Clone, Copy)]
+struct State {
+    v: u32,
+    interval: u32,
+    stage: u16,
+    arrive: u32,
+    parent: u32,
+}
+
+/// Whole steps a robot may not start each constrained move at, as [lo, hi) ranges.
+type Forbidden = HashMap<(u32, u32), Vec<(u32, Option<u32>)>>;
+
+/// The earliest-arriving path over `map` that obeys `constraints` (the robot's own), or
+/// `None` if there is none within `max_expansions` expanded states.
+pub fn plan(map: &Roadmap, constraints: &[Constraint], max_expansions: usize) -> Option<TimedPath> {
+    let mut spans: HashMap<u32, Vec<(f64, f64)>> = HashMap::new();
+    let mut forbidden: Forbidden = HashMap::new();
+    for c in constraints {
+        let hi = c.hi.unwrap_or(f64::INFINITY);
+        if c.is_vertex() {
+            spans.entry(c.u).or_default().push((c.lo, hi));
+        } else {
+            let to_step = |t: f64| t.max(0.0).ceil() as u32;
+            forbidden
+                .entry((c.u, c.v))
+                .or_default()
+                .push((to_step(c.lo), c.hi.map(to_step)));
+        }
+    }
+    let intervals: HashMap<u32, Vec<(u32, u32)>> = spans
+        .into_iter()
+        .map(|(v, mut s)| (v, safe_intervals(&mut s)))
+        .collect();
+    let whole = [(0u32, u32::MAX)];
+    let safe = |v: u32| intervals.get(&v).map_or(&whole[..], |s| &s[..]);
+
+    let last = map.stages() - 1;
+    let stops = map.stops();
+    let advance = |mut stage: usize, v: u32| {
+        while stage < last && v == stops[stage + 1] {
+            stage += 1;
+        }
+        stage
+    };
+    let start = stops[0];
+    // The robot is on its start at t = 0, so the start's first safe interval must hold it.
+    safe(start).first().filter(|i| i.0 == 0)?;
+    let stage0 = advance(0, start);
+    let h = |stage: usize, v: u32| map.steps_to_finish(stage, v);
+    if h(stage0, start) == u32::MAX {
+        return None;
+    }
+    let mut states = vec![State {
+        v: start,
+        interval: 0,
+        stage: stage0 as u16,
+        arrive: 0,
+        parent: u32::MAX,
+    }];
+    let mut best: HashMap<(u32, u32, u16), u32> = HashMap::new();
+    best.insert((start, 0, stage0 as u16), 0);
+    // (f, larger arrival first, index): deterministic order.
+    let mut open = BinaryHeap::new();
+    open.push(Reverse((h(stage0, start), Reverse(0u32), 0u32)));
+    let mut expansions = 0;
+    while let Some(Reverse((_, Reverse(arrive), i))) = open.pop() {
+        let s = states[i as usize];
+        if best.get(&(s.v, s.interval, s.stage)) != Some(&arrive) {
+            continue;
+        }
+        let (_, stay_until) = safe(s.v)[s.interval as usize];
+        if s.stage as usize == last && s.v == stops[last + 1] && stay_until == u32::MAX {
+            return Some(unwind(map, &states, i));
+        }
+        if expansions >= max_expansions {
+            return None;
+        }
+        expansions += 1;
+        for e in map.edges_from(s.v) {
+            if e.stage != s.stage {
+                continue;
+            }
+            let moves = forbidden.get(&(s.v, e.to)).map_or(&[][..], |f| &f[..]);
+            let stage = advance(s.stage as usize, e.to);
+            let hn = h(stage, e.to);
+            if hn == u32::MAX {
+                continue;
+            }
+            for (j, &(open_at, close_at)) in safe(e.to).iter().enumerate() {
+                let Some(depart) = earliest_departure(
+                    arrive.max(open_at.saturating_sub(e.steps)),
+                    moves,
+                ) else {
+                    continue;
+                };
+                let land = depart.saturating_add(e.steps);
+                if depart > stay_until || land > close_at || land < open_at {
+                    continue;
+                }
+                let key = (e.to, j as u32, stage as u16);
+                if best.get(&key).is_some_and(|&g| g <= land) {
+                    continue;
+                }
+                best.insert(key, land);
+                states.push(State {
+                    v: e.to,
+                    interval: j as u32,
+                    stage: stage as u16,
+                    arrive: land,
+                    parent: i,
+                });
+                let f = land.saturating_add(hn);
+                open.push(Reverse((f, Reverse(land), states.len() as u32 - 1)));
+            }
+        }
+    }
+    None
+}
+
+/// The first step at or after `t` that no forbidden range covers.
+fn earliest_departure(mut t: u32, forbidden: &[(u32, Option<u32>)]) -> Option<u32> {
+    loop {
+        let Some(&(_, hi)) = forbidden
+            .iter()
+            .find(|&&(lo, hi)| t >= lo && hi.is_none_or(|h| t < h))
+        else {
+            return Some(t);
+        };
+        t = hi?;
+    }
+}
+
+/// The actions leading to state `end`: a wait wherever the robot departs later than it
+/// arrived, then the move, and the park on the goal.
+fn unwind(map: &Roadmap, states: &[State], end: u32) -> TimedPath {
+    let mut chain = vec![end];
+    while states[*chain.last().unwrap_or(&end) as usize].parent != u32::MAX {
+        chain.push(states[*chain.last().unwrap_or(&end) as usize].parent);
+    }
+    chain.reverse();
+    let mut actions = Vec::new();
+    let wait = |v: u32, t0: u32, t1: Option<u32>| Action {
+        u: v,
+        v,
+        from: map.point(v),
+        to: map.point(v),
+        t0,
+        t1,
+    };
+    for w in chain.windows(2) {
+        let (a, b) = (states[w[0] as usize], states[w[1] as usize]);
+        let steps = map
+            .edges_from(a.v)
+            .iter()
+            .filter(|e| e.to == b.v && e.stage == a.stage)
+            .map(|e| e.steps)
+            .next()
+            .unwrap_or(1);
+        let depart = b.arrive - steps;
+        if depart > a.arrive {
+            actions.push(wait(a.v, a.arrive, Some(depart)));
+        }
+        actions.push(Action {
+            u: a.v,
+            v: b.v,
+            from: map.point(a.v),
+            to: map.point(b.v),
+            t0: depart,
+            t1: Some(b.arrive),
+        });
+    }
+    let goal = states[end as usize];
+    actions.push(wait(goal.v, goal.arrive, None));
+    TimedPath {
+        actions,
+        cost: goal.arrive,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::continuous::roadmap::{grid_block, GridMoves};
+    use crate::continuous::workspace::Workspace;
+    use crate::grid::{Cell, Grid};
+
+    fn corridor() -> (Roadmap, Workspace) {
+        let g = Grid::new(5, 1).unwrap();
+        let ws = Workspace::new(&g, 0.2);
+        let b = grid_block(&ws, Cell::new(0, 0), Cell::new(4, 0), GridMoves::Four).unwrap();
+        (Roadmap::from_blocks(&[b], 0.5), ws)
+    }
+
+    #[test]
+    fn safe_intervals_leave_room_only_where_a_stay_misses_every_span() {
+        let mut spans = vec![(3.2, 3.8), (7.0, 9.5), (8.0, 8.5)];
+        assert_eq!(
+            safe_intervals(&mut spans),
+            vec![(0, 3), (4, 7), (10, u32::MAX)]
+        );
+        let mut forever = vec![(2.5, f64::INFINITY)];
+        assert_eq!(safe_intervals(&mut forever), vec![(0, 2)]);
+    }
+
+    #[test]
+    fn a_move_constraint_is_obeyed_by_waiting() {
+        let (map, _) = corridor();
+        let free = plan(&map, &[], 1000).unwrap();
+        assert_eq!(free.cost, 8);
+        let (u, v) = (map.stops()[0], free.actions[0].v);
+        let c = Constraint {
+            agent: 0,
+            u,
+            v,
+            from: map.point(u),
+            to: map.point(v),
+            lo: 0.0,
+            hi: Some(5.0),
+        };
+        let p = plan(&map, &[c], 1000).unwrap();
+        assert_eq!(p.cost, 13);
+        assert_eq!(p.actions[0], Action { t1: Some(5), ..p.actions[0] });
+        assert!(p.actions[0].is_wait());
+        assert_eq!(p.positions().len(), 14);
+    }
+
+    #[test]
+    fn a_vertex_constraint_on_the_goal_delays_the_park() {
+        let (map, _) = corridor();
+        let goal = map.stops()[1];
+        let c = Constraint {
+            agent: 0,
+            u: goal,
+            v: goal,
+            from: map.point(goal),
+            to: map.point(goal),
+            lo: 6.5,
+            hi: Some(20.2),
+        };
+        let p = plan(&map, &[c], 1000).unwrap();
+        assert_eq!(p.cost, 21);
+        let forever = Constraint { hi: None, ..c };
+        assert_eq!(plan(&map, &[forever], 1000), None);
+    }
+}
