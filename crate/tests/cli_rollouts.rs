@@ -6,10 +6,7 @@ use planlab::robot::arena::{parse_markers, Arena};
 use std::path::PathBuf;
 use std::process::Command;
 
-const LAB: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../tests/fixtures/lab/student"
-);
+const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab/student");
 
 fn lab(rel: &str) -> String {
     format!("{LAB}/{rel}")

@@ -83,7 +83,10 @@ pub fn run(args: Args) -> ExitCode {
     for (k, a) in ALGOS.iter().enumerate() {
         let t = &mut times[k];
         t.sort_by(f64::total_cmp);
-        let pick = |q: f64| t.get(((t.len() as f64 - 1.0) * q).round() as usize).copied();
+        let pick = |q: f64| {
+            t.get(((t.len() as f64 - 1.0) * q).round() as usize)
+                .copied()
+        };
         let within = t.iter().filter(|&&ms| ms <= 1000.0).count();
         println!(
             "  {a:<14} median {:>7.1} ms, 90th {:>7.1} ms, worst {:>7.1} ms, {within}/{} within 1 s",

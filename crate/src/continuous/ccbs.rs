@@ -38,7 +38,7 @@
 
 use super::hybrid::StagePlanner;
 use super::roadmap::{grid_block, tree_block, Block, GridMoves, Roadmap};
-use super::sipp::{plan as sipp_plan, Constraint, TimedPath};
+use super::sipp::{plan as sipp_plan, Avoid, Constraint, TimedPath};
 use super::task::StageFailure;
 use super::timed::{closest_approach, collide, unsafe_at_vertex, unsafe_starts, Action};
 use super::tree::{derive_seed, StageSearch, TreeAlgo, TreeParams};
@@ -48,7 +48,7 @@ use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
 use serde::Serialize;
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashSet};
 use std::sync::Arc;
 
 /// Robots `a` and `b` come within `distance` (< 2r) of each other at time `t`, doing
@@ -79,8 +79,10 @@ pub enum Cardinality {
 pub struct CbsNode {
     pub id: u32,
     pub parent: Option<u32>,
-    /// The constraint this node added to its parent's (none at the root).
-    pub added: Option<Constraint>,
+    /// The constraints this node added to its parent's, all on one robot (none at the
+    /// root): the conflicting action's, and with a multi-constraint those of the similar
+    /// moves from the same vertex.
+    pub added: Vec<Constraint>,
     pub constraints: Vec<Constraint>,
     pub paths: Vec<Arc<TimedPath>>,
     /// Sum over robots of the step each parks on its goal.
@@ -126,7 +128,7 @@ pub enum CbsFailure {
     /// The node budget ran out; the cheapest open node's conflict is reported.
     NodeLimit {
         nodes: u32,
-        conflict: Option<Conflict>,
+        conflict: Option<Box<Conflict>>,
     },
     /// Every branch was dropped: no robot could obey its constraints.
     Exhausted { nodes: u32 },
@@ -169,12 +171,16 @@ pub struct LowLevelTotals {
     pub searches: u64,
 }
 
+/// One child of a split: the constraints it adds and its robot's replan (`None`: the robot
+/// cannot obey them).
+type Side = (Vec<Constraint>, Option<Arc<TimedPath>>);
+
 /// A node being expanded: the conflicts looked at so far and their two replans.
 struct Expansion {
     node: u32,
     candidates: Vec<Conflict>,
     /// Per classified conflict: the constraint and the replan for each side.
-    replans: Vec<[(Constraint, Option<Arc<TimedPath>>); 2]>,
+    replans: Vec<[Side; 2]>,
 }
 
 enum Phase {
@@ -209,7 +215,12 @@ pub struct Ccbs {
     maps: Vec<Arc<Roadmap>>,
     trees: Vec<Vec<TreeSnapshot>>,
     nodes: Vec<CbsNode>,
-    open: BinaryHeap<Reverse<(u64, usize, u32)>>,
+    /// (cost, conflicts, newest first): best first, and among equals the deepest, so a
+    /// plateau of equal costs is searched down rather than across.
+    open: BinaryHeap<Reverse<(u64, usize, Reverse<u32>)>>,
+    /// The constraint sets of every node made, so a node reached again by splitting in
+    /// another order is not searched twice.
+    seen: HashSet<Vec<ConstraintKey>>,
     totals: LowLevelTotals,
     expanded: u32,
     phase: Phase,
@@ -225,6 +236,7 @@ impl Ccbs {
             trees: Vec::new(),
             nodes: Vec::new(),
             open: BinaryHeap::new(),
+            seen: HashSet::new(),
             totals: LowLevelTotals::default(),
             expanded: 0,
             phase: Phase::Roadmaps(0),
@@ -314,14 +326,31 @@ impl Ccbs {
         Ok(map)
     }
 
-    fn low_level(&mut self, agent: usize, constraints: &[Constraint]) -> Option<Arc<TimedPath>> {
+    /// Robot `agent`'s cheapest path under `constraints`, breaking ties towards missing the
+    /// other robots' paths `others` (its own entry, if there, is skipped).
+    fn low_level(
+        &mut self,
+        agent: usize,
+        constraints: &[Constraint],
+        others: &[Arc<TimedPath>],
+    ) -> Option<Arc<TimedPath>> {
         self.totals.searches += 1;
         let mine: Vec<Constraint> = constraints
             .iter()
             .filter(|c| c.agent == agent)
             .copied()
             .collect();
-        sipp_plan(&self.maps[agent], &mine, LOW_LEVEL_EXPANSIONS).map(Arc::new)
+        let paths: Vec<&TimedPath> = others
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| i != agent)
+            .map(|(_, p)| &**p)
+            .collect();
+        let avoid = Avoid {
+            paths: &paths,
+            min_dist: self.min_dist,
+        };
+        sipp_plan(&self.maps[agent], &mine, avoid, LOW_LEVEL_EXPANSIONS).map(Arc::new)
     }
 
     fn push_node(&mut self, mut node: CbsNode) -> u32 {
@@ -329,7 +358,7 @@ impl Ccbs {
         node.conflicts = all_conflicts(&node.paths, self.min_dist);
         let id = node.id;
         self.open
-            .push(Reverse((node.cost, node.conflicts.len(), id)));
+            .push(Reverse((node.cost, node.conflicts.len(), Reverse(id))));
         self.nodes.push(node);
         id
     }
@@ -360,7 +389,8 @@ impl Ccbs {
             },
             Phase::Root(mut paths) => {
                 let agent = paths.len();
-                let Some(path) = self.low_level(agent, &[]) else {
+                let before: Vec<Arc<TimedPath>> = paths.clone();
+                let Some(path) = self.low_level(agent, &[], &before) else {
                     let stops = &self.setup.stops[agent];
                     let failure = StageFailure {
                         stage: 0,
@@ -379,7 +409,7 @@ impl Ccbs {
                 let root = CbsNode {
                     id: 0,
                     parent: None,
-                    added: None,
+                    added: Vec::new(),
                     constraints: Vec::new(),
                     paths,
                     cost: 0,
@@ -398,7 +428,7 @@ impl Ccbs {
     /// Takes the cheapest open node: the solution if it has no conflict, else starts
     /// expanding it.
     fn choose(&mut self) -> Progress {
-        let Some(Reverse((_, _, id))) = self.open.pop() else {
+        let Some(Reverse((_, _, Reverse(id)))) = self.open.pop() else {
             let nodes = self.expanded;
             return self.finish(Err(CbsFailure::Exhausted { nodes }));
         };
@@ -413,7 +443,7 @@ impl Ccbs {
         if self.expanded >= self.setup.node_limit {
             let failure = CbsFailure::NodeLimit {
                 nodes: self.expanded,
-                conflict: node.conflicts.first().copied(),
+                conflict: node.conflicts.first().copied().map(Box::new),
             };
             return self.finish(Err(failure));
         }
@@ -437,18 +467,17 @@ impl Ccbs {
     fn classify(&mut self, mut x: Expansion) -> Progress {
         let k = x.replans.len();
         let conflict = x.candidates[k];
-        let d = self.min_dist;
-        let ca = constraint_against(conflict.a, &conflict.action_a, &conflict.action_b, d);
-        let cb = constraint_against(conflict.b, &conflict.action_b, &conflict.action_a, d);
-        let with = |c: Constraint| {
+        let [ca, cb] = self.split_constraints(&conflict);
+        let with = |c: &[Constraint]| {
             let mut all = self.nodes[x.node as usize].constraints.clone();
-            all.push(c);
+            all.extend_from_slice(c);
             all
         };
-        let (all_a, all_b) = (with(ca), with(cb));
+        let (all_a, all_b) = (with(&ca), with(&cb));
+        let others = self.nodes[x.node as usize].paths.clone();
         // One conflict's two searches per call.
-        let pa = self.low_level(conflict.a, &all_a);
-        let pb = self.low_level(conflict.b, &all_b);
+        let pa = self.low_level(conflict.a, &all_a, &others);
+        let pb = self.low_level(conflict.b, &all_b, &others);
         x.replans.push([(ca, pa), (cb, pb)]);
         let class = self.cardinality(x.node, &conflict, &x.replans[k]);
         let done = class == Cardinality::Cardinal || x.replans.len() == x.candidates.len();
@@ -471,13 +500,17 @@ impl Ccbs {
             let Some(path) = path else { continue };
             let parent = &self.nodes[x.node as usize];
             let mut constraints = parent.constraints.clone();
-            constraints.push(c);
+            constraints.extend_from_slice(&c);
+            if !self.seen.insert(constraint_set_key(&constraints)) {
+                continue;
+            }
+            let parent = &self.nodes[x.node as usize];
             let mut paths = parent.paths.clone();
             paths[agent] = path;
             let child = CbsNode {
                 id: self.nodes.len() as u32,
                 parent: Some(x.node),
-                added: Some(c),
+                added: c,
                 constraints,
                 paths,
                 cost: 0,
@@ -494,12 +527,7 @@ impl Ccbs {
         }))
     }
 
-    fn cardinality(
-        &self,
-        node: u32,
-        c: &Conflict,
-        sides: &[(Constraint, Option<Arc<TimedPath>>); 2],
-    ) -> Cardinality {
+    fn cardinality(&self, node: u32, c: &Conflict, sides: &[Side; 2]) -> Cardinality {
         let paths = &self.nodes[node as usize].paths;
         let dearer = |agent: usize, p: &Option<Arc<TimedPath>>| {
             p.as_ref().is_none_or(|p| p.cost > paths[agent].cost)
@@ -510,6 +538,98 @@ impl Ccbs {
             _ => Cardinality::SemiCardinal,
         }
     }
+}
+
+impl Ccbs {
+    /// The two children's constraints for `c`. Two moves get multi-constraints (Andreychuk
+    /// et al. 2021, the reference's `get_multiconstraint`): the sets A ∋ a and B ∋ b of moves
+    /// from the same vertices at the same start in which every move of A collides with every
+    /// move of B, and each move of A is forbidden until its first start that is safe against
+    /// every move of B (and the other way round). Any solution that starts a move of A and
+    /// a move of B inside their intervals would collide, so the split loses no solution.
+    /// A wait or the park gets the single vertex constraint.
+    fn split_constraints(&self, c: &Conflict) -> [Vec<Constraint>; 2] {
+        let (a, b, d) = (c.action_a, c.action_b, self.min_dist);
+        if a.is_wait() || b.is_wait() {
+            return [
+                vec![constraint_against(c.a, &a, &b, d)],
+                vec![constraint_against(c.b, &b, &a, d)],
+            ];
+        }
+        let (more_a, more_b) = (
+            similar_moves(&self.maps[c.a], &a),
+            similar_moves(&self.maps[c.b], &b),
+        );
+        let (mut set_a, mut set_b) = (vec![a], vec![b]);
+        for i in 0..more_a.len().max(more_b.len()) {
+            if let Some(x) = more_a.get(i) {
+                if set_b.iter().all(|y| collide(x, y, d)) {
+                    set_a.push(*x);
+                }
+            }
+            if let Some(y) = more_b.get(i) {
+                if set_a.iter().all(|x| collide(x, y, d)) {
+                    set_b.push(*y);
+                }
+            }
+        }
+        let forbid = |agent: usize, mine: &[Action], other: &[Action]| -> Vec<Constraint> {
+            mine.iter()
+                .map(|m| {
+                    let hi = other
+                        .iter()
+                        .map(|o| unsafe_starts(m, o, d).unwrap_or(u32::MAX))
+                        .min()
+                        .unwrap_or(u32::MAX);
+                    Constraint {
+                        agent,
+                        u: m.u,
+                        v: m.v,
+                        from: m.from,
+                        to: m.to,
+                        lo: f64::from(m.t0),
+                        hi: (hi != u32::MAX).then_some(f64::from(hi)),
+                    }
+                })
+                .collect()
+        };
+        [forbid(c.a, &set_a, &set_b), forbid(c.b, &set_b, &set_a)]
+    }
+}
+
+/// A constraint as exact bits, for telling constraint sets apart.
+type ConstraintKey = (usize, u32, u32, u64, Option<u64>);
+
+/// The constraint set in a canonical order.
+fn constraint_set_key(constraints: &[Constraint]) -> Vec<ConstraintKey> {
+    let mut key: Vec<ConstraintKey> = constraints
+        .iter()
+        .map(|c| (c.agent, c.u, c.v, c.lo.to_bits(), c.hi.map(f64::to_bits)))
+        .collect();
+    key.sort_unstable();
+    key.dedup();
+    key
+}
+
+/// The other moves the robot could have started instead of `m`: from the same vertex, at
+/// the same time, along the other edges of the same stage's block.
+fn similar_moves(map: &Roadmap, m: &Action) -> Vec<Action> {
+    let edges = map.edges_from(m.u);
+    let Some(stage) = edges.iter().find(|e| e.to == m.v).map(|e| e.stage) else {
+        return Vec::new();
+    };
+    edges
+        .iter()
+        .filter(|e| e.stage == stage && e.to != m.v)
+        .map(|e| Action {
+            u: m.u,
+            v: e.to,
+            from: m.from,
+            to: map.point(e.to),
+            t0: m.t0,
+            t1: Some(m.t0 + e.steps),
+        })
+        .collect()
 }
 
 impl Stepper for Ccbs {

@@ -52,7 +52,13 @@ fn maze(rng: &mut ChaCha8Rng) -> Grid {
         let across = rng.random_bool(0.5);
         let (x, y) = (rng.random_range(0..side), rng.random_range(0..side));
         let run: Vec<Cell> = (0..len)
-            .map(|k| if across { Cell::new(x + k, y) } else { Cell::new(x, y + k) })
+            .map(|k| {
+                if across {
+                    Cell::new(x + k, y)
+                } else {
+                    Cell::new(x, y + k)
+                }
+            })
             .filter(|&c| grid.is_free(c))
             .collect();
         for &c in &run {

@@ -27,7 +27,7 @@ pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
 use crate::scenario::{Problem, Scenario};
-use ccbs::{Ccbs, CbsFailure, CcbsSetup};
+use ccbs::{CbsFailure, Ccbs, CcbsSetup};
 use geometry::Point;
 use hybrid::{StageChoice, StagePlanner};
 use roadmap::GridMoves;
@@ -120,7 +120,7 @@ impl Default for Params {
             gamma: None,
             samples: 10_000,
             speed: 0.5,
-            cbs_node_limit: 200,
+            cbs_node_limit: 2000,
             grid_moves: GridMoves::Four,
         }
     }

@@ -97,8 +97,16 @@ impl Roadmap {
                 }
                 let steps = steps_for(points[a as usize].dist(points[b as usize]), speed) as u32;
                 let stage = k as u16;
-                adj[a as usize].push(Edge { to: b, steps, stage });
-                adj[b as usize].push(Edge { to: a, steps, stage });
+                adj[a as usize].push(Edge {
+                    to: b,
+                    steps,
+                    stage,
+                });
+                adj[b as usize].push(Edge {
+                    to: a,
+                    steps,
+                    stage,
+                });
             }
             stops.push(ids[block.goal as usize]);
         }
@@ -233,7 +241,11 @@ pub fn tree_block(tree: &Tree, goal: u32, ws: &Workspace) -> Block {
             let (dx, dy) = (points[x as usize].dist2(p), points[y as usize].dist2(p));
             dx.total_cmp(&dy).then(x.cmp(&y))
         });
-        for &b in near.iter().filter(|&&b| b as usize != a).take(CONNECT_NEAREST) {
+        for &b in near
+            .iter()
+            .filter(|&&b| b as usize != a)
+            .take(CONNECT_NEAREST)
+        {
             if ws.segment_free(p, points[b as usize]) {
                 join(a as u32, b, &mut ordered);
             }

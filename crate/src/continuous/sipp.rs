@@ -12,10 +12,15 @@
 //! next stage. The search ends on the task's goal in a safe interval that never ends, so
 //! the robot may park there for ever. A* with the roadmap's exact per-stage distances as
 //! heuristic returns the earliest possible arrival.
+//!
+//! Among paths that arrive as early, it returns one with few collisions with the other
+//! robots' current paths (a conflict-avoidance table, as CBS implementations commonly use
+//! for tie-breaking): on a dense roadmap many paths cost the same, and picking one that
+//! already misses the others saves the high level most of its splits.
 
 use super::geometry::Point;
 use super::roadmap::Roadmap;
-use super::timed::Action;
+use super::timed::{collide, Action};
 use serde::Serialize;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -94,15 +99,57 @@ struct State {
     interval: u32,
     stage: u16,
     arrive: u32,
+    /// Collisions with the other robots' paths on the way here.
+    collisions: u32,
     parent: u32,
+}
+
+/// The other robots' current paths, to break ties towards paths that miss them.
+#[derive(Clone, Copy, Debug)]
+pub struct Avoid<'a> {
+    pub paths: &'a [&'a TimedPath],
+    /// Centres closer than this collide (2r).
+    pub min_dist: f64,
+}
+
+impl Avoid<'_> {
+    /// Nothing to avoid.
+    pub const NONE: Avoid<'static> = Avoid {
+        paths: &[],
+        min_dist: 0.0,
+    };
+
+    /// How many of the other paths' actions `x` collides with.
+    fn collisions(&self, x: &Action) -> u32 {
+        let mut n = 0;
+        for p in self.paths {
+            // Actions are in time order: skip those over before x starts.
+            let first = p
+                .actions
+                .partition_point(|a| a.t1.is_some_and(|t1| t1 <= x.t0));
+            for a in &p.actions[first..] {
+                if x.t1.is_some_and(|t1| a.t0 >= t1) {
+                    break;
+                }
+                n += u32::from(collide(x, a, self.min_dist));
+            }
+        }
+        n
+    }
 }
 
 /// Whole steps a robot may not start each constrained move at, as [lo, hi) ranges.
 type Forbidden = HashMap<(u32, u32), Vec<(u32, Option<u32>)>>;
 
-/// The earliest-arriving path over `map` that obeys `constraints` (the robot's own), or
-/// `None` if there is none within `max_expansions` expanded states.
-pub fn plan(map: &Roadmap, constraints: &[Constraint], max_expansions: usize) -> Option<TimedPath> {
+/// The earliest-arriving path over `map` that obeys `constraints` (the robot's own), with
+/// few collisions with `avoid` among those, or `None` if there is none within
+/// `max_expansions` expanded states.
+pub fn plan(
+    map: &Roadmap,
+    constraints: &[Constraint],
+    avoid: Avoid,
+    max_expansions: usize,
+) -> Option<TimedPath> {
     let mut spans: HashMap<u32, Vec<(f64, f64)>> = HashMap::new();
     let mut forbidden: Forbidden = HashMap::new();
     for c in constraints {
@@ -145,17 +192,18 @@ pub fn plan(map: &Roadmap, constraints: &[Constraint], max_expansions: usize) ->
         interval: 0,
         stage: stage0 as u16,
         arrive: 0,
+        collisions: 0,
         parent: u32::MAX,
     }];
-    let mut best: HashMap<(u32, u32, u16), u32> = HashMap::new();
-    best.insert((start, 0, stage0 as u16), 0);
-    // (f, larger arrival first, index): deterministic order.
+    let mut best: HashMap<(u32, u32, u16), (u32, u32)> = HashMap::new();
+    best.insert((start, 0, stage0 as u16), (0, 0));
+    // (f, fewer collisions, larger arrival first, index): deterministic order.
     let mut open = BinaryHeap::new();
-    open.push(Reverse((h(stage0, start), Reverse(0u32), 0u32)));
+    open.push(Reverse((h(stage0, start), 0u32, Reverse(0u32), 0u32)));
     let mut expansions = 0;
-    while let Some(Reverse((_, Reverse(arrive), i))) = open.pop() {
+    while let Some(Reverse((_, _, Reverse(arrive), i))) = open.pop() {
         let s = states[i as usize];
-        if best.get(&(s.v, s.interval, s.stage)) != Some(&arrive) {
+        if best.get(&(s.v, s.interval, s.stage)) != Some(&(arrive, s.collisions)) {
             continue;
         }
         let (_, stay_until) = safe(s.v)[s.interval as usize];
@@ -177,10 +225,9 @@ pub fn plan(map: &Roadmap, constraints: &[Constraint], max_expansions: usize) ->
                 continue;
             }
             for (j, &(open_at, close_at)) in safe(e.to).iter().enumerate() {
-                let Some(depart) = earliest_departure(
-                    arrive.max(open_at.saturating_sub(e.steps)),
-                    moves,
-                ) else {
+                let Some(depart) =
+                    earliest_departure(arrive.max(open_at.saturating_sub(e.steps)), moves)
+                else {
                     continue;
                 };
                 let land = depart.saturating_add(e.steps);
@@ -188,19 +235,43 @@ pub fn plan(map: &Roadmap, constraints: &[Constraint], max_expansions: usize) ->
                     continue;
                 }
                 let key = (e.to, j as u32, stage as u16);
-                if best.get(&key).is_some_and(|&g| g <= land) {
+                if best.get(&key).is_some_and(|&(g, _)| g < land) {
                     continue;
                 }
-                best.insert(key, land);
+                let mut collisions = s.collisions;
+                if !avoid.paths.is_empty() {
+                    let at = |t0, t1, to: u32| Action {
+                        u: s.v,
+                        v: to,
+                        from: map.point(s.v),
+                        to: map.point(to),
+                        t0,
+                        t1: Some(t1),
+                    };
+                    if depart > arrive {
+                        collisions += avoid.collisions(&at(arrive, depart, s.v));
+                    }
+                    collisions += avoid.collisions(&at(depart, land, e.to));
+                }
+                if best.get(&key).is_some_and(|&b| b <= (land, collisions)) {
+                    continue;
+                }
+                best.insert(key, (land, collisions));
                 states.push(State {
                     v: e.to,
                     interval: j as u32,
                     stage: stage as u16,
                     arrive: land,
+                    collisions,
                     parent: i,
                 });
                 let f = land.saturating_add(hn);
-                open.push(Reverse((f, Reverse(land), states.len() as u32 - 1)));
+                open.push(Reverse((
+                    f,
+                    collisions,
+                    Reverse(land),
+                    states.len() as u32 - 1,
+                )));
             }
         }
     }
@@ -295,7 +366,7 @@ mod tests {
     #[test]
     fn a_move_constraint_is_obeyed_by_waiting() {
         let (map, _) = corridor();
-        let free = plan(&map, &[], 1000).unwrap();
+        let free = plan(&map, &[], Avoid::NONE, 1000).unwrap();
         assert_eq!(free.cost, 8);
         let (u, v) = (map.stops()[0], free.actions[0].v);
         let c = Constraint {
@@ -307,9 +378,15 @@ mod tests {
             lo: 0.0,
             hi: Some(5.0),
         };
-        let p = plan(&map, &[c], 1000).unwrap();
+        let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, 13);
-        assert_eq!(p.actions[0], Action { t1: Some(5), ..p.actions[0] });
+        assert_eq!(
+            p.actions[0],
+            Action {
+                t1: Some(5),
+                ..p.actions[0]
+            }
+        );
         assert!(p.actions[0].is_wait());
         assert_eq!(p.positions().len(), 14);
     }
@@ -327,9 +404,9 @@ mod tests {
             lo: 6.5,
             hi: Some(20.2),
         };
-        let p = plan(&map, &[c], 1000).unwrap();
+        let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, 21);
         let forever = Constraint { hi: None, ..c };
-        assert_eq!(plan(&map, &[forever], 1000), None);
+        assert_eq!(plan(&map, &[forever], Avoid::NONE, 1000), None);
     }
 }

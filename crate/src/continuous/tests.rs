@@ -354,11 +354,9 @@ fn stepping_the_cbs_search_gives_the_plan_and_a_tree_of_conflicts() {
     let mut cbs = cbs_search(&scenario, &choice, &p, 3).unwrap();
     let solution = loop {
         match cbs.step() {
-            crate::stepper::Step::Working(ccbs::CbsEvent::Expanded {
-                node,
-                conflict,
-                ..
-            }) => assert_eq!(cbs.nodes()[node as usize].conflict(), Some(conflict)),
+            crate::stepper::Step::Working(ccbs::CbsEvent::Expanded { node, conflict, .. }) => {
+                assert_eq!(cbs.nodes()[node as usize].conflict(), Some(conflict))
+            }
             crate::stepper::Step::Working(_) => {}
             crate::stepper::Step::Finished(outcome) => break outcome.unwrap(),
         }

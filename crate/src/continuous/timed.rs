@@ -96,9 +96,7 @@ pub fn collide(a: &Action, b: &Action, min_dist: f64) -> bool {
 /// robot is parked in the way). Each start is tested exactly; the set ends once `other` is
 /// over, so the scan is short.
 pub fn unsafe_starts(mine: &Action, other: &Action, min_dist: f64) -> Option<u32> {
-    let Some(other_end) = other.t1 else {
-        return None;
-    };
+    let other_end = other.t1?;
     let mut s = mine.t0;
     while s < other_end && collide(&mine.shifted_to(s), other, min_dist) {
         s += 1;
@@ -216,7 +214,10 @@ mod tests {
             if close {
                 assert!(t > lo - 1e-9 && t < hi + 1e-9, "t = {t} in ({lo}, {hi})");
             } else {
-                assert!(t <= lo + 1e-3 || t >= hi - 1e-3, "t = {t} outside ({lo}, {hi})");
+                assert!(
+                    t <= lo + 1e-3 || t >= hi - 1e-3,
+                    "t = {t} outside ({lo}, {hi})"
+                );
             }
         }
         assert_eq!(unsafe_at_vertex(Point::new(2.0, 1.0), &b, 0.4), None);

@@ -18,7 +18,7 @@ use crate::components::marker::{fmt, Marker, Role};
 use crate::frame_loop::FrameLoop;
 use crate::palette::robot_style;
 use crate::planner::{DRAWN_NODES, FRAME_BUDGET_MS};
-use planlab::continuous::ccbs::{Ccbs, CbsEvent, CbsNode, CbsSolution, Conflict, Progress};
+use planlab::continuous::ccbs::{CbsEvent, CbsNode, CbsSolution, Ccbs, Conflict, Progress};
 use planlab::continuous::geometry::Point;
 use planlab::continuous::sipp::Constraint;
 use planlab::continuous::{
@@ -26,7 +26,7 @@ use planlab::continuous::{
 };
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
-use planlab::stepper::{Step, Stepper};
+use planlab::stepper::Step;
 use std::rc::Rc;
 use web_sys::{HtmlInputElement, HtmlSelectElement};
 use yew::prelude::*;
@@ -262,11 +262,12 @@ fn ct_nodes(scenario: &Scenario, nodes: &[CbsNode]) -> Vec<CtNode> {
             id: n.id,
             parent: n.parent,
             cost: n.cost,
-            constraint: n
-                .added
-                .as_ref()
-                .map(|c| constraint_label(scenario, c))
-                .unwrap_or_default(),
+            // A multi-constraint shows its conflicting move and how many similar ones.
+            constraint: match n.added.as_slice() {
+                [] => String::new(),
+                [c] => constraint_label(scenario, c),
+                [c, more @ ..] => format!("{} +{}", constraint_label(scenario, c), more.len()),
+            },
             title: format!(
                 "node {}: cost {}, {}",
                 n.id,
