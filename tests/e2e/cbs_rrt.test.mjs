@@ -33,17 +33,23 @@ test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish
   assert.equal(await page.locator('#ccbs-algo').inputValue(), '0', 'cbs-rrt-star is the first planner');
   assert.equal(await nodesShown(page), 0);
 
-  // Step 1 plans every robot alone (the root); each further step splits one node in two.
+  // Step 1 plans every robot alone (the root); each further step splits one node into up to
+  // two children (a child whose robot cannot obey its constraints, or whose constraint set
+  // is already in the tree, is dropped). A step may take several frames: the page does one
+  // low-level search at a time.
   await page.click('#ccbs-step');
   await eventually(async () => assert.equal(await nodesShown(page), 1), 20000);
-  await page.click('#ccbs-step');
-  await eventually(async () => assert.equal(await nodesShown(page), 3), 20000);
-  await page.click('#ccbs-step');
-  await eventually(async () => assert.equal(await nodesShown(page), 5), 20000);
-  assert.equal(await page.locator(`${panel} .ct-node`).count(), 5);
+  let before = 1;
+  for (let i = 0; i < 2; i++) {
+    await page.click('#ccbs-step');
+    await eventually(async () => assert.ok(await nodesShown(page) > before), 20000);
+    before = await nodesShown(page);
+  }
+  const shown = await nodesShown(page);
+  assert.equal(await page.locator(`${panel} .ct-node`).count(), shown);
   assert.equal(await page.locator(`${panel} .ct-node.expanded`).count(), 1, 'the node expanded last is ringed');
-  assert.equal(await page.locator(`${panel} .ct-constraint`).count(), 4, 'each edge carries its constraint');
-  assert.match(await page.locator(`${panel} .ct-constraint`).nth(0).textContent(), /^R\d+ ∉ \(\d+\.\d, \d+\.\d\)±\d\.\d\d @\d+/);
+  assert.equal(await page.locator(`${panel} .ct-constraint`).count(), shown - 1, 'each edge carries its constraint');
+  assert.match(await page.locator(`${panel} .ct-constraint`).nth(0).textContent(), /^R\d+ (∉|↛) \(\d+\.\d, \d+\.\d\)/);
   await screenshot(page, 'cbs-rrt-stepped');
 
   // The root: every robot's path, its conflict marked on the node's arena, no constraints.
@@ -52,20 +58,21 @@ test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish
   const details = page.locator(`${panel} .ccbs-details`);
   assert.match(await details.innerText(), /Node 0/);
   assert.match(await details.innerText(), /no constraints/);
-  assert.match(await details.innerText(), /conflict: robots \d+ and \d+ come within 0\.\d{3} \(less than 2r = 0\.40\) between t = \d+ and t = \d+, near \(\d+\.\d\d, \d+\.\d\d\)/);
+  assert.match(await details.innerText(), /conflict: robots \d+ and \d+ come within 0\.\d{3} \(less than 2r = 0\.40\) at t = \d+\.\d\d, near \(\d+\.\d\d, \d+\.\d\d\)/);
   assert.equal(await page.locator(`${panel} .ccbs-path`).count(), 2, 'one path per robot (two robots)');
   assert.equal(await page.locator(`${panel} .ccbs-conflict g`).count(), 2, 'both robots of the conflict marked');
   assert.equal(await page.locator(`${panel} .ccbs-constraint`).count(), 0);
   await page.locator(`${panel} .ccbs-node`).scrollIntoViewIfNeeded();
   await screenshot(page, 'cbs-rrt-root');
 
-  // A child: one constraint, drawn as a disk and listed.
+  // A child: its constraints (one, or a multi-constraint's several), drawn and listed.
   await page.locator(`${panel} .ct-node[data-node="1"]`).click();
   await eventually(async () => assert.match(await details.innerText(), /Node 1/));
   assert.match(await details.innerText(), /child of node 0/);
-  assert.equal(await page.locator(`${panel} .ccbs-details .constraints li`).count(), 1);
-  assert.match(await page.locator(`${panel} .ccbs-details .constraints li`).innerText(), /robot \d+ keeps out of the disk at/);
-  assert.equal(await page.locator(`${panel} .ccbs-constraint`).count(), 1);
+  const listed = await page.locator(`${panel} .ccbs-details .constraints li`).count();
+  assert.ok(listed >= 1);
+  assert.match(await page.locator(`${panel} .ccbs-details .constraints li`).nth(0).innerText(), /robot \d+ may not (start the move|be on)/);
+  assert.equal(await page.locator(`${panel} .ccbs-constraint`).count(), listed);
   await screenshot(page, 'cbs-rrt-child');
 
   // Run to the end: the plan is played back on the main grid at float positions.
