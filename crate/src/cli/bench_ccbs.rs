@@ -17,9 +17,12 @@ use std::process::ExitCode;
 pub struct Args {
     /// More scenarios to plan (env.yaml files).
     pub files: Vec<PathBuf>,
-    /// Generated lab-style scenarios, seeds 0..N.
+    /// Generated lab-style scenarios, seeds FROM..N.
     #[arg(long, value_name = "N", default_value_t = 60)]
     pub scenarios: u64,
+    /// The first generated scenario's seed.
+    #[arg(long, value_name = "FROM", default_value_t = 0)]
+    pub from: u64,
     /// The planners' seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -33,7 +36,7 @@ pub fn run(args: Args) -> ExitCode {
         Err(p) => return report_problems(&p),
     };
     let mut scenarios = Vec::new();
-    for seed in 0..args.scenarios {
+    for seed in args.from..args.scenarios {
         scenarios.push((format!("lab-{seed}"), lab_scenario(seed)));
     }
     for f in &args.files {

@@ -158,7 +158,7 @@ pub enum Progress {
 }
 
 /// Most states one low-level search may expand.
-const LOW_LEVEL_EXPANSIONS: usize = 500_000;
+const LOW_LEVEL_EXPANSIONS: usize = 100_000;
 /// Most conflicts of a node classified before it is split.
 const CONFLICTS_CLASSIFIED: usize = 4;
 
