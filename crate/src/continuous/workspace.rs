@@ -3,25 +3,15 @@
 //! and the robot is a disk of radius `radius`. A motion along a segment is free when the disk
 //! swept along it touches no wall, decided exactly: the segment must stay farther than the
 //! radius from every blocked square (the square inflated by the radius, with rounded
-//! corners) and from the arena's border. Extra disk-shaped keep-out zones (CBS constraints
-//! turned into detours) can be added.
+//! corners) and from the arena's border.
 
-use super::geometry::{point_segment_distance, Aabb, Point};
+use super::geometry::{Aabb, Point};
 use crate::grid::{Cell, Grid};
-
-/// A round keep-out zone: nothing may come within `radius` of `centre` (strictly closer
-/// than or at the radius counts as touching).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Disk {
-    pub centre: Point,
-    pub radius: f64,
-}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Workspace {
     grid: Grid,
     radius: f64,
-    disks: Vec<Disk>,
 }
 
 impl Workspace {
@@ -31,15 +21,7 @@ impl Workspace {
         Workspace {
             grid: grid.clone(),
             radius,
-            disks: Vec::new(),
         }
-    }
-
-    /// The same workspace with extra keep-out disks.
-    pub fn with_disks(&self, disks: &[Disk]) -> Self {
-        let mut w = self.clone();
-        w.disks.extend_from_slice(disks);
-        w
     }
 
     pub fn grid(&self) -> &Grid {
@@ -48,10 +30,6 @@ impl Workspace {
 
     pub fn radius(&self) -> f64 {
         self.radius
-    }
-
-    pub fn disks(&self) -> &[Disk] {
-        &self.disks
     }
 
     /// The arena's outer rectangle.
@@ -123,9 +101,7 @@ impl Workspace {
                 }
             }
         }
-        self.disks
-            .iter()
-            .all(|d| point_segment_distance(d.centre, a, b) > d.radius - slack)
+        true
     }
 
     /// Area of the free space the robot's centre may occupy, roughly (cells not blocked);
@@ -163,16 +139,11 @@ mod tests {
     }
 
     #[test]
-    fn walls_and_disks_block() {
+    fn walls_block() {
         let w = ws();
         assert!(w.point_free(Point::new(0.0, 0.0)));
         assert!(!w.point_free(Point::new(-0.35, 0.0)));
         assert!(!w.segment_free(Point::new(0.0, 2.0), Point::new(4.0, 2.0)));
         assert!(w.segment_free(Point::new(0.0, 1.0), Point::new(4.0, 1.0)));
-        let d = w.with_disks(&[Disk {
-            centre: Point::new(2.0, 0.5),
-            radius: 0.6,
-        }]);
-        assert!(!d.segment_free(Point::new(0.0, 1.0), Point::new(4.0, 1.0)));
     }
 }
