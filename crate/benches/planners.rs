@@ -11,9 +11,8 @@ use planlab::search::planner::{planner, Algorithm, PlannerOptions};
 use std::hint::black_box;
 
 const LAB_ENV: &str = include_str!("../../tests/fixtures/lab/student/env_2.yaml");
-const EIGHT_BY_EIGHT_12: &str = include_str!(
-    "../../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml"
-);
+const EIGHT_BY_EIGHT_12: &str =
+    include_str!("../../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml");
 
 fn lab() -> Scenario {
     Scenario::new(

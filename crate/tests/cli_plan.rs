@@ -4,10 +4,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-const BENCH: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../tests/fixtures/benchmark"
-);
+const BENCH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/benchmark");
 
 fn planlab(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_planlab"))

@@ -6,10 +6,7 @@ use planlab::robot::arena::{parse_markers, Arena};
 use std::path::PathBuf;
 use std::process::Command;
 
-const LAB: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../tests/fixtures/lab/student"
-);
+const LAB: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab/student");
 
 fn lab(rel: &str) -> String {
     format!("{LAB}/{rel}")
@@ -118,14 +115,16 @@ fn simulate_reports_bad_input_clearly() {
     let (ok, _, err) = planlab(&["simulate", &env, "/nonexistent/plan.yaml"]);
     assert!(!ok);
     assert!(
-        err.starts_with("planlab simulate: /nonexistent/plan.yaml: "),
+        err.starts_with("/nonexistent/plan.yaml: cannot read: ") && err.ends_with("\n1 problem\n"),
         "{err}"
     );
     let plan = lab("turtlebot_simulation_pybullet/final_challenge/cbs_output.yaml");
     let (ok, _, err) = planlab(&["simulate", &env, &plan, "--max-linear=-1"]);
     assert!(!ok);
     assert!(
-        err.contains("linear cap must be a positive number, got -1"),
+        err.contains(
+            "invalid value '-1' for '--max-linear <MAX_LINEAR>': expected a number in (0, 10]"
+        ),
         "{err}"
     );
     let (ok, _, err) = planlab(&["simulate", &env, &plan, "--pid-linear", "1,2"]);

@@ -22,25 +22,27 @@ fn text(bytes: &[u8]) -> String {
 
 #[test]
 fn compare_names_every_bad_option() {
-    let o = planlab(&[
-        "compare",
-        FINAL_CHALLENGE,
-        "--algos",
-        "rrt,dijkstra",
-        "--radius",
-        "0.6",
-        "--goal-bias",
-        "0",
-    ]);
+    // Numbers are refused by the option parser, naming the flag and the range.
+    for (flag, value, range) in [
+        ("--radius", "0.6", "(0, 0.5)"),
+        ("--goal-bias", "0", "(0, 1]"),
+    ] {
+        let o = planlab(&["compare", FINAL_CHALLENGE, "--algos", "rrt", flag, value]);
+        assert_eq!(o.status.code(), Some(1));
+        let err = text(&o.stderr);
+        assert!(
+            err.contains(&format!("for '{flag} <")) && err.contains(range),
+            "{err}"
+        );
+    }
+    let o = planlab(&["compare", FINAL_CHALLENGE, "--algos", "rrt,dijkstra,astar"]);
     assert_eq!(o.status.code(), Some(1));
     let err = text(&o.stderr);
     assert!(
         err.contains("--algos: unknown planner \"dijkstra\""),
         "{err}"
     );
-    assert!(err.contains("--radius: robot radius 0.6"), "{err}");
-    assert!(err.contains("--goal-bias: goal bias 0"), "{err}");
-    assert!(err.contains("3 problems"), "{err}");
+    assert!(err.contains("2 problems"), "{err}");
 }
 
 #[test]

@@ -52,7 +52,7 @@ fn continuous_plan() -> Plan {
             },
             AgentPlan {
                 name: "agent1".into(),
-                waypoints: vec![w(0, 0.1, 0.2), w(2, 123456789.123, 2.5e20)],
+                waypoints: vec![w(0, 0.1, 0.2), w(2, 123.456789123, 2.5e-5)],
             },
         ],
     }

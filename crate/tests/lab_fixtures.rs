@@ -52,7 +52,11 @@ fn fixture_paths() -> Vec<String> {
                 .to_string_lossy()
                 .replace('\\', "/")
         })
-        .filter(|p| Path::new(p).file_name().is_none_or(|name| name != DOCUMENTATION))
+        .filter(|p| {
+            Path::new(p)
+                .file_name()
+                .is_none_or(|name| name != DOCUMENTATION)
+        })
         .collect();
     names.sort();
     names

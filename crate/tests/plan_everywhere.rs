@@ -13,9 +13,8 @@ use planlab::scenario::{Agent, Scenario};
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
 
-const BENCH: &str = include_str!(
-    "../../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml"
-);
+const BENCH: &str =
+    include_str!("../../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml");
 const LAB_ENV: &str = include_str!("../../tests/fixtures/lab/student/env_2.yaml");
 const GOLDEN: &str = include_str!("golden/cbs_plans.yaml");
 

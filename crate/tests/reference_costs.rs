@@ -11,10 +11,7 @@ use planlab::stepper::run_with_time_limit;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-const BENCHMARK: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../tests/fixtures/benchmark"
-);
+const BENCHMARK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/benchmark");
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]

@@ -10,15 +10,13 @@ use planlab::robot::rollout::{join_stages, Mode, Rollout, RolloutConfig, Rollout
 use planlab::scenario::AgentName;
 use planlab::stepper::Stepper;
 
-const STUDENT: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../tests/fixtures/lab/student"
-);
+const STUDENT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/lab/student");
 
 fn text(rel: &str) -> String {
     let path = format!("{STUDENT}/{rel}");
-    std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("cannot read {path} ({e}); tests/fixtures/ is part of the repository"))
+    std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!("cannot read {path} ({e}); tests/fixtures/ is part of the repository")
+    })
 }
 
 fn final_challenge_world() -> World {

@@ -14,7 +14,9 @@ fn name() -> impl Strategy<Value = AgentName> {
         any::<i64>().prop_map(AgentName::Int),
         // Any non-empty text, and text chosen to look like other YAML types.
         any::<String>()
-            .prop_filter("names are not empty", |s| !s.is_empty())
+            .prop_filter("names are not empty and within the limit", |s| {
+                !s.is_empty() && s.chars().count() <= planlab::io::guard::MAX_NAME_CHARS
+            })
             .prop_map(AgentName::Str),
         prop::sample::select(vec![
             "1", "yes", "No", "null", "~", "0x1F", "1e3", "- a", "a: b", "#c", "'q'", " sp",
@@ -54,16 +56,19 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         })
 }
 
+/// Coordinates on the largest map (the readers refuse points off every map): any float in
+/// -0.5..=511.5, whole ones, and the awkward ones (-0, tiny, subnormal).
 fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![
-        any::<f64>().prop_filter("finite", |v| v.is_finite()),
-        (-1000i32..1000).prop_map(f64::from),
+        -0.5f64..=511.5,
+        (0i32..512).prop_map(f64::from),
+        prop::sample::select(vec![-0.0, 1e-7, 5e-324, -0.5, 511.5, 0.1 + 0.2]),
     ]
 }
 
-/// Grid plans hold cell centres: whole numbers that fit a cell's i32.
+/// Grid plans hold cell centres: whole numbers.
 fn cell_centre(v: f64) -> f64 {
-    v.round().clamp(i32::MIN as f64, i32::MAX as f64)
+    v.round().clamp(0.0, 511.0)
 }
 
 fn plan() -> impl Strategy<Value = Plan> {
@@ -114,7 +119,7 @@ proptest! {
     #[test]
     fn plans_round_trip(p in plan()) {
         let text = io::write_plan(&p, &[]);
-        let back = io::read_plan(&text).unwrap();
+        let back = io::read_plan(&text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         // A grid plan whose coordinates happen to be whole reads back as a grid plan, and a
         // continuous plan keeps its floats.
         prop_assert_eq!(back, p, "{}", text);

@@ -60,13 +60,10 @@ impl Algorithm {
     }
 }
 
-/// The CBS options the page starts with: the improvements on, and a node limit small enough
-/// that a hopeless search ends in seconds with a useful message.
+/// The CBS options the page starts with: the core's defaults (the improvements on, and the
+/// same node limit as `planlab plan`, [`planlab::search::cbs::DEFAULT_MAX_NODES`]).
 pub fn default_cbs() -> CbsOptions {
-    CbsOptions {
-        max_nodes: 100_000,
-        ..CbsOptions::default()
-    }
+    CbsOptions::default()
 }
 
 /// Constraint-tree nodes drawn at most: the top of the tree, where the teaching happens. A

@@ -15,6 +15,8 @@ use std::process::ExitCode;
 #[command(after_help = "Example:\n  \
     planlab bench tests/fixtures/benchmark --algo cbs --time-limit 30")]
 pub struct Args {
+    /// The folder of instances: every scenario (*.yaml) below it, with its
+    /// reference_costs.csv if it has one.
     pub dir: PathBuf,
     #[command(flatten)]
     pub planning: PlanningArgs,

@@ -1,6 +1,8 @@
 //! `planlab bench-rollout`: how fast rollouts and the fix search run on this machine
 //! (native), in ticks per second and simulated seconds per wall-clock second.
 
+use super::files::finish;
+use super::numbers::whole;
 use super::simulate::{load, ControllerArg};
 use planlab::robot::collision::World;
 use planlab::robot::controller::{ControllerConfig, FollowerLaw};
@@ -13,6 +15,9 @@ use std::time::Instant;
 
 /// Time rollouts of a plan in each mode, and the fix search, with default settings.
 #[derive(clap::Args)]
+#[command(after_help = "Example (from the repository's folder):\n  \
+    planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
+    planlab bench-rollout static/scenarios/final_challenge.yaml cbs_output.yaml --repeat 5")]
 pub struct Args {
     /// Scenario or map file (env.yaml).
     pub env: PathBuf,
@@ -21,19 +26,13 @@ pub struct Args {
     pub plan: Vec<PathBuf>,
     #[arg(long, value_enum, default_value = "sim")]
     pub controller: ControllerArg,
-    /// Rollouts per mode.
-    #[arg(long, default_value_t = 20)]
+    /// Rollouts per mode (1..=10000).
+    #[arg(long, default_value_t = 20, value_parser = whole(1u32..=10_000))]
     pub repeat: u32,
 }
 
 pub fn run(args: Args) -> ExitCode {
-    match bench(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("planlab bench-rollout: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    finish(bench(&args).map_err(|e| vec![e]))
 }
 
 fn bench(args: &Args) -> Result<(), String> {
@@ -68,7 +67,7 @@ fn bench(args: &Args) -> Result<(), String> {
         let mut ticks = 0u64;
         let mut simulated = 0.0;
         let start = Instant::now();
-        for _ in 0..args.repeat.max(1) {
+        for _ in 0..args.repeat {
             let mut rollout =
                 Rollout::new(world.clone(), &plan, config.clone()).map_err(|e| e.to_string())?;
             let report = rollout.run_to_end();
@@ -79,7 +78,7 @@ fn bench(args: &Args) -> Result<(), String> {
         println!(
             "  {:<10} {:8.2} ms per rollout, {:9.0} ticks/s, {:7.0}× real time",
             mode.name(),
-            1e3 * wall / args.repeat.max(1) as f64,
+            1e3 * wall / args.repeat as f64,
             ticks as f64 / wall,
             simulated / wall
         );

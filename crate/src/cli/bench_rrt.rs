@@ -2,6 +2,7 @@
 
 use super::continuous_args::ContinuousArgs;
 use super::files::{load_scenario, report_problems};
+use super::numbers::whole;
 use planlab::continuous::bench::rrt_star_quality;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -15,16 +16,18 @@ const TIME_FLOOR_MS: f64 = 30.0;
 /// shortest collision-free path (visibility graph over the inflated obstacles), and the time
 /// per 10 000 samples. Build with --release for meaningful times.
 #[derive(clap::Args)]
-#[command(after_help = "Example:\n  \
-    cargo run --release -- bench-rrt static/scenarios/final_challenge.yaml --seeds 20 --samples 10000")]
+#[command(
+    after_help = "Example (from the repository's folder, built with --release):\n  \
+    planlab bench-rrt static/scenarios/final_challenge.yaml --seeds 20 --samples 10000"
+)]
 pub struct Args {
     /// The scenario (env.yaml), or with --agents a map file.
     pub scenario: PathBuf,
     /// An agents file (actors.yaml) whose robots are placed on SCENARIO's map.
     #[arg(long, value_name = "AGENTS_FILE")]
     pub agents: Option<PathBuf>,
-    /// Seeds 0..N.
-    #[arg(long, value_name = "N", default_value_t = 20)]
+    /// Seeds 0..N (1 ≤ N ≤ 10000).
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = whole(1u64..=10_000))]
     pub seeds: u64,
     #[command(flatten)]
     pub settings: ContinuousArgs,
@@ -39,9 +42,6 @@ pub fn run(args: Args) -> ExitCode {
         Ok(p) => p,
         Err(p) => return report_problems(&p),
     };
-    if args.seeds == 0 {
-        return report_problems(&["--seeds: need at least one seed".into()]);
-    }
     let started = std::time::Instant::now();
     let mut clock = || started.elapsed().as_secs_f64() * 1000.0;
     let report = match rrt_star_quality(&scenario, &params, args.seeds, &mut clock) {

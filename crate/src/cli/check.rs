@@ -1,6 +1,7 @@
 //! `planlab check`: the plan validator, sharing no code with the planners.
 
 use super::files::{load_scenario, located, read_text, report_problems};
+use super::numbers::RADIUS_CELLS;
 use planlab::check::{check_continuous_plan, check_grid_plan};
 use planlab::io;
 use planlab::plan::Coords;
@@ -16,9 +17,10 @@ use std::process::ExitCode;
 /// time for robots that are disks of radius R: no robot closer than R to a wall, no two robots
 /// closer than 2R at any time. A grid plan given --radius gets both checks.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  \
-    planlab check env.yaml cbs_output.yaml\n  \
-    planlab check env.yaml cbs_output_rrt.yaml --radius 0.2")]
+#[command(after_help = "Examples (from the repository's folder):\n  \
+    planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
+    planlab check static/scenarios/final_challenge.yaml cbs_output.yaml\n  \
+    planlab check static/scenarios/final_challenge.yaml cbs_output.yaml --radius 0.2")]
 pub struct Args {
     /// The scenario the plan is for (or its map, with --agents).
     pub env: PathBuf,
@@ -28,7 +30,7 @@ pub struct Args {
     #[arg(long, value_name = "AGENTS_FILE")]
     pub agents: Option<PathBuf>,
     /// Robot radius in cells for the continuous-time check [default: 0.2 for continuous plans].
-    #[arg(long, value_name = "R")]
+    #[arg(long, value_name = "R", value_parser = RADIUS_CELLS.parser())]
     pub radius: Option<f64>,
 }
 

@@ -1,31 +1,38 @@
 //! The continuous planners' settings as command-line options, shared by `compare`,
 //! `bench-rrt` (and `plan` for the RRT family).
 
-use planlab::continuous::Params;
+use super::numbers::{whole, CELLS, CELLS_PER_STEP, GAMMA, PROBABILITY, RADIUS_CELLS};
+use planlab::continuous::{Params, MAX_SAMPLES};
 
 #[derive(clap::Args, Clone, Debug)]
 pub struct ContinuousArgs {
     /// Robot radius in cells (0 < R < 0.5).
-    #[arg(long, value_name = "R", default_value_t = Params::default().radius)]
+    #[arg(long, value_name = "R", default_value_t = Params::default().radius,
+          value_parser = RADIUS_CELLS.parser())]
     pub radius: f64,
-    /// Longest tree edge, in cells.
-    #[arg(long, default_value_t = Params::default().step)]
+    /// Longest tree edge, in cells (0 < S ≤ 1024).
+    #[arg(long, default_value_t = Params::default().step, value_parser = CELLS.parser())]
     pub step: f64,
     /// Probability that a sample is the stage's goal (0 < B ≤ 1).
-    #[arg(long, value_name = "B", default_value_t = Params::default().goal_bias)]
+    #[arg(long, value_name = "B", default_value_t = Params::default().goal_bias,
+          value_parser = PROBABILITY.parser())]
     pub goal_bias: f64,
     /// RRT*'s γ in the near radius γ (ln n / n)^½ (capped by the step); default: γ* from the
     /// map's free area.
-    #[arg(long)]
+    #[arg(long, value_parser = GAMMA.parser())]
     pub gamma: Option<f64>,
-    /// Samples per stage tree (RRT stops earlier, at its first path).
-    #[arg(long, value_name = "N", default_value_t = Params::default().samples)]
+    /// Samples per stage tree (RRT stops earlier, at its first path), 1..=1000000.
+    #[arg(long, value_name = "N", default_value_t = Params::default().samples,
+          value_parser = whole(1..=MAX_SAMPLES))]
     pub samples: u32,
-    /// Nominal speed in cells per time step (one waypoint per step).
-    #[arg(long, value_name = "V", default_value_t = Params::default().speed)]
+    /// Nominal speed in cells per time step (one waypoint per step), 0.01 ≤ V ≤ 1.
+    #[arg(long, value_name = "V", default_value_t = Params::default().speed,
+          value_parser = CELLS_PER_STEP.parser())]
     pub speed: f64,
-    /// Most CBS high-level nodes before giving up (cbs-rrt, cbs-rrt-star, hybrid).
-    #[arg(long, value_name = "N", default_value_t = Params::default().cbs_node_limit)]
+    /// Most CBS high-level nodes before giving up (cbs-rrt, cbs-rrt-star, hybrid),
+    /// 1..=1000000.
+    #[arg(long, value_name = "N", default_value_t = Params::default().cbs_node_limit,
+          value_parser = whole(1u32..=1_000_000))]
     pub cbs_nodes: u32,
 }
 
@@ -51,8 +58,16 @@ impl ContinuousArgs {
         } else {
             Err(problems
                 .iter()
-                .map(|p| format!("--{}: {}", p.at.replace('_', "-"), p.message))
+                .map(|p| format!("--{}: {}", flag_of(&p.at), p.message))
                 .collect())
         }
+    }
+}
+
+/// The command-line flag of a [`Params`] field, for messages.
+fn flag_of(field: &str) -> String {
+    match field {
+        "cbs_node_limit" => "cbs-nodes".to_owned(),
+        other => other.replace('_', "-"),
     }
 }

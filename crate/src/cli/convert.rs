@@ -1,10 +1,12 @@
 //! `planlab convert`: other scenario formats into one env.yaml, and a plan into the
 //! per-stage files the robot scripts load.
 
-use super::files::{located, read_text, write_text};
+use super::files::{located, read_text, write_files, write_text};
+use super::numbers::whole;
 use super::validate::checked;
 use clap::ArgGroup;
 use planlab::io;
+use planlab::scenario::MAX_AGENTS;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -48,7 +50,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE.scen", requires = "map")]
     pub scen: Option<PathBuf>,
     /// How many agents to take from the .scen (its first K tasks), 1..=1000.
-    #[arg(long, value_name = "K", requires = "map")]
+    #[arg(long, value_name = "K", requires = "map", value_parser = whole(1..=MAX_AGENTS))]
     pub agents: Option<usize>,
     /// A schedule (cbs_output.yaml) to cut into one file per stage (needs --scenario).
     #[arg(long, value_name = "PLAN", requires = "scenario")]
@@ -120,23 +122,35 @@ fn convert(args: &Args) -> Result<String, Vec<String>> {
 
 fn split(plan_file: &Path, scenario_file: &Path, output: &Path) -> Result<String, Vec<String>> {
     let one = |e: String| vec![e];
-    let scenario = io::read_scenario(&read_text(scenario_file).map_err(one)?)
-        .map_err(|e| one(located(scenario_file, e)))?;
-    let plan = io::read_plan(&read_text(plan_file).map_err(one)?)
-        .map_err(|e| one(located(plan_file, e)))?;
-    let stages = io::split_stages(&scenario, &plan)
-        .map_err(|e| one(format!("{}: {e}", plan_file.display())))?;
     if output == Path::new("-") {
         return Err(one(
             "--split writes one file per stage; give -o a file name to name them after".to_owned(),
         ));
     }
+    let scenario = io::read_scenario(&read_text(scenario_file).map_err(one)?)
+        .map_err(|e| one(located(scenario_file, e)))?;
+    checked(&scenario, scenario_file)?;
+    let plan = io::read_plan(&read_text(plan_file).map_err(one)?)
+        .map_err(|e| one(located(plan_file, e)))?;
+    io::check_plan_on_map(&plan, &scenario.grid).map_err(|e| one(located(plan_file, e)))?;
+    let stages = io::split_stages(&scenario, &plan).map_err(|e| {
+        one(format!(
+            "{}: {e} (is it the plan for {}?)",
+            plan_file.display(),
+            scenario_file.display()
+        ))
+    })?;
     let stem = output.with_extension("");
-    let mut written = Vec::new();
-    for (k, stage) in stages.iter().enumerate() {
-        let path = PathBuf::from(format!("{}_fetch_{}.yaml", stem.display(), k + 1));
-        write_text(&path, &io::write_plan(stage, &[])).map_err(one)?;
-        written.push(path.display().to_string());
-    }
+    let files: Vec<(PathBuf, String)> = stages
+        .iter()
+        .enumerate()
+        .map(|(k, stage)| {
+            let path = PathBuf::from(format!("{}_fetch_{}.yaml", stem.display(), k + 1));
+            (path, io::write_plan(stage, &[]))
+        })
+        .collect();
+    // All stage files or none: a refused run leaves the old ones as they were.
+    write_files(&files).map_err(one)?;
+    let written: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
     Ok(format!("wrote {}", written.join(", ")))
 }

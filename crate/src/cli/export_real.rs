@@ -1,7 +1,7 @@
 //! `planlab export-real`: the plan's waypoints in the real arena's camera frame, through the
 //! perspective transform from the four corner markers, as cbs_output.yaml files (floats).
 
-use super::files::{read_text as read, write_text};
+use super::files::{finish, located, read_text as read, write_files};
 use super::simulate::load;
 use planlab::io;
 use planlab::plan::Plan;
@@ -12,6 +12,10 @@ use std::process::ExitCode;
 
 /// Export real-arena waypoints (metres) for the robots, whole and per stage.
 #[derive(clap::Args)]
+#[command(after_help = "Example (from the repository's folder):\n  \
+    planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
+    planlab export-real static/scenarios/final_challenge.yaml cbs_output.yaml \
+    --markers examples/arena_markers.yaml -o real.yaml")]
 pub struct Args {
     /// Scenario file (env.yaml). Its fetch points cut a single plan into stages.
     pub env: PathBuf,
@@ -29,13 +33,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    match export(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("planlab export-real: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    finish(export(&args).map_err(|e| vec![e]))
 }
 
 fn stage_path(out: &Path, k: usize) -> PathBuf {
@@ -46,15 +44,21 @@ fn stage_path(out: &Path, k: usize) -> PathBuf {
 }
 
 fn export(args: &Args) -> Result<(), String> {
+    if args.output == Path::new("-") {
+        return Err(
+            "-o: export-real writes a file per stage beside the whole plan; give a \
+                    file name, not -"
+                .into(),
+        );
+    }
     let markers = &args.markers;
-    let (real, sim) =
-        parse_markers(&read(markers)?).map_err(|e| format!("{}: {e}", markers.display()))?;
-    let arena = Arena::new(real, sim).map_err(|e| format!("{}: {e}", markers.display()))?;
+    let (real, sim) = parse_markers(&read(markers)?).map_err(|e| located_text(markers, &e))?;
+    let arena = Arena::new(real, sim).map_err(|e| located_text(markers, &e))?;
     let (_, plan, holds) = load(&args.env, &args.plan)?;
     let given: Vec<Plan> = if args.plan.len() > 1 {
         args.plan
             .iter()
-            .map(|p| io::read_plan(&read(p)?).map_err(|e| format!("{}: {e}", p.display())))
+            .map(|p| io::read_plan(&read(p)?).map_err(|e| located(p, e)))
             .collect::<Result<_, _>>()?
     } else {
         Vec::new()
@@ -62,13 +66,13 @@ fn export(args: &Args) -> Result<(), String> {
     let scenario = io::read_scenario(&read(&args.env)?).ok();
     let stages = export::stages_of(scenario.as_ref(), &given, &plan)?;
     let files = export::real_arena_files(&arena, &plan, &stages, &holds);
-    let mut written = vec![args.output.clone()];
-    write_text(&args.output, &files.whole)?;
-    for (k, stage) in files.stages.iter().enumerate() {
-        let path = stage_path(&args.output, k + 1);
-        write_text(&path, stage)?;
-        written.push(path);
+    let mut outputs = vec![(args.output.clone(), files.whole)];
+    for (k, stage) in files.stages.into_iter().enumerate() {
+        outputs.push((stage_path(&args.output, k + 1), stage));
     }
+    // All files or none: a refused run leaves the old ones as they were.
+    write_files(&outputs)?;
+    let written: Vec<PathBuf> = outputs.into_iter().map(|(p, _)| p).collect();
     let h = arena.sim_to_real_matrix();
     println!("sim → real perspective transform:");
     for r in 0..3 {
@@ -84,4 +88,8 @@ fn export(args: &Args) -> Result<(), String> {
         println!("wrote {}", p.display());
     }
     Ok(())
+}
+
+fn located_text(path: &Path, e: &dyn std::fmt::Display) -> String {
+    format!("{}: {e}", path.display())
 }

@@ -13,6 +13,7 @@ mod convert;
 mod export_real;
 mod files;
 mod nmpc;
+mod numbers;
 mod plan;
 mod planning;
 mod simulate;
@@ -32,7 +33,8 @@ pub struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Validate(validate::Args),
-    /// Plan the robots (A*, CBS, staged CBS, prioritised) and write cbs_output.yaml.
+    /// Plan the robots and write cbs_output.yaml: astar, cbs, cbs-staged, prioritised (grid),
+    /// rrt, rrt-star, cbs-rrt, cbs-rrt-star, hybrid (continuous).
     Plan(plan::Args),
     /// Run a planner on every instance of a folder: per instance and per bucket.
     Bench(bench::Args),

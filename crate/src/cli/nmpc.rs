@@ -2,10 +2,12 @@
 //! its next stop) and report who reached the goal when, collisions, the score and how long
 //! the solver took.
 
-use super::files::{load_scenario, located, read_text};
+use super::files::{finish, load_scenario, located, read_text};
+use super::numbers::{whole, CELL_METRES, SIMULATED_SECONDS, STEP_SECONDS, TICK_SECONDS};
 use super::planning::PlanningArgs;
 use clap::ValueEnum;
 use planlab::io;
+use planlab::nmpc::controller::MAX_HORIZON;
 use planlab::nmpc::controller::{NmpcController, NmpcReport, NmpcSettings};
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
@@ -29,12 +31,12 @@ enum Reference {
 
 /// Drive the robots with model-predictive control and score the run.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  \
-    planlab nmpc final_challenge.yaml\n  \
-    planlab nmpc final_challenge.yaml cbs_output.yaml\n  \
-    planlab nmpc final_challenge.yaml --algo prioritised\n  \
-    planlab nmpc final_challenge.yaml --reference straight --horizon 4 --max-time 60\n  \
-    planlab nmpc final_challenge.yaml cbs_output.yaml --horizon 50 --json")]
+#[command(after_help = "Examples (from the repository's folder):\n  \
+    planlab nmpc static/scenarios/final_challenge.yaml\n  \
+    planlab nmpc static/scenarios/final_challenge.yaml --algo prioritised\n  \
+    planlab nmpc static/scenarios/final_challenge.yaml --reference straight --horizon 4 --max-time 60\n  \
+    planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
+    planlab nmpc static/scenarios/final_challenge.yaml cbs_output.yaml --horizon 50 --json")]
 pub struct Args {
     /// The scenario (env.yaml with fetch points; make one from a two-stage pair with
     /// `planlab convert --stages`).
@@ -43,27 +45,28 @@ pub struct Args {
     /// with --algo (CBS by default: start → fetch points → goal for every robot, jointly).
     pub plan: Option<PathBuf>,
     /// Steps in the prediction horizon.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = whole(1..=MAX_HORIZON))]
     pub horizon: usize,
     /// What the robots track.
     #[arg(long, value_enum, default_value_t = Reference::Plan)]
     reference: Reference,
-    /// Control tick and horizon step, seconds.
-    #[arg(long, default_value_t = 0.1)]
+    /// Control tick and horizon step, seconds (0.001 ≤ DT ≤ 1).
+    #[arg(long, default_value_t = 0.1, value_parser = TICK_SECONDS.parser())]
     pub dt: f64,
     /// Solver iterations per robot per tick, at most.
-    #[arg(long, default_value_t = NmpcSettings::default().max_iterations)]
+    #[arg(long, default_value_t = NmpcSettings::default().max_iterations,
+          value_parser = whole(1usize..=1000))]
     pub iterations: usize,
     /// Seconds per plan time step [default: the plan's longest one-step move takes 1.25 × its
     /// time at full speed; 5.7 s per cell for a grid plan].
-    #[arg(long)]
+    #[arg(long, value_parser = STEP_SECONDS.parser())]
     pub seconds_per_step: Option<f64>,
-    /// Metres per grid cell.
-    #[arg(long, default_value_t = 1.0)]
+    /// Metres per grid cell (0.001 ≤ M ≤ 10).
+    #[arg(long, default_value_t = 1.0, value_parser = CELL_METRES.parser())]
     pub cell_size: f64,
     /// Stop the run after this many simulated seconds [default: twice the longest
     /// reference plus a minute].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = SIMULATED_SECONDS.parser())]
     pub max_time: Option<f64>,
     /// How to plan when no PLAN is given.
     #[command(flatten)]
@@ -74,15 +77,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    match run_checked(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(problems) => {
-            for p in problems {
-                eprintln!("{p}");
-            }
-            ExitCode::FAILURE
-        }
-    }
+    finish(run_checked(&args))
 }
 
 /// Solve time per robot per control step (ms): mean and max over the run.
@@ -94,7 +89,7 @@ struct SolveTimes {
 fn run_checked(args: &Args) -> Result<(), Vec<String>> {
     let scenario = load_scenario(&args.env, None)?;
     let plan = match &args.plan {
-        Some(path) => Some(load_plan(path)?),
+        Some(path) => Some(load_plan(path, &scenario)?),
         None => None,
     };
     let reference = match args.reference {
@@ -102,7 +97,15 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         Reference::Straight => ReferenceMode::Straight,
     };
     let plan = match plan {
-        None if reference == ReferenceMode::Plan => Some(plan_scenario(&args.planning, &scenario)?),
+        None if reference == ReferenceMode::Plan => Some(
+            plan_scenario(&args.planning, &scenario).map_err(|problems| {
+                let env = args.env.display();
+                problems
+                    .iter()
+                    .map(|p| format!("{env}: {p}"))
+                    .collect::<Vec<_>>()
+            })?,
+        ),
         given => given,
     };
     let settings = NmpcSettings {
@@ -114,7 +117,8 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         time_limit_s: args.max_time,
         ..NmpcSettings::default()
     };
-    let world = World::new(scenario.grid.clone(), args.cell_size).map_err(|e| vec![e])?;
+    let world = World::new(scenario.grid.clone(), args.cell_size)
+        .map_err(|e| vec![format!("--cell-size: {e}")])?;
     let mut controller = NmpcController::new(
         &scenario,
         world,
@@ -122,7 +126,12 @@ fn run_checked(args: &Args) -> Result<(), Vec<String>> {
         RobotModel::default(),
         settings,
     )
-    .map_err(|e| e.0)?;
+    .map_err(|e| {
+        let source = args.plan.as_ref().unwrap_or(&args.env).display();
+        e.0.iter()
+            .map(|p| format!("{source}: {p}"))
+            .collect::<Vec<_>>()
+    })?;
     let robots = scenario.agents.len() as f64;
     let (mut total_ms, mut max_ms, mut ticks) = (0.0f64, 0.0f64, 0u64);
     let report = loop {
@@ -165,9 +174,12 @@ fn plan_scenario(planning: &PlanningArgs, scenario: &Scenario) -> Result<Plan, V
     }
 }
 
-fn load_plan(path: &Path) -> Result<Plan, Vec<String>> {
+/// The plan to follow; a waypoint off the scenario's map is refused at its place.
+fn load_plan(path: &Path, scenario: &Scenario) -> Result<Plan, Vec<String>> {
     let text = read_text(path).map_err(|e| vec![e])?;
-    io::read_plan(&text).map_err(|e| vec![located(path, e)])
+    let plan = io::read_plan(&text).map_err(|e| vec![located(path, e)])?;
+    io::check_plan_on_map(&plan, &scenario.grid).map_err(|e| vec![located(path, e)])?;
+    Ok(plan)
 }
 
 fn as_json(report: &NmpcReport, times: &SolveTimes) -> serde_json::Value {

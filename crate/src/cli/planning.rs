@@ -1,10 +1,11 @@
 //! What `plan` and `bench` share: the algorithm and improvement options, and running a
 //! planner under a time limit.
 
+use super::numbers::{whole, WALL_SECONDS};
 use planlab::continuous::hybrid::StageChoice;
 use planlab::continuous::ContinuousAlgo;
 use planlab::scenario::Scenario;
-use planlab::search::cbs::CbsOptions;
+use planlab::search::cbs::{CbsOptions, DEFAULT_MAX_NODES};
 use planlab::search::heuristic::Heuristic;
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
@@ -53,11 +54,12 @@ pub enum HeuristicArg {
 pub struct PlanningArgs {
     #[arg(long, value_enum, default_value = "cbs")]
     pub algo: AlgoArg,
-    /// Stop CBS after expanding this many nodes.
-    #[arg(long, default_value_t = 1_000_000, value_name = "N")]
+    /// Stop CBS after expanding this many nodes (1..=1000000000).
+    #[arg(long, default_value_t = DEFAULT_MAX_NODES, value_name = "N",
+          value_parser = whole(1u64..=1_000_000_000))]
     pub max_nodes: u64,
-    /// Give up after this many seconds.
-    #[arg(long, default_value_t = 30.0, value_name = "S")]
+    /// Give up after this many seconds of wall-clock time, every planner (0 < S ≤ 86400).
+    #[arg(long, default_value_t = 30.0, value_name = "S", value_parser = WALL_SECONDS.parser())]
     pub time_limit: f64,
     /// CBS: split on the first conflict instead of cardinal ones first.
     #[arg(long)]
@@ -69,7 +71,7 @@ pub struct PlanningArgs {
     #[arg(long, value_enum, default_value = "wdg")]
     pub heuristic: HeuristicArg,
     /// Prioritised planning: robot orders to try after the first fails.
-    #[arg(long, default_value_t = 200, value_name = "N")]
+    #[arg(long, default_value_t = 200, value_name = "N", value_parser = whole(0u32..=1_000_000))]
     pub restarts: u32,
     /// Seed for every random choice: prioritised planning's later orders, RRT samples.
     #[arg(long, default_value_t = 1)]
@@ -124,11 +126,16 @@ impl PlanningArgs {
         }
     }
 
+    /// The time limit as a duration (the parser has kept it finite and in range).
+    pub fn limit(&self) -> Duration {
+        Duration::from_secs_f64(self.time_limit)
+    }
+
     /// Plans `scenario` with the chosen grid planner; the outcome and the wall time it took.
     /// `Err` lists the scenario's problems.
     pub fn run(&self, scenario: &Scenario) -> Result<(Outcome, Duration), Vec<String>> {
         let algorithm = self.grid_algorithm()?;
-        let limit = Duration::from_secs_f64(self.time_limit.max(0.0));
+        let limit = self.limit();
         let clock = Instant::now();
         let mut stepper = planner(scenario, algorithm, self.options())
             .map_err(|ps| ps.iter().map(|p| p.to_string()).collect::<Vec<_>>())?;

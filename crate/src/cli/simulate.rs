@@ -2,7 +2,11 @@
 //! robots would really do — finish times, collisions, the challenge score — and with `--fix`
 //! the holds that remove robot–robot collisions.
 
-use super::files::{read_text as read, write_text};
+use super::files::{finish, located, read_text as read, write_text};
+use super::numbers::{
+    CELL_METRES, GAIN, LATENCY_SECONDS, METRES, NOISE_METRES, NOISE_RADIANS, PID_GAIN,
+    SIMULATED_SECONDS, SPEED, STEP_SECONDS, TICK_SECONDS,
+};
 use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::arena::{parse_markers, Arena};
@@ -46,6 +50,12 @@ pub enum FixGoalArg {
 
 /// Roll a plan out with the lab's P+D waypoint follower and score it like the challenge.
 #[derive(clap::Args)]
+#[command(after_help = "Examples (from the repository's folder):\n  \
+    planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
+    planlab simulate static/scenarios/final_challenge.yaml cbs_output.yaml --mode all\n  \
+    planlab simulate static/scenarios/final_challenge.yaml cbs_output.yaml --fix -o fixed.yaml\n  \
+    planlab simulate static/scenarios/final_challenge.yaml cbs_output.yaml \
+    --markers examples/arena_markers.yaml --controller real --json")]
 pub struct Args {
     /// Scenario or map file (env.yaml); only its map is used.
     pub env: PathBuf,
@@ -57,21 +67,21 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "async")]
     pub mode: ModeArg,
     /// Seconds per plan step in timed mode [default: 1.25 × cell size / linear cap].
-    #[arg(long)]
+    #[arg(long, value_parser = STEP_SECONDS.parser())]
     pub step_seconds: Option<f64>,
     #[arg(long, value_enum, default_value = "sim")]
     pub controller: ControllerArg,
     /// Sim controller: K1 in linear = K1·cos θ (m/s).
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = GAIN.parser())]
     pub k1: f64,
     /// Sim controller: K2 in angular = K2·θ (1/s).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = GAIN.parser())]
     pub k2: f64,
     /// Real controller: k in linear = k·d·cos θ (1/s).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, value_parser = GAIN.parser())]
     pub k_linear: f64,
     /// Real controller: k_θ in angular = k_θ·θ (1/s).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = GAIN.parser())]
     pub k_angular: f64,
     /// PID gains on the distance, as KP,KI,KD.
     #[arg(long, value_parser = parse_gains, default_value = "0.5,0,0.1")]
@@ -80,37 +90,37 @@ pub struct Args {
     #[arg(long, value_parser = parse_gains, default_value = "2,0,0.2")]
     pub pid_angular: PidGains,
     /// Cap on the commanded forward speed (m/s).
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = SPEED.parser())]
     pub max_linear: f64,
     /// Cap on the commanded turn rate (rad/s).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = SPEED.parser())]
     pub max_angular: f64,
     /// A waypoint counts as reached within this distance (m).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = METRES.parser())]
     pub tolerance: f64,
     /// Robot footprint radius (m).
-    #[arg(long, default_value_t = 0.105)]
+    #[arg(long, default_value_t = 0.105, value_parser = METRES.parser())]
     pub radius: f64,
     /// Metres per cell [default: 1.0, or from --markers].
-    #[arg(long)]
+    #[arg(long, value_parser = CELL_METRES.parser())]
     pub cell_size: Option<f64>,
     /// Corner-marker file: run at the real arena's scale (cell size from the markers).
     #[arg(long)]
     pub markers: Option<PathBuf>,
     /// Control tick (s).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = TICK_SECONDS.parser())]
     pub dt: f64,
     /// Stop after this much simulated time (s) [default: generous, from the plan].
-    #[arg(long)]
+    #[arg(long, value_parser = SIMULATED_SECONDS.parser())]
     pub time_limit: Option<f64>,
     /// Noise on the sensed position (m, standard deviation per axis).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = NOISE_METRES.parser())]
     pub noise_position: f64,
     /// Noise on the sensed heading (rad, standard deviation).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = NOISE_RADIANS.parser())]
     pub noise_heading: f64,
     /// Delay between deciding and applying a command (s).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = LATENCY_SECONDS.parser())]
     pub latency: f64,
     /// Seed for the noise.
     #[arg(long, default_value_t = 0)]
@@ -135,10 +145,7 @@ fn parse_gains(text: &str) -> Result<PidGains, String> {
     let [kp, ki, kd] = parts[..] else {
         return Err(format!("expected KP,KI,KD (three numbers), got {text:?}"));
     };
-    let num = |s: &str| {
-        s.parse::<f64>()
-            .map_err(|_| format!("{s:?} in {text:?} is not a number"))
-    };
+    let num = |s: &str| PID_GAIN.parse(s).map_err(|e| format!("{e} in {text:?}"));
     Ok(PidGains {
         kp: num(kp)?,
         ki: num(ki)?,
@@ -146,17 +153,20 @@ fn parse_gains(text: &str) -> Result<PidGains, String> {
     })
 }
 
-/// The map, the joined plan and the holds already written into the plan files.
+/// The map, the joined plan and the holds already written into the plan files. A plan with
+/// a waypoint off the map is refused at that waypoint.
 pub(crate) fn load(
     env: &Path,
     plans: &[PathBuf],
 ) -> Result<(planlab::grid::Grid, Plan, Vec<Hold>), String> {
-    let grid = io::read_map(&read(env)?).map_err(|e| format!("{}: {e}", env.display()))?;
+    let grid = io::read_map(&read(env)?).map_err(|e| located(env, e))?;
     let mut stages = Vec::new();
     let mut holds = Vec::new();
     for path in plans {
         let text = read(path)?;
-        stages.push(io::read_plan(&text).map_err(|e| format!("{}: {e}", path.display()))?);
+        let stage = io::read_plan(&text).map_err(|e| located(path, e))?;
+        io::check_plan_on_map(&stage, &grid).map_err(|e| located(path, e))?;
+        stages.push(stage);
         holds.extend(fix::holds_from_yaml(&text).map_err(|e| format!("{}: {e}", path.display()))?);
     }
     let plan = join_stages(&stages).map_err(|e| e.to_string())?;
@@ -229,13 +239,7 @@ fn modes(arg: ModeArg, timed: Mode) -> Vec<Mode> {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    match simulate(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("planlab simulate: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    finish(simulate(&args).map_err(|e| vec![e]))
 }
 
 fn simulate(args: &Args) -> Result<(), String> {

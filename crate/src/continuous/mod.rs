@@ -121,6 +121,10 @@ impl Default for Params {
 /// Most samples one stage may take: keeps a typo from freezing the browser for minutes.
 pub const MAX_SAMPLES: u32 = 1_000_000;
 
+/// The slowest nominal speed, cells per time step: slower, a path across the map would need
+/// millions of waypoints (one per time step).
+pub const MIN_SPEED: f64 = 0.01;
+
 impl Params {
     /// Every out-of-range setting, named.
     pub fn check(&self) -> Vec<Problem> {
@@ -163,9 +167,9 @@ impl Params {
         );
         let v = self.speed;
         need(
-            v > 0.0 && v <= 1.0,
+            (MIN_SPEED..=1.0).contains(&v),
             "speed",
-            format!("speed {v} must be above 0 and at most 1 cell per time step"),
+            format!("speed {v} must be from {MIN_SPEED} to 1 cell per time step"),
         );
         need(
             self.cbs_node_limit >= 1,

@@ -9,6 +9,7 @@
 
 mod emit;
 mod error;
+pub mod guard;
 pub mod movingai;
 mod node;
 pub mod plan_yaml;
@@ -19,7 +20,7 @@ pub use error::LoadError;
 pub use movingai::{
     movingai_agents, read_movingai, read_movingai_map, read_movingai_scen, MovingAiTask,
 };
-pub use plan_yaml::{grid_statistics, read_plan, write_plan};
+pub use plan_yaml::{check_plan_on_map, grid_statistics, read_plan, write_plan};
 pub use scenario_yaml::{
     combine, read_agents, read_map, read_scenario, read_two_stage, write_scenario,
 };
@@ -31,7 +32,9 @@ use crate::scenario::{Agent, Scenario};
 
 /// File bytes as text, for the readers. Lab files are ASCII; anything that is not UTF-8 is
 /// refused with the line where the first bad byte is (a binary file, or a Windows-1252 export).
+/// Inputs larger than [`guard::MAX_INPUT_BYTES`] are refused before anything else.
 pub fn decode(bytes: &[u8]) -> Result<&str, LoadError> {
+    guard::check_size(bytes.len())?;
     std::str::from_utf8(bytes).map_err(|e| {
         let good = &bytes[..e.valid_up_to()];
         let line = good.iter().filter(|&&b| b == b'\n').count() + 1;

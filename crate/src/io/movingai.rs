@@ -54,6 +54,7 @@ fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
 }
 
 pub fn read_movingai_map(text: &str) -> Result<Grid, LoadError> {
+    super::guard::check_size(text.len())?;
     let mut lines = numbered_lines(text);
     let (mut height, mut width) = (None, None);
     let mut last_line = 0;
@@ -171,6 +172,7 @@ fn truncate(line: &str) -> String {
 }
 
 pub fn read_movingai_scen(text: &str) -> Result<Vec<MovingAiTask>, LoadError> {
+    super::guard::check_size(text.len())?;
     let mut tasks = Vec::new();
     for (n, line) in numbered_lines(text) {
         if line.trim().is_empty() || (tasks.is_empty() && line.starts_with("version")) {

@@ -2,7 +2,7 @@
 //! serde_yaml's derive messages say "invalid type: string" without saying where in a list of
 //! a hundred obstacles; walking the tree by hand lets every message carry `map.obstacles[7]`.
 
-use super::LoadError;
+use super::{guard, LoadError};
 use crate::grid::Cell;
 use crate::scenario::AgentName;
 use serde_yaml::{Mapping, Value};
@@ -10,8 +10,11 @@ use serde_yaml::{Mapping, Value};
 /// Longest rendering of an offending value in a message; longer ones are cut with "…".
 const DESCRIBE_MAX_CHARS: usize = 60;
 
+/// The YAML tree of `text`, after the guards every reader shares (size, one document,
+/// nesting depth; see [`super::guard`]).
 pub(crate) fn parse(text: &str) -> Result<Value, LoadError> {
-    serde_yaml::from_str::<Value>(text).map_err(LoadError::from_yaml)
+    let text = guard::prepare(text)?;
+    serde_yaml::from_str::<Value>(text).map_err(|e| guard::explain(e, text))
 }
 
 /// `at` joined with a key: `agents[1]` + `start` → `agents[1].start`.
@@ -190,6 +193,14 @@ pub(crate) fn agent_name(v: &Value, at: &str) -> Result<AgentName, LoadError> {
     };
     match v {
         Value::Number(n) => n.as_i64().map(AgentName::Int).ok_or_else(bad),
+        Value::String(s) if s.chars().count() > guard::MAX_NAME_CHARS => Err(LoadError::shape(
+            at,
+            format!(
+                "a name of {} characters is longer than the {} allowed",
+                s.chars().count(),
+                guard::MAX_NAME_CHARS
+            ),
+        )),
         Value::String(s) if !s.is_empty() => Ok(AgentName::Str(s.clone())),
         _ => Err(bad()),
     }
@@ -261,6 +272,14 @@ mod tests {
         );
         assert!(agent_name(&value("1.5"), "n").is_err());
         assert!(agent_name(&value("''"), "n").is_err());
+        let long = "n".repeat(guard::MAX_NAME_CHARS + 1);
+        assert_eq!(
+            agent_name(&value(&long), "agents[0].name")
+                .unwrap_err()
+                .to_string(),
+            "agents[0].name: a name of 257 characters is longer than the 256 allowed"
+        );
+        assert!(agent_name(&value(&long[1..]), "n").is_ok());
     }
 
     #[test]

@@ -5,7 +5,9 @@
 //! recomputed from the schedule when written.
 
 use super::{emit, node, LoadError};
+use crate::grid::{Grid, MAX_SIDE};
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
+use crate::scenario::MAX_AGENTS;
 use crate::search::outcome::Statistics;
 use serde_yaml::{Mapping, Value};
 use std::fmt::Write as _;
@@ -24,6 +26,15 @@ pub(crate) fn plan_from(root: &Value) -> Result<Plan, LoadError> {
     )?;
     if entries.is_empty() {
         return Err(LoadError::shape("schedule", "there are no agents"));
+    }
+    if entries.len() > MAX_AGENTS {
+        return Err(LoadError::shape(
+            "schedule",
+            format!(
+                "{} robots is more than the {MAX_AGENTS} allowed",
+                entries.len()
+            ),
+        ));
     }
     let mut any_float = false;
     let mut agents = Vec::with_capacity(entries.len());
@@ -89,12 +100,44 @@ fn coordinate(w: &Mapping, key: &str, at: &str, any_float: &mut bool) -> Result<
         *any_float = true;
     }
     match n.as_f64() {
-        Some(f) if f.is_finite() => Ok(f),
+        Some(f) if (-0.5..=MAX_SIDE as f64 - 0.5).contains(&f) => Ok(f),
+        Some(f) if f.is_finite() => Err(LoadError::shape(
+            at,
+            format!(
+                "{key} = {n} is outside every map (maps span -0.5 to {} at most)",
+                MAX_SIDE as f64 - 0.5
+            ),
+        )),
         _ => Err(LoadError::shape(
             at,
             format!("expected a finite number, found {n}"),
         )),
     }
+}
+
+/// Refuses the first waypoint of `plan` that lies outside `grid` (cells are unit squares
+/// centred on whole coordinates, so a map of width w spans -0.5 to w - 0.5), naming its
+/// place as the loader would: `schedule.2[7]`.
+pub fn check_plan_on_map(plan: &Plan, grid: &Grid) -> Result<(), LoadError> {
+    let (w, h) = (grid.width() as f64 - 0.5, grid.height() as f64 - 0.5);
+    for agent in &plan.agents {
+        for (i, p) in agent.waypoints.iter().enumerate() {
+            if !((-0.5..=w).contains(&p.x) && (-0.5..=h).contains(&p.y)) {
+                return Err(LoadError::shape(
+                    format!("schedule.{}[{i}]", agent.name),
+                    format!(
+                        "({}, {}) at t = {} is outside the {} × {} map",
+                        p.x,
+                        p.y,
+                        p.t,
+                        grid.width(),
+                        grid.height()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The plan as the lab's `cbs_output.yaml`: `cost: <lab cost>`, then

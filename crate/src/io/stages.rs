@@ -83,6 +83,22 @@ fn split_agent(agent: &Agent, waypoints: &[Waypoint]) -> Result<Vec<Vec<Waypoint
             message: "has no waypoints".to_owned(),
         });
     }
+    // A plan for another scenario is refused here, before any stage file is written.
+    let ends = [
+        (&waypoints[0], agent.start, "starts", "start"),
+        (&waypoints[waypoints.len() - 1], agent.goal, "ends", "goal"),
+    ];
+    for (w, cell, verb, stop) in ends {
+        if !in_cell(w, cell) {
+            return Err(StageError {
+                agent: agent.name.clone(),
+                message: format!(
+                    "{verb} at ({}, {}) at t = {}, but the scenario puts its {stop} at {cell}",
+                    w.x, w.y, w.t
+                ),
+            });
+        }
+    }
     let mut pieces = Vec::with_capacity(agent.fetch.len() + 1);
     let mut from = 0;
     for (k, &stop) in agent.fetch.iter().enumerate() {
@@ -105,8 +121,7 @@ fn split_agent(agent: &Agent, waypoints: &[Waypoint]) -> Result<Vec<Vec<Waypoint
 /// (the unit square around its centre), the waypoint nearest the centre, earliest on ties.
 /// Grid plans hit the centre exactly; continuous plans pass close by.
 fn arrival(waypoints: &[Waypoint], stop: Cell) -> Option<usize> {
-    let inside =
-        |w: &Waypoint| (w.x - stop.x as f64).abs() <= 0.5 && (w.y - stop.y as f64).abs() <= 0.5;
+    let inside = |w: &Waypoint| in_cell(w, stop);
     let first = waypoints.iter().position(inside)?;
     let visit = waypoints[first..].iter().take_while(|w| inside(w)).count();
     let distance = |w: &Waypoint| (w.x - stop.x as f64).hypot(w.y - stop.y as f64);
@@ -117,6 +132,11 @@ fn arrival(waypoints: &[Waypoint], stop: Cell) -> Option<usize> {
         }
     }
     Some(best)
+}
+
+/// The waypoint lies in the cell's unit square.
+fn in_cell(w: &Waypoint, c: Cell) -> bool {
+    (w.x - c.x as f64).abs() <= 0.5 && (w.y - c.y as f64).abs() <= 0.5
 }
 
 fn restart_time(piece: &[Waypoint]) -> Vec<Waypoint> {

@@ -19,6 +19,10 @@ use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 use std::rc::Rc;
 
+/// The CBS node limit both the command line (`--max-nodes`) and the playground start with:
+/// enough for every benchmark instance the reference solver solved.
+pub const DEFAULT_MAX_NODES: u64 = 1_000_000;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct CbsOptions {
     /// Choose cardinal conflicts first, then semi-cardinal (needs MDDs).
@@ -36,7 +40,7 @@ impl Default for CbsOptions {
             prioritize_conflicts: true,
             bypass: true,
             heuristic: Heuristic::Wdg,
-            max_nodes: 1_000_000,
+            max_nodes: DEFAULT_MAX_NODES,
         }
     }
 }
