@@ -25,6 +25,8 @@ pub struct Args {
     pub filter: Option<String>,
 }
 
+/// Every *.yaml below `dir`; only `dir` itself must be readable (an unreadable subfolder is
+/// skipped, as a stray file is).
 fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
@@ -76,6 +78,15 @@ pub fn run(args: Args) -> ExitCode {
     if let Err(problems) = args.planning.grid_algorithm() {
         return super::files::report_problems(&problems);
     }
+    let shown = args.dir.display();
+    if let Err(e) = std::fs::read_dir(&args.dir) {
+        let why = if args.dir.is_file() {
+            "a file, not a folder of instances".to_owned()
+        } else {
+            format!("cannot read the folder: {e}")
+        };
+        return super::files::report_problems(&[format!("{shown}: {why}")]);
+    }
     let mut files = Vec::new();
     yaml_files(&args.dir, &mut files);
     files.retain(|f| {
@@ -83,6 +94,15 @@ pub fn run(args: Args) -> ExitCode {
             .as_ref()
             .is_none_or(|t| f.to_string_lossy().contains(t.as_str()))
     });
+    if files.is_empty() {
+        return super::files::report_problems(&[format!(
+            "{shown}: no instance files (*.yaml){}",
+            args.filter
+                .as_ref()
+                .map_or(String::new(), |t| format!(" whose path contains {t:?}"))
+        )]);
+    }
+    let mut instances = 0;
     files.sort_by_key(|f| natural_key(f));
     let refs = references(&args.dir);
     // (folder, robots) → (solved, total, times of solved).
@@ -102,6 +122,7 @@ pub fn run(args: Args) -> ExitCode {
             Ok(s) => s,
             Err(_) => continue, // not a scenario (a plan, a README's sibling): skip it
         };
+        instances += 1;
         let folder = Path::new(&rel)
             .parent()
             .map(|p| p.to_string_lossy().to_string())
@@ -174,6 +195,13 @@ pub fn run(args: Args) -> ExitCode {
             "{folder:<20} {robots:>6} {:>8} {median:>14}",
             format!("{solved}/{total}")
         );
+    }
+    if instances == 0 {
+        return super::files::report_problems(&[format!(
+            "{shown}: none of its {} *.yaml files is a valid scenario; check one with \
+             `planlab validate FILE`",
+            files.len()
+        )]);
     }
     if failures > 0 {
         eprintln!("{failures} plans were invalid or cheaper than the reference optimum");

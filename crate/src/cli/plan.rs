@@ -16,11 +16,12 @@ use std::time::Instant;
 /// Plan every robot (start → fetch points → goal) and write the schedule the lab scripts read,
 /// with `cost` (Σ path lengths counting the start) and a `statistics` section.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  \
-    planlab plan env.yaml -o cbs_output.yaml\n  \
-    planlab plan map.yaml --agents actors.yaml --algo cbs-staged -o staged.yaml\n  \
-    planlab plan big.yaml --algo prioritised --time-limit 5 -o -\n  \
-    planlab plan env.yaml --algo hybrid --seed 7 --radius 0.2 -o cbs_output_rrt.yaml")]
+#[command(after_help = "Examples (from the repository's folder):\n  \
+    planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
+    planlab plan static/scenarios/room_four_robots.yaml --algo cbs-staged -o staged.yaml\n  \
+    planlab plan static/scenarios/room_four_robots.yaml --algo prioritised --time-limit 5 -o -\n  \
+    planlab plan static/scenarios/final_challenge.yaml --algo hybrid --seed 7 --radius 0.2 \
+    -o cbs_output_rrt.yaml")]
 pub struct Args {
     /// The scenario (or its map, with --agents).
     pub env: PathBuf,
@@ -96,13 +97,17 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
         Err(problems) => return report_problems(&problems),
     };
     let clock = Instant::now();
-    let (plan, st) = match planlab::continuous::plan(scenario, algo, &params, args.planning.seed) {
-        Ok(r) => r,
-        Err(failure) => {
-            eprintln!("{}: {failure}", args.env.display());
-            return ExitCode::FAILURE;
-        }
-    };
+    let limit = args.planning.limit();
+    let mut keep_going = || clock.elapsed() < limit;
+    let seed = args.planning.seed;
+    let (plan, st) =
+        match planlab::continuous::plan_within(scenario, algo, &params, seed, &mut keep_going) {
+            Ok(r) => r,
+            Err(failure) => {
+                eprintln!("{}: {failure}", args.env.display());
+                return ExitCode::FAILURE;
+            }
+        };
     let took = clock.elapsed().as_secs_f64();
     let mut stats = Mapping::new();
     let mut put = |k: &str, v: Value| {

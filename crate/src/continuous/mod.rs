@@ -237,6 +237,8 @@ pub enum PlanFailure {
         /// Robot names in scenario order, for the message.
         names: Vec<String>,
     },
+    /// The driver's `keep_going` said stop (the command line's `--time-limit`).
+    Stopped,
     /// Independently planned robots would collide.
     Collision {
         a: String,
@@ -296,6 +298,7 @@ impl fmt::Display for PlanFailure {
                      {nodes} high-level nodes (a robot could neither wait nor detour)"
                 ),
             },
+            PlanFailure::Stopped => f.write_str("no plan within the time limit"),
             PlanFailure::Collision {
                 a,
                 b,
@@ -323,6 +326,19 @@ pub fn plan(
     params: &Params,
     seed: u64,
 ) -> Result<(Plan, Stats), PlanFailure> {
+    plan_within(scenario, algo, params, seed, &mut || true)
+}
+
+/// [`plan`], asking `keep_going` between steps (every few tree samples, every constraint-tree
+/// node) and ending with [`PlanFailure::Stopped`] when it says no. The planners never read a
+/// clock; this is how a driver's time limit reaches them.
+pub fn plan_within(
+    scenario: &Scenario,
+    algo: &ContinuousAlgo,
+    params: &Params,
+    seed: u64,
+    keep_going: &mut dyn FnMut() -> bool,
+) -> Result<(Plan, Stats), PlanFailure> {
     let Some(choice) = algo.stage_choice() else {
         check_inputs(scenario, params)?;
         let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
@@ -331,10 +347,19 @@ pub fn plan(
         } else {
             TreeAlgo::RrtStar
         };
-        return plan_independently(scenario, &ws, tree_algo, params, seed, algo.name());
+        return plan_independently(
+            scenario,
+            &ws,
+            tree_algo,
+            params,
+            seed,
+            algo.name(),
+            keep_going,
+        );
     };
     let mut cbs = cbs_search(scenario, &choice, params, seed)?;
-    let outcome = cbs.run_to_end();
+    // A constraint-tree node replans a robot: ask before each one.
+    let outcome = drive(&mut cbs, 1, keep_going).ok_or(PlanFailure::Stopped)?;
     let solution = outcome.map_err(|failure| PlanFailure::Cbs {
         failure,
         names: agent_names(scenario),
@@ -404,6 +429,22 @@ pub fn agent_stops(scenario: &Scenario, i: usize) -> Vec<Point> {
         .collect()
 }
 
+/// Steps `stepper` to its end, asking `keep_going` every `steps` steps; `None` if it said no.
+fn drive<S: Stepper>(
+    stepper: &mut S,
+    steps: u64,
+    keep_going: &mut dyn FnMut() -> bool,
+) -> Option<S::Outcome> {
+    loop {
+        if let Some(outcome) = stepper.run_steps(steps) {
+            return Some(outcome);
+        }
+        if !keep_going() {
+            return None;
+        }
+    }
+}
+
 fn plan_independently(
     scenario: &Scenario,
     ws: &Arc<Workspace>,
@@ -411,6 +452,7 @@ fn plan_independently(
     params: &Params,
     seed: u64,
     name: &'static str,
+    keep_going: &mut dyn FnMut() -> bool,
 ) -> Result<(Plan, Stats), PlanFailure> {
     let tree_params = params.tree_params(ws);
     let mut stats = Stats::default();
@@ -424,7 +466,8 @@ fn plan_independently(
             &stops,
             derive_seed(seed, &[i as u64, 0]),
         );
-        let outcome = search.run_to_end();
+        // Samples are cheap: ask every few dozen.
+        let outcome = drive(&mut search, 64, keep_going).ok_or(PlanFailure::Stopped)?;
         for (k, s) in search.stages().iter().enumerate() {
             stats.samples += s.samples_done() as u64;
             stats.nodes += s.tree().len() as u64;
@@ -445,6 +488,9 @@ fn plan_independently(
     }
     let min_dist = 2.0 * params.radius;
     for a in 0..motions.len() {
+        if !keep_going() {
+            return Err(PlanFailure::Stopped);
+        }
         for b in a + 1..motions.len() {
             if let Some((t, distance)) =
                 motion::first_close_approach(&motions[a], &motions[b], min_dist)

@@ -108,7 +108,7 @@ pub fn detect(file_name: &str, text: &str) -> Result<Document, LoadError> {
     let has_agents = node::get(top, "agents").is_some();
     match (map, has_agents) {
         (Some(map), true) if scenario_yaml::is_wall_layout(map) => {
-            scenario_yaml::agents_from(&root).map(Document::SimulationScene)
+            scenario_yaml::scene_agents_from(&root).map(Document::SimulationScene)
         }
         (Some(_), true) => scenario_yaml::scenario_from(&root).map(Document::Scenario),
         (Some(_), false) => scenario_yaml::map_from(&root).map(Document::Map),

@@ -94,6 +94,54 @@ pub(crate) fn is_wall_layout(map: &Value) -> bool {
     matches!(map.get("obstacles"), Some(Value::Mapping(_)))
 }
 
+/// The agents of a PyBullet scene file, after checking that its `map.obstacles` has the
+/// scene's shape: piece kinds (text) mapped to lists of `[x, y]` numbers (or left empty).
+pub(crate) fn scene_agents_from(root: &Value) -> Result<Vec<Agent>, LoadError> {
+    let top = node::mapping(root, "", SCENARIO_SHAPE)?;
+    let map = node::required(top, "map", "")?;
+    let m = node::mapping(map, "map", "a mapping with `dimensions` and `obstacles`")?;
+    node::only_keys(m, "map", &["dimensions", "obstacles"])?;
+    let pieces = node::mapping(
+        node::required(m, "obstacles", "map")?,
+        "map.obstacles",
+        "wall pieces by kind",
+    )?;
+    for (kind, list) in pieces {
+        let Some(name) = kind.as_str() else {
+            return Err(LoadError::shape(
+                "map.obstacles",
+                format!(
+                    "expected a wall-piece kind such as `horizontal`, found {}",
+                    node::describe(kind)
+                ),
+            ));
+        };
+        let at = node::join("map.obstacles", name);
+        let items = match list {
+            Value::Null => &[][..],
+            other => node::sequence(other, &at, "a list of [x, y] positions")?,
+        };
+        for (i, item) in items.iter().enumerate() {
+            let numbers = match item {
+                Value::Sequence(xy) if xy.len() == 2 => {
+                    xy.iter().all(|v| v.as_f64().is_some_and(f64::is_finite))
+                }
+                _ => false,
+            };
+            if !numbers {
+                return Err(LoadError::shape(
+                    format!("{at}[{i}]"),
+                    format!(
+                        "expected an [x, y] position (two numbers), found {}",
+                        node::describe(item)
+                    ),
+                ));
+            }
+        }
+    }
+    agents_from(root)
+}
+
 fn grid(map: &Value, at: &str) -> Result<Grid, LoadError> {
     let m = node::mapping(map, at, "a mapping with `dimensions` and `obstacles`")?;
     node::only_keys(m, at, &["dimensions", "obstacles"])?;

@@ -13,6 +13,7 @@ use super::dynamics::State;
 use super::reference::{plan_reference, sample_straight, ReferenceMode, TimedPath};
 use super::solver::{Limits, Solver};
 use crate::plan::Plan;
+use crate::robot::budget::{self, RunSize};
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::rollout::{RobotOutcome, Tick};
@@ -365,8 +366,20 @@ impl NmpcController {
         let time_limit_s = settings
             .time_limit_s
             .unwrap_or_else(|| default_time_limit(&robots, model.max_linear));
-        let names: Vec<AgentName> = robots.iter().map(|r| r.name.clone()).collect();
         let count = robots.len();
+        let horizon = (n + 1) as f64;
+        let size = RunSize {
+            time_limit_s,
+            dt: settings.dt,
+            // Each solver iteration of each robot looks along its horizon at every other robot.
+            work_per_tick: budget::robots_and_pairs(count)
+                + count as f64 * settings.max_iterations as f64 * horizon * count as f64,
+            // The pair table, and each robot's reference, prediction and the others' horizons.
+            bytes: (count * count) as f64
+                + 4.0 * count as f64 * horizon * std::mem::size_of::<Vector2<f64>>() as f64,
+        };
+        budget::check_run("the NMPC run", &scenario.grid, &size).map_err(|e| NmpcError(vec![e]))?;
+        let names: Vec<AgentName> = robots.iter().map(|r| r.name.clone()).collect();
         Ok(NmpcController {
             settings,
             monitor: CollisionMonitor::new(count, model.radius_m),

@@ -3,6 +3,7 @@
 //! robot–robot collisions) and the real arena's perspective transform.
 
 pub mod arena;
+pub mod budget;
 pub mod collision;
 pub mod controller;
 pub mod export;

@@ -14,6 +14,7 @@
 
 use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
+use crate::robot::budget::{self, RunSize};
 use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
 use crate::robot::controller::{ControllerConfig, Follower};
 use crate::robot::model::{Pose, RobotModel, Twist};
@@ -323,6 +324,19 @@ impl Rollout {
             *slot += hold.seconds;
         }
 
+        // Sized before anything is allocated: the latency line holds a command per tick of
+        // delay for every robot.
+        let robot_count = plan.agents.len();
+        let latency_ticks = (config.controller.disturbance.latency_s / config.dt).round();
+        let latency_bytes =
+            robot_count as f64 * latency_ticks * std::mem::size_of::<Twist>() as f64;
+        budget::memory(
+            "the latency lines",
+            world.grid(),
+            latency_bytes,
+            latency_ticks,
+        )
+        .map_err(RolloutError)?;
         let cells: Vec<Vec<Cell>> = plan
             .agents
             .iter()
@@ -388,6 +402,28 @@ impl Rollout {
         let time_limit_s = config
             .time_limit_s
             .unwrap_or_else(|| generous_time_limit(&robots, &config, plan.makespan()));
+        let size = RunSize {
+            time_limit_s,
+            dt: config.dt,
+            work_per_tick: budget::robots_and_pairs(robot_count),
+            // The collision monitor's pair table, the latency lines and, when kept, a sample
+            // per robot per tick.
+            bytes: (robot_count * robot_count) as f64
+                + latency_bytes
+                + if config.record_trace {
+                    robot_count as f64
+                        * (time_limit_s / config.dt)
+                        * std::mem::size_of::<Sample>() as f64
+                } else {
+                    0.0
+                },
+        };
+        budget::check_run(
+            &format!("the {} rollout", config.mode.name()),
+            world.grid(),
+            &size,
+        )
+        .map_err(RolloutError)?;
         Ok(Rollout {
             monitor: CollisionMonitor::new(robots.len(), config.robot.radius_m),
             trace: vec![Vec::new(); robots.len()],
