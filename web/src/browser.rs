@@ -19,6 +19,9 @@ pub async fn read_files(files: web_sys::FileList) -> Result<Vec<TextFile>, Strin
         let Some(file) = files.get(i) else { continue };
         let file = gloo_file::File::from(file);
         let name = file.name();
+        // The core's size cap, checked before the file is read into memory.
+        let size = usize::try_from(file.size()).unwrap_or(usize::MAX);
+        planlab::io::guard::check_size(size).map_err(|e| format!("{name}: {e}"))?;
         let bytes = gloo_file::futures::read_as_bytes(&file)
             .await
             .map_err(|e| format!("{name}: could not be read ({e})"))?;

@@ -52,8 +52,10 @@ pub fn import_any(files: &[TextFile]) -> Result<(Imported, String), String> {
     ))
 }
 
-/// A plan belongs to a scenario when it has a schedule for exactly the scenario's robots.
+/// A plan belongs to a scenario when it has a schedule for exactly the scenario's robots,
+/// all on the scenario's map (the core's check, as `planlab simulate` makes it).
 pub fn plan_fits(plan: &Plan, scenario: &Scenario) -> Result<(), String> {
+    io::check_plan_on_map(plan, &scenario.grid).map_err(|e| e.to_string())?;
     for a in &plan.agents {
         if scenario.agent_index(&a.name).is_none() {
             return Err(format!(

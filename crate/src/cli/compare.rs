@@ -10,9 +10,12 @@ use std::process::ExitCode;
 /// Run several planners on one scenario and compare path length, planning time, tree
 /// nodes and smoothness (total turning angle), as a table and optionally as SVG plots.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  \
-    planlab compare static/scenarios/final_challenge.yaml --algos rrt,rrt-star,hybrid --svg cmp.svg\n  \
-    planlab compare env_2.yaml --algos rrt-star --samples 20000 --seed 3")]
+#[command(
+    after_help = "Examples (from the repository's folder; rrt and rrt-star plan each robot \
+    alone, so they refuse scenarios whose robots would meet, as the final challenge's do):\n  \
+    planlab compare static/scenarios/final_challenge.yaml --algos hybrid,cbs-rrt --svg cmp.svg\n  \
+    planlab compare static/scenarios/room_four_robots.yaml --algos hybrid --samples 2000 --seed 3"
+)]
 pub struct Args {
     /// The scenario (env.yaml), or with --agents a map file.
     pub scenario: PathBuf,

@@ -34,10 +34,14 @@ use std::process::ExitCode;
 #[command(
     verbatim_doc_comment,
     group(ArgGroup::new("source").required(true).args(["stages", "map", "split"])),
-    after_help = "Examples:\n  \
-        planlab convert --stages env_2.yaml env_2_stage.yaml -o final_challenge.yaml\n  \
-        planlab convert --map maze-32-32-2.map --scen maze-32-32-2-even-1.scen --agents 10 -o maze.yaml\n  \
-        planlab convert --split cbs_output.yaml --scenario final_challenge.yaml -o cbs_output.yaml"
+    after_help = "Examples (from the repository's folder; the lab's two-stage pair is in \
+        tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge):\n  \
+        planlab convert --stages tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2.yaml \
+        tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2_stage.yaml -o challenge.yaml\n  \
+        planlab convert --map tests/fixtures/movingai/random-32-32-20.map \
+        --scen tests/fixtures/movingai/random-32-32-20-random-1.scen --agents 10 -o random.yaml\n  \
+        planlab plan challenge.yaml -o cbs_output.yaml\n  \
+        planlab convert --split cbs_output.yaml --scenario challenge.yaml -o cbs_output.yaml"
 )]
 pub struct Args {
     /// Stage 1 and stage 2 env files of a two-stage fetch task. Stage 2 may be agents-only.

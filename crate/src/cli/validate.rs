@@ -15,9 +15,10 @@ use std::process::ExitCode;
 /// summarised. Problems go to stderr, one per line, and the exit code is 1; a file without
 /// problems gets a one-line summary on stdout and exit code 0.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  \
-    planlab validate env_2.yaml\n  \
-    planlab validate final_challenge/env.yaml --agents final_challenge/actors.yaml")]
+#[command(after_help = "Examples (from the repository's folder):\n  \
+    planlab validate static/scenarios/final_challenge.yaml\n  \
+    planlab validate tests/fixtures/lab/course/turtlebot_simulation_pybullet/final_challenge/env.yaml \
+    --agents tests/fixtures/lab/course/turtlebot_simulation_pybullet/final_challenge/actors.yaml")]
 pub struct Args {
     /// The file to check: a scenario, or with --agents a map file (env.yaml).
     pub file: PathBuf,

@@ -22,6 +22,9 @@ pub const MAX_NESTING: usize = 64;
 /// so a longer name would make a plan nobody can read back.
 pub const MAX_NAME_CHARS: usize = 256;
 
+/// The most aliases (`*name`) a YAML file may use; see [`prepare`].
+pub const MAX_ALIASES: usize = 16;
+
 /// The size check shared by every reader: files, standard input and the page's imports.
 pub fn check_size(bytes: usize) -> Result<(), LoadError> {
     if bytes <= MAX_INPUT_BYTES {
@@ -45,7 +48,24 @@ pub(crate) fn prepare(text: &str) -> Result<&str, LoadError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     one_document(text)?;
     nesting(text)?;
+    aliases(text)?;
     Ok(text)
+}
+
+/// Refuses a file with more than [`MAX_ALIASES`] aliases at the first one too many: an alias
+/// bomb (each anchor a list of aliases to the one before) needs dozens, planlab files need
+/// none, and serde_yaml takes seconds to find that the expansion is too large.
+fn aliases(text: &str) -> Result<(), LoadError> {
+    match alias_places(text).nth(MAX_ALIASES) {
+        None => Ok(()),
+        Some((line, column)) => Err(LoadError::syntax(
+            line,
+            Some(column),
+            format!(
+                "more than {MAX_ALIASES} aliases (an alias bomb?); planlab files need no aliases"
+            ),
+        )),
+    }
 }
 
 /// A `---` line, or `--- content`.
@@ -201,21 +221,26 @@ pub(crate) fn explain(err: serde_yaml::Error, text: &str) -> LoadError {
     LoadError::from_yaml(err)
 }
 
-/// Line and column of the first `*alias` outside quotes and comments.
-fn first_alias(text: &str) -> Option<(usize, usize)> {
-    text.lines().enumerate().find_map(|(i, line)| {
+/// Line and column of every `*alias` outside comments (a `*` that starts a token).
+fn alias_places(text: &str) -> impl Iterator<Item = (usize, usize)> + '_ {
+    text.lines().enumerate().flat_map(|(i, line)| {
         let mut previous = ' ';
+        let mut places = Vec::new();
         for (column, c) in line.chars().enumerate() {
             if c == '#' && previous.is_whitespace() {
-                return None;
+                break;
             }
             if c == '*' && (previous.is_whitespace() || "[{,:".contains(previous)) {
-                return Some((i + 1, column + 1));
+                places.push((i + 1, column + 1));
             }
             previous = c;
         }
-        None
+        places
     })
+}
+
+fn first_alias(text: &str) -> Option<(usize, usize)> {
+    alias_places(text).next()
 }
 
 fn less_indented_than_first(text: &str) -> Option<usize> {
@@ -308,6 +333,15 @@ mod tests {
         assert!(explain(err, &bomb)
             .to_string()
             .starts_with("line 2, column 10: aliases here expand"));
+        let many = format!("a: &a 1\nb: [{}]\n", vec!["*a"; 70].join(", "));
+        assert_eq!(
+            prepare(&many).unwrap_err().to_string(),
+            format!(
+                "line 2, column {}: more than 16 aliases (an alias bomb?); planlab files need \
+                 no aliases",
+                5 + 16 * 4
+            )
+        );
         let indented = "  agents: []\nmap: {}\n";
         let err = serde_yaml::from_str::<serde_yaml::Value>(indented).unwrap_err();
         assert!(explain(err, indented).to_string().starts_with("line 2: "));

@@ -173,6 +173,9 @@ impl Arena {
 /// in the order TL, TR, BR, BL unless an `id500`…`id503` line comes before each. Returns
 /// (real, sim) corners; sim is the lab's default unless given.
 pub fn parse_markers(text: &str) -> Result<([Point; 4], [Point; 4]), String> {
+    // The readers' guard first (size, one document, nesting), so a hostile file is refused
+    // at once with its line.
+    let text = crate::io::guard::prepare(text).map_err(|e| e.to_string())?;
     if let Ok(value) = serde_yaml::from_str::<serde_yaml::Value>(text) {
         if let Some(map) = value.as_mapping() {
             let has = |k: &str| map.contains_key(serde_yaml::Value::from(k));
