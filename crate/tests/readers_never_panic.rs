@@ -92,6 +92,38 @@ proptest! {
         every_reader(&apply(LAB_FIXTURES[index].1, &edits));
     }
 
+    /// The hostile shapes of issue 15: every reader answers at once (the guard's pre-scan)
+    /// with a message that has a place, or reads the file.
+    #[test]
+    fn hostile_yaml_shapes(
+        index in 0..LAB_FIXTURES.len(),
+        opener in prop::sample::select(vec!["[", "{a: ", "- ", "{\"k\": ["]),
+        depth in 1usize..3_000,
+        aliases in 0usize..40,
+        prefix in prop::sample::select(vec!["", "\u{feff}", "---\n", "\u{feff}---\n", "%YAML 1.1\n---\n"]),
+        second in prop::sample::select(vec!["", "---\n", "...\nx: 1\n", "--- {a: 1}\n"]),
+    ) {
+        let lab = LAB_FIXTURES[index].1;
+        let nested = format!("agents: {}", opener.repeat(depth));
+        let bomb = format!(
+            "a: &a [x, x]\nb: [{}]\n",
+            vec!["*a"; aliases].join(", ")
+        );
+        for text in [format!("{prefix}{lab}"), format!("{lab}{second}{lab}"), nested, bomb] {
+            every_reader(&text);
+            if let Err(e) = io::detect("x.yaml", &text) {
+                let message = e.to_string();
+                prop_assert!(!message.is_empty() && message.len() < 600, "{}", message);
+            }
+        }
+        // A mark before a lab file changes nothing.
+        let marked = format!("{prefix}{lab}");
+        prop_assert_eq!(
+            io::detect("x.yaml", &marked).map_err(|e| e.to_string()),
+            io::detect("x.yaml", lab).map_err(|e| e.to_string())
+        );
+    }
+
     #[test]
     fn mutated_movingai_files(edits in proptest::collection::vec(edit(), 1..6)) {
         every_reader(&apply("type octile\nheight 3\nwidth 4\nmap\n@...\n.T..\n...G\n", &edits));
