@@ -183,7 +183,9 @@ fn convert_movingai_and_split_a_plan_into_stage_files() {
     ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        stderr(&o).ends_with("t.scen: 2 agents asked for, but the scen file has only 1 tasks\n"),
+        stderr(&o).ends_with(
+            "t.scen: 2 agents asked for, but the scen file has only 1 tasks\n1 problem\n"
+        ),
         "{}",
         stderr(&o)
     );

@@ -277,9 +277,10 @@ fn deep_nesting_is_refused_by_the_pre_scan() {
         );
     }
     let markers = write(&dir, "m.yaml", &"[".repeat(100_000));
+    // Not YAML the guard lets through, so read as pasted pose lines: refused at once.
     refused(
         &["export-real", F, F, "--markers", &markers, "-o", "x.yaml"],
-        &["nest more than 64"],
+        &["m.yaml: "],
     );
 }
 

@@ -97,5 +97,6 @@ fn bad_input_is_named_and_fails() {
 
     let o = planlab(&["nmpc", &env, "--reference", "straight", "--dt", "0"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("dt 0 s must be above 0"));
+    assert!(String::from_utf8_lossy(&o.stderr)
+        .contains("invalid value '0' for '--dt <DT>': expected a number in [0.001, 1]"));
 }

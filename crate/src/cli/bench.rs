@@ -204,8 +204,9 @@ pub fn run(args: Args) -> ExitCode {
         )]);
     }
     if failures > 0 {
-        eprintln!("{failures} plans were invalid or cheaper than the reference optimum");
-        ExitCode::FAILURE
+        super::files::report_problems(&[format!(
+            "{shown}: {failures} plans were invalid or cheaper than the reference optimum"
+        )])
     } else {
         ExitCode::SUCCESS
     }

@@ -1,7 +1,7 @@
 //! `planlab convert`: other scenario formats into one env.yaml, and a plan into the
 //! per-stage files the robot scripts load.
 
-use super::files::{located, read_text, write_files, write_text};
+use super::files::{located, read_text, report_problems, write_files, write_text};
 use super::numbers::whole;
 use super::validate::checked;
 use clap::ArgGroup;
@@ -79,12 +79,7 @@ pub fn run(args: Args) -> ExitCode {
             eprintln!("{message}");
             ExitCode::SUCCESS
         }
-        Err(problems) => {
-            for p in problems {
-                eprintln!("{p}");
-            }
-            ExitCode::FAILURE
-        }
+        Err(problems) => report_problems(&problems),
     }
 }
 

@@ -52,8 +52,7 @@ pub fn run(args: Args) -> ExitCode {
     let solution = match outcome {
         Outcome::Solved(s) => s,
         other => {
-            eprintln!("{}: {}", args.env.display(), other.describe());
-            return ExitCode::FAILURE;
+            return report_problems(&[format!("{}: {}", args.env.display(), other.describe())])
         }
     };
     let st = &solution.statistics;
@@ -104,8 +103,7 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
         match planlab::continuous::plan_within(scenario, algo, &params, seed, &mut keep_going) {
             Ok(r) => r,
             Err(failure) => {
-                eprintln!("{}: {failure}", args.env.display());
-                return ExitCode::FAILURE;
+                return report_problems(&[format!("{}: {failure}", args.env.display())])
             }
         };
     let took = clock.elapsed().as_secs_f64();

@@ -1,6 +1,6 @@
 //! `planlab validate`: load a scenario and list every problem with it.
 
-use super::files::{located, read_text};
+use super::files::{located, read_text, report_problems};
 use planlab::io::{self, Document};
 use planlab::scenario::Scenario;
 use std::path::{Path, PathBuf};
@@ -37,14 +37,7 @@ pub fn run(args: Args) -> ExitCode {
             println!("{summary}");
             ExitCode::SUCCESS
         }
-        Err(problems) => {
-            for p in &problems {
-                eprintln!("{p}");
-            }
-            let n = problems.len();
-            eprintln!("{n} problem{}", if n == 1 { "" } else { "s" });
-            ExitCode::FAILURE
-        }
+        Err(problems) => report_problems(&problems),
     }
 }
 

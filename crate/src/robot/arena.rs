@@ -173,10 +173,14 @@ impl Arena {
 /// in the order TL, TR, BR, BL unless an `id500`…`id503` line comes before each. Returns
 /// (real, sim) corners; sim is the lab's default unless given.
 pub fn parse_markers(text: &str) -> Result<([Point; 4], [Point; 4]), String> {
-    // The readers' guard first (size, one document, nesting), so a hostile file is refused
-    // at once with its line.
-    let text = crate::io::guard::prepare(text).map_err(|e| e.to_string())?;
-    if let Ok(value) = serde_yaml::from_str::<serde_yaml::Value>(text) {
+    // Read as YAML only what passes the readers' guard (one document, shallow nesting, few
+    // aliases), so a hostile file cannot stall the parser; pasted pose messages, whose
+    // `---` separators make several documents, are read line by line below.
+    crate::io::guard::check_size(text.len()).map_err(|e| e.to_string())?;
+    let yaml = crate::io::guard::prepare(text)
+        .ok()
+        .and_then(|t| serde_yaml::from_str::<serde_yaml::Value>(t).ok());
+    if let Some(value) = yaml {
         if let Some(map) = value.as_mapping() {
             let has = |k: &str| map.contains_key(serde_yaml::Value::from(k));
             if has("real") {
