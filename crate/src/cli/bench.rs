@@ -19,7 +19,8 @@ use std::process::ExitCode;
     planlab bench --map random-32-32-20.map --scen random-32-32-20-random-1.scen \\\n      \
     --agents 10,20,30 --algo eecbs --suboptimality 1.2 --time-limit 30 --format csv")]
 pub struct Args {
-    /// A folder of scenarios (not with --map).
+    /// The folder of instances: every scenario (*.yaml) below it, with its
+    /// reference_costs.csv if it has one (not with --map).
     #[arg(required_unless_present = "map", conflicts_with = "map")]
     pub dir: Option<PathBuf>,
     /// A MovingAI .map file (with --scen).
@@ -41,6 +42,8 @@ pub struct Args {
     pub filter: Option<String>,
 }
 
+/// Every *.yaml below `dir`; only `dir` itself must be readable (an unreadable subfolder is
+/// skipped, as a stray file is).
 fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
@@ -109,6 +112,15 @@ pub fn run(args: Args) -> ExitCode {
             )
         }
     };
+    let shown = dir.display();
+    if let Err(e) = std::fs::read_dir(&dir) {
+        let why = if dir.is_file() {
+            "a file, not a folder of instances".to_owned()
+        } else {
+            format!("cannot read the folder: {e}")
+        };
+        return super::files::report_problems(&[format!("{shown}: {why}")]);
+    }
     let mut files = Vec::new();
     yaml_files(&dir, &mut files);
     files.retain(|f| {
@@ -116,6 +128,15 @@ pub fn run(args: Args) -> ExitCode {
             .as_ref()
             .is_none_or(|t| f.to_string_lossy().contains(t.as_str()))
     });
+    if files.is_empty() {
+        return super::files::report_problems(&[format!(
+            "{shown}: no instance files (*.yaml){}",
+            args.filter
+                .as_ref()
+                .map_or(String::new(), |t| format!(" whose path contains {t:?}"))
+        )]);
+    }
+    let mut instances = 0;
     files.sort_by_key(|f| natural_key(f));
     let refs = references(&dir);
     // (folder, robots) → (solved, total, times of solved).
@@ -135,6 +156,7 @@ pub fn run(args: Args) -> ExitCode {
             Ok(s) => s,
             Err(_) => continue, // not a scenario (a plan, a README's sibling): skip it
         };
+        instances += 1;
         let folder = Path::new(&rel)
             .parent()
             .map(|p| p.to_string_lossy().to_string())
@@ -215,9 +237,17 @@ pub fn run(args: Args) -> ExitCode {
             format!("{solved}/{total}")
         );
     }
+    if instances == 0 {
+        return super::files::report_problems(&[format!(
+            "{shown}: none of its {} *.yaml files is a valid scenario; check one with \
+             `planlab validate FILE`",
+            files.len()
+        )]);
+    }
     if failures > 0 {
-        eprintln!("{failures} plans were invalid or cheaper than the reference optimum");
-        ExitCode::FAILURE
+        super::files::report_problems(&[format!(
+            "{shown}: {failures} plans were invalid or cheaper than the reference optimum"
+        )])
     } else {
         ExitCode::SUCCESS
     }

@@ -1,11 +1,13 @@
 //! `planlab convert`: other scenario formats into one env.yaml, and a plan into the
 //! per-stage files the robot scripts load.
 
-use super::files::{located, read_text, write_text};
+use super::files::{located, read_text, report_problems, write_files, write_text};
+use super::numbers::whole;
 use super::validate::checked;
 use clap::ArgGroup;
 use planlab::io;
 use planlab::robot::export::StageNames;
+use planlab::scenario::MAX_AGENTS;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -33,10 +35,14 @@ use std::process::ExitCode;
 #[command(
     verbatim_doc_comment,
     group(ArgGroup::new("source").required(true).args(["stages", "map", "split"])),
-    after_help = "Examples:\n  \
-        planlab convert --stages env_2.yaml env_2_stage.yaml -o final_challenge.yaml\n  \
-        planlab convert --map maze-32-32-2.map --scen maze-32-32-2-even-1.scen --agents 10 -o maze.yaml\n  \
-        planlab convert --split cbs_output.yaml --scenario final_challenge.yaml -o cbs_output.yaml"
+    after_help = "Examples (from the repository's folder; the lab's two-stage pair is in \
+        tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge):\n  \
+        planlab convert --stages tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2.yaml \
+        tests/fixtures/lab/student/turtlebot_simulation_pybullet/final_challenge/env_2_stage.yaml -o challenge.yaml\n  \
+        planlab convert --map tests/fixtures/movingai/random-32-32-20.map \
+        --scen tests/fixtures/movingai/random-32-32-20-random-1.scen --agents 10 -o random.yaml\n  \
+        planlab plan challenge.yaml -o cbs_output.yaml\n  \
+        planlab convert --split cbs_output.yaml --scenario challenge.yaml -o cbs_output.yaml"
 )]
 pub struct Args {
     /// Stage 1 and stage 2 env files of a two-stage fetch task. Stage 2 may be agents-only.
@@ -49,7 +55,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE.scen", requires = "map")]
     pub scen: Option<PathBuf>,
     /// How many agents to take from the .scen (its first K tasks), 1..=1000.
-    #[arg(long, value_name = "K", requires = "map")]
+    #[arg(long, value_name = "K", requires = "map", value_parser = whole(1..=MAX_AGENTS))]
     pub agents: Option<usize>,
     /// A schedule (cbs_output.yaml) to cut into one file per stage (needs --scenario).
     #[arg(long, value_name = "PLAN", requires = "scenario")]
@@ -78,12 +84,7 @@ pub fn run(args: Args) -> ExitCode {
             eprintln!("{message}");
             ExitCode::SUCCESS
         }
-        Err(problems) => {
-            for p in problems {
-                eprintln!("{p}");
-            }
-            ExitCode::FAILURE
-        }
+        Err(problems) => report_problems(&problems),
     }
 }
 
@@ -130,26 +131,38 @@ fn split(
     names: StageNames,
 ) -> Result<String, Vec<String>> {
     let one = |e: String| vec![e];
-    let scenario = io::read_scenario(&read_text(scenario_file).map_err(one)?)
-        .map_err(|e| one(located(scenario_file, e)))?;
-    let plan = io::read_plan(&read_text(plan_file).map_err(one)?)
-        .map_err(|e| one(located(plan_file, e)))?;
-    let stages = io::split_stages(&scenario, &plan)
-        .map_err(|e| one(format!("{}: {e}", plan_file.display())))?;
     if output == Path::new("-") {
         return Err(one(
             "--split writes one file per stage; give -o a file name to name them after".to_owned(),
         ));
     }
+    let scenario = io::read_scenario(&read_text(scenario_file).map_err(one)?)
+        .map_err(|e| one(located(scenario_file, e)))?;
+    checked(&scenario, scenario_file)?;
+    let plan = io::read_plan(&read_text(plan_file).map_err(one)?)
+        .map_err(|e| one(located(plan_file, e)))?;
+    io::check_plan_on_map(&plan, &scenario.grid).map_err(|e| one(located(plan_file, e)))?;
+    let stages = io::split_stages(&scenario, &plan).map_err(|e| {
+        one(format!(
+            "{}: {e} (is it the plan for {}?)",
+            plan_file.display(),
+            scenario_file.display()
+        ))
+    })?;
     let stem = output
         .file_stem()
         .map_or_else(|| "cbs_output".into(), |s| s.to_string_lossy().into_owned());
-    let mut written = Vec::new();
-    for (k, stage) in stages.iter().enumerate() {
-        let name = names.file_name(&stem, k + 1, stages.len()).map_err(one)?;
-        let path = output.with_file_name(name);
-        write_text(&path, &io::write_plan(stage, &[])).map_err(one)?;
-        written.push(path.display().to_string());
-    }
+    let files: Vec<(PathBuf, String)> = stages
+        .iter()
+        .enumerate()
+        .map(|(k, stage)| {
+            let name = names.file_name(&stem, k + 1, stages.len())?;
+            Ok((output.with_file_name(name), io::write_plan(stage, &[])))
+        })
+        .collect::<Result<_, String>>()
+        .map_err(one)?;
+    // All stage files or none: a refused run leaves the old ones as they were.
+    write_files(&files).map_err(one)?;
+    let written: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
     Ok(format!("wrote {}", written.join(", ")))
 }

@@ -1,6 +1,6 @@
 //! `planlab validate`: load a scenario and list every problem with it.
 
-use super::files::{located, read_text};
+use super::files::{located, read_text, report_problems};
 use planlab::io::{self, Document};
 use planlab::scenario::Scenario;
 use std::path::{Path, PathBuf};
@@ -15,9 +15,10 @@ use std::process::ExitCode;
 /// summarised. Problems go to stderr, one per line, and the exit code is 1; a file without
 /// problems gets a one-line summary on stdout and exit code 0.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  \
-    planlab validate env_2.yaml\n  \
-    planlab validate final_challenge/env.yaml --agents final_challenge/actors.yaml")]
+#[command(after_help = "Examples (from the repository's folder):\n  \
+    planlab validate static/scenarios/final_challenge.yaml\n  \
+    planlab validate tests/fixtures/lab/course/turtlebot_simulation_pybullet/final_challenge/env.yaml \
+    --agents tests/fixtures/lab/course/turtlebot_simulation_pybullet/final_challenge/actors.yaml")]
 pub struct Args {
     /// The file to check: a scenario, or with --agents a map file (env.yaml).
     pub file: PathBuf,
@@ -36,14 +37,7 @@ pub fn run(args: Args) -> ExitCode {
             println!("{summary}");
             ExitCode::SUCCESS
         }
-        Err(problems) => {
-            for p in &problems {
-                eprintln!("{p}");
-            }
-            let n = problems.len();
-            eprintln!("{n} problem{}", if n == 1 { "" } else { "s" });
-            ExitCode::FAILURE
-        }
+        Err(problems) => report_problems(&problems),
     }
 }
 

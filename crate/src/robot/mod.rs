@@ -4,6 +4,7 @@
 //! (holds that remove robot–robot collisions) and the real arena's perspective transform.
 
 pub mod arena;
+pub mod budget;
 pub mod collision;
 pub mod contact;
 pub mod controller;

@@ -43,6 +43,10 @@ use std::collections::BinaryHeap;
 use std::rc::Rc;
 
 /// The improvements CBS (and EECBS) may use, each switchable.
+/// The CBS node limit both the command line (`--max-nodes`) and the playground start with:
+/// enough for every benchmark instance the reference solver solved.
+pub const DEFAULT_MAX_NODES: u64 = 1_000_000;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct CbsOptions {
     /// Choose cardinal conflicts first, then semi-cardinal (needs MDDs).
@@ -64,7 +68,7 @@ impl Default for CbsOptions {
             bypass: true,
             heuristic: Heuristic::Wdg,
             target_reasoning: true,
-            max_nodes: 1_000_000,
+            max_nodes: DEFAULT_MAX_NODES,
         }
     }
 }
