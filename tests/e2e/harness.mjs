@@ -118,7 +118,11 @@ export function fixture(relative) {
 
 /** The centre of grid cell (x, y) in page pixels. */
 export async function cellCentre(page, x, y) {
-  const box = await page.locator(`rect.cell[data-x="${x}"][data-y="${y}"]`).boundingBox();
+  const cell = page.locator(`rect.cell[data-x="${x}"][data-y="${y}"]`);
+  // The mouse works in viewport coordinates: a click elsewhere on the page may have scrolled
+  // the grid out of view.
+  await cell.scrollIntoViewIfNeeded();
+  const box = await cell.boundingBox();
   if (!box) throw new Error(`cell (${x}, ${y}) is not drawn`);
   return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
 }
