@@ -12,10 +12,7 @@ const F: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../static/scenarios/final_challenge.yaml"
 );
-const MARKERS: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../examples/arena_markers.yaml"
-);
+const MARKERS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/markers.yaml");
 const REPO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 fn planlab_in(dir: &Path, args: &[&str]) -> Output {

@@ -486,10 +486,7 @@ fn the_cli_answers_hostile_inputs_with_exit_code_0_or_1() {
     std::fs::create_dir_all(&dir).unwrap();
     let arena = dir.join("arena.yaml");
     std::fs::write(&arena, FINAL_CHALLENGE).unwrap();
-    let markers = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/arena_markers.yaml"
-    );
+    let markers = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/markers.yaml");
     let mut rng = ChaCha8Rng::seed_from_u64(1515);
     let mut runs = 0;
     for n in 0..24 {

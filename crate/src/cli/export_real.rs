@@ -15,7 +15,7 @@ use std::process::ExitCode;
 #[command(after_help = "Example (from the repository's folder):\n  \
     planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
     planlab export-real static/scenarios/final_challenge.yaml cbs_output.yaml \
-    --markers examples/arena_markers.yaml -o real.yaml")]
+    --markers examples/markers.yaml -o real.yaml")]
 pub struct Args {
     /// Scenario file (env.yaml). Its fetch points cut a single plan into stages.
     pub env: PathBuf,

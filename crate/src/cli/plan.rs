@@ -24,10 +24,10 @@ use std::time::Instant;
     planlab plan static/scenarios/final_challenge.yaml -o cbs_output.yaml\n  \
     planlab plan static/scenarios/room_four_robots.yaml --algo cbs-staged -o staged.yaml\n  \
     planlab plan static/scenarios/room_four_robots.yaml --algo prioritised --time-limit 5 -o -\n  \
-    planlab plan static/scenarios/final_challenge.yaml --algo hybrid --seed 7 --radius 0.2 \
+    planlab plan static/scenarios/final_challenge.yaml --algo hybrid --radius 0.2 \
     -o cbs_output_rrt.yaml\n  \
-    planlab plan static/scenarios/final_challenge.yaml --algo rrt-star --preset pybullet-course \
-    -o cbs_output_rrt.yaml")]
+    planlab plan static/scenarios/final_challenge.yaml --algo cbs-rrt-star \
+    --preset pybullet-course -o cbs_output_rrt.yaml")]
 pub struct Args {
     /// The scenario (or its map, with --agents).
     pub env: PathBuf,

@@ -46,7 +46,7 @@ pub enum FixGoalArg {
     planlab simulate static/scenarios/final_challenge.yaml cbs_output.yaml --mode all\n  \
     planlab simulate static/scenarios/final_challenge.yaml cbs_output.yaml --fix -o fixed.yaml\n  \
     planlab simulate static/scenarios/final_challenge.yaml cbs_output.yaml \
-    --markers examples/arena_markers.yaml --controller real --json")]
+    --markers examples/markers.yaml --preset turtlebot3-lab --json")]
 pub struct Args {
     /// Scenario or map file (env.yaml); only its map is used.
     pub env: PathBuf,
