@@ -220,8 +220,9 @@ fn pybullet(dis_th: f64) -> PresetParameters {
         wall_friction: 0.5,
         solid_walls: true,
         // Cutting a right-angle corner from inside the square strays up to about
-        // (1 − 1/√2)·dis_th from the polyline, plus the turn's overshoot.
-        tracking_margin_m: 0.05 + 0.3 * dis_th,
+        // (1 − 1/√2)·dis_th from the polyline, plus the turn's overshoot at 0.70 m/s (0.05 m
+        // let CCBS's final-challenge plan graze a cube under pybullet-student: 0.1 m does not).
+        tracking_margin_m: 0.1 + 0.3 * dis_th,
         cell_size_m: 1.0,
     }
 }
