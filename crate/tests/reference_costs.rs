@@ -5,6 +5,7 @@
 
 use planlab::check::check_grid_plan;
 use planlab::io;
+use planlab::scenario::Scenario;
 use planlab::search::cbs::{Cbs, CbsOptions};
 use planlab::search::distance::SearchInstance;
 use planlab::search::eecbs::{Eecbs, Suboptimality};
@@ -15,19 +16,47 @@ use std::time::{Duration, Instant};
 
 const BENCHMARK: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/benchmark");
 
-#[test]
-#[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
-fn every_reference_instance_gets_its_optimal_cost() {
+/// One instance of reference_costs.csv, loaded: its file, its optimal sum of costs, the
+/// scenario and the search instance built from it.
+struct ReferenceInstance {
+    file: String,
+    reference: u64,
+    scenario: Scenario,
+    instance: Rc<SearchInstance>,
+}
+
+/// Every instance the reference solver solved, in the CSV's order.
+fn reference_instances() -> impl Iterator<Item = ReferenceInstance> {
     let csv = std::fs::read_to_string(format!("{BENCHMARK}/reference_costs.csv")).unwrap();
-    let clock = Instant::now();
-    let mut failures = Vec::new();
-    let mut checked = 0;
-    for line in csv.lines().skip(1) {
+    let lines: Vec<String> = csv.lines().skip(1).map(str::to_owned).collect();
+    lines.into_iter().map(|line| {
         let fields: Vec<&str> = line.split(',').collect();
-        let (file, reference): (&str, u64) = (fields[0], fields[2].parse().unwrap());
+        let (file, reference) = (fields[0].to_owned(), fields[2].parse().unwrap());
         let text = std::fs::read_to_string(format!("{BENCHMARK}/{file}")).unwrap();
         let scenario = io::read_scenario(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
         let instance = Rc::new(SearchInstance::new(&scenario).unwrap());
+        ReferenceInstance {
+            file,
+            reference,
+            scenario,
+            instance,
+        }
+    })
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
+fn every_reference_instance_gets_its_optimal_cost() {
+    let clock = Instant::now();
+    let mut failures = Vec::new();
+    let mut checked = 0;
+    for ReferenceInstance {
+        file,
+        reference,
+        scenario,
+        instance,
+    } in reference_instances()
+    {
         let mut cbs = Cbs::new(instance, CbsOptions::default());
         // A generous guard so one regression cannot hang the suite.
         match run_with_time_limit(&mut cbs, Duration::from_secs(60)) {
@@ -61,16 +90,16 @@ fn every_reference_instance_gets_its_optimal_cost() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
 fn eecbs_stays_within_its_factor_on_every_reference_instance() {
-    let csv = std::fs::read_to_string(format!("{BENCHMARK}/reference_costs.csv")).unwrap();
     let w = Suboptimality::new(1.2).unwrap();
     let mut failures = Vec::new();
     let mut checked = 0;
-    for line in csv.lines().skip(1) {
-        let fields: Vec<&str> = line.split(',').collect();
-        let (file, reference): (&str, u64) = (fields[0], fields[2].parse().unwrap());
-        let text = std::fs::read_to_string(format!("{BENCHMARK}/{file}")).unwrap();
-        let scenario = io::read_scenario(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
-        let instance = Rc::new(SearchInstance::new(&scenario).unwrap());
+    for ReferenceInstance {
+        file,
+        reference,
+        scenario,
+        instance,
+    } in reference_instances()
+    {
         let mut eecbs = Eecbs::new(instance, CbsOptions::default(), w);
         match run_with_time_limit(&mut eecbs, Duration::from_secs(60)) {
             Some(Outcome::Solved(sol)) => {
