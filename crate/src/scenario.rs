@@ -118,7 +118,7 @@ impl Scenario {
     pub fn validate(&self) -> Vec<Problem> {
         let mut problems = Vec::new();
         if self.agents.is_empty() {
-            problems.push(Problem::new("agents", "there are no agents"));
+            problems.push(Problem::new("agents", "there are no robots"));
         }
         if self.agents.len() > MAX_AGENTS {
             problems.push(Problem::new(
@@ -237,6 +237,6 @@ mod tests {
     #[test]
     fn no_agents_is_a_problem() {
         let s = Scenario::new(grid(), vec![]);
-        assert_eq!(s.validate()[0].to_string(), "agents: there are no agents");
+        assert_eq!(s.validate()[0].to_string(), "agents: there are no robots");
     }
 }

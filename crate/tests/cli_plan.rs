@@ -77,3 +77,38 @@ fn bench_summarises_a_folder_against_the_reference() {
         "{text}"
     );
 }
+
+/// A plan with conflicts is written (to look at) but never a success: the staged planner's
+/// seam conflict on the final challenge is named, with why and what to use instead.
+#[test]
+fn a_staged_plan_with_a_seam_conflict_is_written_and_fails() {
+    let env = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../static/scenarios/final_challenge.yaml"
+    );
+    let out = temp("staged").join("staged.yaml");
+    let o = planlab(&[
+        "plan",
+        env,
+        "--algo",
+        "cbs-staged",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{stderr}");
+    assert!(out.exists());
+    assert!(
+        stderr.contains("the independent check finds 1 problem")
+            && stderr.contains("t = 24: robots 1 and 2 are both at (6, 0)")
+            && stderr.contains("--algo cbs plans all stages together"),
+        "{stderr}"
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let runtime = text
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("runtime_s: "))
+        .expect("runtime_s written");
+    let decimals = runtime.split('.').nth(1).map_or(0, str::len);
+    assert!(decimals <= 6, "runtime_s: {runtime}");
+}

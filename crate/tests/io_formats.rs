@@ -566,7 +566,7 @@ fn plan_errors_name_the_waypoint() {
         err("schedule:\n  1:\n  - {t: 0, x: .nan, y: 0}\n"),
         "schedule.1[0].x: expected a finite number, found .nan"
     );
-    assert_eq!(err("schedule: {}\n"), "schedule: there are no agents");
+    assert_eq!(err("schedule: {}\n"), "schedule: there are no robots");
     assert_eq!(err("schedule:\n  1: []\n"), "schedule.1: no waypoints");
     assert_eq!(err("cost: 3\n"), "schedule: missing");
 }

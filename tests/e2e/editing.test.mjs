@@ -38,7 +38,7 @@ async function emptyArena(page) {
 test('draw a wall, place two robots with fetch points, undo and redo', async () => {
   const page = await openPlayground(browser.context, server.url);
   await emptyArena(page);
-  await eventually(async () => assert.match(await page.locator('.problems').innerText(), /there are no agents/));
+  await eventually(async () => assert.match(await page.locator('.problems').innerText(), /there are no robots/));
 
   await page.click('[data-tool=wall]');
   await dragCells(page, [[2, 0], [2, 1], [2, 2], [2, 3]]);

@@ -3,6 +3,7 @@
 use super::continuous_args::ContinuousArgs;
 use super::files::{load_scenario, report_problems, write_text};
 use super::planning::{Choice, PlanningArgs};
+use planlab::check::check_grid_plan;
 use planlab::continuous::ContinuousAlgo;
 use planlab::io;
 use planlab::plan::Plan;
@@ -83,7 +84,32 @@ pub fn run(args: Args) -> ExitCode {
             took.as_secs_f64()
         );
     }
-    ExitCode::SUCCESS
+    report_violations(&args, &scenario, &solution.plan)
+}
+
+/// The independent grid check of what was written: a plan with conflicts is written (the user
+/// may want to look at it) but never reported as a success. `cbs-staged` is the planner that
+/// meets this by design: each stage is conflict-free on its own, the seams need not be.
+fn report_violations(args: &Args, scenario: &Scenario, plan: &Plan) -> ExitCode {
+    let violations = check_grid_plan(scenario, plan);
+    if violations.is_empty() {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!(
+        "{}: the plan was written, but the independent check finds {} problem(s):",
+        args.output.display(),
+        violations.len()
+    );
+    for v in &violations {
+        eprintln!("  {v}");
+    }
+    if algorithm_name(args) == "cbs-staged" {
+        eprintln!(
+            "cbs-staged plans each stage on its own, so robots can meet where one stage ends \
+             and the next begins; --algo cbs plans all stages together"
+        );
+    }
+    ExitCode::FAILURE
 }
 
 fn algorithm_name(args: &Args) -> String {
@@ -147,7 +173,7 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
     put("samples", st.samples.into());
     put("tree_nodes", st.nodes.into());
     put("cbs_nodes", st.cbs_nodes.into());
-    put("runtime_s", took.into());
+    put("runtime_s", io::rounded_seconds(took));
     if let Err(e) = write(args, &plan, ("statistics", Value::Mapping(stats))) {
         return report_problems(&[e]);
     }

@@ -25,7 +25,7 @@ pub(crate) fn plan_from(root: &Value) -> Result<Plan, LoadError> {
         "a mapping from agent name to a list of {t, x, y}",
     )?;
     if entries.is_empty() {
-        return Err(LoadError::shape("schedule", "there are no agents"));
+        return Err(LoadError::shape("schedule", "there are no robots"));
     }
     if entries.len() > MAX_AGENTS {
         return Err(LoadError::shape(
@@ -184,6 +184,12 @@ pub fn write_plan(plan: &Plan, extra: &[(&str, Value)]) -> String {
     out
 }
 
+/// A measured time in seconds to the microsecond, so that a file reads `0.0354`, not
+/// `0.035399999999441205` (the clock is not finer than that anyway).
+pub fn rounded_seconds(seconds: f64) -> Value {
+    ((seconds * 1e6).round() / 1e6).into()
+}
+
 /// The `statistics` entry `planlab plan` writes after a grid plan, built here so that the CLI
 /// and the playground's download write the same keys in the same order. `algorithm` is the
 /// command-line name (`cbs`, `cbs-staged`, ...); `runtime_s` is the caller's own measurement
@@ -204,6 +210,6 @@ pub fn grid_statistics(algorithm: &str, st: &Statistics, runtime_s: f64) -> (&'s
         put("lower_bound", bound.into());
         put("suboptimality_ratio", ratio.into());
     }
-    put("runtime_s", runtime_s.into());
+    put("runtime_s", rounded_seconds(runtime_s));
     ("statistics", Value::Mapping(stats))
 }
