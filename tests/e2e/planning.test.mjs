@@ -36,10 +36,22 @@ test('one robot of the final challenge: step, watch, run, then play back', async
   // Slowest watch speed: one expansion per frame.
   for (let i = 0; i < 5; i++) await page.click('button[aria-label="Slower search"]');
   assert.match(await page.locator('.planner-speed .speed-value').innerText(), /^1\/frame/);
-  await page.click('[data-cmd=plan-watch]');
-  await eventually(async () => assert.ok((await expansions(page)) > 3));
-  await page.click('[data-cmd=plan-pause]');
-  const paused = await expansions(page);
+  // Watch, and pause at the first expansion the watch adds. Both clicks happen in the page, in
+  // the render that shows that expansion: this search is 27 expansions long, so on a busy
+  // machine a pause sent from the test process can arrive after the watch has finished.
+  const paused = await page.evaluate(() => new Promise((resolve) => {
+    const shown = () => Number(document.querySelector('[data-stat=expansions]').innerText);
+    const before = shown();
+    const observer = new MutationObserver(() => {
+      if (shown() <= before) return;
+      observer.disconnect();
+      document.querySelector('[data-cmd=plan-pause]').click();
+      resolve(shown());
+    });
+    observer.observe(document.body, { subtree: true, childList: true, characterData: true });
+    document.querySelector('[data-cmd=plan-watch]').click();
+  }));
+  assert.ok(paused > 3 && paused < 27, `paused at ${paused} expansions`);
   await new Promise((r) => setTimeout(r, 200));
   assert.equal(await expansions(page), paused, 'pause stops the search');
   await screenshot(page, '20-astar-watching');
