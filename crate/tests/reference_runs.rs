@@ -8,7 +8,7 @@ use planlab::io;
 use planlab::plan::Plan;
 use planlab::robot::collision::{Collision, CollisionKind, World};
 use planlab::robot::preset::RobotPreset;
-use planlab::robot::rollout::{join_stages, Hold, Rollout, RolloutReport};
+use planlab::robot::rollout::{join_stages, Hold, RobotOutcome, Rollout, RolloutReport};
 use planlab::scenario::AgentName;
 use planlab::stepper::Stepper;
 
@@ -41,6 +41,11 @@ impl Run {
     }
 
     fn roll(&self) -> RolloutReport {
+        self.roll_keeping_the_rollout().0
+    }
+
+    /// The report and the rollout at its end (for the robots' last poses).
+    fn roll_keeping_the_rollout(&self) -> (RolloutReport, Rollout) {
         let grid = io::read_map(&text(self.env)).expect("map loads");
         let stages: Vec<Plan> = self
             .plans
@@ -51,7 +56,8 @@ impl Run {
         let mut config = self.preset.rollout_config();
         config.holds = self.holds.clone();
         let world = World::new(grid, self.cell_size_m).unwrap();
-        let report = Rollout::new(world, &plan, config).unwrap().run_to_end();
+        let mut rollout = Rollout::new(world, &plan, config).unwrap();
+        let report = rollout.run_to_end();
         let times: Vec<Option<f64>> = report.robots.iter().map(|r| r.finish_time_s).collect();
         eprintln!("{:?}: finish {times:?}", self.plans);
         for c in &report.collisions {
@@ -60,15 +66,15 @@ impl Run {
                 c.kind, c.who, c.time_s, c.x, c.y
             );
         }
-        report
+        (report, rollout)
     }
 }
 
-fn assert_finish(report: &RolloutReport, expected: &[f64], tolerance: f64) {
-    for (r, want) in report.robots.iter().zip(expected) {
+fn assert_finish(robots: &[RobotOutcome], expected: &[f64], tolerance: f64) {
+    for (r, want) in robots.iter().zip(expected) {
         let got = r
             .finish_time_s
-            .unwrap_or_else(|| panic!("robot {} did not finish: {report:?}", r.name));
+            .unwrap_or_else(|| panic!("robot {} did not finish: {robots:?}", r.name));
         assert!(
             (got - want).abs() <= tolerance * want,
             "robot {}: {got:.2} s predicted, {want} s observed (±{:.0} %)",
@@ -110,7 +116,7 @@ fn course_own_plan_in_pybullet() {
     )
     .roll();
     assert_eq!(r.collisions, vec![]);
-    assert_finish(&r, &[31.95, 30.79], 0.03);
+    assert_finish(&r.robots, &[31.95, 30.79], 0.03);
 }
 
 #[test]
@@ -122,7 +128,7 @@ fn planlab_plan_of_the_course_env_in_pybullet() {
     )
     .roll();
     assert_eq!(r.collisions, vec![]);
-    assert_finish(&r, &[32.00, 31.04], 0.03);
+    assert_finish(&r.robots, &[32.00, 31.04], 0.03);
 }
 
 #[test]
@@ -134,7 +140,7 @@ fn joint_cbs_plan_of_the_final_challenge_in_pybullet() {
     )
     .roll();
     assert_eq!(r.collisions, vec![]);
-    assert_finish(&r, &[38.87, 32.38], 0.03);
+    assert_finish(&r.robots, &[38.87, 32.38], 0.03);
 }
 
 /// Known gap (docs/rollouts.md, "Agreement"): with the student's dis_th = 0.1 the
@@ -158,37 +164,50 @@ fn students_own_rrt_plan_in_pybullet() {
     assert!((45.73..=45.73 * 1.15).contains(&t), "robot 1 at {t} s");
 }
 
-/// The contact is predicted where and when PyBullet saw it; the jam is not: the contact
-/// step lets the kobuki turn off the cube's face and slide round its corner, where
-/// PyBullet's torque-limited wheels (force = 1) stay pinned (known gap, docs/rollouts.md).
+/// Robot 1 touches the wall cube (7, 4) and jams there, as in PyBullet: its wheels are
+/// force-limited velocity motors (force = 1) that stall with equal forces against the face,
+/// so it can neither turn off it nor drive along it ([`planlab::robot::contact::pinned`]);
+/// it never finishes. Robot 2 is not held up.
 #[test]
-fn planlab_rrt_star_plan_touches_the_cube_as_robot_1_did() {
-    let r = Run::pybullet(
+fn planlab_rrt_star_plan_jams_robot_1_on_the_cube() {
+    let run = Run::pybullet(
         RobotPreset::PybulletStudent,
         STUDENT_ENV,
         &[
             "reference_runs/plans/cbs_output_rrt-star_fetch_1.yaml",
             "reference_runs/plans/cbs_output_rrt-star_fetch_2.yaml",
         ],
-    )
-    .roll();
+    );
+    let (r, rollout) = run.roll_keeping_the_rollout();
     assert_eq!(r.collisions.len(), 1, "{:?}", r.collisions);
     let c = &r.collisions[0];
     assert_eq!(c.who, vec![AgentName::Int(1)]);
-    // The wall point touched lies on the cube (7, 4)'s west face, the robot's centre a
-    // radius (0.176 cells) west of it, 0.3 cells from the reference's (6.3, 4.0).
-    assert_contact_within(c, CollisionKind::Wall, 25.7, (6.3, 4.0), 0.35);
+    assert!((c.time_s - 25.7).abs() <= 1.0, "{c:?}");
+    // The wall point touched lies on the cube (7, 4)'s west face.
     assert!(
         (c.x - 6.5).abs() < 1e-9 && (3.5..=4.5).contains(&c.y),
         "{c:?}"
     );
-    let t2 = r.robots[1].finish_time_s.expect("robot 2 finishes");
-    assert!((t2 - 27.09).abs() <= 0.03 * 27.09, "robot 2 at {t2}");
+    assert!(!r.robots[0].finished, "robot 1 must jam: {r:?}");
+    assert_eq!(r.robots[0].finish_time_s, None);
+    assert_eq!(
+        r.score.total_s, None,
+        "no score when a robot does not finish"
+    );
+    // Where it stays: its centre against the face, near the reference's (6.3, 4.0).
+    let jammed = rollout.robots()[0].pose;
+    let off = (jammed.x - 6.3).hypot(jammed.y - 4.0);
+    assert!(
+        off <= 0.3,
+        "robot 1 jammed at {jammed:?}, {off:.2} cells away"
+    );
+    assert_finish(&r.robots[1..], &[27.09], 0.03);
 }
 
 /// Finish times within 5 %; the two robot–robot contacts the reference saw are predicted
-/// within 1.2 s and 0.4 cells (the README's marker positions are not given; the preset's
-/// 1/11 m cells are the lab's usual arena), with one more brief re-touch at 7 s.
+/// within 1 s and 0.3 cells (the README's marker positions are not given; the preset's
+/// 1/11 m cells are the lab's usual arena). The first contact is a shove that lasts about
+/// 3 s, and its gap reopens by 5 mm once on the way, so it is reported a second time.
 #[test]
 fn students_real_world_stage_files_on_the_lab_robots() {
     let r = Run {
@@ -209,16 +228,17 @@ fn students_real_world_stage_files_on_the_lab_robots() {
     .roll();
     assert!(r.collisions.iter().all(|c| c.kind == CollisionKind::Robot));
     for (time_s, at) in [(4.5, (4.01, 8.49)), (21.1, (6.86, 4.09))] {
-        let near = r
+        let nearest = r
             .collisions
             .iter()
-            .find(|c| (c.time_s - time_s).abs() <= 1.2 && (c.x - at.0).hypot(c.y - at.1) <= 0.4);
-        assert!(
-            near.is_some(),
-            "no contact near {at:?} at {time_s} s: {:?}",
-            r.collisions
-        );
+            .min_by(|a, b| {
+                (a.time_s - time_s)
+                    .abs()
+                    .total_cmp(&(b.time_s - time_s).abs())
+            })
+            .expect("contacts");
+        assert_contact_within(nearest, CollisionKind::Robot, time_s, at, 0.3);
     }
     assert!(r.collisions.len() <= 3, "{:?}", r.collisions);
-    assert_finish(&r, &[35.2, 27.9], 0.05);
+    assert_finish(&r.robots, &[35.2, 27.9], 0.05);
 }

@@ -113,9 +113,10 @@ pub struct Args {
     /// Noise on the sensed heading (rad, standard deviation).
     #[arg(long, default_value_t = 0.0, value_parser = NOISE_RADIANS.parser())]
     pub noise_heading: f64,
-    /// Delay between deciding and applying a command (s).
-    #[arg(long, default_value_t = 0.0, value_parser = LATENCY_SECONDS.parser())]
-    pub latency: f64,
+    /// Delay between deciding and applying a command (s) [default: the preset's, one pose
+    /// frame (0.05) for turtlebot3-lab, else 0].
+    #[arg(long, value_parser = LATENCY_SECONDS.parser())]
+    pub latency: Option<f64>,
     /// Seed for the noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -231,7 +232,7 @@ fn config(args: &Args, cell_size_m: f64, holds: Vec<Hold>) -> Result<RolloutConf
     ctl.disturbance = Disturbance {
         position_sigma_m: args.noise_position,
         heading_sigma_rad: args.noise_heading,
-        latency_s: args.latency,
+        latency_s: args.latency.unwrap_or(ctl.disturbance.latency_s),
         seed: args.seed,
     };
     c.robot.radius_m = args.radius.unwrap_or(c.robot.radius_m);

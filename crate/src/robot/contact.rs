@@ -10,29 +10,38 @@
 //! friction takes up to `friction × penetration` of the motion along the wall: a robot that
 //! drives into a wall steeper than atan(1 / friction) from its surface sticks, a glancing
 //! one slides. A few passes settle the corners where two contacts meet.
+//!
+//! Robots whose wheels are force-limited velocity motors (PyBullet's `setJointMotorControl2(…,
+//! VELOCITY_CONTROL, force = 1)`) cannot always turn while pressed against a wall: see
+//! [`pinned`].
 
 use crate::grid::Cell;
 use crate::robot::collision::{dist, Point, World};
+use crate::robot::model::{RobotModel, Twist};
 
 /// Passes over all contacts per tick; two walls and a robot at once settle in three.
 const PASSES: usize = 4;
 
 /// Pushes every robot at `to` (having moved from `from` this tick) out of the walls (none if
 /// `walls` is `None`) and out of each other. `radius_m` is the disks' radius; `friction` the
-/// Coulomb coefficient between a robot and a wall.
+/// Coulomb coefficient between a robot and a wall. `pressed[i]` is set to the normal (out of
+/// the wall) of the last wall robot `i` was pushed out of this tick, `None` if it touched none.
 pub fn resolve(
     walls: Option<&World>,
     radius_m: f64,
     friction: f64,
     from: &[Point],
     to: &mut [Point],
+    pressed: &mut [Option<Point>],
 ) {
+    pressed.fill(None);
     for _ in 0..PASSES {
         let mut moved = false;
         for (i, p) in to.iter_mut().enumerate() {
             let Some(world) = walls else { break };
             if let Some((normal, depth)) = deepest_wall_contact(world, *p, radius_m) {
                 *p = push_with_friction(from[i], *p, normal, depth, friction);
+                pressed[i] = Some(normal);
                 moved = true;
             }
         }
@@ -59,6 +68,53 @@ pub fn resolve(
         if !moved {
             return;
         }
+    }
+}
+
+/// Whether a robot pressed against a wall (unit `normal` out of it) is pinned there by the
+/// `twist` its follower commands, when each wheel is a velocity motor with a force limit
+/// and the wheels grip the floor sideways, as PyBullet's kobuki does
+/// (`setJointMotorControl2(…, VELOCITY_CONTROL, force = 1)`).
+///
+/// Pushing into the wall, the wheels cannot reach their target speeds, so each motor
+/// saturates at its force limit in the direction of its target; the two limits are equal,
+/// so the forces are `F·sign(target)`. Without turning, a robot whose wheels do not slip
+/// sideways can only move along its heading, which the wall blocks; to turn it needs more
+/// yaw torque, `|F_r − F_l|·track/2`, than the wall's friction on its rim resists,
+/// `μ·N·radius` with `N` the wheels' push along the normal. Both wheels driving forward —
+/// the usual case: the law's forward term dominates unless the heading error is large —
+/// push with equal forces, all into the wall and no torque: the robot stays pinned facing
+/// the wall, and keeps being pinned while its follower keeps commanding the same. One
+/// wheel reversed or stopped gives torque, and the robot turns off as a kinematic one would.
+/// The force limit itself cancels out; only the signs, the track, the radius and the
+/// friction enter.
+pub fn pinned(
+    twist: Twist,
+    heading: f64,
+    normal: Point,
+    model: &RobotModel,
+    friction: f64,
+) -> bool {
+    let facing = heading.cos() * normal.0 + heading.sin() * normal.1;
+    let (left, right) = model.wheel_speeds(twist);
+    let (f_left, f_right) = (sign(left), sign(right));
+    // The wheels push along the heading; the wall takes the share along its normal
+    // (facing < 0 is facing the wall).
+    let pressing = -(f_left + f_right) * facing;
+    if pressing <= 0.0 {
+        return false;
+    }
+    let torque = (f_right - f_left).abs() * model.wheel_separation_m / 2.0;
+    torque <= friction * pressing * model.radius_m
+}
+
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 
@@ -166,7 +222,7 @@ mod tests {
         // Driving +x at y = 1 straight into the face x = 1.5 of cell (2, 1).
         let from = [(1.3, 1.0)];
         let mut to = [(1.4, 1.0)];
-        resolve(Some(&w), 0.2, 0.5, &from, &mut to);
+        resolve(Some(&w), 0.2, 0.5, &from, &mut to, &mut [None; 2]);
         assert!(
             (to[0].0 - 1.3).abs() < 1e-12 && (to[0].1 - 1.0).abs() < 1e-12,
             "{to:?}"
@@ -181,19 +237,19 @@ mod tests {
         let from = [(1.3, 0.5)];
         let step = [(1.32, 0.6)];
         let mut frictionless = step;
-        resolve(Some(&w), 0.2, 0.0, &from, &mut frictionless);
+        resolve(Some(&w), 0.2, 0.0, &from, &mut frictionless, &mut [None; 2]);
         assert!((frictionless[0].0 - 1.3).abs() < 1e-12);
         assert!(
             (frictionless[0].1 - 0.6).abs() < 1e-12,
             "slides the full 0.1 m"
         );
         let mut rough = step;
-        resolve(Some(&w), 0.2, 1.0, &from, &mut rough);
+        resolve(Some(&w), 0.2, 1.0, &from, &mut rough, &mut [None; 2]);
         // Penetration 0.02 m with μ = 1 takes 0.02 m off the 0.1 m slide.
         assert!((rough[0].1 - 0.58).abs() < 1e-12, "{rough:?}");
         // Steeper than atan(1/μ): it sticks.
         let mut steep = [(1.4, 0.55)];
-        resolve(Some(&w), 0.2, 1.0, &from, &mut steep);
+        resolve(Some(&w), 0.2, 1.0, &from, &mut steep, &mut [None; 2]);
         assert!((steep[0].1 - 0.5).abs() < 1e-12, "{steep:?}");
     }
 
@@ -203,12 +259,12 @@ mod tests {
         // Near the corner (1.5, 1.5) of the blocked cell, approaching diagonally.
         let c = (1.5, 1.5);
         let mut to = [(1.4, 1.6)];
-        resolve(Some(&w), 0.2, 0.0, &[(1.3, 1.7)], &mut to);
+        resolve(Some(&w), 0.2, 0.0, &[(1.3, 1.7)], &mut to, &mut [None; 2]);
         let d = (to[0].0 - c.0).hypot(to[0].1 - c.1);
         assert!((d - 0.2).abs() < 1e-12, "{to:?}");
         // Outside the arena on the left: pushed back in to touch the border.
         let mut out = [(-0.6, 0.0)];
-        resolve(Some(&w), 0.2, 0.0, &[(-0.2, 0.0)], &mut out);
+        resolve(Some(&w), 0.2, 0.0, &[(-0.2, 0.0)], &mut out, &mut [None; 2]);
         assert!((out[0].0 + 0.3).abs() < 1e-12, "{out:?}");
     }
 
@@ -217,10 +273,10 @@ mod tests {
         let w = World::new(Grid::new(6, 1).unwrap(), 1.0).unwrap();
         let from = [(1.0, 0.0), (2.0, 0.0)];
         let mut to = [(1.4, 0.0), (1.8, 0.0)];
-        resolve(Some(&w), 0.2, 0.5, &from, &mut to);
+        resolve(Some(&w), 0.2, 0.5, &from, &mut to, &mut [None; 2]);
         assert!((to[0].0 - 1.4).abs() < 1e-12 && (to[1].0 - 1.8).abs() < 1e-12);
         let mut hit = [(1.5, 0.0), (1.7, 0.0)];
-        resolve(Some(&w), 0.2, 0.5, &from, &mut hit);
+        resolve(Some(&w), 0.2, 0.5, &from, &mut hit, &mut [None; 2]);
         let gap = hit[1].0 - hit[0].0;
         assert!((gap - 0.4).abs() < 1e-12, "{hit:?}");
         assert!((hit[0].0 - 1.4).abs() < 1e-12);
@@ -230,8 +286,49 @@ mod tests {
     fn a_disk_deep_inside_a_cell_leaves_by_the_nearest_face() {
         let w = room();
         let mut to = [(2.3, 1.1)];
-        resolve(Some(&w), 0.2, 0.0, &[(2.3, 1.1)], &mut to);
+        resolve(Some(&w), 0.2, 0.0, &[(2.3, 1.1)], &mut to, &mut [None; 2]);
         assert!(clearance(&w, to[0]) >= 0.2 - 1e-12, "{to:?}");
         assert!((to[0].0 - 2.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stalled_wheels_pin_a_robot_unless_one_wheel_reverses() {
+        let kobuki = RobotModel {
+            wheel_separation_m: 0.23,
+            max_linear: 0.7,
+            max_angular: 4.78,
+            radius_m: 0.176,
+        };
+        // The wall's normal points -x; the robot faces it at 75° from its surface.
+        let normal = (-1.0, 0.0);
+        let heading = 15f64.to_radians();
+        let forward_and_turning = Twist {
+            linear: 0.66,
+            angular: -0.53,
+        };
+        assert!(pinned(forward_and_turning, heading, normal, &kobuki, 0.5));
+        // Pointing away from the wall: nothing holds it.
+        assert!(!pinned(
+            forward_and_turning,
+            heading + 3.0,
+            normal,
+            &kobuki,
+            0.5
+        ));
+        // A turn hard enough to reverse the inner wheel makes torque and no push: free.
+        let spin = Twist {
+            linear: 0.1,
+            angular: 2.0,
+        };
+        assert!(kobuki.wheel_speeds(spin).0 < 0.0);
+        assert!(!pinned(spin, heading, normal, &kobuki, 0.5));
+        // One wheel stopped: torque 0.115·F against friction 0.5·F·cos(15°)·0.176 ≈ 0.085·F.
+        let pivot = Twist {
+            linear: 0.115,
+            angular: 1.0,
+        };
+        assert!(kobuki.wheel_speeds(pivot).0.abs() < 1e-12);
+        assert!(!pinned(pivot, heading, normal, &kobuki, 0.5));
+        assert!(pinned(pivot, heading, normal, &kobuki, 1.0));
     }
 }

@@ -113,6 +113,11 @@ pub struct ControllerConfig {
     /// (it checks the last pose message before waiting for the next one), so a robot turns
     /// away from a waypoint one tick later.
     pub reached_on_previous_pose: bool,
+    /// While the follower sends nothing (it sleeps through a hold, or has stopped at its
+    /// goal), the wheels keep doing the last command this long (s) before stopping: the
+    /// TurtleBot3 firmware's 0.5 s cmd_vel timeout, since the lab's script publishes no stop.
+    /// 0 stops at once.
+    pub command_timeout_s: f64,
     pub disturbance: Disturbance,
 }
 
@@ -125,6 +130,7 @@ impl Default for ControllerConfig {
             tolerance_m: 0.05,
             reached_shape: ReachedShape::Disk,
             reached_on_previous_pose: false,
+            command_timeout_s: 0.0,
             disturbance: Disturbance::default(),
         }
     }
@@ -147,6 +153,7 @@ impl ControllerConfig {
             ("position noise", d.position_sigma_m),
             ("heading noise", d.heading_sigma_rad),
             ("latency", d.latency_s),
+            ("command timeout", self.command_timeout_s),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 out.push(format!("{name} must be zero or more, got {v}"));

@@ -21,7 +21,7 @@
 //!   variants at the lab's caps and a 5 cm disk tolerance — kept to compare controllers on
 //!   one body.
 
-use crate::robot::controller::{ControllerConfig, FollowerLaw, ReachedShape};
+use crate::robot::controller::{ControllerConfig, Disturbance, FollowerLaw, ReachedShape};
 use crate::robot::model::RobotModel;
 use crate::robot::rollout::RolloutConfig;
 use serde::{Deserialize, Serialize};
@@ -49,6 +49,9 @@ pub struct PresetParameters {
     pub initial_heading: Option<f64>,
     /// Coulomb friction between a robot and a wall (see [`crate::robot::contact`]).
     pub wall_friction: f64,
+    /// Whether the wheels are force-limited velocity motors that stall against a wall
+    /// ([`crate::robot::contact::stalled_drive`]).
+    pub force_limited_wheels: bool,
     /// Whether the obstacles are bodies (PyBullet's cubes) or marks on the floor (the lab).
     pub solid_walls: bool,
     /// How far (m) the follower's path may stray from the plan's polyline (corner cutting
@@ -130,6 +133,7 @@ impl RobotPreset {
             dt: 0.05,
             initial_heading: None,
             wall_friction: 0.5,
+            force_limited_wheels: false,
             solid_walls: true,
             tracking_margin_m: 0.05,
             cell_size_m: 1.0,
@@ -138,19 +142,32 @@ impl RobotPreset {
             RobotPreset::PybulletCourse => pybullet(0.4),
             RobotPreset::PybulletStudent => pybullet(0.1),
             RobotPreset::Turtlebot3Lab => PresetParameters {
+                // The Burger's firmware limits, 0.22 m/s and 2.84 rad/s, are the binding ones
+                // for speed; the script's `navigation()` caps its commands at 1 m/s and
+                // 2.2 rad/s (the 0.2 / 1.0 caps belong to its unused `navigation_with_pid`).
                 robot: burger,
                 controller: ControllerConfig {
                     law: ROS_GAINS,
-                    max_linear: 0.2,
-                    max_angular: 1.0,
+                    max_linear: 1.0,
+                    max_angular: 2.2,
                     tolerance_m: 0.05,
                     reached_shape: ReachedShape::Square,
                     reached_on_previous_pose: true,
-                    ..ControllerConfig::default()
+                    // The script sends no stop while it sleeps (its 4 s hold) or after the
+                    // last waypoint; the Burger's firmware stops 0.5 s after the last command.
+                    command_timeout_s: 0.5,
+                    // The loop waits for a pose, then publishes its command: the wheels act
+                    // on the pose of one 20 Hz frame earlier (camera → ArUco → script →
+                    // Wi-Fi → the Burger's control cycle take at least that).
+                    disturbance: Disturbance {
+                        latency_s: 0.05,
+                        ..Disturbance::default()
+                    },
                 },
                 dt: 0.05,
                 initial_heading: None,
                 wall_friction: 0.5,
+                force_limited_wheels: false,
                 // The lab's obstacles are marks on the floor; the script never sees them.
                 solid_walls: false,
                 tracking_margin_m: 0.03,
@@ -172,6 +189,7 @@ impl RobotPreset {
             dt: p.dt,
             initial_heading: p.initial_heading,
             wall_friction: p.wall_friction,
+            force_limited_wheels: p.force_limited_wheels,
             solid_walls: p.solid_walls,
             ..RolloutConfig::default()
         }
@@ -218,6 +236,8 @@ fn pybullet(dis_th: f64) -> PresetParameters {
         dt: 1.0 / 240.0,
         initial_heading: Some(0.0),
         wall_friction: 0.5,
+        // Every wheel is driven with setJointMotorControl2(…, VELOCITY_CONTROL, force = 1).
+        force_limited_wheels: true,
         solid_walls: true,
         // Cutting a right-angle corner from inside the square strays up to about
         // (1 − 1/√2)·dis_th from the polyline, plus the turn's overshoot at 0.70 m/s (0.05 m
@@ -266,10 +286,14 @@ mod tests {
         // The speed cap is the preset's, not the Burger's 0.22 m/s.
         assert_eq!(p.robot.max_linear, 0.70);
         let lab = RobotPreset::Turtlebot3Lab.parameters();
+        // The script's navigation() caps; the Burger's own 0.22 m/s binds first.
         assert_eq!(
             (lab.controller.max_linear, lab.controller.max_angular),
-            (0.2, 1.0)
+            (1.0, 2.2)
         );
+        assert_eq!((lab.robot.max_linear, lab.robot.max_angular), (0.22, 2.84));
+        assert_eq!(lab.controller.command_timeout_s, 0.5);
+        assert!(p.force_limited_wheels && !lab.force_limited_wheels);
         assert!(lab.controller.reached_on_previous_pose);
     }
 }

@@ -88,6 +88,10 @@ pub struct RolloutConfig {
     pub record_trace: bool,
     /// Coulomb friction between a robot and a wall in the contact step.
     pub wall_friction: f64,
+    /// Whether the wheels are force-limited velocity motors (PyBullet's), so a robot pressed
+    /// against a wall may be unable to turn ([`contact::pinned`]). False: the turn
+    /// command is always carried out.
+    pub force_limited_wheels: bool,
     /// Whether blocked cells and the border are bodies the robots hit. False for an arena
     /// whose obstacles are marks on the floor: then only robots touch robots.
     pub solid_walls: bool,
@@ -108,6 +112,7 @@ impl Default for RolloutConfig {
             holds: Vec::new(),
             record_trace: false,
             wall_friction: 0.5,
+            force_limited_wheels: false,
             solid_walls: true,
             detection_margin_m: 0.0,
         }
@@ -254,6 +259,10 @@ struct RobotRun {
     /// The robot it waits for this tick (dependency mode), to see deadlocks.
     blocked_by: Option<usize>,
     finish_time_s: Option<f64>,
+    /// The last command the follower sent, and when.
+    last_command: (Twist, f64),
+    /// The normal of the wall it is pinned against this tick ([`contact::pinned`]).
+    pinned_against: Option<Point>,
 }
 
 pub struct Rollout {
@@ -263,6 +272,8 @@ pub struct Rollout {
     robots: Vec<RobotRun>,
     monitor: CollisionMonitor,
     collisions: Vec<Collision>,
+    /// Per robot, the normal of the wall it was pushed out of on the last tick.
+    pressed: Vec<Option<Point>>,
     /// Ticks done; time is ticks × dt, so it does not drift by summing dt.
     ticks: u64,
     time_s: f64,
@@ -437,6 +448,8 @@ impl Rollout {
                     waiting: false,
                     blocked_by: None,
                     finish_time_s: None,
+                    pinned_against: None,
+                    last_command: (Twist::default(), 0.0),
                 }
             })
             .collect::<Vec<_>>();
@@ -476,6 +489,7 @@ impl Rollout {
                 monitor.without_walls()
             },
             trace: vec![Vec::new(); robots.len()],
+            pressed: vec![None; robots.len()],
             world,
             config,
             names,
@@ -625,10 +639,16 @@ impl Stepper for Rollout {
             let robot = &mut self.robots[i];
             let target = robot.path[robot.target];
             let decision = robot.follower.decide(seen, target, dt);
-            let decided = if stay {
-                Twist::default()
-            } else {
+            let decided = if !stay {
+                robot.last_command = (decision.command, self.time_s);
                 decision.command
+            } else if self.time_s < robot.last_command.1 + self.config.controller.command_timeout_s
+            {
+                // Nothing is sent while it waits: the wheels keep the last command until the
+                // firmware's timeout.
+                robot.last_command.0
+            } else {
+                Twist::default()
             };
             robot.waiting = stay && !robot.at_goal;
             if robot.at_goal
@@ -637,7 +657,20 @@ impl Stepper for Rollout {
             {
                 robot.finish_time_s = Some(self.time_s);
             }
-            let applied = self.config.robot.saturate(robot.follower.actuate(decided));
+            let mut applied = self.config.robot.saturate(robot.follower.actuate(decided));
+            robot.pinned_against = self.pressed[i].filter(|&normal| {
+                self.config.force_limited_wheels
+                    && contact::pinned(
+                        applied,
+                        robot.pose.heading,
+                        normal,
+                        &self.config.robot,
+                        self.config.wall_friction,
+                    )
+            });
+            if robot.pinned_against.is_some() {
+                applied = Twist::default();
+            }
             robot.twist = applied;
             robot.pose = self.config.robot.advance(robot.pose, applied, dt);
             if self.config.record_trace {
@@ -658,7 +691,15 @@ impl Stepper for Rollout {
             self.config.wall_friction,
             &from,
             &mut to,
+            &mut self.pressed,
         );
+        for (i, robot) in self.robots.iter().enumerate() {
+            // A pinned robot did not move, so it still touches the wall it pressed against
+            // (unless another robot shoved it off).
+            if self.pressed[i].is_none() && to[i] == from[i] {
+                self.pressed[i] = robot.pinned_against;
+            }
+        }
         for (i, &(x, y)) in to.iter().enumerate() {
             self.robots[i].pose.x = x;
             self.robots[i].pose.y = y;
