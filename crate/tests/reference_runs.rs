@@ -143,25 +143,23 @@ fn joint_cbs_plan_of_the_final_challenge_in_pybullet() {
     assert_finish(&r.robots, &[38.87, 32.38], 0.03);
 }
 
-/// Known gap (docs/rollouts.md, "Agreement"): with the student's dis_th = 0.1 the
-/// prediction is 13 % slow; the script's version that made the reference (reading two stage
-/// files) is not in the fixtures, and both stage files hold robot 1 only, so robot 2's
-/// observed 52.43 s has no plan here. Checked: no contact, and the figure stays measured.
+/// The student's script reads `./final_challenge/env.yaml`, `actors.yaml` (the course's: the
+/// student's copies were left out of the fixtures as identical) and the joint plan
+/// `./final_challenge/cbs_output_rrt.yaml` — not the two stage files the reference's README
+/// names, which hold robot 1 only (rolled out, they take robot 1 51.7 s, 13 % slow: a
+/// different plan). With the file the script reads, robot 1 is within 3 %; robot 2 is 3.4 %
+/// early (known gap, docs/rollouts.md). No contact (closest approach 0.886 m).
 #[test]
 fn students_own_rrt_plan_in_pybullet() {
     let r = Run::pybullet(
         RobotPreset::PybulletStudent,
-        STUDENT_ENV,
-        &[
-            "student/turtlebot_simulation_pybullet/cbs_output_rrt_1.yaml",
-            "student/turtlebot_simulation_pybullet/cbs_output_rrt_2.yaml",
-        ],
+        COURSE_ENV,
+        &["student/turtlebot_simulation_pybullet/final_challenge/cbs_output_rrt.yaml"],
     )
     .roll();
     assert_eq!(r.collisions, vec![]);
-    assert_eq!(r.robots.len(), 1, "the stage files hold robot 1 only");
-    let t = r.robots[0].finish_time_s.expect("robot 1 finishes");
-    assert!((45.73..=45.73 * 1.15).contains(&t), "robot 1 at {t} s");
+    assert_finish(&r.robots[..1], &[45.73], 0.03);
+    assert_finish(&r.robots[1..], &[52.43], 0.04);
 }
 
 /// Robot 1 touches the wall cube (7, 4) and jams there, as in PyBullet: its wheels are
