@@ -171,6 +171,36 @@ fn simulate_with_each_preset_names_it_and_the_course_preset_is_the_default() {
     for p in planlab::robot::preset::RobotPreset::ALL {
         assert!(help.contains(p.name()), "--help lists {p}: {help}");
     }
+    // On the real arena of a (skewed) marker file, with the lab's robots; a preset with
+    // solid walls is refused there, and so is a cell size besides the markers.
+    let dir = scratch("simulate-markers");
+    let markers = dir.join("markers.yaml");
+    std::fs::write(
+        &markers,
+        "id500: [-0.41, 0.47]\nid501: [0.40, 0.49]\nid502: [0.44, -0.52]\nid503: [-0.39, -0.48]\n",
+    )
+    .unwrap();
+    let m = markers.to_str().unwrap();
+    let lab_robots = ["--preset", "turtlebot3-lab", "--json"];
+    let (ok, out, err) =
+        planlab(&[&["simulate", &env, &plan, "--markers", m], &lab_robots[..]].concat());
+    assert!(ok, "{err}");
+    assert!(out.contains("\"preset\":\"turtlebot3-lab\""), "{out}");
+    let (ok, _, err) = planlab(&["simulate", &env, &plan, "--markers", m]);
+    assert!(!ok);
+    assert!(err.contains("marks on the floor"), "{err}");
+    let (ok, _, err) = planlab(&[
+        "simulate",
+        &env,
+        &plan,
+        "--markers",
+        m,
+        "--cell-size",
+        "0.1",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("--cell-size"), "{err}");
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]

@@ -206,3 +206,64 @@ fn the_joint_cbs_plan_in_each_mode() {
     // Timed keeps the schedule's pace (22 steps at 6.25 s), so it is the slowest.
     assert!(scores[2] >= 22.0 * 6.25 - 1.0 && scores[2] > scores[0] && scores[2] > scores[4]);
 }
+
+/// `simulate --markers`: on a skewed marker set (cells 0.074 m across, 0.086–0.091 m up)
+/// the plan is followed through the markers' homography, not at a mean cell size. Checked
+/// against the plan mapped to metres first (as `export-real` writes it) and rolled out in
+/// metres: the same run, every contact at the image of the other's place.
+#[test]
+fn a_skewed_marker_set_maps_every_point_through_the_homography() {
+    use planlab::robot::arena::Arena;
+    use planlab::robot::preset::RobotPreset;
+    use planlab::robot::rollout::Hold;
+
+    let skewed = [(-0.41, 0.47), (0.40, 0.49), (0.44, -0.52), (-0.39, -0.48)];
+    let arena = Arena::lab(skewed).unwrap();
+    let grid = final_challenge_world().grid().clone();
+    let plan = stages(&[
+        "real_world/cbs_output_1_fetch.yaml",
+        "real_world/cbs_output_rrt_2.yaml",
+    ]);
+    let mut config = RobotPreset::Turtlebot3Lab.rollout_config();
+    config.holds = vec![Hold {
+        robot: AgentName::Int(1),
+        waypoint: 12,
+        seconds: 4.0,
+    }];
+    let on_arena = roll(
+        &World::on_arena(grid.clone(), arena.clone()),
+        &plan,
+        config.clone(),
+    );
+    let in_metres = roll(
+        &World::new(grid.clone(), 1.0).unwrap(),
+        &arena.plan_to_real(&plan),
+        config.clone(),
+    );
+    let mean_cell = roll(
+        &World::new(grid.clone(), arena.cell_size_m()).unwrap(),
+        &plan,
+        config.clone(),
+    );
+    eprintln!("on the arena: {:?}", on_arena.collisions);
+    eprintln!("at the mean cell size: {:?}", mean_cell.collisions);
+    assert_eq!(on_arena.robots, in_metres.robots);
+    assert_eq!(on_arena.collisions.len(), in_metres.collisions.len());
+    for (a, m) in on_arena.collisions.iter().zip(&in_metres.collisions) {
+        assert_eq!((a.kind, &a.who, a.time_s), (m.kind, &m.who, m.time_s));
+        let want = arena.to_sim((m.x, m.y));
+        assert!(
+            (a.x - want.0).abs() < 1e-9 && (a.y - want.1).abs() < 1e-9,
+            "{a:?} vs {want:?}"
+        );
+    }
+    assert!(!on_arena.collisions.is_empty());
+    // A mean cell size is not the same arena: the run differs.
+    assert_ne!(on_arena.collisions, mean_cell.collisions);
+    // Solid walls have no shape on a mapped arena: refused, with the reason.
+    let walls = RobotPreset::BurgerReal.rollout_config();
+    let err = Rollout::new(World::on_arena(grid, arena), &plan, walls)
+        .err()
+        .expect("refused");
+    assert!(err.to_string().contains("marks on the floor"), "{err}");
+}

@@ -94,11 +94,11 @@ pub struct Args {
     /// Robot footprint radius (m).
     #[arg(long, value_parser = METRES.parser())]
     pub radius: Option<f64>,
-    /// Metres per cell [default: the preset's arena (1 m in PyBullet, 1/11 m in the lab), or
-    /// from --markers].
-    #[arg(long, value_parser = CELL_METRES.parser())]
+    /// Metres per cell [default: the preset's arena (1 m in PyBullet, 1/11 m in the lab)].
+    #[arg(long, value_parser = CELL_METRES.parser(), conflicts_with = "markers")]
     pub cell_size: Option<f64>,
-    /// Corner-marker file: run at the real arena's scale (cell size from the markers).
+    /// Corner-marker file: run on the real arena, every point mapped through the markers'
+    /// homography (skewed marker sets too); needs a preset whose walls are drawn only.
     #[arg(long)]
     pub markers: Option<PathBuf>,
     /// Control tick (s) [default: the preset's, 1/240 s in PyBullet, 0.05 s on ROS].
@@ -168,20 +168,17 @@ pub(crate) fn load(
     Ok((grid, plan, holds))
 }
 
-pub(crate) fn cell_size(
-    explicit: Option<f64>,
-    markers: Option<&Path>,
-    preset: RobotPreset,
-) -> Result<f64, String> {
-    match (explicit, markers) {
-        (Some(s), _) => Ok(s),
-        (None, Some(path)) => {
+/// Where the plan runs: on the real arena of a marker file (through its homography), or at
+/// a cell size (given, else the preset's).
+fn world(args: &Args, grid: planlab::grid::Grid) -> Result<World, String> {
+    match (&args.markers, args.cell_size) {
+        (Some(path), _) => {
             let (real, sim) =
                 parse_markers(&read(path)?).map_err(|e| format!("{}: {e}", path.display()))?;
             let arena = Arena::new(real, sim).map_err(|e| format!("{}: {e}", path.display()))?;
-            Ok(arena.cell_size_m())
+            Ok(World::on_arena(grid, arena))
         }
-        (None, None) => Ok(preset.parameters().cell_size_m),
+        (None, s) => World::new(grid, s.unwrap_or(args.preset.parameters().cell_size_m)),
     }
 }
 
@@ -263,9 +260,8 @@ pub fn run(args: Args) -> ExitCode {
 
 fn simulate(args: &Args) -> Result<(), String> {
     let (grid, plan, holds) = load(&args.env, &args.plan)?;
-    let cell_size_m = cell_size(args.cell_size, args.markers.as_deref(), args.preset)?;
-    let world = World::new(grid, cell_size_m)?;
-    let base = config(args, cell_size_m, holds)?;
+    let world = world(args, grid)?;
+    let base = config(args, world.cell_size_m(), holds)?;
     if !args.json {
         println!("preset {}: {}", args.preset, args.preset.help());
     }

@@ -9,6 +9,7 @@
 //! ends, so a fast robot cannot tunnel through a corner.
 
 use crate::grid::{Cell, Grid};
+use crate::robot::arena::Arena;
 use crate::scenario::AgentName;
 use serde::Serialize;
 
@@ -25,6 +26,9 @@ const TOUCH_SLOP_M: f64 = 1e-9;
 pub struct World {
     grid: Grid,
     cell_size_m: f64,
+    /// The real arena the plan is mapped onto, if any: then every point goes through its
+    /// homography, not a cell size.
+    arena: Option<Arena>,
 }
 
 impl World {
@@ -34,25 +38,54 @@ impl World {
                 "cell size must be a positive number of metres, got {cell_size_m}"
             ));
         }
-        Ok(World { grid, cell_size_m })
+        Ok(World {
+            grid,
+            cell_size_m,
+            arena: None,
+        })
+    }
+
+    /// The plan on a real arena: every waypoint goes through the markers' homography into
+    /// the camera frame (metres), and every reported place comes back through its inverse,
+    /// so a skewed (non-square) marker set is followed exactly. Walls have no metric shape
+    /// there (a mapped cell is a quadrilateral; the lab's obstacles are marks on the floor),
+    /// so a rollout on such a world must not have solid walls.
+    pub fn on_arena(grid: Grid, arena: Arena) -> World {
+        World {
+            grid,
+            cell_size_m: arena.cell_size_m(),
+            arena: Some(arena),
+        }
+    }
+
+    /// The real arena, for a world made by [`World::on_arena`].
+    pub fn arena(&self) -> Option<&Arena> {
+        self.arena.as_ref()
     }
 
     pub fn grid(&self) -> &Grid {
         &self.grid
     }
 
+    /// Metres per cell; on a real arena the mean of its sides' (for scales, not points).
     pub fn cell_size_m(&self) -> f64 {
         self.cell_size_m
     }
 
     /// A plan's grid coordinates in metres.
     pub fn to_metres(&self, p: Point) -> Point {
-        (p.0 * self.cell_size_m, p.1 * self.cell_size_m)
+        match &self.arena {
+            Some(arena) => arena.to_real(p),
+            None => (p.0 * self.cell_size_m, p.1 * self.cell_size_m),
+        }
     }
 
     /// Metres back to the plan's grid coordinates (for reports and views).
     pub fn to_grid_units(&self, p: Point) -> Point {
-        (p.0 / self.cell_size_m, p.1 / self.cell_size_m)
+        match &self.arena {
+            Some(arena) => arena.to_sim(p),
+            None => (p.0 / self.cell_size_m, p.1 / self.cell_size_m),
+        }
     }
 
     /// The closest any point of the segment `a → b` comes to a wall, and the wall point

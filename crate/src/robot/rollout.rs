@@ -294,6 +294,14 @@ impl Rollout {
         if let Some(p) = config.controller.problems().into_iter().next() {
             return problem(format!("controller: {p}"));
         }
+        if config.solid_walls && world.arena().is_some() {
+            return problem(
+                "the real arena's obstacles are marks on the floor, not walls: roll a plan \
+                 mapped through corner markers out with a preset whose walls are drawn only \
+                 (turtlebot3-lab)"
+                    .to_owned(),
+            );
+        }
         let r = config.robot;
         for (name, v) in [
             ("robot radius", r.radius_m),
