@@ -146,6 +146,61 @@ impl World {
     }
 }
 
+impl World {
+    /// Whether the segment `a → b` comes within `r` of a wall (the border or a blocked
+    /// cell): `wall_clearance_within(a, b, limit).0 <= r` for any `limit > r`, answered
+    /// from only the cells that overlap the segment's box grown by `r`, stopping at the first
+    /// wall found. The contact checks ask this every tick for every robot.
+    pub fn wall_within(&self, a: Point, b: Point, r: f64) -> bool {
+        let s = self.cell_size_m;
+        let (lo_x, lo_y) = (-0.5 * s, -0.5 * s);
+        let hi_x = (self.grid.width() as f64 - 0.5) * s;
+        let hi_y = (self.grid.height() as f64 - 0.5) * s;
+        for p in [a, b] {
+            if p.0 - lo_x <= r || hi_x - p.0 <= r || p.1 - lo_y <= r || hi_y - p.1 <= r {
+                return true;
+            }
+        }
+        // Cell c spans [(c − ½)·s, (c + ½)·s]: those reaching into [u0 − r, u1 + r].
+        let cells = |u0: f64, u1: f64| {
+            ceil_to_i64((u0.min(u1) - r) / s - 0.5)..=floor_to_i64((u0.max(u1) + r) / s + 0.5)
+        };
+        for cy in cells(a.1, b.1) {
+            for cx in cells(a.0, b.0) {
+                let (Ok(x), Ok(y)) = (i32::try_from(cx), i32::try_from(cy)) else {
+                    continue;
+                };
+                if !self.grid.is_blocked(Cell::new(x, y)) {
+                    continue;
+                }
+                let centre = (cx as f64 * s, cy as f64 * s);
+                let lo = (centre.0 - s / 2.0, centre.1 - s / 2.0);
+                let hi = (centre.0 + s / 2.0, centre.1 + s / 2.0);
+                if segment_box_distance(a, b, lo, hi).0 <= r {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// ⌊x⌋ as an integer without a libm call (`f64::floor` is one on baseline x86-64, and the
+/// contact checks take several per robot per tick). Saturates like `as`; NaN gives 0.
+pub(crate) fn floor_to_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t - 1
+    } else {
+        t
+    }
+}
+
+/// ⌈x⌉ as an integer, as [`floor_to_i64`].
+pub(crate) fn ceil_to_i64(x: f64) -> i64 {
+    floor_to_i64(-x).saturating_neg()
+}
+
 /// Distance from the segment `a → b` to the box [lo, hi], and the nearest box point.
 fn segment_box_distance(a: Point, b: Point, lo: Point, hi: Point) -> (f64, Point) {
     if let Some(entry) = segment_enters_box(a, b, lo, hi) {
@@ -266,6 +321,46 @@ pub struct CollisionMonitor {
     walls_are_solid: bool,
     /// Upper triangle of the pair matrix, row-major.
     touching_pair: Vec<bool>,
+    /// Per robot, a lower bound on its clearance from the walls near where it last was, so
+    /// the walls need not be searched on ticks where it is plainly far from them.
+    clear: Vec<WallClearance>,
+}
+
+/// A certified lower bound on the clearance from every wall near a point: the clearance at
+/// `at` is at least `clearance`, so a point `d` away from `at` clears by `clearance − d`
+/// (the distance to a fixed set changes no faster than the point moves). Skipping a wall
+/// search on its word gives exactly the answer the search would.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallClearance {
+    at: Point,
+    clearance: f64,
+}
+
+/// How far a robot moves before its [`WallClearance`] is taken again when the old one no
+/// longer vouches for it (near a wall it would otherwise be retaken every tick).
+const CLEARANCE_REFRESH_M: f64 = 0.02;
+
+impl WallClearance {
+    /// Vouches for nothing.
+    pub const UNKNOWN: WallClearance = WallClearance {
+        at: (f64::INFINITY, f64::INFINITY),
+        clearance: f64::NEG_INFINITY,
+    };
+
+    /// The clearance at `at`, looked for up to one cell away.
+    pub fn of(world: &World, at: Point) -> WallClearance {
+        let limit = world.cell_size_m();
+        let (found, _) = world.wall_clearance_within(at, at, limit);
+        WallClearance {
+            at,
+            clearance: found.min(limit),
+        }
+    }
+
+    /// Whether every wall is certainly more than `r` from `p`.
+    pub fn clears(&self, p: Point, r: f64) -> bool {
+        dist(p, self.at) < self.clearance - r
+    }
 }
 
 impl CollisionMonitor {
@@ -276,7 +371,13 @@ impl CollisionMonitor {
             touching_wall: vec![false; robots],
             walls_are_solid: true,
             touching_pair: vec![false; robots * robots],
+            clear: vec![WallClearance::UNKNOWN; robots],
         }
+    }
+
+    /// Per robot, what is known of its clearance from the walls (for the contact step).
+    pub fn wall_clearances(&self) -> &[WallClearance] {
+        &self.clear
     }
 
     /// A monitor that reports robot–robot contacts only (an arena whose obstacles are
@@ -302,18 +403,27 @@ impl CollisionMonitor {
         for i in (0..self.robots).filter(|_| self.walls_are_solid) {
             let (a, b) = (from[i], to[i]);
             let release = r + RELEASE_MARGIN_M;
+            let clear = &mut self.clear[i];
+            if !clear.clears(b, release) && dist(b, clear.at) > CLEARANCE_REFRESH_M {
+                *clear = WallClearance::of(world, b);
+            }
+            // Every point of the chord is within the farther end's distance of `at`.
+            if clear.clears(a, release) && clear.clears(b, release) {
+                self.touching_wall[i] = false;
+                continue;
+            }
             if self.touching_wall[i] {
-                if world.wall_clearance_within(b, b, 2.0 * release).0 > release {
+                if !world.wall_within(b, b, release) {
                     self.touching_wall[i] = false;
                 }
                 continue;
             }
-            if world.wall_clearance_within(a, b, 2.0 * r).0 > r {
+            if !world.wall_within(a, b, r) {
                 continue;
             }
             // Clearance over a growing prefix of the segment only falls, so bisection finds
             // the first moment of contact.
-            let touches = |s: f64| world.wall_clearance_within(a, lerp(a, b, s), 2.0 * r).0 <= r;
+            let touches = |s: f64| world.wall_within(a, lerp(a, b, s), r);
             let s = if touches(0.0) {
                 0.0
             } else {
@@ -524,6 +634,31 @@ mod tests {
             let spacing = dist(a, b) / 2000.0;
             proptest::prop_assert!(d <= sampled + 1e-9, "{} > {}", d, sampled);
             proptest::prop_assert!(d >= sampled - spacing - 1e-9, "{} < {}", d, sampled);
+        }
+
+        #[test]
+        fn the_quick_wall_test_and_the_clearance_certificate_agree_with_the_search(
+            blocked in proptest::collection::vec((0i32..6, 0i32..6), 0..10),
+            a in (-0.4f64..5.4, -0.4f64..5.4),
+            b in (-0.4f64..5.4, -0.4f64..5.4),
+            at in (-0.4f64..5.4, -0.4f64..5.4),
+            r in 0.01f64..0.6,
+        ) {
+            let mut g = Grid::new(6, 6).unwrap();
+            for (x, y) in blocked {
+                g.set_blocked(Cell::new(x, y), true);
+            }
+            let w = World::new(g, 1.0).unwrap();
+            let searched = w.wall_clearance_within(a, b, 2.0 * r + 1.0).0;
+            proptest::prop_assert_eq!(w.wall_within(a, b, r), searched <= r);
+            let cert = WallClearance::of(&w, at);
+            if cert.clears(a, r) && cert.clears(b, r) {
+                proptest::prop_assert!(searched > r, "certified clear, but {} <= {}", searched, r);
+            }
+            // Rounding to cells without libm: as floor and ceil.
+            let u = a.0 * 7.3 - b.1;
+            proptest::prop_assert_eq!(floor_to_i64(u), u.floor() as i64);
+            proptest::prop_assert_eq!(ceil_to_i64(u), u.ceil() as i64);
         }
 
         #[test]

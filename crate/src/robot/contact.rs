@@ -16,7 +16,7 @@
 //! [`pinned`].
 
 use crate::grid::Cell;
-use crate::robot::collision::{dist, Point, World};
+use crate::robot::collision::{ceil_to_i64, dist, floor_to_i64, Point, WallClearance, World};
 use crate::robot::model::{RobotModel, Twist};
 
 /// Passes over all contacts per tick; two walls and a robot at once settle in three.
@@ -26,6 +26,8 @@ const PASSES: usize = 4;
 /// `walls` is `None`) and out of each other. `radius_m` is the disks' radius; `friction` the
 /// Coulomb coefficient between a robot and a wall. `pressed[i]` is set to the normal (out of
 /// the wall) of the last wall robot `i` was pushed out of this tick, `None` if it touched none.
+/// Walls are not searched for robot `i` where `clear[i]` vouches it is farther than its
+/// radius from them (`clear` may be empty).
 pub fn resolve(
     walls: Option<&World>,
     radius_m: f64,
@@ -33,12 +35,16 @@ pub fn resolve(
     from: &[Point],
     to: &mut [Point],
     pressed: &mut [Option<Point>],
+    clear: &[WallClearance],
 ) {
     pressed.fill(None);
     for _ in 0..PASSES {
         let mut moved = false;
         for (i, p) in to.iter_mut().enumerate() {
             let Some(world) = walls else { break };
+            if clear.get(i).is_some_and(|c| c.clears(*p, radius_m)) {
+                continue;
+            }
             if let Some((normal, depth)) = deepest_wall_contact(world, *p, radius_m) {
                 *p = push_with_friction(from[i], *p, normal, depth, friction);
                 pressed[i] = Some(normal);
@@ -154,11 +160,9 @@ fn deepest_wall_contact(world: &World, p: Point, radius_m: f64) -> Option<(Point
     consider((-1.0, 0.0), p.0 + radius_m - hi_x);
     consider((0.0, 1.0), lo_y + radius_m - p.1);
     consider((0.0, -1.0), p.1 + radius_m - hi_y);
-    let span = |u: f64| {
-        let lo = ((u - radius_m) / s).round() as i64;
-        let hi = ((u + radius_m) / s).round() as i64;
-        lo..=hi
-    };
+    // Cell c spans [(c − ½)·s, (c + ½)·s]: those reaching into [u − r, u + r].
+    let span =
+        |u: f64| ceil_to_i64((u - radius_m) / s - 0.5)..=floor_to_i64((u + radius_m) / s + 0.5);
     for cy in span(p.1) {
         for cx in span(p.0) {
             let (Ok(x), Ok(y)) = (i32::try_from(cx), i32::try_from(cy)) else {
@@ -222,7 +226,7 @@ mod tests {
         // Driving +x at y = 1 straight into the face x = 1.5 of cell (2, 1).
         let from = [(1.3, 1.0)];
         let mut to = [(1.4, 1.0)];
-        resolve(Some(&w), 0.2, 0.5, &from, &mut to, &mut [None; 2]);
+        resolve(Some(&w), 0.2, 0.5, &from, &mut to, &mut [None; 2], &[]);
         assert!(
             (to[0].0 - 1.3).abs() < 1e-12 && (to[0].1 - 1.0).abs() < 1e-12,
             "{to:?}"
@@ -237,19 +241,27 @@ mod tests {
         let from = [(1.3, 0.5)];
         let step = [(1.32, 0.6)];
         let mut frictionless = step;
-        resolve(Some(&w), 0.2, 0.0, &from, &mut frictionless, &mut [None; 2]);
+        resolve(
+            Some(&w),
+            0.2,
+            0.0,
+            &from,
+            &mut frictionless,
+            &mut [None; 2],
+            &[],
+        );
         assert!((frictionless[0].0 - 1.3).abs() < 1e-12);
         assert!(
             (frictionless[0].1 - 0.6).abs() < 1e-12,
             "slides the full 0.1 m"
         );
         let mut rough = step;
-        resolve(Some(&w), 0.2, 1.0, &from, &mut rough, &mut [None; 2]);
+        resolve(Some(&w), 0.2, 1.0, &from, &mut rough, &mut [None; 2], &[]);
         // Penetration 0.02 m with μ = 1 takes 0.02 m off the 0.1 m slide.
         assert!((rough[0].1 - 0.58).abs() < 1e-12, "{rough:?}");
         // Steeper than atan(1/μ): it sticks.
         let mut steep = [(1.4, 0.55)];
-        resolve(Some(&w), 0.2, 1.0, &from, &mut steep, &mut [None; 2]);
+        resolve(Some(&w), 0.2, 1.0, &from, &mut steep, &mut [None; 2], &[]);
         assert!((steep[0].1 - 0.5).abs() < 1e-12, "{steep:?}");
     }
 
@@ -259,12 +271,28 @@ mod tests {
         // Near the corner (1.5, 1.5) of the blocked cell, approaching diagonally.
         let c = (1.5, 1.5);
         let mut to = [(1.4, 1.6)];
-        resolve(Some(&w), 0.2, 0.0, &[(1.3, 1.7)], &mut to, &mut [None; 2]);
+        resolve(
+            Some(&w),
+            0.2,
+            0.0,
+            &[(1.3, 1.7)],
+            &mut to,
+            &mut [None; 2],
+            &[],
+        );
         let d = (to[0].0 - c.0).hypot(to[0].1 - c.1);
         assert!((d - 0.2).abs() < 1e-12, "{to:?}");
         // Outside the arena on the left: pushed back in to touch the border.
         let mut out = [(-0.6, 0.0)];
-        resolve(Some(&w), 0.2, 0.0, &[(-0.2, 0.0)], &mut out, &mut [None; 2]);
+        resolve(
+            Some(&w),
+            0.2,
+            0.0,
+            &[(-0.2, 0.0)],
+            &mut out,
+            &mut [None; 2],
+            &[],
+        );
         assert!((out[0].0 + 0.3).abs() < 1e-12, "{out:?}");
     }
 
@@ -273,10 +301,10 @@ mod tests {
         let w = World::new(Grid::new(6, 1).unwrap(), 1.0).unwrap();
         let from = [(1.0, 0.0), (2.0, 0.0)];
         let mut to = [(1.4, 0.0), (1.8, 0.0)];
-        resolve(Some(&w), 0.2, 0.5, &from, &mut to, &mut [None; 2]);
+        resolve(Some(&w), 0.2, 0.5, &from, &mut to, &mut [None; 2], &[]);
         assert!((to[0].0 - 1.4).abs() < 1e-12 && (to[1].0 - 1.8).abs() < 1e-12);
         let mut hit = [(1.5, 0.0), (1.7, 0.0)];
-        resolve(Some(&w), 0.2, 0.5, &from, &mut hit, &mut [None; 2]);
+        resolve(Some(&w), 0.2, 0.5, &from, &mut hit, &mut [None; 2], &[]);
         let gap = hit[1].0 - hit[0].0;
         assert!((gap - 0.4).abs() < 1e-12, "{hit:?}");
         assert!((hit[0].0 - 1.4).abs() < 1e-12);
@@ -286,7 +314,15 @@ mod tests {
     fn a_disk_deep_inside_a_cell_leaves_by_the_nearest_face() {
         let w = room();
         let mut to = [(2.3, 1.1)];
-        resolve(Some(&w), 0.2, 0.0, &[(2.3, 1.1)], &mut to, &mut [None; 2]);
+        resolve(
+            Some(&w),
+            0.2,
+            0.0,
+            &[(2.3, 1.1)],
+            &mut to,
+            &mut [None; 2],
+            &[],
+        );
         assert!(clearance(&w, to[0]) >= 0.2 - 1e-12, "{to:?}");
         assert!((to[0].0 - 2.7).abs() < 1e-12);
     }

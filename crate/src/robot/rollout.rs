@@ -274,6 +274,8 @@ pub struct Rollout {
     collisions: Vec<Collision>,
     /// Per robot, the normal of the wall it was pushed out of on the last tick.
     pressed: Vec<Option<Point>>,
+    /// Buffers for each tick's start and end positions.
+    positions: (Vec<Point>, Vec<Point>),
     /// Ticks done; time is ticks × dt, so it does not drift by summing dt.
     ticks: u64,
     time_s: f64,
@@ -498,6 +500,7 @@ impl Rollout {
             },
             trace: vec![Vec::new(); robots.len()],
             pressed: vec![None; robots.len()],
+            positions: (Vec::new(), Vec::new()),
             world,
             config,
             names,
@@ -632,7 +635,10 @@ impl Stepper for Rollout {
             return Step::Finished(done.clone());
         }
         let dt = self.config.dt;
-        let from: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        // The tick's start and end positions, in buffers kept from tick to tick.
+        let (mut from, mut to) = std::mem::take(&mut self.positions);
+        from.clear();
+        from.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
         for i in 0..self.robots.len() {
             let truth = self.robots[i].pose;
             let seen = self.robots[i].follower.sense(truth);
@@ -692,7 +698,8 @@ impl Stepper for Rollout {
                 });
             }
         }
-        let mut to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        to.clear();
+        to.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
         contact::resolve(
             self.config.solid_walls.then_some(&self.world),
             self.config.robot.radius_m,
@@ -700,6 +707,7 @@ impl Stepper for Rollout {
             &from,
             &mut to,
             &mut self.pressed,
+            self.monitor.wall_clearances(),
         );
         for (i, robot) in self.robots.iter().enumerate() {
             // A pinned robot did not move, so it still touches the wall it pressed against
@@ -721,6 +729,7 @@ impl Stepper for Rollout {
         let new_collisions =
             self.monitor
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
+        self.positions = (from, to);
         self.collisions.extend(new_collisions.iter().cloned());
         self.ticks += 1;
         // Rounded to nanoseconds so reports read 226.6, not 226.60000000000002.
