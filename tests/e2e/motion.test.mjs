@@ -145,6 +145,13 @@ test('real-arena export equals planlab export-real, whole and per stage', async 
 
 test('NMPC: every robot reaches its goal through its fetch point; solve time at N = 20 and 50', async () => {
   const page = await openPlayground(browser.context, server.url);
+  // Its limits come from the chosen preset (the Burger by default, as planlab nmpc).
+  assert.ok(await page.isChecked('input[name=nmpc-preset][value=burger-sim]'));
+  assert.equal(await page.locator('[data-note=nmpc-limits]').getAttribute('data-max-linear'), '0.22');
+  await page.check('input[name=nmpc-preset][value=pybullet-course]');
+  await page.waitForSelector('[data-note=nmpc-limits][data-max-linear="0.7"]');
+  assert.match(await page.locator('[data-note=nmpc-limits]').innerText(), /Limits from pybullet-course: at most 0\.70 m\/s and 4\.78 rad\/s, body radius 0\.176 m/);
+  await page.check('input[name=nmpc-preset][value=burger-sim]');
   await page.click('[data-cmd=nmpc-run]');
   await page.waitForSelector('.nmpc-arena .nmpc-robot .predicted');
   await page.waitForFunction(() => document.querySelector('.nmpc-status')?.dataset.status === 'running', null, { timeout: 20000 });
@@ -238,10 +245,20 @@ test('the preset picks the robots: PyBullet by default, the lab robots collide w
   await settled();
   // The default is the course's PyBullet scripts, and the page says so and why.
   assert.ok(await page.isChecked('input[name=motion-preset][value=pybullet-course]'));
-  assert.match(await page.locator('[data-note=preset]').innerText(), /Predicted with pybullet-course: the course's PyBullet scripts/);
+  const note = await page.locator('[data-note=preset]').innerText();
+  assert.match(note, /Predicted with pybullet-course: the course's PyBullet scripts/);
+  // One line per thing: the preset (its law once), then the mode as a sentence of its own.
+  assert.equal(note.split('ω =').length - 1, 1, `the law is shown once: ${note}`);
+  assert.doesNotMatch(note, /\. [a-z]/, `no sentence starts in lower case: ${note}`);
+  assert.match(await page.locator('[data-note=mode]').innerText(), /^Mode async: each robot follows its waypoints/);
   // As planlab simulate (default preset): no collision, last robot at 39.2 s.
   assert.equal(await cell(page, 'async', 'robot-collisions'), '0');
   assert.equal(await cell(page, 'async', 'score'), '39.2 s');
+  // The page's own timing of the 2-robot final-challenge rollout (240 Hz, trace kept): a
+  // figure for the docs, not an assertion on the clock.
+  const asyncMs = await page.locator('.compute-time').getAttribute('data-async-ms');
+  assert.ok(Number.isFinite(Number(asyncMs)), `the async rollout's time is shown: ${asyncMs}`);
+  console.log(`browser: the async pybullet-course rollout of the day's plan on the final challenge took ${asyncMs} ms`);
   await page.click('.preset-comparison summary');
   assert.equal(await page.locator('.preset-comparison tbody tr').count(), 6);
   assert.equal(await page.locator('.preset-comparison tr.shown').getAttribute('data-preset'), 'pybullet-course');
@@ -255,7 +272,8 @@ test('the preset picks the robots: PyBullet by default, the lab robots collide w
   await page.waitForFunction(() =>
     document.querySelector('.score-table tr[data-mode=async] [data-cell=robot-collisions]')?.innerText === '3',
     null, { timeout: 30000 });
-  assert.equal(await cell(page, 'async', 'score'), '94.5 s');
+  // As planlab simulate --preset turtlebot3-lab.
+  assert.equal(await cell(page, 'async', 'score'), '92.3 s');
   assert.equal(await page.locator('.preset-comparison tr.shown').getAttribute('data-preset'), 'turtlebot3-lab');
   await screenshot(page, 'motion-05-preset-lab');
   assert.deepEqual(page.pageErrors, []);

@@ -12,10 +12,15 @@
 //! - [`RobotPreset::PybulletStudent`]: the student's copy (final_challenge_rrt.py), the same
 //!   robot and law with `dis_th = 0.1`: reached inside |dx|, |dy| < 0.1 m.
 //! - [`RobotPreset::Turtlebot3Lab`]: the real TurtleBot3 Burgers with the lab's ROS follower
-//!   (goal_pose_solution_multi.py): linear = k·d·cos θ, angular = k_θ·θ, capped at 0.2 m/s
-//!   and 1.0 rad/s, a waypoint reached inside the square |dx|, |dy| ≤ 0.05 m tested against
-//!   the pose received before the last one, poses at 20 Hz from the camera. The lab's
-//!   obstacles are marks on the floor, so only robots are bodies.
+//!   (goal_pose_solution_multi.py, `navigation()`): linear = k·d·cos θ, angular = k_θ·θ,
+//!   capped by the script at 1 m/s and 2.2 rad/s and by the Burger at 0.22 m/s, a waypoint
+//!   reached inside the square |dx|, |dy| ≤ 0.05 m tested against the pose received before
+//!   the last one, poses at 20 Hz from the camera and acted on one frame later, and the
+//!   firmware's 0.5 s cmd_vel timeout while the script sends nothing (its 4 s sleep). The
+//!   lab's obstacles are marks on the floor, so only robots are bodies.
+//!
+//! The PyBullet presets' wheels are force-limited velocity motors
+//! ([`crate::robot::contact::pinned`]): a kobuki pressed on a cube's face may jam there.
 //! - [`RobotPreset::BurgerSim`], [`RobotPreset::BurgerReal`], [`RobotPreset::BurgerPid`]:
 //!   planlab's earlier models — the Burger's datasheet body with the report's follower
 //!   variants at the lab's caps and a 5 cm disk tolerance — kept to compare controllers on
@@ -98,15 +103,17 @@ impl RobotPreset {
         match self {
             RobotPreset::PybulletCourse => {
                 "the course's PyBullet scripts: kobuki r 0.176 m, 0.70 m/s, ω = 1.52·θ, \
-                 reached in a 0.8 m square (dis_th 0.4), 240 Hz, cubes are solid"
+                 reached in a 0.8 m square (dis_th 0.4), 240 Hz, cubes are solid and the \
+                 force-limited wheels can jam on them"
             }
             RobotPreset::PybulletStudent => {
                 "the student's PyBullet script (final_challenge_rrt.py): as pybullet-course \
                  but reached in a 0.2 m square (dis_th 0.1)"
             }
             RobotPreset::Turtlebot3Lab => {
-                "the real TurtleBot3s with the lab's ROS follower: v = d·cos θ ≤ 0.2 m/s, \
-                 ω = 4·θ ≤ 1.0 rad/s, reached in a 10 cm square on the previous pose, 20 Hz, \
+                "the real TurtleBot3s with the lab's ROS follower: v = d·cos θ ≤ 0.22 m/s (the \
+                 Burger's limit), ω = 4·θ ≤ 2.2 rad/s, reached in a 10 cm square on the \
+                 previous pose, 20 Hz poses acted on a frame late, 0.5 s cmd_vel timeout, \
                  obstacles only drawn"
             }
             RobotPreset::BurgerSim => {

@@ -405,7 +405,8 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                             <p class="plan-source">{ format!("plan: {}", plan.source) }
                                 if let Some(p) = &*progress { <span class="progress" role="status">{ format!(" · {p}") }</span> }
                                 if let Some(set) = &*runs {
-                                    <span class="compute-time" data-ms={format!("{:.1}", set.runs.iter().map(|r| r.compute_ms).sum::<f64>())}>
+                                    <span class="compute-time" data-ms={format!("{:.1}", set.runs.iter().map(|r| r.compute_ms).sum::<f64>())}
+                                          data-async-ms={set.run(ModeChoice::Async).map(|r| format!("{:.1}", r.compute_ms))}>
                                         { format!(" · computed in {}", set.runs.iter().map(|r| format!("{} {:.0} ms", r.mode.name(), r.compute_ms)).collect::<Vec<_>>().join(", ")) }
                                     </span>
                                 }

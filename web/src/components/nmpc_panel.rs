@@ -16,6 +16,7 @@ use nmpc_view::NmpcView;
 use planlab::nmpc::controller::NmpcSettings;
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
+use planlab::robot::preset::RobotPreset;
 use planlab::scenario::Scenario;
 use sparkline::{Sparkline, BROWSER_FLOOR_MS};
 use std::cell::Cell;
@@ -61,6 +62,9 @@ pub struct NmpcPanelProps {
 #[function_component]
 pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
     let settings = use_state(NmpcSettings::default);
+    // As `planlab nmpc`: the Burger by default; the preset gives the robot's limits and
+    // footprint and the arena's cell size.
+    let preset = use_state(|| RobotPreset::BurgerSim);
     let choice = use_state(|| PlanChoice::Cbs);
     let run_id = use_state(|| 0u64);
     let frame = use_state(|| None::<Rc<NmpcFrame>>);
@@ -78,10 +82,16 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
         let (frame, paused, ticks_per_frame) =
             (frame.clone(), paused.clone(), ticks_per_frame.clone());
         use_effect_with(
-            (*run_id, props.scenario.clone(), plan.clone(), *settings),
-            move |(run_id, scenario, plan, settings)| {
+            (
+                *run_id,
+                props.scenario.clone(),
+                plan.clone(),
+                *settings,
+                *preset,
+            ),
+            move |(run_id, scenario, plan, settings, preset)| {
                 let frames = (*run_id > 0).then(|| {
-                    let mut job = NmpcJob::new(scenario.clone(), plan.clone(), *settings);
+                    let mut job = NmpcJob::new(scenario.clone(), plan.clone(), *settings, *preset);
                     frame.set(Some(Rc::new(job.frame())));
                     let mut over = false;
                     FrameLoop::start(move |_| {
@@ -101,11 +111,12 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
         );
     }
     {
-        let (bench, scenario, plan, settings) = (
+        let (bench, scenario, plan, settings, preset) = (
             bench.clone(),
             props.scenario.clone(),
             plan.clone(),
             *settings,
+            *preset,
         );
         use_effect_with(*bench_id, move |&id| {
             let frames = (id > 0).then(|| {
@@ -122,7 +133,10 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                             horizon,
                             ..settings
                         };
-                        (horizon, NmpcJob::new(scenario.clone(), plan.clone(), run))
+                        (
+                            horizon,
+                            NmpcJob::new(scenario.clone(), plan.clone(), run, preset),
+                        )
                     });
                     if !job.work(usize::MAX, now_ms() + BUDGET_MS, &now_ms) {
                         let f = job.frame();
@@ -253,6 +267,20 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                 </div>
                 <div class="motion-side">
                     <div class="motion-settings">
+                        <fieldset class="picker" data-picker="nmpc-preset">
+                            <legend>{ "Robots (preset)" }</legend>
+                            { for RobotPreset::ALL.into_iter().map(|p| {
+                                let preset = preset.clone();
+                                html! {
+                                    <label title={p.help()}>
+                                        <input type="radio" name="nmpc-preset" value={p.name()} checked={p == *preset}
+                                               onchange={Callback::from(move |_: Event| preset.set(p))} />
+                                        { p.name() }
+                                    </label>
+                                }
+                            }) }
+                        </fieldset>
+                        { preset_limits(*preset) }
                         <fieldset class="picker" data-picker="nmpc-reference">
                             <legend>{ "Reference" }</legend>
                             { reference(ReferenceMode::Plan, "plan") }
@@ -340,5 +368,19 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                 </div>
             </div>
         </section>
+    }
+}
+
+/// The limits NMPC drives within, as the chosen preset gives them.
+fn preset_limits(preset: RobotPreset) -> Html {
+    let p = preset.parameters();
+    let r = p.robot;
+    html! {
+        <p class="note" data-note="nmpc-limits" data-max-linear={r.max_linear.to_string()} data-max-angular={r.max_angular.to_string()}>
+            { format!(
+                "Limits from {preset}: at most {:.2} m/s and {:.2} rad/s, body radius {:.3} m, {:.3} m cells.",
+                r.max_linear, r.max_angular, r.radius_m, p.cell_size_m
+            ) }
+        </p>
     }
 }

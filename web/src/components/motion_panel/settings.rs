@@ -250,9 +250,14 @@ pub fn SettingsForm(props: &SettingsFormProps) -> Html {
                     }
                 }) }
             </fieldset>
+            // The preset's line already gives its law with its gains; only moved sliders
+            // need the law named again, as the sliders' gains now fill it.
             <p class="note" data-note="preset">
-                { format!("Predicted with {}{}: {}. ", s.preset, if s.is_the_preset() { "" } else { " (sliders moved)" }, s.preset.help()) }
-                { props.mode.explain() }{ "; " }{ law_name(&s.law) }
+                <span class="preset-line">{ format!("Predicted with {}: {}.", s.preset, s.preset.help()) }</span>
+                if !s.is_the_preset() {
+                    <span class="preset-line">{ format!("Sliders moved: {} with the gains set below.", law_name(&s.law)) }</span>
+                }
+                <span class="preset-line" data-note="mode">{ format!("Mode {}: {}.", props.mode.name(), props.mode.explain()) }</span>
             </p>
             <PresetComparison shown={s.preset} />
             <div class="sliders">

@@ -7,6 +7,7 @@ use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
 use planlab::robot::collision::{Collision, World};
 use planlab::robot::model::{Pose, RobotModel};
+use planlab::robot::preset::RobotPreset;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{Cbs, CbsOptions};
 use planlab::search::distance::SearchInstance;
@@ -81,12 +82,21 @@ pub struct NmpcJob {
     trails: Vec<Vec<(f64, f64)>>,
     solve_ms: Vec<f64>,
     cell_size_m: f64,
+    /// The robots' body and limits, from the chosen preset.
+    robot: RobotModel,
 }
 
 impl NmpcJob {
-    /// A run following `plan`, or (plan reference without a plan) a CBS plan made first.
-    pub fn new(scenario: Rc<Scenario>, plan: Option<Rc<Plan>>, settings: NmpcSettings) -> NmpcJob {
-        let cell_size_m = 1.0;
+    /// A run following `plan`, or (plan reference without a plan) a CBS plan made first, with
+    /// the robot, its limits and the arena's cell size of `preset` (as `planlab nmpc --preset`).
+    pub fn new(
+        scenario: Rc<Scenario>,
+        plan: Option<Rc<Plan>>,
+        settings: NmpcSettings,
+        preset: RobotPreset,
+    ) -> NmpcJob {
+        let parameters = preset.parameters();
+        let (cell_size_m, robot) = (parameters.cell_size_m, parameters.robot);
         let phase = match (&plan, settings.reference) {
             (None, ReferenceMode::Plan) => match SearchInstance::new(&scenario) {
                 Ok(instance) => {
@@ -94,7 +104,7 @@ impl NmpcJob {
                 }
                 Err(e) => Phase::Failed(format!("planning with CBS: {e}")),
             },
-            _ => start(&scenario, plan.as_deref(), settings, cell_size_m),
+            _ => start(&scenario, plan.as_deref(), settings, cell_size_m, robot),
         };
         NmpcJob {
             scenario,
@@ -104,6 +114,7 @@ impl NmpcJob {
             trails: Vec::new(),
             solve_ms: Vec::new(),
             cell_size_m,
+            robot,
         }
     }
 
@@ -116,8 +127,13 @@ impl NmpcJob {
                 Phase::Planning(cbs) => match cbs.run_steps(CBS_STEPS_PER_CLOCK_READ) {
                     Some(Outcome::Solved(solution)) => {
                         let plan = Rc::new(solution.plan);
-                        self.phase =
-                            start(&self.scenario, Some(&plan), self.settings, self.cell_size_m);
+                        self.phase = start(
+                            &self.scenario,
+                            Some(&plan),
+                            self.settings,
+                            self.cell_size_m,
+                            self.robot,
+                        );
                         self.plan = Some(plan);
                     }
                     Some(other) => {
@@ -224,13 +240,14 @@ fn start(
     plan: Option<&Plan>,
     settings: NmpcSettings,
     cell_size_m: f64,
+    robot: RobotModel,
 ) -> Phase {
     let world = match World::new(scenario.grid.clone(), cell_size_m) {
         Ok(w) => w,
         Err(e) => return Phase::Failed(e),
     };
     let plan = plan.filter(|_| settings.reference == ReferenceMode::Plan);
-    match NmpcController::new(scenario, world, plan, RobotModel::default(), settings) {
+    match NmpcController::new(scenario, world, plan, robot, settings) {
         Ok(c) => Phase::Running(Box::new(c), None),
         Err(e) => Phase::Failed(format!("NMPC: {e}")),
     }
