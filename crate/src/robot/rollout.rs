@@ -1104,6 +1104,41 @@ mod tests {
     }
 
     #[test]
+    fn during_a_hold_the_wheels_keep_the_last_command_until_the_timeout() {
+        let p = plan(&[(1, &[(0, 0), (1, 0), (2, 0)])]);
+        let x_after_arrival = |timeout: f64| {
+            let mut config = RolloutConfig {
+                holds: vec![Hold {
+                    robot: AgentName::Int(1),
+                    waypoint: 1,
+                    seconds: 2.0,
+                }],
+                record_trace: true,
+                ..RolloutConfig::default()
+            };
+            config.controller.command_timeout_s = timeout;
+            let mut r = Rollout::new(corridor(3), &p, config).unwrap();
+            r.run_to_end();
+            let trace = &r.trace()[0];
+            let k = trace
+                .iter()
+                .position(|s| (s.pose.x - 1.0).abs() <= 0.05)
+                .expect("reaches waypoint 1");
+            // 0.3 s, 0.6 s and 1.0 s into the hold (ticks of 0.05 s).
+            [0, 6, 12, 20].map(|d| trace[k + d].pose.x)
+        };
+        let stops = x_after_arrival(0.0);
+        assert!((stops[3] - stops[1]).abs() < 1e-12, "{stops:?}");
+        let keeps = x_after_arrival(0.5);
+        // Still driving at the sim law's 0.2 m/s for 0.5 s, then stopped.
+        assert!(keeps[1] - keeps[0] > 0.05, "{keeps:?}");
+        assert!(
+            keeps[2] > keeps[1] && (keeps[3] - keeps[2]).abs() < 1e-12,
+            "{keeps:?}"
+        );
+    }
+
+    #[test]
     fn bad_setups_are_refused_with_a_reason() {
         let p = plan(&[(1, &[(0, 0), (1, 0)])]);
         let err = |config: RolloutConfig| {
