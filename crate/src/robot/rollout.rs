@@ -88,6 +88,10 @@ pub struct RolloutConfig {
     pub record_trace: bool,
     /// Coulomb friction between a robot and a wall in the contact step.
     pub wall_friction: f64,
+    /// Whether the wheels are force-limited velocity motors (PyBullet's), so a robot pressed
+    /// against a wall may be unable to turn ([`contact::pinned`]). False: the turn
+    /// command is always carried out.
+    pub force_limited_wheels: bool,
     /// Whether blocked cells and the border are bodies the robots hit. False for an arena
     /// whose obstacles are marks on the floor: then only robots touch robots.
     pub solid_walls: bool,
@@ -108,6 +112,7 @@ impl Default for RolloutConfig {
             holds: Vec::new(),
             record_trace: false,
             wall_friction: 0.5,
+            force_limited_wheels: false,
             solid_walls: true,
             detection_margin_m: 0.0,
         }
@@ -254,6 +259,10 @@ struct RobotRun {
     /// The robot it waits for this tick (dependency mode), to see deadlocks.
     blocked_by: Option<usize>,
     finish_time_s: Option<f64>,
+    /// The last command the follower sent, and when.
+    last_command: (Twist, f64),
+    /// The normal of the wall it is pinned against this tick ([`contact::pinned`]).
+    pinned_against: Option<Point>,
 }
 
 pub struct Rollout {
@@ -263,6 +272,10 @@ pub struct Rollout {
     robots: Vec<RobotRun>,
     monitor: CollisionMonitor,
     collisions: Vec<Collision>,
+    /// Per robot, the normal of the wall it was pushed out of on the last tick.
+    pressed: Vec<Option<Point>>,
+    /// Buffers for each tick's start and end positions.
+    positions: (Vec<Point>, Vec<Point>),
     /// Ticks done; time is ticks × dt, so it does not drift by summing dt.
     ticks: u64,
     time_s: f64,
@@ -282,6 +295,14 @@ impl Rollout {
         }
         if let Some(p) = config.controller.problems().into_iter().next() {
             return problem(format!("controller: {p}"));
+        }
+        if config.solid_walls && world.arena().is_some() {
+            return problem(
+                "the real arena's obstacles are marks on the floor, not walls: roll a plan \
+                 mapped through corner markers out with a preset whose walls are drawn only \
+                 (turtlebot3-lab)"
+                    .to_owned(),
+            );
         }
         let r = config.robot;
         for (name, v) in [
@@ -437,6 +458,8 @@ impl Rollout {
                     waiting: false,
                     blocked_by: None,
                     finish_time_s: None,
+                    pinned_against: None,
+                    last_command: (Twist::default(), 0.0),
                 }
             })
             .collect::<Vec<_>>();
@@ -476,6 +499,8 @@ impl Rollout {
                 monitor.without_walls()
             },
             trace: vec![Vec::new(); robots.len()],
+            pressed: vec![None; robots.len()],
+            positions: (Vec::new(), Vec::new()),
             world,
             config,
             names,
@@ -610,7 +635,10 @@ impl Stepper for Rollout {
             return Step::Finished(done.clone());
         }
         let dt = self.config.dt;
-        let from: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        // The tick's start and end positions, in buffers kept from tick to tick.
+        let (mut from, mut to) = std::mem::take(&mut self.positions);
+        from.clear();
+        from.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
         for i in 0..self.robots.len() {
             let truth = self.robots[i].pose;
             let seen = self.robots[i].follower.sense(truth);
@@ -625,10 +653,16 @@ impl Stepper for Rollout {
             let robot = &mut self.robots[i];
             let target = robot.path[robot.target];
             let decision = robot.follower.decide(seen, target, dt);
-            let decided = if stay {
-                Twist::default()
-            } else {
+            let decided = if !stay {
+                robot.last_command = (decision.command, self.time_s);
                 decision.command
+            } else if self.time_s < robot.last_command.1 + self.config.controller.command_timeout_s
+            {
+                // Nothing is sent while it waits: the wheels keep the last command until the
+                // firmware's timeout.
+                robot.last_command.0
+            } else {
+                Twist::default()
             };
             robot.waiting = stay && !robot.at_goal;
             if robot.at_goal
@@ -637,7 +671,20 @@ impl Stepper for Rollout {
             {
                 robot.finish_time_s = Some(self.time_s);
             }
-            let applied = self.config.robot.saturate(robot.follower.actuate(decided));
+            let mut applied = self.config.robot.saturate(robot.follower.actuate(decided));
+            robot.pinned_against = self.pressed[i].filter(|&normal| {
+                self.config.force_limited_wheels
+                    && contact::pinned(
+                        applied,
+                        robot.pose.heading,
+                        normal,
+                        &self.config.robot,
+                        self.config.wall_friction,
+                    )
+            });
+            if robot.pinned_against.is_some() {
+                applied = Twist::default();
+            }
             robot.twist = applied;
             robot.pose = self.config.robot.advance(robot.pose, applied, dt);
             if self.config.record_trace {
@@ -651,14 +698,24 @@ impl Stepper for Rollout {
                 });
             }
         }
-        let mut to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
+        to.clear();
+        to.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
         contact::resolve(
             self.config.solid_walls.then_some(&self.world),
             self.config.robot.radius_m,
             self.config.wall_friction,
             &from,
             &mut to,
+            &mut self.pressed,
+            self.monitor.wall_clearances(),
         );
+        for (i, robot) in self.robots.iter().enumerate() {
+            // A pinned robot did not move, so it still touches the wall it pressed against
+            // (unless another robot shoved it off).
+            if self.pressed[i].is_none() && to[i] == from[i] {
+                self.pressed[i] = robot.pinned_against;
+            }
+        }
         for (i, &(x, y)) in to.iter().enumerate() {
             self.robots[i].pose.x = x;
             self.robots[i].pose.y = y;
@@ -672,6 +729,7 @@ impl Stepper for Rollout {
         let new_collisions =
             self.monitor
                 .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
+        self.positions = (from, to);
         self.collisions.extend(new_collisions.iter().cloned());
         self.ticks += 1;
         // Rounded to nanoseconds so reports read 226.6, not 226.60000000000002.
@@ -1042,6 +1100,41 @@ mod tests {
             }
             .to_string(),
             "robot 2: wait 3.4 s at waypoint 13"
+        );
+    }
+
+    #[test]
+    fn during_a_hold_the_wheels_keep_the_last_command_until_the_timeout() {
+        let p = plan(&[(1, &[(0, 0), (1, 0), (2, 0)])]);
+        let x_after_arrival = |timeout: f64| {
+            let mut config = RolloutConfig {
+                holds: vec![Hold {
+                    robot: AgentName::Int(1),
+                    waypoint: 1,
+                    seconds: 2.0,
+                }],
+                record_trace: true,
+                ..RolloutConfig::default()
+            };
+            config.controller.command_timeout_s = timeout;
+            let mut r = Rollout::new(corridor(3), &p, config).unwrap();
+            r.run_to_end();
+            let trace = &r.trace()[0];
+            let k = trace
+                .iter()
+                .position(|s| (s.pose.x - 1.0).abs() <= 0.05)
+                .expect("reaches waypoint 1");
+            // 0.3 s, 0.6 s and 1.0 s into the hold (ticks of 0.05 s).
+            [0, 6, 12, 20].map(|d| trace[k + d].pose.x)
+        };
+        let stops = x_after_arrival(0.0);
+        assert!((stops[3] - stops[1]).abs() < 1e-12, "{stops:?}");
+        let keeps = x_after_arrival(0.5);
+        // Still driving at the sim law's 0.2 m/s for 0.5 s, then stopped.
+        assert!(keeps[1] - keeps[0] > 0.05, "{keeps:?}");
+        assert!(
+            keeps[2] > keeps[1] && (keeps[3] - keeps[2]).abs() < 1e-12,
+            "{keeps:?}"
         );
     }
 
