@@ -5,7 +5,7 @@
 //! (centres 0.71 apart) collide although a grid planner would allow it.
 
 use planlab::check::check_continuous_plan;
-use planlab::continuous::ccbs::CbsFailure;
+use planlab::continuous::ccbs::{CbsFailure, CcbsOptions};
 use planlab::continuous::geometry::Point;
 use planlab::continuous::hybrid::{StageChoice, StagePlanner};
 use planlab::continuous::roadmap::Roadmap;
@@ -152,57 +152,72 @@ fn random_instance(rng: &mut ChaCha8Rng) -> Scenario {
     Scenario::new(g, agents)
 }
 
+/// Every combination of disjoint splitting, prioritisation and the high-level heuristic.
+fn every_option_set() -> Vec<CcbsOptions> {
+    (0..8)
+        .map(|bits| CcbsOptions {
+            disjoint_splitting: bits & 1 != 0,
+            prioritise: bits & 2 != 0,
+            heuristic: bits & 4 != 0,
+        })
+        .collect()
+}
+
 #[test]
 fn ccbs_matches_a_brute_force_joint_search_on_tiny_roadmaps() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let mut compared = 0;
     let mut attempts = 0;
     let mut gave_up = 0;
-    while compared < 60 && attempts < 400 {
+    while compared < 60 * 8 && attempts < 400 {
         attempts += 1;
         let scenario = random_instance(&mut rng);
         if scenario.agents.len() < 2 || !scenario.validate().is_empty() {
             continue;
         }
         let radius = if rng.random_bool(0.5) { 0.2 } else { 0.35 };
-        let params = Params {
-            radius,
-            speed: 1.0,
-            cbs_node_limit: 5000,
-            ..Params::default()
-        };
-        let choice = StageChoice::All(StagePlanner::GridAStar);
-        let Ok(mut cbs) = cbs_search(&scenario, &choice, &params, 0) else {
-            continue;
-        };
-        let outcome = cbs.run_to_end();
-        let maps: Vec<Roadmap> = (0..scenario.agents.len())
-            .filter_map(|i| cbs.roadmap(i).cloned())
-            .collect();
-        if maps.len() < scenario.agents.len() {
-            continue; // some robot has no path at all
-        }
-        let optimum = brute_force(&maps, 2.0 * radius);
-        match (&outcome, optimum) {
-            (Ok(sol), Some(best)) => {
-                let motions = sol.motions();
-                let cost: u64 = motions.iter().map(|m| m.len() as u64 - 1).sum();
-                assert_eq!(cost, best, "r = {radius}: {scenario:?}");
-                let plan = plan_from_motions(&scenario, &motions);
-                let v = check_continuous_plan(&scenario, &plan, radius);
-                assert!(v.is_empty(), "{:?}", v);
-                compared += 1;
+        let mut optimum = None;
+        for options in every_option_set() {
+            let params = Params {
+                radius,
+                speed: 1.0,
+                cbs_node_limit: 5000,
+                ccbs: options,
+                ..Params::default()
+            };
+            let choice = StageChoice::All(StagePlanner::GridAStar);
+            let Ok(mut cbs) = cbs_search(&scenario, &choice, &params, 0) else {
+                break;
+            };
+            let outcome = cbs.run_to_end();
+            let maps: Vec<Roadmap> = (0..scenario.agents.len())
+                .filter_map(|i| cbs.roadmap(i).cloned())
+                .collect();
+            if maps.len() < scenario.agents.len() {
+                break; // some robot has no path at all
             }
-            (Err(CbsFailure::Exhausted { .. }), None) => compared += 1,
-            // CBS without a heuristic can need many nodes on a step-aside puzzle: unknown.
-            (Err(CbsFailure::NodeLimit { .. }), _) => gave_up += 1,
-            (o, b) => panic!(
-                "r = {radius}: CCBS {:?} but brute force {b:?}: {scenario:?}",
-                o.as_ref().err()
-            ),
+            let best = *optimum.get_or_insert_with(|| brute_force(&maps, 2.0 * radius));
+            match (&outcome, best) {
+                (Ok(sol), Some(best)) => {
+                    let motions = sol.motions();
+                    let cost: u64 = motions.iter().map(|m| m.len() as u64 - 1).sum();
+                    assert_eq!(cost, best, "r = {radius}, {options:?}: {scenario:?}");
+                    let plan = plan_from_motions(&scenario, &motions);
+                    let v = check_continuous_plan(&scenario, &plan, radius);
+                    assert!(v.is_empty(), "{options:?}: {v:?}");
+                    compared += 1;
+                }
+                (Err(CbsFailure::Exhausted { .. }), None) => compared += 1,
+                // CBS without a heuristic can need many nodes on a step-aside puzzle: unknown.
+                (Err(CbsFailure::NodeLimit { .. }), _) => gave_up += 1,
+                (o, b) => panic!(
+                    "r = {radius}, {options:?}: CCBS {:?} but brute force {b:?}: {scenario:?}",
+                    o.as_ref().err()
+                ),
+            }
         }
     }
-    assert!(compared >= 40, "only {compared} instances compared");
+    assert!(compared >= 40 * 8, "only {compared} runs compared");
     assert!(
         gave_up * 10 <= compared,
         "{gave_up} node-limit stops, {compared} compared"

@@ -2,6 +2,7 @@
 //! `bench-rrt` (and `plan` for the RRT family).
 
 use super::numbers::{whole, CELLS, CELLS_PER_STEP, GAMMA, PROBABILITY, RADIUS_CELLS};
+use planlab::continuous::ccbs::CcbsOptions;
 use planlab::continuous::roadmap::GridMoves;
 use planlab::continuous::{Params, MAX_SAMPLES};
 
@@ -38,6 +39,12 @@ pub struct ContinuousArgs {
     /// How hybrid's grid stages join cells for continuous CBS: 4 or 8 neighbours.
     #[arg(long, value_name = "N", default_value = "4", value_parser = ["4", "8"])]
     pub grid_moves: String,
+    /// Continuous CBS improvements to switch off, comma-separated: `disjoint` (disjoint
+    /// splitting), `prioritise` (cardinal conflicts first), `heuristic` (high-level
+    /// heuristic); all are on by default.
+    #[arg(long, value_name = "LIST", value_delimiter = ',',
+          value_parser = ["disjoint", "prioritise", "heuristic"])]
+    pub ccbs_without: Vec<String>,
 }
 
 impl ContinuousArgs {
@@ -55,7 +62,16 @@ impl ContinuousArgs {
             } else {
                 GridMoves::Four
             },
+            ccbs: CcbsOptions {
+                disjoint_splitting: !self.without("disjoint"),
+                prioritise: !self.without("prioritise"),
+                heuristic: !self.without("heuristic"),
+            },
         }
+    }
+
+    fn without(&self, improvement: &str) -> bool {
+        self.ccbs_without.iter().any(|w| w == improvement)
     }
 
     /// The settings, or every problem with them, as `--option: message` lines.

@@ -162,11 +162,28 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
             took
         );
     }
+    // The geometric plan's clearance is not the robot's (the follower cuts corners): drive
+    // it with the chosen preset, or the default one, and report every contact.
     match args.preset {
         Some(preset) => roll_out_with(preset, scenario, &plan),
-        None => ExitCode::SUCCESS,
+        None => {
+            let checked = roll_out_with(DEFAULT_PRESET, scenario, &plan);
+            if checked != ExitCode::SUCCESS {
+                eprintln!(
+                    "(no --preset was given, so the check used {DEFAULT_PRESET}; plan with \
+                     --preset {DEFAULT_PRESET} for the clearance its follower needs: radius \
+                     {:.2} cells)",
+                    DEFAULT_PRESET.planning_radius_cells()
+                );
+            }
+            ExitCode::SUCCESS
+        }
     }
 }
+
+/// The robots a continuous plan is checked with when `--preset` is not given (`simulate`'s
+/// default too).
+const DEFAULT_PRESET: RobotPreset = RobotPreset::PybulletCourse;
 
 /// The continuous plan driven by the preset's robots: every contact reported on stderr (the
 /// plan is written either way; contacts make the exit status 1 so scripts notice).

@@ -39,8 +39,9 @@
 use super::hybrid::StagePlanner;
 use super::roadmap::{grid_block, tree_block, Block, GridMoves, Roadmap};
 use super::sipp::{plan as sipp_plan, Avoid, Constraint, TimedPath};
+use super::split::{constraint_set_key, split, ConstraintKey, Split};
 use super::task::StageFailure;
-use super::timed::{closest_approach, collide, unsafe_at_vertex, unsafe_starts, Action};
+use super::timed::{closest_approach, collide, Action};
 use super::tree::{derive_seed, StageSearch, TreeAlgo, TreeParams};
 use super::workspace::Workspace;
 use super::TreeSnapshot;
@@ -48,7 +49,7 @@ use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
 use serde::Serialize;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::sync::Arc;
 
 /// Robots `a` and `b` come within `distance` (< 2r) of each other at time `t`, doing
@@ -74,6 +75,34 @@ pub enum Cardinality {
     NonCardinal,
 }
 
+/// The CBS improvements of Andreychuk et al. (AAAI 2021), each switchable (all on by
+/// default; the brute-force optimality test runs every combination).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct CcbsOptions {
+    /// Disjoint splitting: one child forbids a move over its unsafe interval, the other
+    /// makes the robot take it inside that interval (a positive constraint), so the two
+    /// subtrees share no solution.
+    pub disjoint_splitting: bool,
+    /// Conflict prioritisation: split on a cardinal conflict (both robots get dearer) before
+    /// a semi-cardinal one before the rest, found by replanning both robots; off: the
+    /// earliest conflict.
+    pub prioritise: bool,
+    /// The high-level heuristic: every conflict of a node is classified and the greedy sum
+    /// of the cardinal conflicts' least cost increases over robot-disjoint pairs (the
+    /// reference's `hlh_type` 2) is added to the node's cost before it is expanded.
+    pub heuristic: bool,
+}
+
+impl Default for CcbsOptions {
+    fn default() -> Self {
+        CcbsOptions {
+            disjoint_splitting: true,
+            prioritise: true,
+            heuristic: true,
+        }
+    }
+}
+
 /// One node of the constraint tree, kept for the views.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CbsNode {
@@ -87,6 +116,9 @@ pub struct CbsNode {
     pub paths: Vec<Arc<TimedPath>>,
     /// Sum over robots of the step each parks on its goal.
     pub cost: u64,
+    /// The high-level heuristic: a lower bound on what resolving the node's conflicts adds
+    /// to `cost` (0 until the node's conflicts are classified, or without the heuristic).
+    pub h: u64,
     /// The first conflict of every pair of robots that has one, earliest first.
     pub conflicts: Vec<Conflict>,
     /// The conflict the node was split on and its class, once expanded.
@@ -159,7 +191,8 @@ pub enum Progress {
 
 /// Most states one low-level search may expand.
 const LOW_LEVEL_EXPANSIONS: usize = 100_000;
-/// Most conflicts of a node classified before it is split.
+/// Most conflicts of a node classified before it is split, when prioritising without the
+/// heuristic (which classifies every conflict).
 const CONFLICTS_CLASSIFIED: usize = 4;
 
 /// Tree-search totals over every roadmap built.
@@ -171,16 +204,18 @@ pub struct LowLevelTotals {
     pub searches: u64,
 }
 
-/// One child of a split: the constraints it adds and its robot's replan (`None`: the robot
-/// cannot obey them).
-type Side = (Vec<Constraint>, Option<Arc<TimedPath>>);
+/// A conflict's split and each side's replan (`None`: the robot cannot obey it).
+struct Classified {
+    split: Split,
+    replans: [Option<Arc<TimedPath>>; 2],
+    class: Cardinality,
+}
 
-/// A node being expanded: the conflicts looked at so far and their two replans.
+/// A node being expanded: the conflicts looked at so far, split and replanned.
 struct Expansion {
     node: u32,
     candidates: Vec<Conflict>,
-    /// Per classified conflict: the constraint and the replan for each side.
-    replans: Vec<[Side; 2]>,
+    classified: Vec<Classified>,
 }
 
 enum Phase {
@@ -207,6 +242,7 @@ pub struct CcbsSetup {
     pub speed: f64,
     pub seed: u64,
     pub node_limit: u32,
+    pub options: CcbsOptions,
 }
 
 pub struct Ccbs {
@@ -221,6 +257,9 @@ pub struct Ccbs {
     /// The constraint sets of every node made, so a node reached again by splitting in
     /// another order is not searched twice.
     seen: HashSet<Vec<ConstraintKey>>,
+    /// Nodes put back on the open list with their heuristic, and their classified
+    /// conflicts, to be split without replanning again when they come up.
+    evaluated: HashMap<u32, Expansion>,
     totals: LowLevelTotals,
     expanded: u32,
     phase: Phase,
@@ -237,6 +276,7 @@ impl Ccbs {
             nodes: Vec::new(),
             open: BinaryHeap::new(),
             seen: HashSet::new(),
+            evaluated: HashMap::new(),
             totals: LowLevelTotals::default(),
             expanded: 0,
             phase: Phase::Roadmaps(0),
@@ -357,8 +397,11 @@ impl Ccbs {
         node.cost = node.paths.iter().map(|p| u64::from(p.cost)).sum();
         node.conflicts = all_conflicts(&node.paths, self.min_dist);
         let id = node.id;
-        self.open
-            .push(Reverse((node.cost, node.conflicts.len(), Reverse(id))));
+        self.open.push(Reverse((
+            node.cost + node.h,
+            node.conflicts.len(),
+            Reverse(id),
+        )));
         self.nodes.push(node);
         id
     }
@@ -413,6 +456,7 @@ impl Ccbs {
                     constraints: Vec::new(),
                     paths,
                     cost: 0,
+                    h: 0,
                     conflicts: Vec::new(),
                     split: None,
                 };
@@ -426,7 +470,7 @@ impl Ccbs {
     }
 
     /// Takes the cheapest open node: the solution if it has no conflict, else starts
-    /// expanding it.
+    /// expanding it (or splits it at once if its conflicts were classified before).
     fn choose(&mut self) -> Progress {
         let Some(Reverse((_, _, Reverse(id)))) = self.open.pop() else {
             let nodes = self.expanded;
@@ -447,60 +491,142 @@ impl Ccbs {
             };
             return self.finish(Err(failure));
         }
-        self.expanded += 1;
-        let candidates = node
-            .conflicts
-            .iter()
-            .take(CONFLICTS_CLASSIFIED)
-            .copied()
-            .collect();
+        if let Some(x) = self.evaluated.remove(&id) {
+            return self.expand(x);
+        }
+        let o = self.setup.options;
+        let count = if o.heuristic {
+            node.conflicts.len()
+        } else if o.prioritise {
+            CONFLICTS_CLASSIFIED
+        } else {
+            1
+        };
+        let candidates = node.conflicts.iter().take(count).copied().collect();
         self.phase = Phase::Expanding(Expansion {
             node: id,
             candidates,
-            replans: Vec::new(),
+            classified: Vec::new(),
         });
         Progress::Partial
     }
 
-    /// One low-level search towards classifying the node's conflicts; splits the node once
-    /// a cardinal conflict is found or every candidate is classified.
+    /// One conflict's two low-level searches towards classifying the node's conflicts;
+    /// once done (a cardinal conflict found when prioritising without the heuristic, or
+    /// every candidate classified), puts the node back with its heuristic if that raised
+    /// it, else splits it.
     fn classify(&mut self, mut x: Expansion) -> Progress {
-        let k = x.replans.len();
-        let conflict = x.candidates[k];
-        let [ca, cb] = self.split_constraints(&conflict);
+        let conflict = x.candidates[x.classified.len()];
+        let node = &self.nodes[x.node as usize];
+        let maps = [&*self.maps[conflict.a], &*self.maps[conflict.b]];
+        let disjoint = self.setup.options.disjoint_splitting;
+        let sides = split(maps, &conflict, self.min_dist, &node.constraints, disjoint);
         let with = |c: &[Constraint]| {
-            let mut all = self.nodes[x.node as usize].constraints.clone();
+            let mut all = node.constraints.clone();
             all.extend_from_slice(c);
             all
         };
-        let (all_a, all_b) = (with(&ca), with(&cb));
-        let others = self.nodes[x.node as usize].paths.clone();
-        // One conflict's two searches per call.
+        let (all_a, all_b) = (with(&sides.negative[0]), with(&sides.negative[1]));
+        let others = node.paths.clone();
         let pa = self.low_level(conflict.a, &all_a, &others);
         let pb = self.low_level(conflict.b, &all_b, &others);
-        x.replans.push([(ca, pa), (cb, pb)]);
-        let class = self.cardinality(x.node, &conflict, &x.replans[k]);
-        let done = class == Cardinality::Cardinal || x.replans.len() == x.candidates.len();
-        if !done {
+        let replans = [pa, pb];
+        let class = self.cardinality(x.node, &conflict, &replans);
+        x.classified.push(Classified {
+            split: sides,
+            replans,
+            class,
+        });
+        let o = self.setup.options;
+        let cardinal_found = class == Cardinality::Cardinal && !o.heuristic;
+        if !cardinal_found && x.classified.len() < x.candidates.len() {
             self.phase = Phase::Expanding(x);
             return Progress::Partial;
         }
-        let classes: Vec<Cardinality> = (0..x.replans.len())
-            .map(|i| self.cardinality(x.node, &x.candidates[i], &x.replans[i]))
-            .collect();
-        let pick = [Cardinality::Cardinal, Cardinality::SemiCardinal]
-            .iter()
-            .find_map(|c| classes.iter().position(|k| k == c))
-            .unwrap_or(0);
-        let (conflict, class) = (x.candidates[pick], classes[pick]);
-        let sides = x.replans.swap_remove(pick);
+        if o.heuristic {
+            let Some(h) = self.heuristic(&x) else {
+                // Some conflict neither robot can resolve: no solution below this node.
+                return Progress::Partial;
+            };
+            let node = &mut self.nodes[x.node as usize];
+            if h > node.h {
+                node.h = h;
+                let key = (node.cost + h, node.conflicts.len(), Reverse(x.node));
+                self.open.push(Reverse(key));
+                self.evaluated.insert(x.node, x);
+                return Progress::Partial;
+            }
+        }
+        self.expand(x)
+    }
+
+    /// The greedy high-level heuristic over the classified conflicts (`None`: some
+    /// conflict has no replan on either side, so the node has no solution).
+    fn heuristic(&self, x: &Expansion) -> Option<u64> {
+        let paths = &self.nodes[x.node as usize].paths;
+        let mut cardinal = Vec::new();
+        for (c, k) in x.candidates.iter().zip(&x.classified) {
+            let rise = |agent: usize, p: &Option<Arc<TimedPath>>| {
+                p.as_ref().map(|p| u64::from(p.cost - paths[agent].cost))
+            };
+            let rises = [rise(c.a, &k.replans[0]), rise(c.b, &k.replans[1])];
+            let least = match rises {
+                [None, None] => return None,
+                [Some(d), None] | [None, Some(d)] => d,
+                [Some(d), Some(e)] => d.min(e),
+            };
+            if k.class == Cardinality::Cardinal {
+                cardinal.push((least, c.a, c.b));
+            }
+        }
+        // Largest first, each robot counted once: the increases of disjoint pairs add up.
+        cardinal.sort_by(|x, y| y.cmp(x));
+        let mut used = HashSet::new();
+        let mut h = 0;
+        for (least, a, b) in cardinal {
+            if !used.contains(&a) && !used.contains(&b) {
+                used.extend([a, b]);
+                h += least;
+            }
+        }
+        Some(h)
+    }
+
+    /// Splits the node on its best classified conflict: cardinal before semi-cardinal
+    /// before the rest when prioritising, earliest first among equals.
+    fn expand(&mut self, mut x: Expansion) -> Progress {
+        self.expanded += 1;
+        let rank = |c: Cardinality| match c {
+            Cardinality::Cardinal => 0,
+            Cardinality::SemiCardinal => 1,
+            Cardinality::NonCardinal => 2,
+        };
+        let pick = if self.setup.options.prioritise {
+            (0..x.classified.len())
+                .min_by_key(|&i| (rank(x.classified[i].class), i))
+                .unwrap_or(0)
+        } else {
+            0
+        };
+        let conflict = x.candidates[pick];
+        let Classified {
+            split: sides,
+            replans,
+            class,
+        } = x.classified.swap_remove(pick);
         self.nodes[x.node as usize].split = Some((conflict, class));
         let mut children = Vec::new();
-        for (agent, (c, path)) in [conflict.a, conflict.b].into_iter().zip(sides) {
+        let [na, nb] = sides.negative;
+        let [pa, pb] = sides.positive;
+        let [ra, rb] = replans;
+        for (agent, mut added, positive, path) in
+            [(conflict.a, na, pa, ra), (conflict.b, nb, pb, rb)]
+        {
             let Some(path) = path else { continue };
+            added.extend(positive);
             let parent = &self.nodes[x.node as usize];
             let mut constraints = parent.constraints.clone();
-            constraints.extend_from_slice(&c);
+            constraints.extend_from_slice(&added);
             if !self.seen.insert(constraint_set_key(&constraints)) {
                 continue;
             }
@@ -510,10 +636,11 @@ impl Ccbs {
             let child = CbsNode {
                 id: self.nodes.len() as u32,
                 parent: Some(x.node),
-                added: c,
+                added,
                 constraints,
                 paths,
                 cost: 0,
+                h: 0,
                 conflicts: Vec::new(),
                 split: None,
             };
@@ -527,109 +654,22 @@ impl Ccbs {
         }))
     }
 
-    fn cardinality(&self, node: u32, c: &Conflict, sides: &[Side; 2]) -> Cardinality {
+    fn cardinality(
+        &self,
+        node: u32,
+        c: &Conflict,
+        replans: &[Option<Arc<TimedPath>>; 2],
+    ) -> Cardinality {
         let paths = &self.nodes[node as usize].paths;
         let dearer = |agent: usize, p: &Option<Arc<TimedPath>>| {
             p.as_ref().is_none_or(|p| p.cost > paths[agent].cost)
         };
-        match (dearer(c.a, &sides[0].1), dearer(c.b, &sides[1].1)) {
+        match (dearer(c.a, &replans[0]), dearer(c.b, &replans[1])) {
             (true, true) => Cardinality::Cardinal,
             (false, false) => Cardinality::NonCardinal,
             _ => Cardinality::SemiCardinal,
         }
     }
-}
-
-impl Ccbs {
-    /// The two children's constraints for `c`. Two moves get multi-constraints (Andreychuk
-    /// et al. 2021, the reference's `get_multiconstraint`): the sets A ∋ a and B ∋ b of moves
-    /// from the same vertices at the same start in which every move of A collides with every
-    /// move of B, and each move of A is forbidden until its first start that is safe against
-    /// every move of B (and the other way round). Any solution that starts a move of A and
-    /// a move of B inside their intervals would collide, so the split loses no solution.
-    /// A wait or the park gets the single vertex constraint.
-    fn split_constraints(&self, c: &Conflict) -> [Vec<Constraint>; 2] {
-        let (a, b, d) = (c.action_a, c.action_b, self.min_dist);
-        if a.is_wait() || b.is_wait() {
-            return [
-                vec![constraint_against(c.a, &a, &b, d)],
-                vec![constraint_against(c.b, &b, &a, d)],
-            ];
-        }
-        let (more_a, more_b) = (
-            similar_moves(&self.maps[c.a], &a),
-            similar_moves(&self.maps[c.b], &b),
-        );
-        let (mut set_a, mut set_b) = (vec![a], vec![b]);
-        for i in 0..more_a.len().max(more_b.len()) {
-            if let Some(x) = more_a.get(i) {
-                if set_b.iter().all(|y| collide(x, y, d)) {
-                    set_a.push(*x);
-                }
-            }
-            if let Some(y) = more_b.get(i) {
-                if set_a.iter().all(|x| collide(x, y, d)) {
-                    set_b.push(*y);
-                }
-            }
-        }
-        let forbid = |agent: usize, mine: &[Action], other: &[Action]| -> Vec<Constraint> {
-            mine.iter()
-                .map(|m| {
-                    let hi = other
-                        .iter()
-                        .map(|o| unsafe_starts(m, o, d).unwrap_or(u32::MAX))
-                        .min()
-                        .unwrap_or(u32::MAX);
-                    Constraint {
-                        agent,
-                        u: m.u,
-                        v: m.v,
-                        from: m.from,
-                        to: m.to,
-                        lo: f64::from(m.t0),
-                        hi: (hi != u32::MAX).then_some(f64::from(hi)),
-                    }
-                })
-                .collect()
-        };
-        [forbid(c.a, &set_a, &set_b), forbid(c.b, &set_b, &set_a)]
-    }
-}
-
-/// A constraint as exact bits, for telling constraint sets apart.
-type ConstraintKey = (usize, u32, u32, u64, Option<u64>);
-
-/// The constraint set in a canonical order.
-fn constraint_set_key(constraints: &[Constraint]) -> Vec<ConstraintKey> {
-    let mut key: Vec<ConstraintKey> = constraints
-        .iter()
-        .map(|c| (c.agent, c.u, c.v, c.lo.to_bits(), c.hi.map(f64::to_bits)))
-        .collect();
-    key.sort_unstable();
-    key.dedup();
-    key
-}
-
-/// The other moves the robot could have started instead of `m`: from the same vertex, at
-/// the same time, along the other edges of the same stage's block.
-fn similar_moves(map: &Roadmap, m: &Action) -> Vec<Action> {
-    let edges = map.edges_from(m.u);
-    let Some(stage) = edges.iter().find(|e| e.to == m.v).map(|e| e.stage) else {
-        return Vec::new();
-    };
-    edges
-        .iter()
-        .filter(|e| e.stage == stage && e.to != m.v)
-        .map(|e| Action {
-            u: m.u,
-            v: e.to,
-            from: m.from,
-            to: map.point(e.to),
-            t0: m.t0,
-            t1: Some(m.t0 + e.steps),
-        })
-        .collect()
 }
 
 impl Stepper for Ccbs {
@@ -691,37 +731,6 @@ pub fn all_conflicts(paths: &[Arc<TimedPath>], min_dist: f64) -> Vec<Conflict> {
     }
     out.sort_by(|x, y| x.t.total_cmp(&y.t).then((x.a, x.b).cmp(&(y.a, y.b))));
     out
-}
-
-/// The constraint that forbids `agent`'s action `mine` over its unsafe interval against
-/// `other`: for a move, the steps it may not start at; for a wait or the park, the time
-/// during which the vertex is unsafe.
-pub fn constraint_against(
-    agent: usize,
-    mine: &Action,
-    other: &Action,
-    min_dist: f64,
-) -> Constraint {
-    let (lo, hi) = if mine.is_wait() {
-        unsafe_at_vertex(mine.from, other, min_dist).unwrap_or_else(|| {
-            // Only round-off can bring two colliding actions here: forbid a sliver round
-            // the moment of closest approach.
-            let t = closest_approach(mine, other).map_or(f64::from(mine.t0), |c| c.0);
-            (t - 1e-6, Some(t + 1e-6))
-        })
-    } else {
-        let hi = unsafe_starts(mine, other, min_dist);
-        (f64::from(mine.t0), hi.map(f64::from))
-    };
-    Constraint {
-        agent,
-        u: mine.u,
-        v: mine.v,
-        from: mine.from,
-        to: mine.to,
-        lo,
-        hi,
-    }
 }
 
 /// The cell whose centre is `p` (stops are cell centres).

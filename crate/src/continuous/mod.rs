@@ -19,6 +19,7 @@ pub mod rrt;
 pub mod rrt_star;
 pub mod sipp;
 pub mod spatial;
+pub mod split;
 pub mod task;
 pub mod timed;
 pub mod tree;
@@ -27,7 +28,7 @@ pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
 use crate::scenario::{Problem, Scenario};
-use ccbs::{CbsFailure, Ccbs, CcbsSetup};
+use ccbs::{CbsFailure, Ccbs, CcbsOptions, CcbsSetup};
 use geometry::Point;
 use hybrid::{StageChoice, StagePlanner};
 use roadmap::GridMoves;
@@ -109,6 +110,8 @@ pub struct Params {
     pub cbs_node_limit: u32,
     /// How a grid stage's cells are joined (hybrid's grid-A* stages).
     pub grid_moves: GridMoves,
+    /// Which of CCBS's improvements are on (all by default).
+    pub ccbs: CcbsOptions,
 }
 
 impl Default for Params {
@@ -122,6 +125,7 @@ impl Default for Params {
             speed: 0.5,
             cbs_node_limit: 2000,
             grid_moves: GridMoves::Four,
+            ccbs: CcbsOptions::default(),
         }
     }
 }
@@ -425,6 +429,7 @@ pub fn cbs_search(
         speed: params.speed,
         seed,
         node_limit: params.cbs_node_limit,
+        options: params.ccbs,
     }))
 }
 

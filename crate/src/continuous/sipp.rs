@@ -13,6 +13,12 @@
 //! the robot may park there for ever. A* with the roadmap's exact per-stage distances as
 //! heuristic returns the earliest possible arrival.
 //!
+//! A positive constraint (disjoint splitting, Andreychuk et al. 2021: the reference's
+//! landmarks) says the robot *must* start the move u → v at some step of [lo, hi). The
+//! robot's positive constraints are taken in time order as landmarks: a search state also
+//! counts the landmarks done, the landmark's edge departed inside its window moves the count
+//! on, and the goal counts only once every landmark is done.
+//!
 //! Among paths that arrive as early, it returns one with few collisions with the other
 //! robots' current paths (a conflict-avoidance table, as CBS implementations commonly use
 //! for tie-breaking): on a dense roadmap many paths cost the same, and picking one that
@@ -39,12 +45,29 @@ pub struct Constraint {
     /// at any moment of the open interval (lo, hi). `hi = None`: for ever.
     pub lo: f64,
     pub hi: Option<f64>,
+    /// Turned round (moves only): the move *must* start at some whole step of [lo, hi).
+    pub positive: bool,
 }
 
 impl Constraint {
     pub fn is_vertex(&self) -> bool {
         self.u == self.v
     }
+
+    /// The whole steps [lo, hi) a move constraint is about (`None`: no end).
+    fn steps(&self) -> (u32, Option<u32>) {
+        let to_step = |t: f64| t.max(0.0).ceil() as u32;
+        (to_step(self.lo), self.hi.map(to_step))
+    }
+}
+
+/// A positive constraint as the low level follows it: start u → v at a step of [lo, hi).
+#[derive(Clone, Copy, Debug)]
+struct Landmark {
+    u: u32,
+    v: u32,
+    lo: u32,
+    hi: Option<u32>,
 }
 
 /// A robot's timed path: its actions from t = 0 (moves and waits), ending with the park on
@@ -98,6 +121,8 @@ struct State {
     v: u32,
     interval: u32,
     stage: u16,
+    /// Landmarks done on the way here.
+    done: u16,
     arrive: u32,
     /// Collisions with the other robots' paths on the way here.
     collisions: u32,
@@ -152,18 +177,38 @@ pub fn plan(
 ) -> Option<TimedPath> {
     let mut spans: HashMap<u32, Vec<(f64, f64)>> = HashMap::new();
     let mut forbidden: Forbidden = HashMap::new();
+    let mut landmarks: Vec<Landmark> = Vec::new();
     for c in constraints {
         let hi = c.hi.unwrap_or(f64::INFINITY);
         if c.is_vertex() {
             spans.entry(c.u).or_default().push((c.lo, hi));
+        } else if c.positive {
+            let (lo, hi) = c.steps();
+            landmarks.push(Landmark {
+                u: c.u,
+                v: c.v,
+                lo,
+                hi,
+            });
         } else {
-            let to_step = |t: f64| t.max(0.0).ceil() as u32;
-            forbidden
-                .entry((c.u, c.v))
-                .or_default()
-                .push((to_step(c.lo), c.hi.map(to_step)));
+            forbidden.entry((c.u, c.v)).or_default().push(c.steps());
         }
     }
+    landmarks.sort_by_key(|l| (l.lo, l.hi.unwrap_or(u32::MAX)));
+    // A landmark whose window its own negative constraints cover cannot be met.
+    let blocked = |l: &Landmark| {
+        let moves = forbidden.get(&(l.u, l.v)).map_or(&[][..], |f| &f[..]);
+        earliest_departure(l.lo, moves).is_none_or(|t| l.hi.is_some_and(|hi| t >= hi))
+    };
+    if landmarks.iter().any(blocked) {
+        return None;
+    }
+    // Arriving anywhere at or after a landmark's window closes is too late for it.
+    let missed = |done: u16, land: u32| {
+        landmarks
+            .get(done as usize)
+            .is_some_and(|l| l.hi.is_some_and(|hi| land >= hi))
+    };
     let intervals: HashMap<u32, Vec<(u32, u32)>> = spans
         .into_iter()
         .map(|(v, mut s)| (v, safe_intervals(&mut s)))
@@ -191,23 +236,30 @@ pub fn plan(
         v: start,
         interval: 0,
         stage: stage0 as u16,
+        done: 0,
         arrive: 0,
         collisions: 0,
         parent: u32::MAX,
     }];
-    let mut best: HashMap<(u32, u32, u16), (u32, u32)> = HashMap::new();
-    best.insert((start, 0, stage0 as u16), (0, 0));
+    type Key = (u32, u32, u16, u16);
+    let mut best: HashMap<Key, (u32, u32)> = HashMap::new();
+    best.insert((start, 0, stage0 as u16, 0), (0, 0));
     // (f, fewer collisions, larger arrival first, index): deterministic order.
     let mut open = BinaryHeap::new();
     open.push(Reverse((h(stage0, start), 0u32, Reverse(0u32), 0u32)));
     let mut expansions = 0;
     while let Some(Reverse((_, _, Reverse(arrive), i))) = open.pop() {
         let s = states[i as usize];
-        if best.get(&(s.v, s.interval, s.stage)) != Some(&(arrive, s.collisions)) {
+        if best.get(&(s.v, s.interval, s.stage, s.done)) != Some(&(arrive, s.collisions)) {
             continue;
         }
         let (_, stay_until) = safe(s.v)[s.interval as usize];
-        if s.stage as usize == last && s.v == stops[last + 1] && stay_until == u32::MAX {
+        let next_landmark = landmarks.get(s.done as usize);
+        if next_landmark.is_none()
+            && s.stage as usize == last
+            && s.v == stops[last + 1]
+            && stay_until == u32::MAX
+        {
             return Some(unwind(map, &states, i));
         }
         if expansions >= max_expansions {
@@ -224,54 +276,66 @@ pub fn plan(
             if hn == u32::MAX {
                 continue;
             }
-            for (j, &(open_at, close_at)) in safe(e.to).iter().enumerate() {
-                let Some(depart) =
-                    earliest_departure(arrive.max(open_at.saturating_sub(e.steps)), moves)
-                else {
-                    continue;
-                };
-                let land = depart.saturating_add(e.steps);
-                if depart > stay_until || land > close_at || land < open_at {
-                    continue;
-                }
-                let key = (e.to, j as u32, stage as u16);
-                if best.get(&key).is_some_and(|&(g, _)| g < land) {
-                    continue;
-                }
-                let mut collisions = s.collisions;
-                if !avoid.paths.is_empty() {
-                    let at = |t0, t1, to: u32| Action {
-                        u: s.v,
-                        v: to,
-                        from: map.point(s.v),
-                        to: map.point(to),
-                        t0,
-                        t1: Some(t1),
+            // The move as an ordinary one, and as the next landmark if it is that edge.
+            let as_landmark = next_landmark
+                .filter(|l| l.u == s.v && l.v == e.to)
+                .map(|l| (l.lo, l.hi, s.done + 1));
+            let ways = [Some((0, None, s.done)), as_landmark];
+            for (lo, hi, done) in ways.into_iter().flatten() {
+                for (j, &(open_at, close_at)) in safe(e.to).iter().enumerate() {
+                    let earliest = arrive.max(lo).max(open_at.saturating_sub(e.steps));
+                    let Some(depart) = earliest_departure(earliest, moves) else {
+                        continue;
                     };
-                    if depart > arrive {
-                        collisions += avoid.collisions(&at(arrive, depart, s.v));
+                    let land = depart.saturating_add(e.steps);
+                    if depart > stay_until
+                        || land > close_at
+                        || land < open_at
+                        || hi.is_some_and(|hi| depart >= hi)
+                        || missed(done, land)
+                    {
+                        continue;
                     }
-                    collisions += avoid.collisions(&at(depart, land, e.to));
+                    let key = (e.to, j as u32, stage as u16, done);
+                    if best.get(&key).is_some_and(|&(g, _)| g < land) {
+                        continue;
+                    }
+                    let mut collisions = s.collisions;
+                    if !avoid.paths.is_empty() {
+                        let at = |t0, t1, to: u32| Action {
+                            u: s.v,
+                            v: to,
+                            from: map.point(s.v),
+                            to: map.point(to),
+                            t0,
+                            t1: Some(t1),
+                        };
+                        if depart > arrive {
+                            collisions += avoid.collisions(&at(arrive, depart, s.v));
+                        }
+                        collisions += avoid.collisions(&at(depart, land, e.to));
+                    }
+                    if best.get(&key).is_some_and(|&b| b <= (land, collisions)) {
+                        continue;
+                    }
+                    best.insert(key, (land, collisions));
+                    states.push(State {
+                        v: e.to,
+                        interval: j as u32,
+                        stage: stage as u16,
+                        done,
+                        arrive: land,
+                        collisions,
+                        parent: i,
+                    });
+                    let f = land.saturating_add(hn);
+                    open.push(Reverse((
+                        f,
+                        collisions,
+                        Reverse(land),
+                        states.len() as u32 - 1,
+                    )));
                 }
-                if best.get(&key).is_some_and(|&b| b <= (land, collisions)) {
-                    continue;
-                }
-                best.insert(key, (land, collisions));
-                states.push(State {
-                    v: e.to,
-                    interval: j as u32,
-                    stage: stage as u16,
-                    arrive: land,
-                    collisions,
-                    parent: i,
-                });
-                let f = land.saturating_add(hn);
-                open.push(Reverse((
-                    f,
-                    collisions,
-                    Reverse(land),
-                    states.len() as u32 - 1,
-                )));
             }
         }
     }
@@ -377,6 +441,7 @@ mod tests {
             to: map.point(v),
             lo: 0.0,
             hi: Some(5.0),
+            positive: false,
         };
         let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, 13);
@@ -392,6 +457,43 @@ mod tests {
     }
 
     #[test]
+    fn a_positive_constraint_makes_the_robot_take_the_move_inside_its_window() {
+        let (map, _) = corridor();
+        let free = plan(&map, &[], Avoid::NONE, 1000).unwrap();
+        // The second move of the free path, which starts at step 2, must start in [5, 7).
+        let m = free.actions[1];
+        let c = Constraint {
+            agent: 0,
+            u: m.u,
+            v: m.v,
+            from: m.from,
+            to: m.to,
+            lo: 5.0,
+            hi: Some(7.0),
+            positive: true,
+        };
+        let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
+        assert_eq!(p.cost, free.cost + 3);
+        let taken = p.actions.iter().find(|a| (a.u, a.v) == (m.u, m.v)).unwrap();
+        assert_eq!(taken.t0, 5);
+        // A window its own negative constraint covers cannot be met.
+        let no = Constraint {
+            positive: false,
+            lo: 4.0,
+            hi: Some(8.0),
+            ..c
+        };
+        assert_eq!(plan(&map, &[c, no], Avoid::NONE, 1000), None);
+        // A window that closes before the robot can get there cannot be met either.
+        let early = Constraint {
+            lo: 0.0,
+            hi: Some(1.0),
+            ..c
+        };
+        assert_eq!(plan(&map, &[early], Avoid::NONE, 1000), None);
+    }
+
+    #[test]
     fn a_vertex_constraint_on_the_goal_delays_the_park() {
         let (map, _) = corridor();
         let goal = map.stops()[1];
@@ -403,6 +505,7 @@ mod tests {
             to: map.point(goal),
             lo: 6.5,
             hi: Some(20.2),
+            positive: false,
         };
         let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, 21);
