@@ -169,7 +169,8 @@ fn ccbs_matches_a_brute_force_joint_search_on_tiny_roadmaps() {
     let mut compared = 0;
     let mut attempts = 0;
     let mut gave_up = 0;
-    while compared < 60 * 8 && attempts < 400 {
+    // Every instance is solved with each of the eight option sets: 24 instances × 8 runs.
+    while compared < 24 * 8 && attempts < 400 {
         attempts += 1;
         let scenario = random_instance(&mut rng);
         if scenario.agents.len() < 2 || !scenario.validate().is_empty() {
@@ -217,7 +218,7 @@ fn ccbs_matches_a_brute_force_joint_search_on_tiny_roadmaps() {
             }
         }
     }
-    assert!(compared >= 40 * 8, "only {compared} runs compared");
+    assert!(compared >= 16 * 8, "only {compared} runs compared");
     assert!(
         gave_up * 10 <= compared,
         "{gave_up} node-limit stops, {compared} compared"

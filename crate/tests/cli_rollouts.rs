@@ -226,6 +226,31 @@ fn export_real_writes_the_whole_plan_and_each_stage_in_metres() {
 }
 
 #[test]
+fn a_continuous_plan_without_a_preset_is_rolled_out_with_the_default_one() {
+    let dir = scratch("default-preset-plan");
+    let out = dir.join("rrt.yaml");
+    let env = lab("turtlebot_simulation_pybullet/final_challenge/env_2.yaml");
+    let (ok, _, err) = planlab(&[
+        "plan",
+        &env,
+        "--algo",
+        "cbs-rrt",
+        "--samples",
+        "2000",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    // Contacts at the default radius are a warning, not a failure: the plan is written.
+    assert!(ok, "{err}");
+    assert!(out.exists());
+    assert!(err.contains("rolled out with pybullet-course: "), "{err}");
+    if err.contains("contact at") {
+        assert!(err.contains("plan with --preset pybullet-course"), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn plan_with_a_preset_plans_its_clearance_and_rolls_the_plan_out() {
     let dir = scratch("preset-plan");
     let out = dir.join("rrt.yaml");

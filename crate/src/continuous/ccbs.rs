@@ -13,10 +13,13 @@
 //! constraints, so one constraint covers a whole wait however long.
 //!
 //! The high level expands the cheapest node (sum over robots of the step each parks on its
-//! goal; ties to fewer conflicts). Conflicts are prioritised as in the paper: the node's
-//! conflicts are classified, earliest first, by replanning both robots with their new
-//! constraint — cardinal (both get dearer) before semi-cardinal before the rest — and the
-//! replans become the children, so none is done twice.
+//! goal, plus the high-level heuristic; ties to fewer conflicts). The improvements of
+//! Andreychuk et al. (AAAI 2021), each switchable ([`CcbsOptions`]): conflicts are
+//! prioritised — classified, earliest first, by replanning both robots with their new
+//! constraint, cardinal (both get dearer) before semi-cardinal before the rest, the replans
+//! becoming the children so none is done twice; disjoint splitting (positive constraints,
+//! [`super::split`]); and the greedy high-level heuristic over the cardinal conflicts,
+//! evaluated lazily when a node comes up.
 //!
 //! ## The environment contract
 //!
@@ -33,8 +36,8 @@
 //!   (here: [`constraint_against`]).
 //!
 //! Each step of the [`Stepper`] is one constraint-tree node (the root, or one expansion).
-//! [`Ccbs::advance`] does the same work one low-level search at a time, so that the page can
-//! spread one node's replanning over several frames.
+//! [`Ccbs::advance`] does the same work one piece at a time (500 tree samples of a roadmap,
+//! or one low-level search), so that the page can spread one node over several frames.
 
 use super::hybrid::StagePlanner;
 use super::roadmap::{grid_block, tree_block, Block, GridMoves, Roadmap};
@@ -216,11 +219,38 @@ struct Expansion {
     node: u32,
     candidates: Vec<Conflict>,
     classified: Vec<Classified>,
+    /// The next conflict's split and robot a's replan, before robot b's.
+    half: Option<(Split, Option<Arc<TimedPath>>)>,
 }
 
+/// A robot's roadmap being made, one piece per [`Ccbs::advance`].
+struct RoadmapBuild {
+    agent: usize,
+    /// One per stage done so far.
+    blocks: Vec<Block>,
+    trees: Vec<TreeSnapshot>,
+    /// The tree of the next stage, while it grows.
+    growing: Option<Box<StageSearch>>,
+}
+
+impl RoadmapBuild {
+    fn new(agent: usize) -> Self {
+        RoadmapBuild {
+            agent,
+            blocks: Vec::new(),
+            trees: Vec::new(),
+            growing: None,
+        }
+    }
+}
+
+/// Tree samples per piece of roadmap building, so that a page frame is never held for a
+/// whole tree.
+const SAMPLES_PER_PIECE: u32 = 500;
+
 enum Phase {
-    /// Building robot i's roadmap.
-    Roadmaps(usize),
+    /// Building a robot's roadmap (robots in order).
+    Roadmaps(RoadmapBuild),
     /// Planning robot i alone for the root.
     Root(Vec<Arc<TimedPath>>),
     /// Choosing the next node.
@@ -279,7 +309,7 @@ impl Ccbs {
             evaluated: HashMap::new(),
             totals: LowLevelTotals::default(),
             expanded: 0,
-            phase: Phase::Roadmaps(0),
+            phase: Phase::Roadmaps(RoadmapBuild::new(0)),
         }
     }
 
@@ -301,69 +331,71 @@ impl Ccbs {
         self.trees.iter().flatten().cloned().collect()
     }
 
-    /// Robot `agent`'s roadmap: one block per stage from its planner.
-    fn build_roadmap(&mut self, agent: usize) -> Result<Roadmap, StageFailure> {
+    /// One piece of robot `b.agent`'s roadmap (one block per stage from its planner): a
+    /// grid block, or [`SAMPLES_PER_PIECE`] samples of a stage's tree; the roadmap once
+    /// every block is made.
+    fn build_piece(&mut self, b: &mut RoadmapBuild) -> Result<Option<Roadmap>, StageFailure> {
         let s = &self.setup;
+        let (agent, k) = (b.agent, b.blocks.len());
         let stops = &s.stops[agent];
-        let mut blocks: Vec<Block> = Vec::new();
-        let mut trees = Vec::new();
-        for (k, w) in stops.windows(2).enumerate() {
-            let (from, to) = (w[0], w[1]);
-            let unreachable = |samples, nodes| StageFailure {
-                stage: k,
-                from,
-                to,
-                samples,
-                nodes,
-            };
-            let algo = match s.planners[agent][k] {
-                StagePlanner::GridAStar => {
-                    let block = grid_block(&s.ws, cell_of(from), cell_of(to), s.grid_moves)
-                        .ok_or(unreachable(0, 0))?;
-                    blocks.push(block);
-                    continue;
-                }
-                StagePlanner::Rrt => TreeAlgo::Rrt,
-                StagePlanner::RrtStar => TreeAlgo::RrtStar,
-            };
+        if k + 1 == stops.len() {
+            return finish_roadmap(&b.blocks, stops, s.speed).map(Some);
+        }
+        let (from, to) = (stops[k], stops[k + 1]);
+        let unreachable = |samples, nodes| StageFailure {
+            stage: k,
+            from,
+            to,
+            samples,
+            nodes,
+        };
+        let algo = match s.planners[agent][k] {
+            StagePlanner::GridAStar => {
+                let block = grid_block(&s.ws, cell_of(from), cell_of(to), s.grid_moves)
+                    .ok_or(unreachable(0, 0))?;
+                b.blocks.push(block);
+                return Ok(None);
+            }
+            StagePlanner::Rrt => TreeAlgo::Rrt,
+            StagePlanner::RrtStar => TreeAlgo::RrtStar,
+        };
+        let stage = b.growing.get_or_insert_with(|| {
             // The seeds of planning each robot alone (`rrt`, `rrt-star`).
             let seed = derive_seed(derive_seed(s.seed, &[agent as u64, 0]), &[k as u64]);
-            let mut stage = StageSearch::new(s.ws.clone(), algo, s.tree_params, from, to, seed);
-            // The whole budget even for RRT: the roadmap needs room to give way, not just
-            // the first path.
-            while stage.samples_done() < s.tree_params.samples {
-                stage.step();
+            Box::new(StageSearch::new(
+                s.ws.clone(),
+                algo,
+                s.tree_params,
+                from,
+                to,
+                seed,
+            ))
+        });
+        // The whole budget even for RRT: the roadmap needs room to give way, not just the
+        // first path.
+        let budget = s.tree_params.samples;
+        for _ in 0..SAMPLES_PER_PIECE {
+            if stage.samples_done() >= budget {
+                break;
             }
-            self.totals.samples += stage.samples_done() as u64;
-            self.totals.nodes += stage.tree().len() as u64;
-            trees.push(TreeSnapshot {
-                agent,
-                stage: k,
-                edges: stage.tree().edges().collect(),
-            });
-            let goal = stage
-                .goal_node()
-                .ok_or(unreachable(stage.samples_done(), stage.tree().len()))?;
-            blocks.push(tree_block(stage.tree(), goal, &s.ws));
+            stage.step();
         }
-        self.trees.push(trees);
-        let map = Roadmap::from_blocks(&blocks, s.speed);
-        let reach = map.steps_to_finish(0, map.stops()[0]);
-        if reach == u32::MAX {
-            // Some stage's block does not join its start to its goal (a grid stage whose
-            // goal is walled off).
-            let stage = (0..map.stages())
-                .find(|&k| map.steps_to_finish(k, map.stops()[k]) == u32::MAX)
-                .unwrap_or(0);
-            return Err(StageFailure {
-                stage,
-                from: stops[stage],
-                to: stops[stage + 1],
-                samples: 0,
-                nodes: map.len(),
-            });
+        if stage.samples_done() < budget {
+            return Ok(None);
         }
-        Ok(map)
+        self.totals.samples += stage.samples_done() as u64;
+        self.totals.nodes += stage.tree().len() as u64;
+        b.trees.push(TreeSnapshot {
+            agent,
+            stage: k,
+            edges: stage.tree().edges().collect(),
+        });
+        let goal = stage
+            .goal_node()
+            .ok_or(unreachable(stage.samples_done(), stage.tree().len()))?;
+        b.blocks.push(tree_block(stage.tree(), goal, &s.ws));
+        b.growing = None;
+        Ok(None)
     }
 
     /// Robot `agent`'s cheapest path under `constraints`, breaking ties towards missing the
@@ -418,17 +450,26 @@ impl Ccbs {
                 self.phase = Phase::Done(outcome.clone());
                 Progress::Step(Step::Finished(outcome))
             }
-            Phase::Roadmaps(agent) => match self.build_roadmap(agent) {
-                Ok(map) => {
+            Phase::Roadmaps(mut b) => match self.build_piece(&mut b) {
+                Ok(None) => {
+                    self.phase = Phase::Roadmaps(b);
+                    Progress::Partial
+                }
+                Ok(Some(map)) => {
                     self.maps.push(Arc::new(map));
-                    self.phase = if agent + 1 < self.setup.stops.len() {
-                        Phase::Roadmaps(agent + 1)
+                    self.trees.push(b.trees);
+                    let next = b.agent + 1;
+                    self.phase = if next < self.setup.stops.len() {
+                        Phase::Roadmaps(RoadmapBuild::new(next))
                     } else {
                         Phase::Root(Vec::new())
                     };
                     Progress::Partial
                 }
-                Err(failure) => self.finish(Err(CbsFailure::NoPath { agent, failure })),
+                Err(failure) => {
+                    let agent = b.agent;
+                    self.finish(Err(CbsFailure::NoPath { agent, failure }))
+                }
             },
             Phase::Root(mut paths) => {
                 let agent = paths.len();
@@ -507,29 +548,36 @@ impl Ccbs {
             node: id,
             candidates,
             classified: Vec::new(),
+            half: None,
         });
         Progress::Partial
     }
 
-    /// One conflict's two low-level searches towards classifying the node's conflicts;
+    /// One low-level search towards classifying the node's conflicts;
     /// once done (a cardinal conflict found when prioritising without the heuristic, or
     /// every candidate classified), puts the node back with its heuristic if that raised
     /// it, else splits it.
     fn classify(&mut self, mut x: Expansion) -> Progress {
         let conflict = x.candidates[x.classified.len()];
         let node = &self.nodes[x.node as usize];
-        let maps = [&*self.maps[conflict.a], &*self.maps[conflict.b]];
-        let disjoint = self.setup.options.disjoint_splitting;
-        let sides = split(maps, &conflict, self.min_dist, &node.constraints, disjoint);
+        let constraints = node.constraints.clone();
+        let others = node.paths.clone();
         let with = |c: &[Constraint]| {
-            let mut all = node.constraints.clone();
+            let mut all = constraints.clone();
             all.extend_from_slice(c);
             all
         };
-        let (all_a, all_b) = (with(&sides.negative[0]), with(&sides.negative[1]));
-        let others = node.paths.clone();
-        let pa = self.low_level(conflict.a, &all_a, &others);
-        let pb = self.low_level(conflict.b, &all_b, &others);
+        // Robot a's search in one call, robot b's in the next.
+        let Some((sides, pa)) = x.half.take() else {
+            let maps = [&*self.maps[conflict.a], &*self.maps[conflict.b]];
+            let disjoint = self.setup.options.disjoint_splitting;
+            let sides = split(maps, &conflict, self.min_dist, &constraints, disjoint);
+            let pa = self.low_level(conflict.a, &with(&sides.negative[0]), &others);
+            x.half = Some((sides, pa));
+            self.phase = Phase::Expanding(x);
+            return Progress::Partial;
+        };
+        let pb = self.low_level(conflict.b, &with(&sides.negative[1]), &others);
         let replans = [pa, pb];
         let class = self.cardinality(x.node, &conflict, &replans);
         x.classified.push(Classified {
@@ -731,6 +779,29 @@ pub fn all_conflicts(paths: &[Arc<TimedPath>], min_dist: f64) -> Vec<Conflict> {
     }
     out.sort_by(|x, y| x.t.total_cmp(&y.t).then((x.a, x.b).cmp(&(y.a, y.b))));
     out
+}
+
+/// The roadmap of one block per stage, or the first stage whose block does not join its
+/// start to its goal (a grid stage whose goal is walled off).
+fn finish_roadmap(
+    blocks: &[Block],
+    stops: &[super::geometry::Point],
+    speed: f64,
+) -> Result<Roadmap, StageFailure> {
+    let map = Roadmap::from_blocks(blocks, speed);
+    if map.steps_to_finish(0, map.stops()[0]) != u32::MAX {
+        return Ok(map);
+    }
+    let stage = (0..map.stages())
+        .find(|&k| map.steps_to_finish(k, map.stops()[k]) == u32::MAX)
+        .unwrap_or(0);
+    Err(StageFailure {
+        stage,
+        from: stops[stage],
+        to: stops[stage + 1],
+        samples: 0,
+        nodes: map.len(),
+    })
 }
 
 /// The cell whose centre is `p` (stops are cell centres).

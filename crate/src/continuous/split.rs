@@ -28,10 +28,12 @@ pub struct Split {
 }
 
 /// The split of `c` between robots on roadmaps `maps`, centres closer than `min_dist`
-/// colliding. Two moves get multi-constraints (the reference's `get_multiconstraint`): the
-/// sets A ∋ m_a and B ∋ m_b of moves from the same vertices at the same start in which every
-/// move of A collides with every move of B; each move of A is forbidden until its first
-/// start that is safe against every move of B, and the other way round. A wait or the park
+/// colliding. Two moves get multi-constraints (the reference's `get_multiconstraint`,
+/// widened): the sets A ∋ m_a and B ∋ m_b of similar moves (same start vertex and start, or
+/// same end vertex and arrival) in which every move of A collides with every move of B;
+/// each move of A is forbidden until its first start that is safe against every move of B,
+/// and the other way round. The argument above holds for each pair of A × B, so the split
+/// stays sound whatever the sets. A wait or the park
 /// gets the single vertex constraint.
 ///
 /// With `disjoint`, one robot p of two moves (the one with fewer positive constraints in
@@ -136,14 +138,24 @@ pub fn constraint_set_key(constraints: &[Constraint]) -> Vec<ConstraintKey> {
     key
 }
 
-/// The other moves the robot could have started instead of `m`: from the same vertex, at
-/// the same time, along the other edges of the same stage's block.
+/// The other moves the robot could have made instead of `m`, along the other edges of the
+/// same stage's block: from the same vertex at the same start, and into the same vertex
+/// with the same arrival (a dense roadmap has many ways into one spot; each would otherwise
+/// be split on one by one).
 fn similar_moves(map: &Roadmap, m: &Action) -> Vec<Action> {
-    let edges = map.edges_from(m.u);
-    let Some(stage) = edges.iter().find(|e| e.to == m.v).map(|e| e.stage) else {
+    let Some(t1) = m.t1 else {
         return Vec::new();
     };
-    edges
+    let Some(stage) = map
+        .edges_from(m.u)
+        .iter()
+        .find(|e| e.to == m.v)
+        .map(|e| e.stage)
+    else {
+        return Vec::new();
+    };
+    let from_same = map
+        .edges_from(m.u)
         .iter()
         .filter(|e| e.stage == stage && e.to != m.v)
         .map(|e| Action {
@@ -153,8 +165,20 @@ fn similar_moves(map: &Roadmap, m: &Action) -> Vec<Action> {
             to: map.point(e.to),
             t0: m.t0,
             t1: Some(m.t0 + e.steps),
-        })
-        .collect()
+        });
+    let into_same = map
+        .edges_from(m.v)
+        .iter()
+        .filter(|e| e.stage == stage && e.to != m.u && e.steps <= t1)
+        .map(|e| Action {
+            u: e.to,
+            v: m.v,
+            from: map.point(e.to),
+            to: m.to,
+            t0: t1 - e.steps,
+            t1: Some(t1),
+        });
+    from_same.chain(into_same).collect()
 }
 
 /// The constraint that forbids `agent`'s action `mine` over its unsafe interval against

@@ -1,9 +1,9 @@
 //! Continuous CBS (CCBS) in the page: CBS-RRT, CBS-RRT* or hybrid (grid A* to the fetch
 //! points, RRT* after) on the current scenario, one constraint-tree node per Step, or nodes
 //! one after another while running. Either way the work goes through
-//! [`Ccbs::advance`] a piece at a time (one robot's roadmap, one conflict's two low-level
-//! searches) with a time budget per animation frame, so no frame waits for a whole node's
-//! replanning. The constraint tree is drawn by the same [`CtTree`] as grid CBS; clicking a
+//! [`Ccbs::advance`] a piece at a time (500 samples of one stage's tree, or one robot's
+//! low-level search) with a time budget per animation frame, so no frame waits for a whole
+//! node's replanning or a whole tree. The constraint tree is drawn by the same [`CtTree`] as grid CBS; clicking a
 //! node draws that node's continuous paths on an arena of its own, with its conflict (the
 //! two robots' actions, where, when) and the constraints it holds (a forbidden move as a
 //! dashed arrow, an unsafe vertex as a dashed ring). The plan found is handed up to be
@@ -187,7 +187,8 @@ fn interval(c: &Constraint) -> String {
     }
 }
 
-/// "R1 ↛ (2.0, 3.0)→(2.5, 3.0) @[5, 9)" or "R1 ∉ (2.0, 3.0) @(5.2, 9.8)", for an edge label.
+/// "R1 ↛ (2.0, 3.0)→(2.5, 3.0) @[5, 9)", "R1 ∉ (2.0, 3.0) @(5.2, 9.8)", or for a positive
+/// constraint (disjoint splitting) "R1 → (2.0, 3.0)→(2.5, 3.0) @[5, 9)", for an edge label.
 fn constraint_label(scenario: &Scenario, c: &Constraint) -> String {
     let robot = robot_name(scenario, c.agent);
     if c.is_vertex() {
@@ -199,7 +200,8 @@ fn constraint_label(scenario: &Scenario, c: &Constraint) -> String {
         )
     } else {
         format!(
-            "R{robot} ↛ ({:.1}, {:.1})→({:.1}, {:.1}) @{}",
+            "R{robot} {} ({:.1}, {:.1})→({:.1}, {:.1}) @{}",
+            if c.positive { "→" } else { "↛" },
             c.from.x,
             c.from.y,
             c.to.x,
@@ -221,6 +223,16 @@ fn constraint_text(scenario: &Scenario, c: &Constraint) -> String {
             c.from.y,
             c.lo,
             until(c.hi, "t = ")
+        )
+    } else if c.positive {
+        format!(
+            "robot {robot} must start the move ({:.2}, {:.2}) → ({:.2}, {:.2}) at a step from {:.0}{} (exclusive)",
+            c.from.x,
+            c.from.y,
+            c.to.x,
+            c.to.y,
+            c.lo,
+            until(c.hi, "")
         )
     } else {
         format!(
