@@ -33,50 +33,27 @@
 //!   collide (here: [`first_conflict`], exact in continuous time);
 //! - `constraint(agent, its action, the other action) -> Constraint`: a constraint that
 //!   forbids the agent's action over its unsafe interval and nothing that would not collide
-//!   (here: [`constraint_against`]).
+//!   (here: [`super::split::constraint_against`]).
 //!
 //! Each step of the [`Stepper`] is one constraint-tree node (the root, or one expansion).
 //! [`Ccbs::advance`] does the same work one piece at a time (500 tree samples of a roadmap,
 //! or one low-level search), so that the page can spread one node over several frames.
 
+pub use super::ccbs_conflict::{all_conflicts, first_conflict, Cardinality, Conflict};
+use super::ccbs_roadmaps::RoadmapBuild;
 use super::hybrid::StagePlanner;
-use super::roadmap::{grid_block, tree_block, Block, GridMoves, Roadmap};
+use super::roadmap::{GridMoves, Roadmap};
 use super::sipp::{plan as sipp_plan, Avoid, Constraint, TimedPath};
 use super::split::{constraint_set_key, split, ConstraintKey, Split};
 use super::task::StageFailure;
-use super::timed::{closest_approach, collide, Action};
-use super::tree::{derive_seed, StageSearch, TreeAlgo, TreeParams};
+use super::tree::TreeParams;
 use super::workspace::Workspace;
 use super::TreeSnapshot;
-use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
 use serde::Serialize;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::sync::Arc;
-
-/// Robots `a` and `b` come within `distance` (< 2r) of each other at time `t`, doing
-/// `action_a` and `action_b`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Conflict {
-    pub a: usize,
-    pub b: usize,
-    pub action_a: Action,
-    pub action_b: Action,
-    pub t: f64,
-    pub distance: f64,
-}
-
-/// How resolving a conflict changes the two robots' costs (the paper's classes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Cardinality {
-    /// Both robots' paths get dearer.
-    Cardinal,
-    /// One robot's does.
-    SemiCardinal,
-    /// Neither: a path as cheap avoids it.
-    NonCardinal,
-}
 
 /// The CBS improvements of Andreychuk et al. (AAAI 2021), each switchable (all on by
 /// default; the brute-force optimality test runs every combination).
@@ -223,31 +200,6 @@ struct Expansion {
     half: Option<(Split, Option<Arc<TimedPath>>)>,
 }
 
-/// A robot's roadmap being made, one piece per [`Ccbs::advance`].
-struct RoadmapBuild {
-    agent: usize,
-    /// One per stage done so far.
-    blocks: Vec<Block>,
-    trees: Vec<TreeSnapshot>,
-    /// The tree of the next stage, while it grows.
-    growing: Option<Box<StageSearch>>,
-}
-
-impl RoadmapBuild {
-    fn new(agent: usize) -> Self {
-        RoadmapBuild {
-            agent,
-            blocks: Vec::new(),
-            trees: Vec::new(),
-            growing: None,
-        }
-    }
-}
-
-/// Tree samples per piece of roadmap building, so that a page frame is never held for a
-/// whole tree.
-const SAMPLES_PER_PIECE: u32 = 500;
-
 enum Phase {
     /// Building a robot's roadmap (robots in order).
     Roadmaps(RoadmapBuild),
@@ -331,73 +283,6 @@ impl Ccbs {
         self.trees.iter().flatten().cloned().collect()
     }
 
-    /// One piece of robot `b.agent`'s roadmap (one block per stage from its planner): a
-    /// grid block, or [`SAMPLES_PER_PIECE`] samples of a stage's tree; the roadmap once
-    /// every block is made.
-    fn build_piece(&mut self, b: &mut RoadmapBuild) -> Result<Option<Roadmap>, StageFailure> {
-        let s = &self.setup;
-        let (agent, k) = (b.agent, b.blocks.len());
-        let stops = &s.stops[agent];
-        if k + 1 == stops.len() {
-            return finish_roadmap(&b.blocks, stops, s.speed).map(Some);
-        }
-        let (from, to) = (stops[k], stops[k + 1]);
-        let unreachable = |samples, nodes| StageFailure {
-            stage: k,
-            from,
-            to,
-            samples,
-            nodes,
-        };
-        let algo = match s.planners[agent][k] {
-            StagePlanner::GridAStar => {
-                let block = grid_block(&s.ws, cell_of(from), cell_of(to), s.grid_moves)
-                    .ok_or(unreachable(0, 0))?;
-                b.blocks.push(block);
-                return Ok(None);
-            }
-            StagePlanner::Rrt => TreeAlgo::Rrt,
-            StagePlanner::RrtStar => TreeAlgo::RrtStar,
-        };
-        let stage = b.growing.get_or_insert_with(|| {
-            // The seeds of planning each robot alone (`rrt`, `rrt-star`).
-            let seed = derive_seed(derive_seed(s.seed, &[agent as u64, 0]), &[k as u64]);
-            Box::new(StageSearch::new(
-                s.ws.clone(),
-                algo,
-                s.tree_params,
-                from,
-                to,
-                seed,
-            ))
-        });
-        // The whole budget even for RRT: the roadmap needs room to give way, not just the
-        // first path.
-        let budget = s.tree_params.samples;
-        for _ in 0..SAMPLES_PER_PIECE {
-            if stage.samples_done() >= budget {
-                break;
-            }
-            stage.step();
-        }
-        if stage.samples_done() < budget {
-            return Ok(None);
-        }
-        self.totals.samples += stage.samples_done() as u64;
-        self.totals.nodes += stage.tree().len() as u64;
-        b.trees.push(TreeSnapshot {
-            agent,
-            stage: k,
-            edges: stage.tree().edges().collect(),
-        });
-        let goal = stage
-            .goal_node()
-            .ok_or(unreachable(stage.samples_done(), stage.tree().len()))?;
-        b.blocks.push(tree_block(stage.tree(), goal, &s.ws));
-        b.growing = None;
-        Ok(None)
-    }
-
     /// Robot `agent`'s cheapest path under `constraints`, breaking ties towards missing the
     /// other robots' paths `others` (its own entry, if there, is skipped).
     fn low_level(
@@ -450,7 +335,7 @@ impl Ccbs {
                 self.phase = Phase::Done(outcome.clone());
                 Progress::Step(Step::Finished(outcome))
             }
-            Phase::Roadmaps(mut b) => match self.build_piece(&mut b) {
+            Phase::Roadmaps(mut b) => match b.build_piece(&self.setup, &mut self.totals) {
                 Ok(None) => {
                     self.phase = Phase::Roadmaps(b);
                     Progress::Partial
@@ -731,80 +616,4 @@ impl Stepper for Ccbs {
             }
         }
     }
-}
-
-/// The earliest collision between two robots' paths, found by walking both action lists in
-/// time order and testing every pair of actions that overlap in time.
-pub fn first_conflict(
-    a: usize,
-    pa: &TimedPath,
-    b: usize,
-    pb: &TimedPath,
-    min_dist: f64,
-) -> Option<Conflict> {
-    let (mut i, mut j) = (0, 0);
-    while i < pa.actions.len() && j < pb.actions.len() {
-        let (x, y) = (&pa.actions[i], &pb.actions[j]);
-        if collide(x, y, min_dist) {
-            let (t, distance) = closest_approach(x, y)?;
-            return Some(Conflict {
-                a,
-                b,
-                action_a: *x,
-                action_b: *y,
-                t,
-                distance,
-            });
-        }
-        match (x.t1, y.t1) {
-            (None, None) => return None,
-            (Some(ex), Some(ey)) if ex == ey => {
-                i += 1;
-                j += 1;
-            }
-            (Some(ex), ey) if ey.is_none_or(|ey| ex < ey) => i += 1,
-            _ => j += 1,
-        }
-    }
-    None
-}
-
-/// The first conflict of every pair of robots, earliest first (ties by robots).
-pub fn all_conflicts(paths: &[Arc<TimedPath>], min_dist: f64) -> Vec<Conflict> {
-    let mut out = Vec::new();
-    for a in 0..paths.len() {
-        for b in a + 1..paths.len() {
-            out.extend(first_conflict(a, &paths[a], b, &paths[b], min_dist));
-        }
-    }
-    out.sort_by(|x, y| x.t.total_cmp(&y.t).then((x.a, x.b).cmp(&(y.a, y.b))));
-    out
-}
-
-/// The roadmap of one block per stage, or the first stage whose block does not join its
-/// start to its goal (a grid stage whose goal is walled off).
-fn finish_roadmap(
-    blocks: &[Block],
-    stops: &[super::geometry::Point],
-    speed: f64,
-) -> Result<Roadmap, StageFailure> {
-    let map = Roadmap::from_blocks(blocks, speed);
-    if map.steps_to_finish(0, map.stops()[0]) != u32::MAX {
-        return Ok(map);
-    }
-    let stage = (0..map.stages())
-        .find(|&k| map.steps_to_finish(k, map.stops()[k]) == u32::MAX)
-        .unwrap_or(0);
-    Err(StageFailure {
-        stage,
-        from: stops[stage],
-        to: stops[stage + 1],
-        samples: 0,
-        nodes: map.len(),
-    })
-}
-
-/// The cell whose centre is `p` (stops are cell centres).
-fn cell_of(p: super::geometry::Point) -> Cell {
-    Cell::new(p.x.round() as i32, p.y.round() as i32)
 }

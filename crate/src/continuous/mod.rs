@@ -9,6 +9,8 @@
 pub mod bench;
 pub mod bench_ccbs;
 pub mod ccbs;
+mod ccbs_conflict;
+mod ccbs_roadmaps;
 pub mod compare;
 pub mod geometry;
 pub mod hybrid;

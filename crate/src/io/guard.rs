@@ -22,7 +22,7 @@ pub const MAX_NESTING: usize = 64;
 /// so a longer name would make a plan nobody can read back.
 pub const MAX_NAME_CHARS: usize = 256;
 
-/// The most aliases (`*name`) a YAML file may use; see [`prepare`].
+/// The most aliases (`*name`) a YAML file may use; see `prepare`.
 pub const MAX_ALIASES: usize = 16;
 
 /// The size check shared by every reader: files, standard input and the page's imports.

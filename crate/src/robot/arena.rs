@@ -16,7 +16,7 @@ pub const CORNER_IDS: [u32; 4] = [500, 501, 502, 503];
 /// Where the lab puts the corner markers in simulation (grid) coordinates.
 pub const LAB_SIM_CORNERS: [Point; 4] = [(-1.0, 10.0), (10.0, 10.0), (10.0, -1.0), (-1.0, -1.0)];
 
-/// The homography H with dst ~ H·src for four point pairs, normalised so H[2][2] = 1, as
+/// The homography H with dst ~ H·src for four point pairs, normalised so H₂₂ = 1, as
 /// OpenCV's getPerspectiveTransform. `None` if the points are degenerate.
 pub fn perspective_transform(src: &[Point; 4], dst: &[Point; 4]) -> Option<Matrix3<f64>> {
     // u = (a x + b y + c) / (g x + h y + 1), v = (d x + e y + f) / (g x + h y + 1), each

@@ -55,7 +55,7 @@ pub struct PresetParameters {
     /// Coulomb friction between a robot and a wall (see [`crate::robot::contact`]).
     pub wall_friction: f64,
     /// Whether the wheels are force-limited velocity motors that stall against a wall
-    /// ([`crate::robot::contact::stalled_drive`]).
+    /// ([`crate::robot::contact::pinned`]).
     pub force_limited_wheels: bool,
     /// Whether the obstacles are bodies (PyBullet's cubes) or marks on the floor (the lab).
     pub solid_walls: bool,
