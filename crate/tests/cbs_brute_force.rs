@@ -1,16 +1,17 @@
 //! CBS's sum of costs equals a brute-force joint search's optimum on random tiny instances,
-//! with every combination of its improvements; EECBS's is within its factor of it, with a
-//! lower bound that is at most the optimum.
+//! with every combination of its improvements (rectangle reasoning on; without it, each
+//! alone), and on open grids where rectangle reasoning splits with barriers; EECBS's is
+//! within its factor of it, with a lower bound that is at most the optimum.
 
 use planlab::check::check_grid_plan;
 use planlab::grid::{Cell, Grid};
 use planlab::scenario::{Agent, Scenario};
-use planlab::search::cbs::{Cbs, CbsOptions};
+use planlab::search::cbs::{BanView, Cbs, CbsEvent, CbsOptions};
 use planlab::search::distance::SearchInstance;
 use planlab::search::eecbs::{Eecbs, Suboptimality};
 use planlab::search::heuristic::Heuristic;
 use planlab::search::outcome::Outcome;
-use planlab::stepper::Stepper;
+use planlab::stepper::{Step, Stepper};
 use proptest::prelude::*;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -156,10 +157,13 @@ fn strongest() -> CbsOptions {
         bypass: true,
         heuristic: Heuristic::Wdg,
         target_reasoning: true,
+        rectangle_reasoning: true,
         max_nodes: 5_000,
     }
 }
 
+/// Every combination of the improvements with rectangle reasoning on, and without it each
+/// improvement alone, none at all, and all the others together.
 fn all_options() -> Vec<CbsOptions> {
     let mut v = Vec::new();
     for pc in [false, true] {
@@ -171,12 +175,48 @@ fn all_options() -> Vec<CbsOptions> {
                         bypass,
                         heuristic,
                         target_reasoning,
+                        rectangle_reasoning: true,
                         max_nodes: 5_000,
                     });
                 }
             }
         }
     }
+    let plain = CbsOptions {
+        prioritize_conflicts: false,
+        bypass: false,
+        heuristic: Heuristic::None,
+        target_reasoning: false,
+        rectangle_reasoning: false,
+        max_nodes: 5_000,
+    };
+    v.extend([
+        plain,
+        CbsOptions {
+            prioritize_conflicts: true,
+            ..plain
+        },
+        CbsOptions {
+            bypass: true,
+            ..plain
+        },
+        CbsOptions {
+            heuristic: Heuristic::Cg,
+            ..plain
+        },
+        CbsOptions {
+            heuristic: Heuristic::Wdg,
+            ..plain
+        },
+        CbsOptions {
+            target_reasoning: true,
+            ..plain
+        },
+        CbsOptions {
+            rectangle_reasoning: false,
+            ..strongest()
+        },
+    ]);
     v
 }
 
@@ -257,4 +297,78 @@ proptest! {
             }
         }
     }
+}
+
+/// Runs CBS to the end; its outcome and how many of its splits were rectangle barriers.
+fn run_counting_barriers(cbs: &mut Cbs) -> (Outcome, usize) {
+    let mut barriers = 0;
+    loop {
+        match cbs.step() {
+            Step::Working(CbsEvent::Split { children, .. }) => {
+                let barrier = children
+                    .iter()
+                    .any(|c| matches!(c.constraint, BanView::Barrier { .. }));
+                barriers += usize::from(barrier);
+            }
+            Step::Working(_) => {}
+            Step::Finished(outcome) => return (outcome, barriers),
+        }
+    }
+}
+
+/// Two or three robots crossing open grids the same way (where rectangles form), seeded: CBS
+/// with rectangle reasoning alone and with every improvement gets the joint optimum, and
+/// the barriers are really used.
+#[test]
+fn rectangle_reasoning_keeps_cbs_optimal_on_open_grids() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+    let alone = CbsOptions {
+        prioritize_conflicts: false,
+        bypass: false,
+        heuristic: Heuristic::None,
+        target_reasoning: false,
+        rectangle_reasoning: true,
+        max_nodes: 5_000,
+    };
+    let mut barrier_splits = 0;
+    for _ in 0..120 {
+        let (w, h) = (rng.random_range(4..=6), rng.random_range(4..=6));
+        let grid = Grid::new(w, h).unwrap();
+        // Starts in the lower-left quarter, goals in the upper-right one: every robot moves
+        // right and up, so shortest paths cross in rectangles.
+        let quarter = |low: bool| -> Vec<Cell> {
+            let (xs, ys) = if low {
+                (0..w as i32 / 2, 0..h as i32 / 2)
+            } else {
+                (w as i32 / 2..w as i32, h as i32 / 2..h as i32)
+            };
+            ys.flat_map(|y| xs.clone().map(move |x| Cell::new(x, y)))
+                .collect()
+        };
+        let (mut starts, mut goals) = (quarter(true), quarter(false));
+        let robots = if w * h <= 16 { 3 } else { 2 };
+        let agents: Vec<Agent> = (0..robots)
+            .map(|i| {
+                let start = starts.swap_remove(rng.random_range(0..starts.len()));
+                let goal = goals.swap_remove(rng.random_range(0..goals.len()));
+                Agent::new(i, start, goal)
+            })
+            .collect();
+        let s = Scenario::new(grid, agents);
+        let optimum = joint_optimum(&s).expect("open grids are solvable");
+        let instance = Rc::new(SearchInstance::new(&s).unwrap());
+        for options in [alone, strongest()] {
+            let (outcome, barriers) =
+                run_counting_barriers(&mut Cbs::new(Rc::clone(&instance), options));
+            barrier_splits += barriers;
+            let Outcome::Solved(sol) = &outcome else {
+                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
+            };
+            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
+            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
+        }
+    }
+    assert!(barrier_splits > 0, "no rectangle was split on");
+    eprintln!("{barrier_splits} splits with barriers");
 }

@@ -82,6 +82,9 @@ pub struct PlanningArgs {
     /// CBS: split target conflicts as plain vertex conflicts.
     #[arg(long)]
     pub no_target_reasoning: bool,
+    /// CBS: split rectangle conflicts cell by cell instead of with barriers.
+    #[arg(long)]
+    pub no_rectangle_reasoning: bool,
     /// EECBS: the plan costs at most W times the optimum (W ≥ 1).
     #[arg(long, default_value = "1.2", value_name = "W", value_parser = parse_suboptimality)]
     pub suboptimality: Suboptimality,
@@ -132,6 +135,7 @@ impl PlanningArgs {
                 prioritize_conflicts: !self.no_prioritize,
                 bypass: !self.no_bypass,
                 target_reasoning: !self.no_target_reasoning,
+                rectangle_reasoning: !self.no_rectangle_reasoning,
                 heuristic: match self.heuristic {
                     HeuristicArg::None => Heuristic::None,
                     HeuristicArg::Cg => Heuristic::Cg,

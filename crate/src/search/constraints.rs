@@ -31,6 +31,15 @@ pub enum Constraint {
         goal: u32,
         t: u32,
     },
+    /// Rectangle reasoning's barrier (Li et al. 2019): a straight line of cells from `from`
+    /// to `to`, banned at the times a robot moving along it would be there, `to` at `t`, the
+    /// cell before it at `t - 1`, and so on back to `from` (cells whose time would be below
+    /// 0 are not banned). CBSH2-RTC's `BARRIER` constraint.
+    Barrier {
+        from: u32,
+        to: u32,
+        t: u32,
+    },
 }
 
 impl Constraint {
@@ -39,8 +48,27 @@ impl Constraint {
             Constraint::Vertex { t, .. }
             | Constraint::Edge { t, .. }
             | Constraint::From { t, .. }
-            | Constraint::Unfinished { t, .. } => t,
+            | Constraint::Unfinished { t, .. }
+            | Constraint::Barrier { t, .. } => t,
         }
+    }
+
+    /// The (cell, time) pairs a barrier bans, from `to` at `t` back towards `from` (none for
+    /// other constraints). `width` is the grid's, for stepping along rows and columns.
+    pub fn barrier_cells(&self, width: u32) -> impl Iterator<Item = (u32, u32)> {
+        let (from, to, t) = match *self {
+            Constraint::Barrier { from, to, t } => (from, to, t),
+            _ => (0, 0, 0),
+        };
+        let barrier = matches!(self, Constraint::Barrier { .. });
+        let (fx, fy) = ((from % width) as i64, (from / width) as i64);
+        let (tx, ty) = ((to % width) as i64, (to / width) as i64);
+        let (dx, dy) = ((fx - tx).signum(), (fy - ty).signum());
+        let length = (fx - tx).abs().max((fy - ty).abs()).min(i64::from(t));
+        (0..=length).filter(move |_| barrier).map(move |i| {
+            let (x, y) = (tx + i * dx, ty + i * dy);
+            ((y * i64::from(width) + x) as u32, t - i as u32)
+        })
     }
 }
 
@@ -102,13 +130,7 @@ impl ConstraintTable {
         self.banned_from.resize(self.cells, NONE);
         for c in constraints {
             match *c {
-                Constraint::Vertex { cell, t } => {
-                    set_bit(&mut self.vertex, t as usize * self.cells + cell as usize);
-                    if cell == goal {
-                        self.goal_banned_until =
-                            Some(self.goal_banned_until.map_or(t, |g| g.max(t)));
-                    }
-                }
+                Constraint::Vertex { cell, t } => self.ban_vertex(goal, cell, t),
                 Constraint::Edge { from, to, t } => {
                     if let Some(d) = direction(grid, from, to) {
                         set_bit(
@@ -127,7 +149,19 @@ impl ConstraintTable {
                         self.goal_banned_until = Some(u32::MAX);
                     }
                 }
+                Constraint::Barrier { .. } => {
+                    for (cell, t) in c.barrier_cells(grid.width) {
+                        self.ban_vertex(goal, cell, t);
+                    }
+                }
             }
+        }
+    }
+
+    fn ban_vertex(&mut self, goal: u32, cell: u32, t: u32) {
+        set_bit(&mut self.vertex, t as usize * self.cells + cell as usize);
+        if cell == goal {
+            self.goal_banned_until = Some(self.goal_banned_until.map_or(t, |g| g.max(t)));
         }
     }
 

@@ -43,6 +43,13 @@ impl Mdd {
         v
     }
 
+    /// May the robot be in `cell` at `t` (`t` at most the cost) on a path of this cost?
+    pub fn has_cell(&self, t: u32, cell: u32) -> bool {
+        self.levels
+            .get(t as usize)
+            .is_some_and(|level| level.iter().any(|&s| s % self.cells == cell))
+    }
+
     /// Is there no path of this cost at all (the constraints rule every one out)?
     pub fn is_empty(&self) -> bool {
         self.levels.iter().any(|l| l.is_empty())

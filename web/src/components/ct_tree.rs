@@ -92,6 +92,7 @@ pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
         BanView::Edge { from, to, t } => format!("R{name} ∉ {from}→{to} @{t}"),
         BanView::From { cell, t } => format!("R{name} ∉ {cell} @{t}…"),
         BanView::Unfinished { cell, t } => format!("R{name} stays on {cell} only after {t}"),
+        BanView::Barrier { from, to, t } => format!("R{name} ∉ barrier {from}…{to} @…{t}"),
     }
 }
 
@@ -112,6 +113,9 @@ pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
         }
         BanView::From { cell, t } => {
             format!("robots {a} and {b} both at {cell} from t = {t} on")
+        }
+        BanView::Barrier { from, to, t } => {
+            format!("robots {a} and {b} cross {from}…{to} by t = {t}")
         }
     }
 }

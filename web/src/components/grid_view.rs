@@ -285,14 +285,14 @@ pub fn GridView(props: &GridViewProps) -> Html {
                         <circle cx={fmt(cell.x as f64 + 0.5)} cy={fmt(top(cell.y) + 0.5)} r="0.45"
                                 fill="none" stroke={PROBLEM} stroke-width="0.1" />
                     }),
-                    BanView::Edge { from, to, t } => (format!("t={t}"), html! {
+                    BanView::Edge { from, to, t } | BanView::Barrier { from, to, t } => (format!("t={t}"), html! {
                         <line x1={fmt(from.x as f64 + 0.5)} y1={fmt(top(from.y) + 0.5)}
                               x2={fmt(to.x as f64 + 0.5)} y2={fmt(top(to.y) + 0.5)}
                               stroke={PROBLEM} stroke-width="0.16" stroke-linecap="round" opacity="0.8" />
                     }),
                 };
                 let anchor = match c.at {
-                    BanView::Vertex { cell, .. } | BanView::From { cell, .. } | BanView::Unfinished { cell, .. } | BanView::Edge { to: cell, .. } => cell,
+                    BanView::Vertex { cell, .. } | BanView::From { cell, .. } | BanView::Unfinished { cell, .. } | BanView::Edge { to: cell, .. } | BanView::Barrier { to: cell, .. } => cell,
                 };
                 html! {
                     <g class="conflict-mark" pointer-events="none">

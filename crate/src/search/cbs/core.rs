@@ -4,7 +4,8 @@
 //! between the two is which node is expanded next (a [`Frontier`]) and the suboptimality
 //! factor the low level may use (1 for CBS, w for EECBS's focal searches).
 
-use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass, ConflictKind};
+use super::choose::Split;
+use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass};
 use super::tree::{AgentPath, ConstraintTree, CtNode};
 use super::CbsOptions;
 use crate::search::budget::{self, OverBudget};
@@ -203,7 +204,8 @@ impl CbsCore {
         Ok(())
     }
 
-    fn mdd(&mut self, id: u32, agent: usize) -> Rc<Mdd> {
+    /// Robot `agent`'s MDD of its path's cost under node `id`'s constraints (cached per path).
+    pub(super) fn mdd(&mut self, id: u32, agent: usize) -> Rc<Mdd> {
         let path = Rc::clone(self.tree.path(id, agent));
         if let Some(m) = self.mdds.get(&(agent, path.origin)) {
             return Rc::clone(m);
@@ -218,69 +220,6 @@ impl CbsCore {
         ));
         self.mdds.insert((agent, path.origin), Rc::clone(&mdd));
         mdd
-    }
-
-    fn classify(&mut self, id: u32, c: &Conflict) -> ConflictClass {
-        let (ma, mb) = (self.mdd(id, c.a), self.mdd(id, c.b));
-        let (ca, cb) = match c.kind {
-            // The parked robot must finish later: it always pays.
-            ConflictKind::Target { cell, t, parked } => {
-                let other = if parked == c.a { &mb } else { &ma };
-                let other_pays = other.single_cell(t) == Some(cell);
-                if parked == c.a {
-                    (true, other_pays)
-                } else {
-                    (other_pays, true)
-                }
-            }
-            ConflictKind::Vertex { cell, t } => (
-                ma.single_cell(t) == Some(cell),
-                mb.single_cell(t) == Some(cell),
-            ),
-            ConflictKind::Edge { from, to, t } => (
-                ma.single_cell(t - 1) == Some(from) && ma.single_cell(t) == Some(to),
-                mb.single_cell(t - 1) == Some(to) && mb.single_cell(t) == Some(from),
-            ),
-        };
-        match (ca, cb) {
-            (true, true) => ConflictClass::Cardinal,
-            (false, false) => ConflictClass::NonCardinal,
-            _ => ConflictClass::SemiCardinal,
-        }
-    }
-
-    /// Are both robots of `c` on shortest paths at node `id`? Only then do MDDs of their
-    /// path costs say what a resolution costs (as EECBS classifies).
-    fn on_shortest_paths(&self, id: u32, c: &Conflict) -> bool {
-        [c.a, c.b].iter().any(|&r| {
-            let p = self.tree.path(id, r);
-            p.cost() == p.lower_bound
-        })
-    }
-
-    /// The conflict to split on: the earliest cardinal one, else the earliest semi-cardinal,
-    /// else the earliest (just the earliest without prioritisation).
-    fn choose_conflict(&mut self, id: u32) -> (Conflict, Option<ConflictClass>) {
-        let conflicts = self.tree.node(id).conflicts.clone();
-        if !self.options.prioritize_conflicts {
-            return (conflicts[0], None);
-        }
-        let mut best: Option<(ConflictClass, Conflict)> = None;
-        for c in conflicts {
-            let class = if self.on_shortest_paths(id, &c) {
-                self.classify(id, &c)
-            } else {
-                ConflictClass::NonCardinal
-            };
-            if class == ConflictClass::Cardinal {
-                return (c, Some(class));
-            }
-            if best.is_none_or(|(b, _)| class < b) {
-                best = Some((class, c));
-            }
-        }
-        let (class, c) = best.expect("a node with conflicts was chosen");
-        (c, Some(class))
     }
 
     /// Sets node `id`'s admissible heuristic (never below what its parent promised).
@@ -467,10 +406,15 @@ impl CbsCore {
             return CoreStep::OverBudget(too_big);
         }
         self.statistics.high_level_expanded += 1;
-        let (conflict, class) = self.choose_conflict(id);
+        let Split {
+            conflict,
+            class,
+            resolutions,
+            ..
+        } = self.choose_conflict(id);
         let paths = self.tree.paths(id, self.agents.len());
         let mut planned = Vec::with_capacity(2);
-        for (agent, constraint) in conflict.resolutions() {
+        for (agent, constraint) in resolutions {
             let mut constraints = self.tree.constraints_of(id, agent, &self.base[agent]);
             constraints.push(constraint);
             let others = paths

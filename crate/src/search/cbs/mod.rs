@@ -22,8 +22,10 @@
 //! | `createConstraintsFromConflict` | [`Conflict`]'s two resolutions, one constraint per robot |
 //! | `onExpandHighLevelNode` / `onExpandLowLevelNode` | the statistics' expansion counters and the stepper's events |
 
+mod choose;
 mod conflict;
 pub(crate) mod core;
+mod rectangle;
 pub(crate) mod tree;
 mod view;
 
@@ -57,6 +59,9 @@ pub struct CbsOptions {
     /// Target reasoning: a robot met on its goal after it arrived is split on as "it
     /// finishes later" / "the other keeps off that goal from then on".
     pub target_reasoning: bool,
+    /// Rectangle reasoning (RM, with MDDs): two robots crossing an open area Manhattan-
+    /// optimally are split once with a barrier each, instead of once per cell they could meet.
+    pub rectangle_reasoning: bool,
     /// Stop after expanding this many nodes.
     pub max_nodes: u64,
 }
@@ -68,6 +73,7 @@ impl Default for CbsOptions {
             bypass: true,
             heuristic: Heuristic::Wdg,
             target_reasoning: true,
+            rectangle_reasoning: true,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }

@@ -29,6 +29,13 @@ pub enum BanView {
         cell: Cell,
         t: u32,
     },
+    /// Rectangle reasoning's barrier: the straight line of cells `from` … `to`, each banned
+    /// at the time a robot moving along it towards `to` would be there, `to` at `t`.
+    Barrier {
+        from: Cell,
+        to: Cell,
+        t: u32,
+    },
 }
 
 /// A conflict as the views show it (robots by scenario index).
@@ -103,6 +110,11 @@ pub(super) fn ban(g: &SearchGrid, c: Constraint) -> BanView {
         },
         Constraint::Unfinished { goal, t } => BanView::Unfinished {
             cell: g.cell(goal),
+            t,
+        },
+        Constraint::Barrier { from, to, t } => BanView::Barrier {
+            from: g.cell(from),
+            to: g.cell(to),
             t,
         },
     }
