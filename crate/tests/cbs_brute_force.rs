@@ -1,6 +1,6 @@
 //! CBS's sum of costs equals a brute-force joint search's optimum on random tiny instances,
-//! with every combination of its improvements (rectangle reasoning on; without it, each
-//! alone), and on open grids where rectangle reasoning splits with barriers; EECBS's is
+//! with every combination of its improvements (rectangle and corridor reasoning on; with them
+//! off, each improvement alone), and on open grids where rectangle reasoning splits with barriers; EECBS's is
 //! within its factor of it, with a lower bound that is at most the optimum.
 
 use planlab::check::check_grid_plan;
@@ -158,12 +158,13 @@ fn strongest() -> CbsOptions {
         heuristic: Heuristic::Wdg,
         target_reasoning: true,
         rectangle_reasoning: true,
+        corridor_reasoning: true,
         max_nodes: 5_000,
     }
 }
 
-/// Every combination of the improvements with rectangle reasoning on, and without it each
-/// improvement alone, none at all, and all the others together.
+/// Every combination of the other improvements with rectangle and corridor reasoning on;
+/// and with both off, each improvement alone, none at all, and all the others together.
 fn all_options() -> Vec<CbsOptions> {
     let mut v = Vec::new();
     for pc in [false, true] {
@@ -176,6 +177,7 @@ fn all_options() -> Vec<CbsOptions> {
                         heuristic,
                         target_reasoning,
                         rectangle_reasoning: true,
+                        corridor_reasoning: true,
                         max_nodes: 5_000,
                     });
                 }
@@ -188,6 +190,7 @@ fn all_options() -> Vec<CbsOptions> {
         heuristic: Heuristic::None,
         target_reasoning: false,
         rectangle_reasoning: false,
+        corridor_reasoning: false,
         max_nodes: 5_000,
     };
     v.extend([
@@ -213,7 +216,16 @@ fn all_options() -> Vec<CbsOptions> {
             ..plain
         },
         CbsOptions {
+            rectangle_reasoning: true,
+            ..plain
+        },
+        CbsOptions {
+            corridor_reasoning: true,
+            ..plain
+        },
+        CbsOptions {
             rectangle_reasoning: false,
+            corridor_reasoning: false,
             ..strongest()
         },
     ]);
@@ -329,6 +341,7 @@ fn rectangle_reasoning_keeps_cbs_optimal_on_open_grids() {
         heuristic: Heuristic::None,
         target_reasoning: false,
         rectangle_reasoning: true,
+        corridor_reasoning: false,
         max_nodes: 5_000,
     };
     let mut barrier_splits = 0;
@@ -371,4 +384,69 @@ fn rectangle_reasoning_keeps_cbs_optimal_on_open_grids() {
     }
     assert!(barrier_splits > 0, "no rectangle was split on");
     eprintln!("{barrier_splits} splits with barriers");
+}
+
+/// Two robots swapping ends of a corridor (a free middle row, the rows beside it walls but
+/// for a few seeded pockets and bypasses), seeded: CBS with corridor reasoning alone and
+/// with every improvement gets the joint optimum, and the range constraints are really used.
+#[test]
+fn corridor_reasoning_keeps_cbs_optimal_in_corridors() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+    let alone = CbsOptions {
+        prioritize_conflicts: false,
+        bypass: false,
+        heuristic: Heuristic::None,
+        target_reasoning: false,
+        rectangle_reasoning: false,
+        corridor_reasoning: true,
+        max_nodes: 5_000,
+    };
+    let mut corridor_splits = 0;
+    for _ in 0..100 {
+        let w = rng.random_range(5..=9);
+        let mut grid = Grid::new(w, 3).unwrap();
+        for x in 0..w as i32 {
+            for y in [0, 2] {
+                if !rng.random_bool(0.2) {
+                    grid.set_blocked(Cell::new(x, y), true);
+                }
+            }
+        }
+        let (left, right) = (
+            rng.random_range(0..2),
+            w as i32 - 1 - rng.random_range(0..2),
+        );
+        let agents = vec![
+            Agent::new(0, Cell::new(left, 1), Cell::new(right, 1)),
+            Agent::new(1, Cell::new(right, 1), Cell::new(left, 1)),
+        ];
+        let s = Scenario::new(grid, agents);
+        let Some(optimum) = joint_optimum(&s) else {
+            continue;
+        };
+        let instance = Rc::new(SearchInstance::new(&s).unwrap());
+        for options in [alone, strongest()] {
+            let mut cbs = Cbs::new(Rc::clone(&instance), options);
+            let outcome = loop {
+                match cbs.step() {
+                    Step::Working(CbsEvent::Split { children, .. }) => {
+                        let range = children
+                            .iter()
+                            .any(|c| matches!(c.constraint, BanView::Before { .. }));
+                        corridor_splits += usize::from(range);
+                    }
+                    Step::Working(_) => {}
+                    Step::Finished(outcome) => break outcome,
+                }
+            };
+            let Outcome::Solved(sol) = &outcome else {
+                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
+            };
+            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
+            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
+        }
+    }
+    assert!(corridor_splits > 0, "no corridor was split on");
+    eprintln!("{corridor_splits} splits with range constraints");
 }

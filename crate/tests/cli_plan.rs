@@ -42,6 +42,23 @@ fn plan_then_check_passes_and_reports_statistics() {
 }
 
 #[test]
+fn the_reasoning_switches_keep_the_optimum() {
+    let env = format!("{BENCH}/8x8_obst12/map_8by8_obst12_agents8_ex2.yaml");
+    for switches in [
+        &["--no-rectangle-reasoning"][..],
+        &["--no-corridor-reasoning"],
+        &["--no-rectangle-reasoning", "--no-corridor-reasoning"],
+    ] {
+        let mut args = vec!["plan", env.as_str(), "-o", "-"];
+        args.extend(switches);
+        let o = planlab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(text.starts_with("cost: 63\n"), "{switches:?}: {text}");
+    }
+}
+
+#[test]
 fn a_tiny_node_budget_is_reported_and_fails() {
     let env = format!("{BENCH}/8x8_obst12/map_8by8_obst12_agents12_ex7.yaml");
     let out = temp("budget").join("x.yaml");

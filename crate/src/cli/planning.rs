@@ -85,6 +85,9 @@ pub struct PlanningArgs {
     /// CBS: split rectangle conflicts cell by cell instead of with barriers.
     #[arg(long)]
     pub no_rectangle_reasoning: bool,
+    /// CBS: split corridor conflicts step by step instead of with range constraints.
+    #[arg(long)]
+    pub no_corridor_reasoning: bool,
     /// EECBS: the plan costs at most W times the optimum (W ≥ 1).
     #[arg(long, default_value = "1.2", value_name = "W", value_parser = parse_suboptimality)]
     pub suboptimality: Suboptimality,
@@ -136,6 +139,7 @@ impl PlanningArgs {
                 bypass: !self.no_bypass,
                 target_reasoning: !self.no_target_reasoning,
                 rectangle_reasoning: !self.no_rectangle_reasoning,
+                corridor_reasoning: !self.no_corridor_reasoning,
                 heuristic: match self.heuristic {
                     HeuristicArg::None => Heuristic::None,
                     HeuristicArg::Cg => Heuristic::Cg,

@@ -40,6 +40,12 @@ pub enum Constraint {
         to: u32,
         t: u32,
     },
+    /// Banned from `cell` at every time from 0 to `t`: corridor reasoning's range
+    /// constraint (CBSH2-RTC's `RANGE` over `[0, t]`), on the far end of a corridor.
+    Before {
+        cell: u32,
+        t: u32,
+    },
 }
 
 impl Constraint {
@@ -49,7 +55,8 @@ impl Constraint {
             | Constraint::Edge { t, .. }
             | Constraint::From { t, .. }
             | Constraint::Unfinished { t, .. }
-            | Constraint::Barrier { t, .. } => t,
+            | Constraint::Barrier { t, .. }
+            | Constraint::Before { t, .. } => t,
         }
     }
 
@@ -151,6 +158,11 @@ impl ConstraintTable {
                 }
                 Constraint::Barrier { .. } => {
                     for (cell, t) in c.barrier_cells(grid.width) {
+                        self.ban_vertex(goal, cell, t);
+                    }
+                }
+                Constraint::Before { cell, t } => {
+                    for t in 0..=t {
                         self.ban_vertex(goal, cell, t);
                     }
                 }

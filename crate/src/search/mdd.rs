@@ -50,6 +50,40 @@ impl Mdd {
             .is_some_and(|level| level.iter().any(|&s| s % self.cells == cell))
     }
 
+    /// Does every pair of paths of these two MDDs conflict (a vertex or a swap), so that the
+    /// two robots together must pay more than alone? The WDG's dependency test (Li et al.
+    /// 2019), by merging the MDDs level by level. Moves are read off the levels (a cell next
+    /// to or equal to one a level before), which can only add joint paths: "dependent" is
+    /// never claimed wrongly.
+    pub fn always_conflicts_with(&self, other: &Mdd, grid: &SearchGrid) -> bool {
+        if self.is_empty() || other.is_empty() {
+            return false;
+        }
+        let end = self.cost().max(other.cost());
+        let step = |from: u32, to: u32| from == to || grid.neighbours[from as usize].contains(&to);
+        let mut joint = vec![(self.cells_at(0)[0], other.cells_at(0)[0])];
+        for t in 1..=end {
+            let (mine, theirs) = (self.cells_at(t), other.cells_at(t));
+            let mut next = Vec::new();
+            for &(a, b) in &joint {
+                for &na in mine.iter().filter(|&&n| step(a, n)) {
+                    for &nb in theirs.iter().filter(|&&n| step(b, n)) {
+                        if na != nb && (na, nb) != (b, a) {
+                            next.push((na, nb));
+                        }
+                    }
+                }
+            }
+            next.sort_unstable();
+            next.dedup();
+            if next.is_empty() {
+                return true;
+            }
+            joint = next;
+        }
+        false
+    }
+
     /// Is there no path of this cost at all (the constraints rule every one out)?
     pub fn is_empty(&self) -> bool {
         self.levels.iter().any(|l| l.is_empty())
@@ -203,5 +237,29 @@ mod tests {
         let longer = b.build(&sg, &task, &[Constraint::Vertex { cell: 2, t: 2 }], 4);
         assert_eq!(longer.cells_at(1), vec![0, 1]);
         assert_eq!(longer.single_cell(2), Some(1));
+    }
+
+    #[test]
+    fn robots_swapping_in_a_corridor_always_conflict_and_in_the_open_they_need_not() {
+        let mut b = MddBuilder::default();
+        let mdds = |sg: &SearchGrid, b: &mut MddBuilder, a: (Cell, Cell), c: (Cell, Cell), cost| {
+            let ta = AgentTask::new(sg, &Agent::new(1, a.0, a.1)).unwrap();
+            let tc = AgentTask::new(sg, &Agent::new(2, c.0, c.1)).unwrap();
+            (b.build(sg, &ta, &[], cost), b.build(sg, &tc, &[], cost))
+        };
+        let corridor = SearchGrid::new(&Grid::new(4, 1).unwrap());
+        let ends = (Cell::new(0, 0), Cell::new(3, 0));
+        let (m1, m2) = mdds(&corridor, &mut b, ends, (ends.1, ends.0), 3);
+        assert!(m1.always_conflicts_with(&m2, &corridor));
+        // On a 3 × 3 grid, robots crossing corners to corners can take different sides.
+        let open = SearchGrid::new(&Grid::new(3, 3).unwrap());
+        let (m1, m2) = mdds(
+            &open,
+            &mut b,
+            (Cell::new(0, 0), Cell::new(2, 2)),
+            (Cell::new(2, 2), Cell::new(0, 0)),
+            4,
+        );
+        assert!(!m1.always_conflicts_with(&m2, &open));
     }
 }

@@ -93,6 +93,7 @@ pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
         BanView::From { cell, t } => format!("R{name} ∉ {cell} @{t}…"),
         BanView::Unfinished { cell, t } => format!("R{name} stays on {cell} only after {t}"),
         BanView::Barrier { from, to, t } => format!("R{name} ∉ barrier {from}…{to} @…{t}"),
+        BanView::Before { cell, t } => format!("R{name} ∉ {cell} @0…{t}"),
     }
 }
 
@@ -105,7 +106,9 @@ pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
     };
     let (a, b) = (name(c.a), name(c.b));
     match c.at {
-        BanView::Vertex { cell, t } | BanView::Unfinished { cell, t } => {
+        BanView::Vertex { cell, t }
+        | BanView::Unfinished { cell, t }
+        | BanView::Before { cell, t } => {
             format!("robots {a} and {b} both at {cell} at t = {t}")
         }
         BanView::Edge { from, to, t } => {

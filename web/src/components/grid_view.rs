@@ -281,7 +281,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
             }) }
             { for props.conflict.iter().map(|c| {
                 let (label, shape) = match c.at {
-                    BanView::Vertex { cell, t } | BanView::From { cell, t } | BanView::Unfinished { cell, t } => (format!("t={t}"), html! {
+                    BanView::Vertex { cell, t } | BanView::From { cell, t } | BanView::Unfinished { cell, t } | BanView::Before { cell, t } => (format!("t={t}"), html! {
                         <circle cx={fmt(cell.x as f64 + 0.5)} cy={fmt(top(cell.y) + 0.5)} r="0.45"
                                 fill="none" stroke={PROBLEM} stroke-width="0.1" />
                     }),
@@ -292,7 +292,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
                     }),
                 };
                 let anchor = match c.at {
-                    BanView::Vertex { cell, .. } | BanView::From { cell, .. } | BanView::Unfinished { cell, .. } | BanView::Edge { to: cell, .. } | BanView::Barrier { to: cell, .. } => cell,
+                    BanView::Vertex { cell, .. } | BanView::From { cell, .. } | BanView::Unfinished { cell, .. } | BanView::Before { cell, .. } | BanView::Edge { to: cell, .. } | BanView::Barrier { to: cell, .. } => cell,
                 };
                 html! {
                     <g class="conflict-mark" pointer-events="none">

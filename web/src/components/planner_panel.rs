@@ -178,6 +178,8 @@ fn cbs_options(d: &Callback<PlannerAction>, o: CbsOptions, w: Option<Suboptimali
                 onchange={set(|o, i| o.target_reasoning = i.checked())} />{ " target reasoning" }</label>
             <label><input type="checkbox" checked={o.rectangle_reasoning} name="rectangle-reasoning"
                 onchange={set(|o, i| o.rectangle_reasoning = i.checked())} />{ " rectangle reasoning" }</label>
+            <label><input type="checkbox" checked={o.corridor_reasoning} name="corridor-reasoning"
+                onchange={set(|o, i| o.corridor_reasoning = i.checked())} />{ " corridor reasoning" }</label>
             if let Some(w) = w {
                 <label>{ format!("w = {:.2} ", w.get()) }
                     <input type="range" min="1" max="3" step="0.05" value={w.to_string()} name="suboptimality"

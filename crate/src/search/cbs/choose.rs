@@ -1,8 +1,8 @@
 //! Which conflict a node is split on, and with which constraints: conflicts are classified by
 //! the robots' MDDs (cardinal, semi-cardinal, non-cardinal), and the symmetry reasoning that
-//! is switched on turns a conflict into a stronger split (target, rectangle). As CBSH2-RTC's
-//! `classifyConflicts` and `chooseConflict`: the most cardinal split first, then by reasoning
-//! (target, then rectangle, then plain), then the earliest.
+//! is switched on turns a conflict into a stronger split (target, corridor, rectangle). As
+//! CBSH2-RTC's `classifyConflicts` and `chooseConflict`: the most cardinal split first, then
+//! by reasoning (target, corridor, rectangle, plain), then the earliest.
 
 use super::conflict::{Conflict, ConflictClass, ConflictKind};
 use super::core::CbsCore;
@@ -13,6 +13,7 @@ use crate::search::constraints::Constraint;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) enum Reasoning {
     Target,
+    Corridor,
     Rectangle,
     /// A vertex or edge conflict split by banning that vertex or move.
     Plain,
@@ -72,8 +73,9 @@ impl CbsCore {
         self.on_shortest_path(id, c.a) || self.on_shortest_path(id, c.b)
     }
 
-    /// The split for conflict `c` of class `class` at node `id`: a rectangle's, if rectangle
-    /// reasoning is on and finds one, else the conflict's own resolutions.
+    /// The split for conflict `c` of class `class` at node `id`: a corridor's or a
+    /// rectangle's, if that reasoning is on and finds one, else the conflict's own
+    /// resolutions.
     fn split_for(&mut self, id: u32, c: Conflict, class: ConflictClass) -> Split {
         let plain = Split {
             conflict: c,
@@ -84,6 +86,15 @@ impl CbsCore {
             },
             resolutions: c.resolutions(),
         };
+        if self.options.corridor_reasoning {
+            if let Some(resolutions) = self.corridor_split(id, &c) {
+                return Split {
+                    reasoning: Reasoning::Corridor,
+                    resolutions,
+                    ..plain
+                };
+            }
+        }
         let ConflictKind::Vertex { t, .. } = c.kind else {
             return plain;
         };

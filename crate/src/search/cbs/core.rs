@@ -105,6 +105,8 @@ pub(crate) struct CbsCore {
     mdd_builder: MddBuilder,
     mdds: HashMap<(usize, u32), Rc<Mdd>>,
     pair_weights: HashMap<(usize, usize, u32, u32), u64>,
+    /// Whether a pair's MDDs conflict on every joint path, by (robots, path origins).
+    dependencies: HashMap<(usize, usize, u32, u32), bool>,
     /// Shortest cost of a robot under the constraints of the node its path came from (learnt
     /// by EECBS's pair searches, whose own paths may be longer).
     shortest: HashMap<(usize, u32), u64>,
@@ -132,6 +134,7 @@ impl CbsCore {
             mdd_builder: MddBuilder::default(),
             mdds: HashMap::new(),
             pair_weights: HashMap::new(),
+            dependencies: HashMap::new(),
             shortest: HashMap::new(),
             statistics: Statistics::default(),
         }
@@ -257,6 +260,11 @@ impl CbsCore {
                         _ => 1,
                     };
                     edges.push((a, b, w as u32));
+                } else if self.options.heuristic == Heuristic::Wdg && self.dependent(id, a, b) {
+                    // No cardinal conflict, but their MDDs cannot be merged without one:
+                    // the pair pays at least one more, and its search says how much.
+                    let w = self.pair_weight(id, a, b).max(1);
+                    edges.push((a, b, w as u32));
                 }
             } else if self.options.heuristic == Heuristic::Wdg {
                 // Suboptimal paths say nothing about cardinality: every conflicting pair gets
@@ -271,6 +279,24 @@ impl CbsCore {
             raised = self.raised_path_bounds(id);
         }
         min_weighted_cover(self.agents.len(), &edges) as u64 + raised
+    }
+
+    /// Do robots a and b at node `id` conflict on every pair of shortest paths (their MDDs
+    /// cannot be merged)? Memoised per pair of paths, as the pair weights are.
+    fn dependent(&mut self, id: u32, a: usize, b: usize) -> bool {
+        let key = (
+            a,
+            b,
+            self.tree.path(id, a).origin,
+            self.tree.path(id, b).origin,
+        );
+        if let Some(&d) = self.dependencies.get(&key) {
+            return d;
+        }
+        let (ma, mb) = (self.mdd(id, a), self.mdd(id, b));
+        let d = ma.always_conflicts_with(&mb, &self.instance.grid);
+        self.dependencies.insert(key, d);
+        d
     }
 
     /// How much the shortest costs learnt by pair searches raise node `id`'s path bounds.

@@ -25,6 +25,7 @@
 mod choose;
 mod conflict;
 pub(crate) mod core;
+mod corridor;
 mod rectangle;
 pub(crate) mod tree;
 mod view;
@@ -62,6 +63,9 @@ pub struct CbsOptions {
     /// Rectangle reasoning (RM, with MDDs): two robots crossing an open area Manhattan-
     /// optimally are split once with a barrier each, instead of once per cell they could meet.
     pub rectangle_reasoning: bool,
+    /// Corridor reasoning: two robots meeting head-on in a corridor are split once on who
+    /// gets through first, instead of once per time step.
+    pub corridor_reasoning: bool,
     /// Stop after expanding this many nodes.
     pub max_nodes: u64,
 }
@@ -74,6 +78,7 @@ impl Default for CbsOptions {
             heuristic: Heuristic::Wdg,
             target_reasoning: true,
             rectangle_reasoning: true,
+            corridor_reasoning: true,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }

@@ -36,6 +36,11 @@ pub enum BanView {
         to: Cell,
         t: u32,
     },
+    /// Kept off `cell` from the start up to `t` (corridor reasoning).
+    Before {
+        cell: Cell,
+        t: u32,
+    },
 }
 
 /// A conflict as the views show it (robots by scenario index).
@@ -115,6 +120,10 @@ pub(super) fn ban(g: &SearchGrid, c: Constraint) -> BanView {
         Constraint::Barrier { from, to, t } => BanView::Barrier {
             from: g.cell(from),
             to: g.cell(to),
+            t,
+        },
+        Constraint::Before { cell, t } => BanView::Before {
+            cell: g.cell(cell),
             t,
         },
     }

@@ -1,0 +1,224 @@
+//! Corridor reasoning (Li, Gange, Harabor, Stuckey, Ma, Koenig, ICAPS 2020; as CBSH2-RTC's
+//! `CorridorReasoning.cpp` builds it, the version that also finds corridors beginning at a
+//! robot's start or ending at the other robot's goal).
+//!
+//! Two robots that meet head-on in a corridor (a chain of cells with two free neighbours
+//! each) cannot pass: one must wait until the other is through, or go round. Plain CBS
+//! finds that out one time step at a time, each split a vertex or swap one step later. A
+//! corridor conflict is split once: robot 1 may not reach its end of the corridor before
+//! `min(t1' - 1, t2 + k)`, or robot 2 its end before `min(t2' - 1, t1 + k)`, where `t1` is
+//! the earliest robot 1 can reach its end, `t1'` the earliest going round the corridor, and
+//! `k` the corridor's length. Every pair of conflict-free paths keeps one of the two.
+//!
+//! Robots with fetch points are left to the plain split: a fetch point inside a corridor
+//! makes a robot turn back in it, which the argument does not cover.
+
+use super::conflict::{Conflict, ConflictKind};
+use super::core::CbsCore;
+use crate::search::constraints::{Constraint, ConstraintTable};
+use crate::search::distance::{SearchGrid, NONE};
+use std::rc::Rc;
+
+fn degree(grid: &SearchGrid, cell: u32) -> usize {
+    grid.free_neighbours(cell).count()
+}
+
+/// Where the robot is at `t` (parked on its last cell after its path ends).
+fn at(path: &[u32], t: usize) -> u32 {
+    path[t.min(path.len() - 1)]
+}
+
+/// Walking back from `t` along `path` while inside the corridor: the time the robot entered
+/// it (at its start or the other robot's goal at the latest).
+fn entering_time(grid: &SearchGrid, path: &[u32], other: &[u32], t: usize) -> usize {
+    let mut t = t.min(path.len() - 1);
+    let other_goal = other[other.len() - 1];
+    while path[t] != path[0] && path[t] != other_goal && degree(grid, path[t]) == 2 {
+        t -= 1;
+    }
+    t
+}
+
+/// The corridor's length along `path` from `start` (a time) until it reaches cell `end`
+/// (counting steps back as negative), and its first move forwards.
+fn corridor_length(path: &[u32], start: usize, end: u32) -> (u32, (u32, u32)) {
+    let (mut curr, mut prev) = (path[start], None);
+    let (mut length, mut forward, mut edge) = (0i64, true, None);
+    let mut t = start;
+    while curr != end {
+        t += 1;
+        let next = path[t];
+        if next == curr {
+            continue;
+        }
+        if Some(next) == prev {
+            forward = !forward;
+        }
+        if forward {
+            edge.get_or_insert((curr, next));
+            length += 1;
+        } else {
+            length -= 1;
+        }
+        prev = Some(curr);
+        curr = next;
+    }
+    let edge = edge.expect("a robot that reaches another cell moves forwards once");
+    (length.max(0) as u32, edge)
+}
+
+/// The earliest time before `bound` at which a robot at `start` at time 0 can be in
+/// `target` under `table`, never using the move `blocked` (either way); `u32::MAX` if none.
+fn travel_time(
+    grid: &SearchGrid,
+    table: &ConstraintTable,
+    start: u32,
+    target: u32,
+    blocked: Option<(u32, u32)>,
+    bound: u32,
+) -> u32 {
+    if start == target {
+        return 0;
+    }
+    let mut reached = vec![u32::MAX; grid.cell_count()];
+    let mut level = vec![start];
+    for t in 1..bound {
+        let mut next = Vec::with_capacity(level.len() * 2);
+        for &c in &level {
+            let moves = std::iter::once((c, None)).chain(
+                grid.neighbours[c as usize]
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &n)| n != NONE)
+                    .map(|(d, &n)| (n, Some(d))),
+            );
+            for (n, d) in moves {
+                let cut = blocked.is_some_and(|(x, y)| (c, n) == (x, y) || (c, n) == (y, x));
+                if reached[n as usize] == t
+                    || cut
+                    || table.vertex_banned(n, t)
+                    || d.is_some_and(|d| table.edge_banned(c, d, t))
+                {
+                    continue;
+                }
+                if n == target {
+                    return t;
+                }
+                reached[n as usize] = t;
+                next.push(n);
+            }
+        }
+        if next.is_empty() {
+            break;
+        }
+        level = next;
+    }
+    u32::MAX
+}
+
+impl CbsCore {
+    /// The earliest time before `bound` robot `r` can reach `target` under node `id`'s
+    /// constraints, not using `blocked`.
+    fn robot_travel_time(
+        &self,
+        id: u32,
+        r: usize,
+        target: u32,
+        blocked: Option<(u32, u32)>,
+        bound: u32,
+    ) -> u32 {
+        let task = &self.instance.tasks[self.agents[r]];
+        let constraints = self.tree.constraints_of(id, r, &self.base[r]);
+        let mut table = ConstraintTable::default();
+        table.rebuild(&self.instance.grid, task.goal(), constraints.iter());
+        travel_time(
+            &self.instance.grid,
+            &table,
+            task.start,
+            target,
+            blocked,
+            bound,
+        )
+    }
+
+    /// The corridor split behind conflict `c` at node `id`, if it is a corridor conflict:
+    /// one range constraint per robot, each on the far end of the corridor for that robot,
+    /// each blocking the robot's current path.
+    pub(super) fn corridor_split(&self, id: u32, c: &Conflict) -> Option<[(usize, Constraint); 2]> {
+        let instance = Rc::clone(&self.instance);
+        let grid = &instance.grid;
+        let (cell, timestep) = match c.kind {
+            ConflictKind::Vertex { cell, t } => (cell, t as usize),
+            ConflictKind::Edge { from, t, .. } if degree(grid, from) == 2 => (from, t as usize - 1),
+            ConflictKind::Edge { to, t, .. } => (to, t as usize),
+            ConflictKind::Target { .. } => return None,
+        };
+        let single_stage = |r: usize| instance.tasks[self.agents[r]].stage_count() == 1;
+        if degree(grid, cell) != 2 || !single_stage(c.a) || !single_stage(c.b) {
+            return None;
+        }
+        let (pa, pb) = (self.tree.path(id, c.a), self.tree.path(id, c.b));
+        // Robot 0 is the one that entered the corridor first.
+        let mut robots = [(c.a, &pa.cells), (c.b, &pb.cells)];
+        let mut entered = [
+            entering_time(grid, &pa.cells, &pb.cells, timestep),
+            entering_time(grid, &pb.cells, &pa.cells, timestep),
+        ];
+        if entered[0] > entered[1] {
+            robots.swap(0, 1);
+            entered.swap(0, 1);
+        }
+        let ends = [0, 1].map(|i| at(robots[i].1, entered[i]));
+        if ends[0] == ends[1] {
+            return None;
+        }
+        // Each robot goes on through the corridor to the other's end.
+        let mut arrives = [0u32; 2];
+        for i in 0..2 {
+            let path = robots[i].1;
+            arrives[i] = (entered[i]..path.len()).find(|&t| path[t] == ends[1 - i])? as u32;
+        }
+        let (k, edge) = corridor_length(robots[0].1, entered[0], ends[1]);
+        let (r0, r1) = (robots[0].0, robots[1].0);
+        // The paths reach the far ends by `arrives`, so the earliest times are found by then.
+        let t3 = self.robot_travel_time(id, r0, ends[1], None, arrives[0] + 1);
+        let t4 = self.robot_travel_time(id, r1, ends[0], None, arrives[1] + 1);
+        if t3 == u32::MAX || t4 == u32::MAX {
+            return None;
+        }
+        let t3_round = self.robot_travel_time(id, r0, ends[1], Some(edge), t3 + 2 * k + 1);
+        let t4_round = self.robot_travel_time(id, r1, ends[0], Some(edge), t3 + k + 1);
+        if t3.abs_diff(t4) > k || t3_round <= t3 || t4_round <= t4 {
+            return None;
+        }
+        let t1 = (t3_round - 1).min(t4 + k);
+        let t2 = (t4_round - 1).min(t3 + k);
+        let split = [
+            (
+                r0,
+                Constraint::Before {
+                    cell: ends[1],
+                    t: t1,
+                },
+            ),
+            (
+                r1,
+                Constraint::Before {
+                    cell: ends[0],
+                    t: t2,
+                },
+            ),
+        ];
+        let blocks =
+            |path: &[u32], cell: u32, t: u32| (0..=t as usize).any(|s| at(path, s) == cell);
+        if !blocks(robots[0].1, ends[1], t1) || !blocks(robots[1].1, ends[0], t2) {
+            return None;
+        }
+        // The conflict's robot a first, as every split lists its children.
+        Some(if r0 == c.a {
+            split
+        } else {
+            [split[1], split[0]]
+        })
+    }
+}
