@@ -15,8 +15,9 @@
 
 use super::conflict::{Conflict, ConflictKind};
 use super::core::CbsCore;
-use crate::search::constraints::{Constraint, ConstraintTable};
+use crate::search::constraints::Constraint;
 use crate::search::distance::{SearchGrid, NONE};
+use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 
 fn degree(grid: &SearchGrid, cell: u32) -> usize {
@@ -67,47 +68,83 @@ fn corridor_length(path: &[u32], start: usize, end: u32) -> (u32, (u32, u32)) {
     (length.max(0) as u32, edge)
 }
 
+/// A robot's bans, kept sparse: the arrival-time searches run on maps of any size, and a
+/// robot has few constraints.
+struct Bans {
+    vertex: HashSet<(u32, u32)>,
+    edge: HashSet<(u32, u32, u32)>,
+    /// Cell → the time from which it is banned for good.
+    from: HashMap<u32, u32>,
+}
+
+impl Bans {
+    fn new(width: u32, constraints: &[Constraint]) -> Bans {
+        let mut bans = Bans {
+            vertex: HashSet::new(),
+            edge: HashSet::new(),
+            from: HashMap::new(),
+        };
+        for c in constraints {
+            match *c {
+                Constraint::Vertex { cell, t } => {
+                    bans.vertex.insert((cell, t));
+                }
+                Constraint::Edge { from, to, t } => {
+                    bans.edge.insert((from, to, t));
+                }
+                Constraint::From { cell, t } => {
+                    let slot = bans.from.entry(cell).or_insert(t);
+                    *slot = (*slot).min(t);
+                }
+                Constraint::Barrier { .. } => bans.vertex.extend(c.barrier_cells(width)),
+                Constraint::Before { cell, t } => bans.vertex.extend((0..=t).map(|t| (cell, t))),
+                // Only where the robot may finish: no bearing on when it can arrive.
+                Constraint::Unfinished { .. } => {}
+            }
+        }
+        bans
+    }
+
+    fn allows(&self, from: u32, to: u32, t: u32) -> bool {
+        !self.vertex.contains(&(to, t))
+            && !self.edge.contains(&(from, to, t))
+            && self.from.get(&to).is_none_or(|&f| t < f)
+    }
+}
+
 /// The earliest time before `bound` at which a robot at `start` at time 0 can be in
-/// `target` under `table`, never using the move `blocked` (either way); `u32::MAX` if none.
+/// `target` under `bans`, never using the move `blocked` (either way); `u32::MAX` if none.
+/// States that cannot reach `target` before `bound` even on an empty map are not expanded.
 fn travel_time(
     grid: &SearchGrid,
-    table: &ConstraintTable,
-    start: u32,
-    target: u32,
+    bans: &Bans,
+    (start, target): (u32, u32),
     blocked: Option<(u32, u32)>,
     bound: u32,
 ) -> u32 {
     if start == target {
         return 0;
     }
-    let mut reached = vec![u32::MAX; grid.cell_count()];
+    let distance = grid.distances_to(target);
     let mut level = vec![start];
     for t in 1..bound {
         let mut next = Vec::with_capacity(level.len() * 2);
         for &c in &level {
-            let moves = std::iter::once((c, None)).chain(
-                grid.neighbours[c as usize]
-                    .iter()
-                    .enumerate()
-                    .filter(|&(_, &n)| n != NONE)
-                    .map(|(d, &n)| (n, Some(d))),
-            );
-            for (n, d) in moves {
+            let moves = std::iter::once(c).chain(grid.free_neighbours(c));
+            for n in moves {
                 let cut = blocked.is_some_and(|(x, y)| (c, n) == (x, y) || (c, n) == (y, x));
-                if reached[n as usize] == t
-                    || cut
-                    || table.vertex_banned(n, t)
-                    || d.is_some_and(|d| table.edge_banned(c, d, t))
-                {
+                let late = distance[n as usize] == NONE || t + distance[n as usize] >= bound;
+                if cut || late || !bans.allows(c, n, t) {
                     continue;
                 }
                 if n == target {
                     return t;
                 }
-                reached[n as usize] = t;
                 next.push(n);
             }
         }
+        next.sort_unstable();
+        next.dedup();
         if next.is_empty() {
             break;
         }
@@ -127,18 +164,11 @@ impl CbsCore {
         blocked: Option<(u32, u32)>,
         bound: u32,
     ) -> u32 {
-        let task = &self.instance.tasks[self.agents[r]];
+        let grid = &self.instance.grid;
         let constraints = self.tree.constraints_of(id, r, &self.base[r]);
-        let mut table = ConstraintTable::default();
-        table.rebuild(&self.instance.grid, task.goal(), constraints.iter());
-        travel_time(
-            &self.instance.grid,
-            &table,
-            task.start,
-            target,
-            blocked,
-            bound,
-        )
+        let bans = Bans::new(grid.width, &constraints);
+        let start = self.instance.tasks[self.agents[r]].start;
+        travel_time(grid, &bans, (start, target), blocked, bound)
     }
 
     /// The corridor split behind conflict `c` at node `id`, if it is a corridor conflict:
