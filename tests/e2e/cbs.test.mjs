@@ -115,7 +115,8 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
 test('the page answers while a long CBS runs: clicks, Pause; frame times reported', async () => {
   const page = await openPlayground(browser.context, server.url);
   // Four robots trading places in a corridor with one passing pocket, with plain CBS (no
-  // heuristic, no prioritisation, no bypass, no target reasoning): the constraint tree explodes.
+  // heuristic, no prioritisation, no bypass, no target, rectangle or corridor reasoning): the
+  // constraint tree explodes.
   const robots = [[0, 8], [8, 0], [1, 7], [7, 1]].map(([from, to], k) =>
     `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
   const walls = [];
@@ -128,6 +129,8 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   await page.uncheck('.cbs-options input[name=prioritize]');
   await page.uncheck('.cbs-options input[name=bypass]');
   await page.uncheck('.cbs-options input[name=target-reasoning]');
+  await page.uncheck('.cbs-options input[name=rectangle-reasoning]');
+  await page.uncheck('.cbs-options input[name=corridor-reasoning]');
   await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
   await page.fill('.cbs-options input[name=max-nodes]', '1000000');
   await page.locator('.cbs-options input[name=max-nodes]').dispatchEvent('change');
