@@ -2,23 +2,23 @@
 //! (swap) conflicts, with finished robots parked on their goals. The improvements, each
 //! switchable: conflict prioritisation by MDDs (cardinal, then semi-cardinal), bypassing
 //! (Boyarski et al. 2015) and the CG / WDG admissible heuristics (see
-//! [`crate::search::heuristic`]). The same core, with another [`core::Frontier`] and a focal
+//! [`crate::search::heuristic`]). The same core, with another `Frontier` (in `core.rs`) and a focal
 //! low level, is bounded-suboptimal EECBS ([`crate::search::eecbs`]).
 //!
 //! One step expands one constraint-tree node. The whole tree is kept, so a view can show any
 //! node's paths and how it came about; a node stores only the paths it replanned
-//! ([`tree`]), the rest are its ancestors'.
+//! (`tree.rs`), the rest are its ancestors'.
 //!
 //! The environment contract, as libMultiRobotPlanning's `cbs.hpp` lists what CBS needs of
 //! its environment, and where planlab provides each:
 //!
 //! | cbs.hpp environment             | planlab                                              |
 //! |---------------------------------|------------------------------------------------------|
-//! | `setLowLevelContext(agent, constraints)` | the constraints of a node, [`tree::ConstraintTree::constraints_of`] |
+//! | `setLowLevelContext(agent, constraints)` | the constraints of a node, `ConstraintTree::constraints_of` (`tree.rs`) |
 //! | `admissibleHeuristic(state)`    | exact remaining distance through the fetch points, [`crate::search::distance::AgentTask::remaining`] |
 //! | `isSolution(state)`             | final stage, on the goal, no later ban on the goal ([`crate::search::constraints::ConstraintTable::may_finish_at`]) |
 //! | `getNeighbors(state)`           | wait or the four free neighbours, minus banned moves ([`crate::search::space_time_astar`]) |
-//! | `getFirstConflict(solution)`    | every conflict, sorted ([`conflict`]); the one split on is chosen by class |
+//! | `getFirstConflict(solution)`    | every conflict, sorted (`conflict.rs`); the one split on is chosen by class |
 //! | `createConstraintsFromConflict` | [`Conflict`]'s two resolutions, one constraint per robot |
 //! | `onExpandHighLevelNode` / `onExpandLowLevelNode` | the statistics' expansion counters and the stepper's events |
 
