@@ -8,6 +8,7 @@ use planlab::io;
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
+use planlab::stepper::Stepper;
 use std::hint::black_box;
 
 const LAB_ENV: &str = include_str!("../../tests/fixtures/lab/student/env_2.yaml");

@@ -16,7 +16,7 @@ use planlab::grid::{Cell, Grid, MAX_SIDE};
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, Planner, PlannerOptions};
-use planlab::stepper::Step;
+use planlab::stepper::{Step, Stepper};
 
 /// A planner that takes more steps than this is treated as frozen (grid A* takes one step
 /// per expansion: about 1000 per robot here).

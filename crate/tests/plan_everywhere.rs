@@ -12,6 +12,7 @@ use planlab::io;
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
+use planlab::stepper::Stepper;
 
 const BENCH: &str =
     include_str!("../../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents12_ex13.yaml");

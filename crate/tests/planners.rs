@@ -8,7 +8,7 @@ use planlab::scenario::{Agent, Scenario};
 use planlab::search::cbs::CbsOptions;
 use planlab::search::outcome::{Outcome, Solution};
 use planlab::search::planner::{planner, Algorithm, PlanEvent, PlannerOptions};
-use planlab::stepper::Step;
+use planlab::stepper::{Step, Stepper};
 
 /// The lab's fetch-and-delivery challenge: env_2.yaml's walls, robot 1 (9,9) → (9,6) →
 /// (3,0), robot 2 (0,9) → (0,6) → (6,0).

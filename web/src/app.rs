@@ -263,13 +263,10 @@ pub fn App(props: &AppProps) -> Html {
     let on_export_plan = {
         let (plan, dispatch) = (shown_plan.clone(), dispatch.clone());
         // The planner's statistics belong to the plan shown only if it is the one it found.
-        let found = match (&planner.result, &shown_plan, planner.algorithm.front_door()) {
-            (Some(Ok(planned)), Some(shown), Some(algo)) if Rc::ptr_eq(planned, shown) => planner
-                .statistics
-                .clone()
-                .map(|st| (algo.name(), st, planner.elapsed_ms / 1000.0)),
-            _ => None,
-        };
+        let found = shown_plan
+            .as_ref()
+            .and_then(|shown| planner.statistics_of(shown))
+            .map(|(algo, st)| (algo, st.clone(), planner.elapsed_ms / 1000.0));
         Callback::from(move |_| {
             let Some(plan) = &plan else { return };
             let record = found.as_ref().map(|(algorithm, statistics, runtime_s)| {
@@ -419,7 +416,7 @@ pub fn App(props: &AppProps) -> Html {
                                     }} />
                             if let Some(node) = planner.shown_node() {
                                 <NodeDetails constraints={planner.constraints_at(node.view.id)} {node}
-                                             scenario={editor.scenario.clone()} search={planner.node_search}
+                                             scenario={editor.scenario.clone()} search={planner.node_search.clone()}
                                              on_show_search={{
                                                  let d = planner.dispatcher();
                                                  Callback::from(move |id: u32| d.dispatch(PlannerAction::ShowSearch(id)))

@@ -6,6 +6,7 @@ pub mod browser;
 pub mod components;
 pub mod editor;
 pub mod examples;
+pub mod frame_budget;
 pub mod frame_loop;
 pub mod palette;
 pub mod planner;

@@ -160,12 +160,11 @@ impl PlanningArgs {
         let clock = Instant::now();
         let mut stepper = planner(scenario, algorithm, self.options())
             .map_err(|ps| ps.iter().map(|p| p.to_string()).collect::<Vec<_>>())?;
-        let outcome = run_with_time_limit(stepper.as_mut(), limit).unwrap_or_else(|| {
-            Outcome::BudgetExhausted {
+        let outcome =
+            run_with_time_limit(&mut stepper, limit).unwrap_or_else(|| Outcome::BudgetExhausted {
                 message: format!("no solution within the time limit of {} s", self.time_limit),
                 lower_bound: 0,
-            }
-        });
+            });
         Ok((outcome, clock.elapsed()))
     }
 }

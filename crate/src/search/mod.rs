@@ -13,3 +13,4 @@ pub mod planner;
 pub mod prioritised;
 pub mod space_time_astar;
 pub mod staged;
+pub mod watch;

@@ -5,9 +5,9 @@
 //! continuous CBS (CBS-RRT / CBS-RRT*) draw the same tree.
 
 use crate::components::marker::fmt;
-use crate::planner::{NodeSearchShown, TreeNode};
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, ConflictView};
+use planlab::search::watch::{NodeSearch, TreeNode};
 use std::rc::Rc;
 use yew::prelude::*;
 
@@ -211,7 +211,7 @@ pub struct NodeDetailsProps {
     pub constraints: Vec<(usize, BanView)>,
     pub scenario: Rc<Scenario>,
     /// The low-level search shown on the grid, if any (for this node or another).
-    pub search: Option<NodeSearchShown>,
+    pub search: Option<Rc<NodeSearch>>,
     /// Asks to re-run and draw the low-level search that made node `id`.
     pub on_show_search: Callback<u32>,
 }
@@ -241,7 +241,7 @@ pub fn NodeDetails(props: &NodeDetailsProps) -> Html {
                                 let (on_show, id) = (props.on_show_search.clone(), node.view.id);
                                 Callback::from(move |_: MouseEvent| on_show.emit(id))
                             }}>{ "Show its search" }</button>
-                    if let Some(shown) = props.search.filter(|s| s.node == node.view.id) {
+                    if let Some(shown) = props.search.as_ref().filter(|s| s.node == node.view.id) {
                         <span class="note">{ format!(" robot {}'s search: {} states expanded",
                             robot_name(&props.scenario, agent), shown.expanded) }</span>
                     }

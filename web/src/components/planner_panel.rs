@@ -2,11 +2,12 @@
 //! the search), Pause, Step, Reset, with a live count of expansions and the elapsed time, and
 //! the outcome in plain words.
 
-use crate::planner::{cannot_plan, default_cbs, Algorithm, Mode, Planner, PlannerAction};
+use crate::planner::{Mode, Planner, PlannerAction, CHOICES};
 use planlab::scenario::Scenario;
 use planlab::search::cbs::CbsOptions;
 use planlab::search::eecbs::Suboptimality;
 use planlab::search::heuristic::Heuristic;
+use planlab::search::planner::{cannot_plan, Algorithm, PlannerOptions};
 use std::rc::Rc;
 use web_sys::{HtmlInputElement, HtmlSelectElement};
 use yew::prelude::*;
@@ -51,26 +52,25 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
             .target_dyn_into::<HtmlSelectElement>()
             .map(|s| s.value())
             .unwrap_or_default();
-        PlannerAction::Choose(match value.as_str() {
-            "astar" => Algorithm::AStar,
-            "staged" => Algorithm::Staged,
-            "prioritised" => Algorithm::Prioritised,
-            "eecbs" => Algorithm::Eecbs(default_cbs(), Suboptimality::default()),
-            _ => Algorithm::Cbs(default_cbs()),
-        })
+        let algorithm = CHOICES
+            .iter()
+            .find(|(_, v)| *v == value)
+            .map_or(Algorithm::Cbs, |&(a, _)| a);
+        PlannerAction::Choose(algorithm, PlannerOptions::default())
     });
     let options = match p.algorithm {
-        Algorithm::AStar => html! {
+        Algorithm::SpaceTimeAstar => html! {
             <p class="note">{ "Space-time A* through the robot's fetch points, in order, to its goal." }</p>
         },
-        Algorithm::Staged => html! {
+        Algorithm::CbsStaged => html! {
             <p class="note">{ "As the lab did it: CBS from the starts to the fetch points, then from there to the goals, the stages joined. Robots wait for each other between stages." }</p>
         },
         Algorithm::Prioritised => html! {
             <p class="note">{ "Robots planned one after another, each avoiding those before it: fast on big instances, not optimal." }</p>
         },
-        Algorithm::Cbs(o) => cbs_options(d, o, None),
-        Algorithm::Eecbs(o, w) => cbs_options(d, o, Some(w)),
+        Algorithm::Cbs | Algorithm::Eecbs => cbs_options(d, p.algorithm, p.options),
+        // The page does not offer per-robot A* (its A* is the one-robot space-time search).
+        Algorithm::Astar => html! {},
     };
     let disabled = blocked.is_some() || finished;
     let outcome = match (&p.result, current) {
@@ -89,11 +89,9 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
             <div class="panel-head">
                 <h2>{ "Planner" }</h2>
                 <select aria-label="Planner" data-cmd="choose-planner" onchange={choose}>
-                    <option value="cbs" selected={matches!(p.algorithm, Algorithm::Cbs(_))}>{ "CBS (optimal, many robots)" }</option>
-                    <option value="eecbs" selected={matches!(p.algorithm, Algorithm::Eecbs(..))}>{ "EECBS (within w of optimal)" }</option>
-                    <option value="staged" selected={p.algorithm == Algorithm::Staged}>{ "CBS per stage (the lab's way)" }</option>
-                    <option value="prioritised" selected={p.algorithm == Algorithm::Prioritised}>{ "Prioritised (fast, suboptimal)" }</option>
-                    <option value="astar" selected={p.algorithm == Algorithm::AStar}>{ "A* (one robot)" }</option>
+                    { for CHOICES.iter().map(|&(algorithm, value)| html! {
+                        <option {value} selected={p.algorithm == algorithm}>{ menu_label(algorithm) }</option>
+                    }) }
                 </select>
             </div>
             { options }
@@ -118,9 +116,9 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                 <p class="planner-progress" aria-live="off">
                     <span data-stat="expansions">{ p.expansions }</span>
                     { match p.algorithm {
-                        Algorithm::Cbs(_) | Algorithm::Eecbs(..) => " CT nodes expanded · ",
-                        Algorithm::AStar => " expansions · ",
-                        Algorithm::Staged | Algorithm::Prioritised => " steps · ",
+                        Algorithm::Cbs | Algorithm::Eecbs => " CT nodes expanded · ",
+                        Algorithm::SpaceTimeAstar => " expansions · ",
+                        Algorithm::Astar | Algorithm::CbsStaged | Algorithm::Prioritised => " steps · ",
                     } }
                     <span data-stat="planning-ms">{ format!("{:.0}", p.elapsed_ms) }</span>{ " ms" }
                 </p>
@@ -133,11 +131,31 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
     }
 }
 
-/// CBS's switches (and EECBS's factor w when `w` is given), as the page's controls.
-fn cbs_options(d: &Callback<PlannerAction>, o: CbsOptions, w: Option<Suboptimality>) -> Html {
-    let wrap = move |o: CbsOptions, w: Option<Suboptimality>| match w {
-        Some(w) => Algorithm::Eecbs(o, w),
-        None => Algorithm::Cbs(o),
+/// The planner menu's words for `algorithm`.
+fn menu_label(algorithm: Algorithm) -> &'static str {
+    match algorithm {
+        Algorithm::Cbs => "CBS (optimal, many robots)",
+        Algorithm::Eecbs => "EECBS (within w of optimal)",
+        Algorithm::CbsStaged => "CBS per stage (the lab's way)",
+        Algorithm::Prioritised => "Prioritised (fast, suboptimal)",
+        Algorithm::SpaceTimeAstar => "A* (one robot)",
+        Algorithm::Astar => "A* (each robot alone)",
+    }
+}
+
+/// CBS's switches (and EECBS's factor w), as the page's controls.
+fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: PlannerOptions) -> Html {
+    let o = options.cbs;
+    let w = (algorithm == Algorithm::Eecbs).then_some(options.suboptimality);
+    let choose = move |cbs, suboptimality| {
+        PlannerAction::Choose(
+            algorithm,
+            PlannerOptions {
+                cbs,
+                suboptimality,
+                ..options
+            },
+        )
     };
     let set = |f: fn(&mut CbsOptions, &HtmlInputElement)| {
         d.reform(move |e: Event| {
@@ -145,7 +163,7 @@ fn cbs_options(d: &Callback<PlannerAction>, o: CbsOptions, w: Option<Suboptimali
             if let Some(input) = e.target_dyn_into::<HtmlInputElement>() {
                 f(&mut o, &input);
             }
-            PlannerAction::Choose(wrap(o, w))
+            choose(o, options.suboptimality)
         })
     };
     let factor = d.reform(move |e: Event| {
@@ -153,7 +171,7 @@ fn cbs_options(d: &Callback<PlannerAction>, o: CbsOptions, w: Option<Suboptimali
             .target_dyn_into::<HtmlInputElement>()
             .and_then(|i| i.value().trim().parse::<f64>().ok())
             .and_then(|v| Suboptimality::new(v).ok());
-        PlannerAction::Choose(wrap(o, typed.or(w)))
+        choose(o, typed.unwrap_or(options.suboptimality))
     });
     let heuristic = d.reform(move |e: Event| {
         let mut o = o;
@@ -166,7 +184,7 @@ fn cbs_options(d: &Callback<PlannerAction>, o: CbsOptions, w: Option<Suboptimali
             Some("cg") => Heuristic::Cg,
             _ => Heuristic::Wdg,
         };
-        PlannerAction::Choose(wrap(o, w))
+        choose(o, options.suboptimality)
     });
     html! {
         <div class="cbs-options">

@@ -86,6 +86,20 @@ pub enum CbsEvent {
     },
 }
 
+impl CbsEvent {
+    /// The nodes this step made or changed: the root, or the node expanded and the children
+    /// it made. A view that keeps part of the tree drawn redraws it only if one of these is
+    /// in that part.
+    pub fn nodes(&self) -> impl Iterator<Item = u32> + '_ {
+        let (node, children): (&NodeView, &[ChildView]) = match self {
+            CbsEvent::Root(root) => (root, &[]),
+            CbsEvent::Split { node, children, .. } => (node, children),
+            CbsEvent::Bypass { node, .. } => (node, &[]),
+        };
+        std::iter::once(node.id).chain(children.iter().filter_map(|c| c.node.map(|(id, _)| id)))
+    }
+}
+
 pub(super) fn ban(g: &SearchGrid, c: Constraint) -> BanView {
     match c {
         Constraint::Vertex { cell, t } => BanView::Vertex {

@@ -8,9 +8,8 @@ use planlab::plan::Plan;
 use planlab::robot::collision::{Collision, World};
 use planlab::robot::model::{Pose, RobotModel};
 use planlab::scenario::Scenario;
-use planlab::search::cbs::{Cbs, CbsOptions};
-use planlab::search::distance::SearchInstance;
 use planlab::search::outcome::Outcome;
+use planlab::search::planner::{planner, Algorithm, Planner, PlannerOptions};
 use planlab::stepper::{Step, Stepper};
 use std::rc::Rc;
 
@@ -67,7 +66,7 @@ pub struct NmpcFrame {
 }
 
 enum Phase {
-    Planning(Box<Cbs>),
+    Planning(Box<Planner>),
     /// The controller stays after the run ended (with its report), so its last state is drawn.
     Running(Box<NmpcController>, Option<NmpcReport>),
     Failed(String),
@@ -88,12 +87,18 @@ impl NmpcJob {
     pub fn new(scenario: Rc<Scenario>, plan: Option<Rc<Plan>>, settings: NmpcSettings) -> NmpcJob {
         let cell_size_m = 1.0;
         let phase = match (&plan, settings.reference) {
-            (None, ReferenceMode::Plan) => match SearchInstance::new(&scenario) {
-                Ok(instance) => {
-                    Phase::Planning(Box::new(Cbs::new(Rc::new(instance), CbsOptions::default())))
+            (None, ReferenceMode::Plan) => {
+                match planner(&scenario, Algorithm::Cbs, PlannerOptions::default()) {
+                    Ok(cbs) => Phase::Planning(Box::new(cbs)),
+                    Err(problems) => Phase::Failed(format!(
+                        "planning with CBS: {}",
+                        problems
+                            .first()
+                            .map(ToString::to_string)
+                            .unwrap_or_default()
+                    )),
                 }
-                Err(e) => Phase::Failed(format!("planning with CBS: {e}")),
-            },
+            }
             _ => start(&scenario, plan.as_deref(), settings, cell_size_m),
         };
         NmpcJob {
@@ -181,7 +186,7 @@ impl NmpcJob {
         };
         match &self.phase {
             Phase::Planning(cbs) => {
-                frame.status = format!("planning with CBS … {} nodes", cbs.node_count())
+                frame.status = format!("planning with CBS … {} nodes", cbs.tree_len())
             }
             Phase::Failed(e) => frame.status = e.clone(),
             Phase::Running(controller, report) => {
