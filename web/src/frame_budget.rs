@@ -12,11 +12,12 @@ use crate::browser::now_ms;
 /// starve the others' frames.
 pub const FRAME_BUDGET_MS: f64 = 8.0;
 
-/// Whether there is more work after a unit.
+/// Whether a slice goes on after a unit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Flow {
     More,
-    Finished,
+    /// The work is finished, or has done what this slice was asked to.
+    Stop,
 }
 
 /// What one slice did.
@@ -24,13 +25,13 @@ pub enum Flow {
 pub struct Slice {
     /// Units of work done.
     pub units: u64,
-    /// The work said [`Flow::Finished`].
-    pub finished: bool,
+    /// The work said [`Flow::Stop`] (rather than the budget or the unit count ending it).
+    pub stopped: bool,
     /// Time the slice took, by its clock.
     pub elapsed_ms: f64,
 }
 
-/// Does `unit` until it returns [`Flow::Finished`], `max_units` units are done, or
+/// Does `unit` until it returns [`Flow::Stop`], `max_units` units are done, or
 /// `budget_ms` has passed on `clock` since the slice began. The clock is read after each
 /// unit, so a slice with any units to do does at least one and overruns its budget by at
 /// most one unit.
@@ -43,14 +44,14 @@ pub fn run_slice(
     let started = clock();
     let mut slice = Slice {
         units: 0,
-        finished: false,
+        stopped: false,
         elapsed_ms: 0.0,
     };
     while slice.units < max_units {
         slice.units += 1;
-        slice.finished = unit() == Flow::Finished;
+        slice.stopped = unit() == Flow::Stop;
         slice.elapsed_ms = clock() - started;
-        if slice.finished || slice.elapsed_ms >= budget_ms {
+        if slice.stopped || slice.elapsed_ms >= budget_ms {
             break;
         }
     }

@@ -211,7 +211,7 @@ impl Planner {
             }
             Step::Finished(outcome) => {
                 next.finish(outcome);
-                Flow::Finished
+                Flow::Stop
             }
         };
         let slice: Slice = if frame {

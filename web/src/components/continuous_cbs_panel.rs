@@ -15,7 +15,7 @@ use crate::browser::now_ms;
 use crate::components::ct_tree::{CtNode, CtTree};
 use crate::components::grid_view::{FLOOR, WALL};
 use crate::components::marker::{fmt, Marker, Role};
-use crate::frame_budget::FRAME_BUDGET_MS;
+use crate::frame_budget::{run_slice, Flow, FRAME_BUDGET_MS};
 use crate::frame_loop::FrameLoop;
 use crate::palette::robot_style;
 use crate::planner::DRAWN_NODES;
@@ -123,13 +123,12 @@ impl Session {
         let Ok(search) = &mut self.search else {
             return (None, 0);
         };
-        if self.outcome.is_some() {
+        if self.outcome.is_some() || max_steps == 0 {
             return (None, 0);
         }
-        let started = now_ms();
         let mut found = None;
         let mut steps = 0;
-        while steps < max_steps {
+        let slice = run_slice(u64::MAX, budget_ms, &mut now_ms, || {
             match search.advance() {
                 Progress::Partial => {}
                 Progress::Step(Step::Working(CbsEvent::Root { .. })) => {
@@ -155,14 +154,16 @@ impl Session {
                         });
                     found = result.as_ref().ok().cloned();
                     self.outcome = Some(result);
-                    break;
+                    return Flow::Stop;
                 }
             }
-            if now_ms() - started >= budget_ms {
-                break;
+            if steps < max_steps {
+                Flow::More
+            } else {
+                Flow::Stop
             }
-        }
-        self.elapsed_ms += now_ms() - started;
+        });
+        self.elapsed_ms += slice.elapsed_ms;
         (found, steps)
     }
 

@@ -14,6 +14,7 @@ pub mod settings;
 
 use crate::browser::{now_ms, read_files};
 use crate::components::nmpc_panel::NmpcPanel;
+use crate::frame_budget::FRAME_BUDGET_MS;
 use crate::frame_loop::FrameLoop;
 use crate::scenario_files;
 use arena_view::ArenaView;
@@ -33,9 +34,6 @@ use web_sys::HtmlInputElement;
 use yew::platform::spawn_local;
 use yew::prelude::*;
 
-/// Milliseconds of rollout stepping per animation frame: leaves the rest of a 60 Hz frame
-/// for drawing.
-const BUDGET_MS: f64 = 8.0;
 const SPEEDS: [f64; 5] = [1.0, 5.0, 10.0, 20.0, 50.0];
 
 /// The time slider and play state.
@@ -166,7 +164,7 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                                 if finished {
                                     return;
                                 }
-                                match batch.work_until(now_ms() + BUDGET_MS, &now_ms) {
+                                match batch.work_for(FRAME_BUDGET_MS, &now_ms) {
                                     Some(set) => {
                                         finished = true;
                                         progress.set(None);

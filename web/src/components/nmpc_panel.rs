@@ -10,6 +10,7 @@ mod sparkline;
 
 use crate::browser::now_ms;
 use crate::components::motion_panel::settings::{slider, Slider};
+use crate::frame_budget::FRAME_BUDGET_MS;
 use crate::frame_loop::FrameLoop;
 use job::{NmpcFrame, NmpcJob, SolveStats, SPARK_TICKS};
 use nmpc_view::NmpcView;
@@ -22,8 +23,6 @@ use std::cell::Cell;
 use std::rc::Rc;
 use yew::prelude::*;
 
-/// Milliseconds of work per animation frame at most.
-const BUDGET_MS: f64 = 10.0;
 /// Horizons of issue 7's benchmark.
 const BENCH_HORIZONS: [usize; 2] = [20, 50];
 const TICKS_PER_FRAME: [usize; 5] = [1, 2, 5, 20, 1000];
@@ -88,11 +87,7 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                         if over || paused.borrow().get() {
                             return;
                         }
-                        over = job.work(
-                            ticks_per_frame.borrow().get(),
-                            now_ms() + BUDGET_MS,
-                            &now_ms,
-                        );
+                        over = job.work(ticks_per_frame.borrow().get(), FRAME_BUDGET_MS, &now_ms);
                         frame.set(Some(Rc::new(job.frame())));
                     })
                 });
@@ -124,7 +119,7 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                         };
                         (horizon, NmpcJob::new(scenario.clone(), plan.clone(), run))
                     });
-                    if !job.work(usize::MAX, now_ms() + BUDGET_MS, &now_ms) {
+                    if !job.work(usize::MAX, FRAME_BUDGET_MS, &now_ms) {
                         let f = job.frame();
                         bench.set(Bench::Running(format!(
                             "N = {horizon}: {} at {:.0} s simulated",

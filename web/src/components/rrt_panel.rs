@@ -11,6 +11,7 @@ pub mod session;
 mod tree_view;
 
 use crate::browser::now_ms;
+use crate::frame_budget::FRAME_BUDGET_MS;
 use controls::Controls;
 use gloo_render::{request_animation_frame, AnimationFrame};
 use planlab::continuous::bench::{rrt_star_quality, BenchReport};
@@ -23,9 +24,6 @@ use std::rc::Rc;
 use web_sys::HtmlSelectElement;
 use yew::prelude::*;
 
-/// Time the core may take per animation frame while playing, leaving the rest of a 60 Hz
-/// frame for drawing.
-const FRAME_BUDGET_MS: f64 = 10.0;
 /// Samples per stage in the in-browser timing, as in the floor.
 const MEASURE_SAMPLES: u32 = 10_000;
 

@@ -1,8 +1,9 @@
 //! Rollouts of the loaded plan in every mode, stepped a slice at a time within a time budget
-//! (the browser calls [`RolloutBatch::work_until`] once per animation frame), and what they
+//! (the browser calls [`RolloutBatch::work_for`] once per animation frame), and what they
 //! leave for the views: each mode's report and per-tick trace.
 
 use super::settings::{ModeChoice, RolloutSettings};
+use crate::frame_budget::{run_slice, Flow};
 use planlab::plan::Plan;
 use planlab::robot::collision::World;
 use planlab::robot::rollout::{Hold, Rollout, RolloutReport, Sample};
@@ -98,14 +99,17 @@ impl RolloutBatch {
         })
     }
 
-    /// Steps until every mode is done (returns the results) or `now()` passes `deadline_ms`.
-    pub fn work_until(&mut self, deadline_ms: f64, now: &dyn Fn() -> f64) -> Option<Rc<RunSet>> {
-        let mut t0 = now();
-        while let Some((mode, rollout)) = self.todo.last_mut() {
-            if let Some(report) = rollout.run_steps(TICKS_PER_CLOCK_READ) {
-                let t1 = now();
-                self.spent_ms += t1 - t0;
-                t0 = t1;
+    /// Steps until every mode is done (returns the results) or `budget_ms` of `now()` time
+    /// is spent.
+    pub fn work_for(&mut self, budget_ms: f64, now: &dyn Fn() -> f64) -> Option<Rc<RunSet>> {
+        run_slice(u64::MAX, budget_ms, &mut || now(), || {
+            let Some((mode, rollout)) = self.todo.last_mut() else {
+                return Flow::Stop;
+            };
+            let t0 = now();
+            let finished = rollout.run_steps(TICKS_PER_CLOCK_READ);
+            self.spent_ms += now() - t0;
+            if let Some(report) = finished {
                 self.done.push(ModeRun {
                     mode: *mode,
                     report,
@@ -115,21 +119,21 @@ impl RolloutBatch {
                 });
                 self.spent_ms = 0.0;
                 self.todo.pop();
-                continue;
             }
-            let t1 = now();
-            self.spent_ms += t1 - t0;
-            t0 = t1;
-            if t1 >= deadline_ms {
-                return None;
+            if self.todo.is_empty() {
+                Flow::Stop
+            } else {
+                Flow::More
             }
-        }
-        Some(Rc::new(RunSet {
-            id: self.id,
-            runs: std::mem::take(&mut self.done),
-            cell_size_m: self.cell_size_m,
-            radius_m: self.radius_m,
-        }))
+        });
+        self.todo.is_empty().then(|| {
+            Rc::new(RunSet {
+                id: self.id,
+                runs: std::mem::take(&mut self.done),
+                cell_size_m: self.cell_size_m,
+                radius_m: self.radius_m,
+            })
+        })
     }
 
     /// How far the batch is, for the progress line: modes done and the current one's time.

@@ -2,6 +2,7 @@
 //! planner, then the controller's ticks, each timed with `performance.now()` around the
 //! core's step, and what the views draw (a [`NmpcFrame`] per animation frame).
 
+use crate::frame_budget::{run_slice, Flow};
 use planlab::nmpc::controller::{NmpcController, NmpcReport, NmpcSettings};
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
@@ -112,29 +113,32 @@ impl NmpcJob {
         }
     }
 
-    /// Works until `max_ticks` control ticks are done, the run ends or `now()` passes
-    /// `deadline_ms`. Returns whether the run is over.
-    pub fn work(&mut self, max_ticks: usize, deadline_ms: f64, now: &dyn Fn() -> f64) -> bool {
+    /// Works until `max_ticks` control ticks are done, the run ends or `budget_ms` of
+    /// `now()` time is spent. Returns whether the run is over.
+    pub fn work(&mut self, max_ticks: usize, budget_ms: f64, now: &dyn Fn() -> f64) -> bool {
         let mut ticks = 0;
-        loop {
+        run_slice(u64::MAX, budget_ms, &mut || now(), || {
             match &mut self.phase {
-                Phase::Planning(cbs) => match cbs.run_steps(CBS_STEPS_PER_CLOCK_READ) {
-                    Some(Outcome::Solved(solution)) => {
-                        let plan = Rc::new(solution.plan);
-                        self.phase =
-                            start(&self.scenario, Some(&plan), self.settings, self.cell_size_m);
-                        self.plan = Some(plan);
+                Phase::Planning(cbs) => {
+                    match cbs.run_steps(CBS_STEPS_PER_CLOCK_READ) {
+                        Some(Outcome::Solved(solution)) => {
+                            let plan = Rc::new(solution.plan);
+                            self.phase =
+                                start(&self.scenario, Some(&plan), self.settings, self.cell_size_m);
+                            self.plan = Some(plan);
+                        }
+                        Some(other) => {
+                            self.phase =
+                                Phase::Failed(format!("planning with CBS: {}", other.describe()))
+                        }
+                        None => {}
                     }
-                    Some(other) => {
-                        self.phase =
-                            Phase::Failed(format!("planning with CBS: {}", other.describe()))
-                    }
-                    None => {}
-                },
-                Phase::Running(_, Some(_)) | Phase::Failed(_) => return true,
+                    Flow::More
+                }
+                Phase::Running(_, Some(_)) | Phase::Failed(_) => Flow::Stop,
                 Phase::Running(controller, report) => {
                     if ticks >= max_ticks {
-                        return false;
+                        return Flow::Stop;
                     }
                     let robots = controller.robots().len().max(1) as f64;
                     let t0 = now();
@@ -149,12 +153,11 @@ impl NmpcJob {
                     if let Step::Finished(done) = step {
                         *report = Some(done);
                     }
+                    Flow::More
                 }
             }
-            if now() >= deadline_ms {
-                return self.is_over();
-            }
-        }
+        });
+        self.is_over()
     }
 
     pub fn is_over(&self) -> bool {

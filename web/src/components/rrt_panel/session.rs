@@ -4,6 +4,7 @@
 //! improves (the cost-versus-iterations plot) and the time spent in the core per sample.
 //! A thin layer: the tree, the paths and the costs are the core's own.
 
+use crate::frame_budget::{run_slice, Flow};
 use planlab::continuous::geometry::Point;
 use planlab::continuous::task::{StageFailure, StagePaths, TaskSearch};
 use planlab::continuous::tree::{derive_seed, Extension, TreeAlgo};
@@ -206,22 +207,22 @@ impl RrtSession {
         // A clock read costs about as much as a sample; look at it every 32 samples.
         const SAMPLES_PER_CLOCK_READ: u64 = 32;
         self.frame += 1;
-        let started = now_ms();
         let mut done = 0;
-        while done < max_samples && !self.is_finished() {
-            let chunk = SAMPLES_PER_CLOCK_READ.min(max_samples - done);
-            let before = now_ms();
-            for _ in 0..chunk {
-                if !self.sample_once() {
-                    break;
+        if max_samples > 0 && !self.is_finished() {
+            let slice = run_slice(u64::MAX, budget_ms, now_ms, || {
+                for _ in 0..SAMPLES_PER_CLOCK_READ.min(max_samples - done) {
+                    if !self.sample_once() {
+                        return Flow::Stop;
+                    }
+                    done += 1;
                 }
-                done += 1;
-            }
-            let after = now_ms();
-            self.core_ms += after - before;
-            if after - started >= budget_ms {
-                break;
-            }
+                if done < max_samples {
+                    Flow::More
+                } else {
+                    Flow::Stop
+                }
+            });
+            self.core_ms += slice.elapsed_ms;
         }
         self.forget_old_rewires();
         done
