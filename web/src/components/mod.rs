@@ -18,3 +18,4 @@ pub mod rrt_panel;
 pub mod stats;
 pub mod timeline;
 pub mod toolbar;
+pub mod widgets;

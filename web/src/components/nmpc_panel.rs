@@ -9,7 +9,7 @@ mod nmpc_view;
 mod sparkline;
 
 use crate::browser::now_ms;
-use crate::components::motion_panel::settings::{slider, Slider};
+use crate::components::widgets::slider::{slider, Slider};
 use crate::frame_budget::FRAME_BUDGET_MS;
 use crate::frame_loop::FrameLoop;
 use job::{NmpcFrame, NmpcJob, SolveStats, SPARK_TICKS};

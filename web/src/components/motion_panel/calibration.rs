@@ -3,10 +3,10 @@
 //! perspective transform they give, and the real-arena waypoint files for download — whole
 //! and per stage, exactly as `planlab export-real` writes them.
 
-use super::arena_view::floor;
 use super::plan_source::LoadedPlan;
 use crate::browser;
 use crate::components::marker::fmt;
+use crate::components::widgets::arena::floor;
 use planlab::robot::arena::{parse_markers, Arena, CORNER_IDS, LAB_SIM_CORNERS};
 use planlab::robot::collision::Point;
 use planlab::robot::export::{real_arena_files, stages_of, CornerPreset, StageNames};

@@ -4,7 +4,7 @@
 
 use super::job::NmpcFrame;
 use crate::components::marker::fmt;
-use crate::components::motion_panel::arena_view::{floor, svg_point};
+use crate::components::widgets::arena::{floor, svg_point};
 use crate::palette::robot_style;
 use planlab::robot::model::RobotModel;
 use planlab::scenario::Scenario;

@@ -1,0 +1,5 @@
+//! Small view pieces several panels share: they belong to no panel, so no panel imports
+//! from another.
+
+pub mod arena;
+pub mod slider;
