@@ -1,0 +1,66 @@
+//! What runs by itself once the app is up: the planner's slice per animation frame, live
+//! replanning of small scenarios while a plan is live, a found plan handed to play-back,
+//! and play-back's own frames. Each frame loop lives only while it has work.
+
+use crate::frame_loop::FrameLoop;
+use crate::planner::{replans_live, Mode, Planner, PlannerAction};
+use crate::playback::{Playback, PlaybackAction};
+use planlab::scenario::Scenario;
+use std::rc::Rc;
+use yew::prelude::*;
+
+/// Drives `planner` and `playback` for the scenario being edited.
+#[hook]
+pub fn use_driving(
+    planner: &UseReducerHandle<Planner>,
+    scenario: &Rc<Scenario>,
+    playback: &UseReducerHandle<Playback>,
+) {
+    // While the planner works, one frame loop gives it a slice per frame.
+    {
+        let plan = planner.dispatcher();
+        use_effect_with(planner.is_active(), move |&active| {
+            let frames =
+                active.then(|| FrameLoop::start(move |_| plan.dispatch(PlannerAction::Frame)));
+            move || drop(frames)
+        });
+    }
+    // While a plan is live, each edit of a small scenario replans at once, so dragging a
+    // wall shows the new plan as you drag.
+    {
+        let plan = planner.dispatcher();
+        let replan = replans_live(planner, scenario).then(|| scenario.clone());
+        use_effect_with(replan, move |replan| {
+            if let Some(scenario) = replan {
+                plan.dispatch(PlannerAction::Start(scenario.clone(), Mode::Running));
+            }
+        });
+    }
+    // A plan found is played back on the scenario it was planned for.
+    {
+        let play = playback.dispatcher();
+        let found = planner
+            .result
+            .clone()
+            .and_then(Result::ok)
+            .zip(planner.scenario.clone());
+        use_effect_with(found, move |found| {
+            if let Some((plan, scenario)) = found {
+                play.dispatch(PlaybackAction::Show {
+                    plan: plan.clone(),
+                    source: "planned in the browser".into(),
+                    scenario: scenario.clone(),
+                });
+            }
+        });
+    }
+    // While playing, one frame loop advances the time; it stops when play-back pauses.
+    {
+        let play = playback.dispatcher();
+        use_effect_with(playback.playing, move |&playing| {
+            let frames = playing
+                .then(|| FrameLoop::start(move |now| play.dispatch(PlaybackAction::Frame(now))));
+            move || drop(frames)
+        });
+    }
+}
