@@ -45,31 +45,11 @@ pub fn import_any(files: &[TextFile]) -> Result<(Imported, String), String> {
         return Ok((Imported::Plan(plan), files[k].name.clone()));
     }
     let (scenario, source) = import(&rest)?;
-    plan_fits(&plan, &scenario).map_err(|m| format!("{}: {m}", files[k].name))?;
+    io::check_plan_fits(&plan, &scenario).map_err(|m| format!("{}: {m}", files[k].name))?;
     Ok((
         Imported::ScenarioAndPlan(scenario, plan),
         format!("{source} + {}", files[k].name),
     ))
-}
-
-/// A plan belongs to a scenario when it has a schedule for exactly the scenario's robots,
-/// all on the scenario's map (the core's check, as `planlab simulate` makes it).
-pub fn plan_fits(plan: &Plan, scenario: &Scenario) -> Result<(), String> {
-    io::check_plan_on_map(plan, &scenario.grid).map_err(|e| e.to_string())?;
-    for a in &plan.agents {
-        if scenario.agent_index(&a.name).is_none() {
-            return Err(format!(
-                "the plan has a schedule for robot {}, which this scenario does not have",
-                a.name
-            ));
-        }
-    }
-    for robot in &scenario.agents {
-        if plan.agent(&robot.name).is_none() {
-            return Err(format!("the plan has no schedule for robot {}", robot.name));
-        }
-    }
-    Ok(())
 }
 
 /// The scenario the files describe together, and a label saying where it came from.

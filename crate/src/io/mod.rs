@@ -20,7 +20,7 @@ pub use error::LoadError;
 pub use movingai::{
     movingai_agents, read_movingai, read_movingai_map, read_movingai_scen, MovingAiTask,
 };
-pub use plan_yaml::{check_plan_on_map, grid_statistics, read_plan, write_plan};
+pub use plan_yaml::{check_plan_fits, check_plan_on_map, grid_statistics, read_plan, write_plan};
 pub use scenario_yaml::{
     combine, read_agents, read_map, read_scenario, read_two_stage, write_scenario,
 };

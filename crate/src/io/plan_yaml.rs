@@ -7,7 +7,7 @@
 use super::{emit, node, LoadError};
 use crate::grid::{Grid, MAX_SIDE};
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
-use crate::scenario::MAX_AGENTS;
+use crate::scenario::{Scenario, MAX_AGENTS};
 use crate::search::outcome::Statistics;
 use serde_yaml::{Mapping, Value};
 use std::fmt::Write as _;
@@ -140,6 +140,30 @@ pub fn check_plan_on_map(plan: &Plan, grid: &Grid) -> Result<(), LoadError> {
     Ok(())
 }
 
+/// Whether `plan` belongs to `scenario`: a schedule for exactly the scenario's robots, all
+/// on its map. The message names the first robot (or waypoint) that does not fit.
+pub fn check_plan_fits(plan: &Plan, scenario: &Scenario) -> Result<(), String> {
+    check_plan_on_map(plan, &scenario.grid).map_err(|e| e.to_string())?;
+    if let Some(a) = plan
+        .agents
+        .iter()
+        .find(|a| scenario.agent_index(&a.name).is_none())
+    {
+        return Err(format!(
+            "the plan has a schedule for robot {}, which this scenario does not have",
+            a.name
+        ));
+    }
+    match scenario
+        .agents
+        .iter()
+        .find(|r| plan.agent(&r.name).is_none())
+    {
+        Some(robot) => Err(format!("the plan has no schedule for robot {}", robot.name)),
+        None => Ok(()),
+    }
+}
+
 /// The plan as the lab's `cbs_output.yaml`: `cost: <lab cost>`, then
 /// `schedule: {name: [{t, x, y}]}` with integer coordinates for grid plans and floats for
 /// continuous ones, then `extra` entries (such as `statistics`) in the order given. An extra
@@ -206,4 +230,49 @@ pub fn grid_statistics(algorithm: &str, st: &Statistics, runtime_s: f64) -> (&'s
     }
     put("runtime_s", runtime_s.into());
     ("statistics", Value::Mapping(stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Cell;
+    use crate::scenario::Agent;
+
+    fn two_robots() -> Scenario {
+        Scenario::new(
+            Grid::new(3, 3).unwrap(),
+            vec![
+                Agent::new(1, Cell::new(0, 0), Cell::new(2, 0)),
+                Agent::new(2, Cell::new(0, 2), Cell::new(2, 2)),
+            ],
+        )
+    }
+
+    fn plan_for(s: &Scenario, paths: &[Vec<Cell>]) -> Plan {
+        Plan::from_cell_paths(s.agents.iter().map(|a| &a.name), paths)
+    }
+
+    #[test]
+    fn a_plan_fits_only_with_a_schedule_for_exactly_the_scenario_s_robots_on_its_map() {
+        let s = two_robots();
+        let row = |y| vec![Cell::new(0, y), Cell::new(1, y), Cell::new(2, y)];
+        assert_eq!(
+            check_plan_fits(&plan_for(&s, &[row(0), row(2)]), &s),
+            Ok(())
+        );
+
+        let mut one = s.clone();
+        one.agents.truncate(1);
+        let err = check_plan_fits(&plan_for(&s, &[row(0), row(2)]), &one).unwrap_err();
+        assert!(
+            err.contains("robot 2, which this scenario does not have"),
+            "{err}"
+        );
+        let err = check_plan_fits(&plan_for(&one, &[row(0)]), &s).unwrap_err();
+        assert_eq!(err, "the plan has no schedule for robot 2");
+
+        let off = vec![Cell::new(0, 0), Cell::new(3, 0)];
+        let err = check_plan_fits(&plan_for(&s, &[off, row(2)]), &s).unwrap_err();
+        assert!(err.contains("outside the 3 × 3 map"), "{err}");
+    }
 }

@@ -27,7 +27,7 @@ pub fn on_files(
                 dispatch.emit(Action::Load { scenario, source })
             }
             Ok((Imported::Plan(plan), source)) => {
-                match scenario_files::plan_fits(&plan, &current) {
+                match planlab::io::check_plan_fits(&plan, &current) {
                     Ok(()) => play.dispatch(PlaybackAction::Show {
                         plan: Rc::new(plan),
                         source,

@@ -16,7 +16,6 @@ use crate::browser::{now_ms, read_files};
 use crate::components::nmpc_panel::NmpcPanel;
 use crate::frame_budget::FRAME_BUDGET_MS;
 use crate::frame_loop::FrameLoop;
-use crate::scenario_files;
 use arena_view::ArenaView;
 use calibration::Calibration;
 use plan_source::LoadedPlan;
@@ -408,7 +407,7 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                                     </span>
                                 }
                             </p>
-                            if let Err(e) = scenario_files::plan_fits(&plan.joined, &props.scenario) {
+                            if let Err(e) = planlab::io::check_plan_fits(&plan.joined, &props.scenario) {
                                 <p class="motion-error plan-mismatch" role="alert">{ format!("{e}: the rollout drives the plan's robots on this map anyway") }</p>
                             }
                             if let Some(e) = &*run_error {
