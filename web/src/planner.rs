@@ -1,8 +1,10 @@
-//! Planning in the page: a planner stepper driven a slice per animation frame, so the page
-//! keeps answering while it works. Run goes as fast as a frame's time budget allows, Play
-//! takes a few steps per frame to watch the search, Step takes one.
+//! Planning in the page: the core's front door (`planlab::search::planner`) driven a slice
+//! per animation frame by the one frame-budget driver, so the page keeps answering while it
+//! works. Run goes as fast as a frame's budget allows, Watch takes a few steps per frame to
+//! follow the search, Step takes one. What the views draw of the search (the tree, a node's
+//! paths, the searched cells) is asked of the core after each slice; nothing is copied.
 //!
-//! The stepper never reads a clock; this driver does (`performance.now()`), to stop each
+//! The planner never reads a clock; the driver does (`performance.now()`), to stop each
 //! slice within its budget and to report the elapsed planning time.
 
 use crate::browser::now_ms;
@@ -10,7 +12,7 @@ use crate::frame_budget::{run_frame, run_slice, Flow, Slice};
 use planlab::grid::Cell;
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
-use planlab::search::cbs::CbsEvent;
+use planlab::search::cbs::{BanView, CbsEvent};
 use planlab::search::outcome::{Outcome, Statistics};
 use planlab::search::planner::{self as front, Algorithm, PlanEvent, PlannerOptions};
 use planlab::search::watch::{NodeSearch, TreeNode};
@@ -284,7 +286,7 @@ impl Planner {
     }
 
     /// The constraints that hold at node `id`: those on the edges from the root down to it.
-    pub fn constraints_at(&self, id: u32) -> Vec<(usize, planlab::search::cbs::BanView)> {
+    pub fn constraints_at(&self, id: u32) -> Vec<(usize, BanView)> {
         self.search
             .as_ref()
             .map_or_else(Vec::new, |s| s.borrow().constraints_at(id))
