@@ -13,3 +13,4 @@ pub mod planner;
 pub mod playback;
 pub mod scenario_files;
 pub mod startup;
+pub mod tree_layout;

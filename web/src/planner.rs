@@ -86,6 +86,8 @@ pub struct Planner {
     /// The CBS node expanded last; the node picked.
     pub expanded: Option<u32>,
     pub picked: Option<u32>,
+    /// The CBS node whose paths are the plan, once found.
+    pub solution: Option<u32>,
     /// EECBS's focal list after the last step, best first (empty for CBS).
     pub focal: Rc<Vec<u32>>,
     /// The paths of the picked node (or of the node expanded last), one per robot.
@@ -146,6 +148,7 @@ impl Default for Planner {
             drawn_tree: Rc::default(),
             expanded: None,
             picked: None,
+            solution: None,
             focal: Rc::default(),
             node_paths: None,
             node_search: None,
@@ -232,6 +235,7 @@ impl Planner {
         let shown = next.picked.or(next.expanded);
         next.node_paths = shown.and_then(|id| planner.node_paths(id)).map(Rc::new);
         next.focal = Rc::new(planner.focal_nodes());
+        next.solution = planner.solution_node();
         next
     }
 

@@ -335,6 +335,11 @@ impl Planner {
         (0..n).filter_map(|id| self.tree_node(id)).collect()
     }
 
+    /// The constraint-tree node whose paths are the solution, once CBS or EECBS found one.
+    pub fn solution_node(&self) -> Option<u32> {
+        self.cbs()?.solution_node()
+    }
+
     /// Every robot's path at node `id` (each ends where the robot stays).
     pub fn node_paths(&self, id: u32) -> Option<Vec<Vec<Cell>>> {
         self.cbs()?.node_paths(id)
@@ -485,6 +490,10 @@ mod tests {
             }
         }
         assert!(splits > 0, "the corridor swap needs a split");
+        let solved = p.solution_node().expect("solved at a node");
+        let solution = p.run_to_end().solution().cloned().unwrap();
+        assert_eq!(p.tree_node(solved).unwrap().view.conflicts, 0);
+        assert_eq!(p.node_paths(solved).unwrap(), solution.paths);
         assert!(
             p.node_search(0).is_none(),
             "the root replanned no single robot"

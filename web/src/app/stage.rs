@@ -29,7 +29,7 @@ pub fn ct_panel(planner: &UseReducerHandle<Planner>, scenario: &Rc<Scenario>) ->
             </div>
             <CtTree tree={Rc::new(grid_ct_nodes(scenario, &planner.drawn_tree))} total={planner.tree_len()}
                     expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
-                    focal={planner.focal.clone()} on_pick={dispatch(PlannerAction::Pick)} />
+                    focal={planner.focal.clone()} solution={planner.solution} on_pick={dispatch(PlannerAction::Pick)} />
             if let Some(node) = planner.shown_node() {
                 <NodeDetails constraints={planner.constraints_at(node.view.id)} {node}
                              scenario={scenario.clone()} search={planner.node_search.clone()}

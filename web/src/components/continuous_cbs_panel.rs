@@ -38,8 +38,6 @@ const ALGOS: [&str; 3] = ["cbs-rrt-star", "cbs-rrt", "hybrid"];
 /// high-level node takes a fraction of a second in the browser.
 const DEFAULT_SAMPLES: u32 = 2_000;
 const CONFLICT: &str = "#c62828";
-/// Room between tree nodes for a constraint's label ("R1 ↛ (5.0, 3.0)→(5.7, 3.4) @[36, 40)").
-const TREE_SPACING: f64 = 5.6;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Settings {
@@ -467,7 +465,7 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
                     <div class="ccbs-tree">
                         <CtTree tree={Rc::new(ct_nodes(scenario, nodes))} total={nodes.len()}
                                 expanded={session.expanded.filter(|&id| (id as usize) < DRAWN_NODES)}
-                                picked={*picked} {on_pick} spacing={TREE_SPACING} />
+                                picked={*picked} {on_pick} />
                     </div>
                     if let Some(node) = shown {
                         <div class="ccbs-node">

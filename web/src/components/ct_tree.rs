@@ -1,10 +1,14 @@
-//! CBS's constraint tree as a tree: each node with its cost (sum of costs), each edge with the
-//! constraint that made the child, the node expanded last ringed, the picked node filled.
+//! CBS's constraint tree as a tidy tree ([`tidy_layout`]: children under their parent, no
+//! overlapping boxes, no crossing edges): each box with the node's id, its cost (sum of
+//! costs) and the constraint that made it, the node expanded last ringed (and followed by the
+//! scroll box), the picked node filled, the solution green. Nodes are buttons: Tab to one,
+//! Enter or Space to pick it.
 //! Clicking a node shows its paths on the grid with its conflict marked, and lists its
 //! conflict and constraints here. The tree takes plain [`CtNode`]s, so grid CBS and
 //! continuous CBS (CBS-RRT / CBS-RRT*) draw the same tree.
 
 use crate::components::marker::fmt;
+use crate::tree_layout::tidy_layout;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, ConflictView};
 use planlab::search::watch::{NodeSearch, TreeNode};
@@ -12,11 +16,9 @@ use std::rc::Rc;
 use yew::prelude::*;
 
 const ACCENT: &str = "#1d5f86";
-/// Drawing scale: a node box is 1.2 × 0.8 units, so 40 px per unit keeps the costs readable
-/// on a projector; wide trees scroll sideways instead of shrinking.
+/// Drawing scale: 40 px per unit keeps a box's text readable on a projector; wide trees
+/// scroll (the box follows the node being expanded) instead of shrinking.
 const PX_PER_UNIT: f64 = 40.0;
-/// Horizontal distance between neighbouring nodes: room for a grid CBS edge label.
-pub const SPACING: f64 = 3.2;
 
 /// One constraint-tree node as drawn, whatever the search: ids are indices into the node
 /// list, and a parent comes before its children.
@@ -26,7 +28,7 @@ pub struct CtNode {
     pub parent: Option<u32>,
     /// Written in the node's box.
     pub cost: u64,
-    /// Written on the edge from the parent: the constraint that made this node.
+    /// Written in the node's box under its cost: the constraint that made this node.
     pub constraint: String,
     /// The node's tooltip.
     pub title: String,
@@ -65,9 +67,9 @@ pub struct CtTreeProps {
     pub expanded: Option<u32>,
     pub picked: Option<u32>,
     pub on_pick: Callback<u32>,
-    /// Horizontal distance between neighbouring nodes, wider for longer edge labels.
-    #[prop_or(SPACING)]
-    pub spacing: f64,
+    /// The node whose paths are the solution, marked green.
+    #[prop_or_default]
+    pub solution: Option<u32>,
     /// EECBS's focal list, best first: those nodes are outlined and listed.
     #[prop_or_default]
     pub focal: Rc<Vec<u32>>,
@@ -116,79 +118,93 @@ pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
     }
 }
 
+/// A node box's size and where its lines of text go, in drawing units.
+const BOX_HEIGHT: f64 = 1.0;
+/// From one row's box centres to the next row's: room for the edges between.
+const ROW_PITCH: f64 = 1.7;
+/// The least room between two boxes of a row.
+const BOX_GAP: f64 = 0.35;
+const LABEL_SIZE: f64 = 0.26;
+const HEAD_SIZE: f64 = 0.32;
+/// A character's width as a share of the font size (a generous average for Inter).
+const CHAR_WIDTH: f64 = 0.6;
+const SOLUTION: &str = "#15803d";
+const FONT: &str = "Inter, 'Segoe UI', system-ui, sans-serif";
+
+/// The first line of a node's box: its id and its cost.
+fn head_text(n: &CtNode) -> String {
+    format!("#{} · {}", n.id, n.cost)
+}
+
+/// A box wide enough for its two lines of text.
+fn box_width(n: &CtNode) -> f64 {
+    let chars = |s: &str, size: f64| s.chars().count() as f64 * size * CHAR_WIDTH;
+    (chars(&head_text(n), HEAD_SIZE).max(chars(&n.constraint, LABEL_SIZE)) + 0.4).max(1.4)
+}
+
 #[function_component]
 pub fn CtTree(props: &CtTreeProps) -> Html {
     let nodes = &props.tree[..];
+    let scroller = use_node_ref();
+    let layout = {
+        let tree = props.tree.clone();
+        use_memo(tree, |tree| {
+            let parents: Vec<Option<usize>> =
+                tree.iter().map(|n| n.parent.map(|p| p as usize)).collect();
+            let widths: Vec<f64> = tree.iter().map(box_width).collect();
+            (tidy_layout(&parents, &widths, BOX_GAP), widths)
+        })
+    };
+    let (layout, widths) = (&layout.0, &layout.1);
+    let centre = |i: usize| (layout.x[i], layout.depth[i] as f64 * ROW_PITCH + 0.7);
+    // Follow the node being expanded: scroll it into the middle of the box when it is not
+    // in view (a picked node is left where the user put it).
+    {
+        let (scroller, layout_now) = (scroller.clone(), layout.clone());
+        let at = props
+            .expanded
+            .map(|id| id as usize)
+            .filter(|&i| i < layout_now.x.len());
+        use_effect_with((at, layout_now.width, layout_now.rows), move |_| {
+            if let (Some(i), Some(el)) = (at, scroller.cast::<web_sys::Element>()) {
+                let (x, y) = (
+                    layout_now.x[i] * PX_PER_UNIT,
+                    (layout_now.depth[i] as f64 * ROW_PITCH + 0.7) * PX_PER_UNIT,
+                );
+                follow(&el, x, y);
+            }
+        });
+    }
     if nodes.is_empty() {
         return html! {};
     }
-    // Depth from the parent chain; nodes of one depth side by side in id order.
-    let mut depth = vec![0usize; nodes.len()];
-    let mut column = vec![0usize; nodes.len()];
-    let mut per_depth: Vec<usize> = Vec::new();
-    for (i, n) in nodes.iter().enumerate() {
-        depth[i] = n
-            .parent
-            .map_or(0, |p| depth.get(p as usize).copied().unwrap_or(0) + 1);
-        if per_depth.len() <= depth[i] {
-            per_depth.resize(depth[i] + 1, 0);
-        }
-        column[i] = per_depth[depth[i]];
-        per_depth[depth[i]] += 1;
-    }
-    let widest = per_depth.iter().copied().max().unwrap_or(1) as f64;
-    // Centre each row under the widest one.
-    let pos = |i: usize| {
-        let row = per_depth[depth[i]] as f64;
-        let x = (widest - row) / 2.0 + column[i] as f64 + 0.5;
-        (x * props.spacing, depth[i] as f64 * 1.9 + 0.7)
-    };
-    let height = per_depth.len() as f64 * 1.9 + 0.2;
-    let view_box = format!("0 0 {} {}", fmt(widest * props.spacing), fmt(height));
+    let height = layout.rows as f64 * ROW_PITCH + 0.2;
+    let view_box = format!("0 0 {} {}", fmt(layout.width), fmt(height));
     let shown = props.picked.or(props.expanded);
     html! {
-        <div class="ct-tree">
-            <svg viewBox={view_box} role="img" aria-label="Constraint tree"
-                 width={fmt(widest * props.spacing * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
+        <div class="ct-tree-wrap">
+        <div class="ct-tree" ref={scroller}>
+            <svg viewBox={view_box} role="group" aria-label="Constraint tree"
+                 width={fmt(layout.width * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
                 { for nodes.iter().enumerate().filter_map(|(i, n)| {
                     let parent = n.parent? as usize;
                     if parent >= nodes.len() { return None; }
-                    let ((x1, y1), (x2, y2)) = (pos(parent), pos(i));
+                    let ((x1, y1), (x2, y2)) = (centre(parent), centre(i));
                     Some(html! {
-                        <g class="ct-edge">
-                            <line x1={fmt(x1)} y1={fmt(y1 + 0.4)} x2={fmt(x2)} y2={fmt(y2 - 0.8)}
-                                  stroke="#9aa3af" stroke-width="0.05" />
-                            // Just above the child, so sibling labels sit side by side.
-                            <text x={fmt(x2)} y={fmt(y2 - 0.5)} font-size="0.28"
-                                  text-anchor="middle" fill="#4b5563" class="ct-constraint"
-                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.constraint.clone() }</text>
-                        </g>
+                        <line class="ct-edge" data-from={parent.to_string()} data-to={i.to_string()}
+                              x1={fmt(x1)} y1={fmt(y1 + BOX_HEIGHT / 2.0)} x2={fmt(x2)} y2={fmt(y2 - BOX_HEIGHT / 2.0)}
+                              stroke="#9aa3af" stroke-width="0.04" />
                     })
                 }) }
-                { for nodes.iter().enumerate().map(|(i, n)| {
-                    let (x, y) = pos(i);
-                    let id = n.id;
-                    let is_shown = shown == Some(id);
-                    let is_expanded = props.expanded == Some(id);
-                    let in_focal = props.focal.contains(&id);
-                    let onclick = props.on_pick.reform(move |_: MouseEvent| id);
-                    html! {
-                        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"), n.split.then_some("split"), in_focal.then_some("focal"))}
-                           data-node={id.to_string()} data-cost={n.cost.to_string()} {onclick}
-                           style="cursor: pointer">
-                            <title>{ n.title.clone() }</title>
-                            <rect x={fmt(x - 0.6)} y={fmt(y - 0.4)} width="1.2" height="0.8" rx="0.2"
-                                  fill={if is_shown { ACCENT } else { "#ffffff" }}
-                                  stroke={if is_expanded { "#c2410c" } else { ACCENT }}
-                                  stroke-width={if is_expanded { "0.12" } else { "0.05" }}
-                                  stroke-dasharray={in_focal.then_some("0.12 0.06")} />
-                            <text x={fmt(x)} y={fmt(y)} dy="0.12" font-size="0.36" font-weight="700"
-                                  text-anchor="middle" fill={if is_shown { "#ffffff" } else { "#1f2630" }}
-                                  font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ n.cost }</text>
-                        </g>
-                    }
-                }) }
+                { for nodes.iter().enumerate().map(|(i, n)| node_box(props, n, centre(i), widths[i], shown)) }
             </svg>
+        </div>
+            <p class="note ct-legend">
+                { "Box: #node · cost (the robots' path lengths summed); under it, the constraint that made it: \
+                   “R2 ∉ (4, 6) @13” = robot 2 may not be at (4, 6) at time 13 (→: a move). \
+                   Lower bound: no plan below a node costs less. " }
+                <span class="ct-legend-solution">{ "Green: the solution." }</span>
+            </p>
             if !props.focal.is_empty() {
                 <p class="note focal-list" data-focal={props.focal.len().to_string()}>
                     { format!("focal list ({} nodes, dashed; best first): {}{}", props.focal.len(),
@@ -200,6 +216,78 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                 <p class="note">{ format!("the first {} nodes are drawn; {} more are not", nodes.len(), props.total - nodes.len()) }</p>
             }
         </div>
+    }
+}
+
+/// Scrolls `el` so that the point (`x`, `y`) of its content is in the middle, unless it is
+/// already well inside the visible part.
+fn follow(el: &web_sys::Element, x: f64, y: f64) {
+    let margin = 2.0 * PX_PER_UNIT;
+    let axis = |at: f64, scrolled: i32, size: i32| {
+        let (scrolled, size) = (scrolled as f64, size as f64);
+        let inside = at - margin >= scrolled && at + margin <= scrolled + size;
+        (!inside).then(|| (at - size / 2.0).max(0.0) as i32)
+    };
+    if let Some(left) = axis(x, el.scroll_left(), el.client_width()) {
+        el.set_scroll_left(left);
+    }
+    if let Some(top) = axis(y, el.scroll_top(), el.client_height()) {
+        el.set_scroll_top(top);
+    }
+}
+
+/// One node's box: id and cost, the constraint that made it, and how it stands (expanded
+/// last, shown, the solution, on the focal list). Clicked, or Enter / Space when focused,
+/// it is picked.
+fn node_box(
+    props: &CtTreeProps,
+    n: &CtNode,
+    (x, y): (f64, f64),
+    width: f64,
+    shown: Option<u32>,
+) -> Html {
+    let id = n.id;
+    let is_shown = shown == Some(id);
+    let is_expanded = props.expanded == Some(id);
+    let is_solution = props.solution == Some(id);
+    let in_focal = props.focal.contains(&id);
+    let onclick = props.on_pick.reform(move |_: MouseEvent| id);
+    let onkeydown = {
+        let on_pick = props.on_pick.clone();
+        Callback::from(move |e: KeyboardEvent| {
+            if e.key() == "Enter" || e.key() == " " {
+                e.prevent_default();
+                e.stop_propagation();
+                on_pick.emit(id);
+            }
+        })
+    };
+    let ink = if is_shown { "#ffffff" } else { "#1f2630" };
+    let label = format!(
+        "{}{}",
+        n.title,
+        if is_solution { " (the solution)" } else { "" }
+    );
+    html! {
+        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"),
+                           n.split.then_some("split"), in_focal.then_some("focal"), is_solution.then_some("solution"))}
+           data-node={id.to_string()} data-cost={n.cost.to_string()} {onclick} {onkeydown}
+           tabindex="0" role="button" aria-label={label} style="cursor: pointer">
+            <title>{ n.title.clone() }</title>
+            <rect x={fmt(x - width / 2.0)} y={fmt(y - BOX_HEIGHT / 2.0)} width={fmt(width)} height={fmt(BOX_HEIGHT)} rx="0.15"
+                  fill={if is_shown { ACCENT } else if is_solution { "#dcfce7" } else { "#ffffff" }}
+                  stroke={if is_expanded { "#c2410c" } else if is_solution { SOLUTION } else { ACCENT }}
+                  stroke-width={if is_expanded || is_solution { "0.1" } else { "0.04" }}
+                  stroke-dasharray={in_focal.then_some("0.12 0.06")} />
+            <text x={fmt(x)} y={fmt(y - 0.08)} font-size={fmt(HEAD_SIZE)} font-weight="700"
+                  text-anchor="middle" fill={ink} font-family={FONT}>
+                { head_text(n) }{ if is_solution { " ✓" } else { "" } }</text>
+            if n.parent.is_some() {
+                <text x={fmt(x)} y={fmt(y + 0.3)} font-size={fmt(LABEL_SIZE)} text-anchor="middle"
+                      fill={if is_shown { "#ffffff" } else { "#4b5563" }} class="ct-constraint"
+                      font-family={FONT}>{ n.constraint.clone() }</text>
+            }
+        </g>
     }
 }
 

@@ -104,6 +104,8 @@ impl Frontier for BestFirst {
 pub struct Cbs {
     core: CbsCore,
     outcome: Option<Outcome>,
+    /// The node whose paths are the solution, once solved.
+    solution_node: Option<u32>,
     /// What to suggest when the node budget runs out.
     budget_hint: &'static str,
     /// Whether the plan's statistics carry the proven lower bound (bounded-suboptimal).
@@ -143,6 +145,7 @@ impl Cbs {
                 frontier,
             ),
             outcome: None,
+            solution_node: None,
             budget_hint,
             reports_bound,
         }
@@ -195,6 +198,11 @@ impl Cbs {
         Some((agent, search))
     }
 
+    /// The node whose paths are the solution, once one is found.
+    pub fn solution_node(&self) -> Option<u32> {
+        self.solution_node
+    }
+
     /// The work counters so far.
     pub fn statistics(&self) -> &Statistics {
         &self.core.statistics
@@ -221,6 +229,7 @@ impl Cbs {
     }
 
     fn solved(&mut self, id: u32) -> Step<CbsEvent, Outcome> {
+        self.solution_node = Some(id);
         let paths: Vec<Vec<u32>> = self
             .core
             .tree
