@@ -184,3 +184,123 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   assert.match(await failed.innerText(), /no solution within 300 nodes/);
   await page.close();
 });
+
+// Issue 11: the constraint tree of a 100+-node plain-CBS run is readable. Three robots in a
+// 6 × 3 corridor with one passing pocket; plain CBS solves it after 76 expansions (153 nodes,
+// all drawn). The tree is checked from the laid-out geometry the SVG carries.
+test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the expanding node, keyboard inspect', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  const robots = [[0, 4], [5, 1], [2, 5]].map(([from, to], k) =>
+    `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
+  const walls = [];
+  for (let x = 0; x < 6; x++) { walls.push(`[${x}, 0]`); if (x !== 3) walls.push(`[${x}, 2]`); }
+  const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [6, 3]\n  obstacles: [${walls.join(', ')}]\n`;
+  await page.click('text=Paste YAML');
+  await page.fill('.paste textarea', yaml);
+  await page.click('[data-cmd=import-paste]');
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 18);
+  await page.uncheck('.cbs-options input[name=prioritize]');
+  await page.uncheck('.cbs-options input[name=bypass]');
+  await page.uncheck('.cbs-options input[name=target-reasoning]');
+  await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
+
+  // The box follows the node being expanded: after each of a run of single steps, the
+  // ringed node lies inside the scroll box.
+  const expandedInView = () => page.evaluate(() => {
+    const box = document.querySelector('.ct-tree').getBoundingClientRect();
+    const node = document.querySelector('.ct-node.expanded rect').getBoundingClientRect();
+    return { inside: node.left >= box.left && node.right <= box.right && node.top >= box.top && node.bottom <= box.bottom,
+      box: [box.left, box.right, box.top, box.bottom], node: [node.left, node.right, node.top, node.bottom] };
+  });
+  for (let i = 0; i < 40; i++) {
+    await page.click('[data-cmd=plan-step]');
+    if (i % 8 === 7) {
+      await eventually(async () => {
+        const seen = await expandedInView();
+        assert.ok(seen.inside, `step ${i + 1}: expanded node out of view ${JSON.stringify(seen)}`);
+      });
+    }
+  }
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
+  const count = await page.locator('.ct-node').count();
+  assert.ok(count >= 100, `only ${count} nodes drawn`);
+  const seen = await expandedInView();
+  assert.ok(seen.inside, `the last expanded node is out of view ${JSON.stringify(seen)}`);
+  assert.equal(await page.locator('.ct-node.solution').count(), 1, 'the solution node is marked');
+  assert.match(await page.locator('.ct-node.solution').getAttribute('aria-label'), /0 conflicts \(the solution\)/);
+
+  // Geometry, in SVG units: every box, every edge, every label's box.
+  const geo = await page.evaluate(() => ({
+    boxes: [...document.querySelectorAll('.ct-node')].map((g) => {
+      const r = g.querySelector('rect');
+      const [x, y, w, h] = ['x', 'y', 'width', 'height'].map((a) => Number(r.getAttribute(a)));
+      return { id: g.dataset.node, x, y, w, h, head: g.querySelector('text').textContent };
+    }),
+    edges: [...document.querySelectorAll('.ct-edge')].map((l) => ({
+      from: l.dataset.from, to: l.dataset.to, ...Object.fromEntries(['x1', 'y1', 'x2', 'y2'].map((a) => [a, Number(l.getAttribute(a))])),
+    })),
+    labels: [...document.querySelectorAll('.ct-node')].map((g) => {
+      const t = g.querySelector('.ct-constraint');
+      if (!t) return null;
+      const b = t.getBBox();
+      const r = g.querySelector('rect');
+      return { id: g.dataset.node, l: b.x, r: b.x + b.width, bl: Number(r.getAttribute('x')), br: Number(r.getAttribute('x')) + Number(r.getAttribute('width')) };
+    }).filter(Boolean),
+  }));
+  assert.equal(geo.edges.length, geo.boxes.length - 1, 'one edge per child');
+  geo.boxes.forEach((b) => assert.match(b.head, new RegExp(`^#${b.id} · \\d+`), 'each box names its node id and cost'));
+  for (let i = 0; i < geo.boxes.length; i++) {
+    for (let j = i + 1; j < geo.boxes.length; j++) {
+      const [a, b] = [geo.boxes[i], geo.boxes[j]];
+      const apart = a.x + a.w <= b.x || b.x + b.w <= a.x || a.y + a.h <= b.y || b.y + b.h <= a.y;
+      assert.ok(apart, `boxes #${a.id} and #${b.id} overlap`);
+    }
+  }
+  // Each constraint label fits inside its own box, so sibling labels cannot run together.
+  for (const l of geo.labels) assert.ok(l.l >= l.bl - 0.01 && l.r <= l.br + 0.01, `label of #${l.id} spills out of its box`);
+  const cross = (e, f) => {
+    const side = (p, q, r) => Math.sign((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]));
+    const [p1, p2, q1, q2] = [[e.x1, e.y1], [e.x2, e.y2], [f.x1, f.y1], [f.x2, f.y2]];
+    return side(p1, p2, q1) * side(p1, p2, q2) < 0 && side(q1, q2, p1) * side(q1, q2, p2) < 0;
+  };
+  for (let i = 0; i < geo.edges.length; i++) {
+    for (let j = i + 1; j < geo.edges.length; j++) {
+      assert.ok(!cross(geo.edges[i], geo.edges[j]), `edges ${JSON.stringify(geo.edges[i])} and ${JSON.stringify(geo.edges[j])} cross`);
+    }
+  }
+  // Children under their parent: each parent centred over its first and last child.
+  const byId = Object.fromEntries(geo.boxes.map((b) => [b.id, b]));
+  const kids = {};
+  for (const e of geo.edges) (kids[e.from] ??= []).push(byId[e.to]);
+  for (const [parent, children] of Object.entries(kids)) {
+    const xs = children.map((c) => c.x + c.w / 2);
+    const mid = (Math.min(...xs) + Math.max(...xs)) / 2;
+    const p = byId[parent];
+    assert.ok(Math.abs(p.x + p.w / 2 - mid) < 0.01, `#${parent} is not centred over its children`);
+    children.forEach((c) => assert.ok(c.y > p.y + p.h, `#${c.id} is not below #${parent}`));
+  }
+  await page.locator('.ct-legend').waitFor();
+  assert.match(await page.locator('.ct-legend').innerText(), /∉.*@.*Lower bound/s);
+  await page.locator('.ct-panel').scrollIntoViewIfNeeded();
+  await screenshot(page, '33-cbs-tidy-tree');
+
+  // Keyboard: Tab reaches the nodes (role button, a visible focus ring); Enter and Space
+  // inspect the focused one.
+  const node = page.locator('.ct-node[data-node="3"]');
+  assert.equal(await node.getAttribute('role'), 'button');
+  await node.focus();
+  await page.keyboard.press('Enter');
+  await eventually(async () => assert.match(await page.locator('.node-details').innerText(), /Node 3/));
+  await page.keyboard.press('Tab');
+  const next = await page.evaluate(() => document.activeElement.dataset.node);
+  assert.equal(next, '4', 'Tab moves to the next node');
+  const ring = await page.evaluate(() => getComputedStyle(document.querySelector('.ct-node[data-node="4"] rect')).strokeWidth);
+  assert.ok(parseFloat(ring) >= 0.15, `the focused node's ring is ${ring}`);
+  await page.keyboard.press(' ');
+  await eventually(async () => assert.match(await page.locator('.node-details').innerText(), /Node 4/));
+  await page.locator('.ct-panel').scrollIntoViewIfNeeded();
+  await screenshot(page, '33b-cbs-tree-keyboard');
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
