@@ -78,6 +78,8 @@ fn cbs_in_the_page_is_the_front_door_s_cbs() {
     assert!(page.tree_len() > 1, "plain CBS splits here");
     assert_eq!(page.tree_len(), core.tree_len());
     assert_eq!(*page.drawn_tree, core.tree_top(DRAWN_NODES));
+    assert!(page.solution.is_some(), "the solution node is known");
+    assert_eq!(page.solution, core.solution_node());
     let root = page.drawn_tree[0].clone();
     assert!(root.conflict.is_some(), "the root was split on a conflict");
 
