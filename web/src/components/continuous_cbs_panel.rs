@@ -15,9 +15,10 @@ use crate::browser::now_ms;
 use crate::components::ct_tree::{CtNode, CtTree};
 use crate::components::grid_view::{FLOOR, WALL};
 use crate::components::marker::{fmt, Marker, Role};
+use crate::frame_budget::{run_slice, Flow, FRAME_BUDGET_MS};
 use crate::frame_loop::FrameLoop;
 use crate::palette::robot_style;
-use crate::planner::{DRAWN_NODES, FRAME_BUDGET_MS};
+use crate::planner::DRAWN_NODES;
 use planlab::continuous::ccbs::{CbsEvent, CbsNode, CbsSolution, Ccbs, Conflict, Progress};
 use planlab::continuous::geometry::Point;
 use planlab::continuous::sipp::Constraint;
@@ -37,8 +38,6 @@ const ALGOS: [&str; 3] = ["cbs-rrt-star", "cbs-rrt", "hybrid"];
 /// high-level node takes a fraction of a second in the browser.
 const DEFAULT_SAMPLES: u32 = 2_000;
 const CONFLICT: &str = "#c62828";
-/// Room between tree nodes for a constraint's label ("R1 ↛ (5.0, 3.0)→(5.7, 3.4) @[36, 40)").
-const TREE_SPACING: f64 = 5.6;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Settings {
@@ -122,13 +121,12 @@ impl Session {
         let Ok(search) = &mut self.search else {
             return (None, 0);
         };
-        if self.outcome.is_some() {
+        if self.outcome.is_some() || max_steps == 0 {
             return (None, 0);
         }
-        let started = now_ms();
         let mut found = None;
         let mut steps = 0;
-        while steps < max_steps {
+        let slice = run_slice(u64::MAX, budget_ms, &mut now_ms, || {
             match search.advance() {
                 Progress::Partial => {}
                 Progress::Step(Step::Working(CbsEvent::Root { .. })) => {
@@ -154,14 +152,16 @@ impl Session {
                         });
                     found = result.as_ref().ok().cloned();
                     self.outcome = Some(result);
-                    break;
+                    return Flow::Stop;
                 }
             }
-            if now_ms() - started >= budget_ms {
-                break;
+            if steps < max_steps {
+                Flow::More
+            } else {
+                Flow::Stop
             }
-        }
-        self.elapsed_ms += now_ms() - started;
+        });
+        self.elapsed_ms += slice.elapsed_ms;
         (found, steps)
     }
 
@@ -477,7 +477,7 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
                     <div class="ccbs-tree">
                         <CtTree tree={Rc::new(ct_nodes(scenario, nodes))} total={nodes.len()}
                                 expanded={session.expanded.filter(|&id| (id as usize) < DRAWN_NODES)}
-                                picked={*picked} {on_pick} spacing={TREE_SPACING} />
+                                picked={*picked} {on_pick} />
                     </div>
                     if let Some(node) = shown {
                         <div class="ccbs-node">

@@ -9,7 +9,8 @@ mod nmpc_view;
 mod sparkline;
 
 use crate::browser::now_ms;
-use crate::components::motion_panel::settings::{slider, Slider};
+use crate::components::widgets::slider::{slider, Slider};
+use crate::frame_budget::FRAME_BUDGET_MS;
 use crate::frame_loop::FrameLoop;
 use job::{NmpcFrame, NmpcJob, SolveStats, SPARK_TICKS};
 use nmpc_view::NmpcView;
@@ -23,8 +24,6 @@ use std::cell::Cell;
 use std::rc::Rc;
 use yew::prelude::*;
 
-/// Milliseconds of work per animation frame at most.
-const BUDGET_MS: f64 = 10.0;
 /// Horizons of issue 7's benchmark.
 const BENCH_HORIZONS: [usize; 2] = [20, 50];
 const TICKS_PER_FRAME: [usize; 5] = [1, 2, 5, 20, 1000];
@@ -98,11 +97,7 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                         if over || paused.borrow().get() {
                             return;
                         }
-                        over = job.work(
-                            ticks_per_frame.borrow().get(),
-                            now_ms() + BUDGET_MS,
-                            &now_ms,
-                        );
+                        over = job.work(ticks_per_frame.borrow().get(), FRAME_BUDGET_MS, &now_ms);
                         frame.set(Some(Rc::new(job.frame())));
                     })
                 });
@@ -138,7 +133,7 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                             NmpcJob::new(scenario.clone(), plan.clone(), run, preset),
                         )
                     });
-                    if !job.work(usize::MAX, now_ms() + BUDGET_MS, &now_ms) {
+                    if !job.work(usize::MAX, FRAME_BUDGET_MS, &now_ms) {
                         let f = job.frame();
                         bench.set(Bench::Running(format!(
                             "N = {horizon}: {} at {:.0} s simulated",

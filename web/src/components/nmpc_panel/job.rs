@@ -2,6 +2,7 @@
 //! planner, then the controller's ticks, each timed with `performance.now()` around the
 //! core's step, and what the views draw (a [`NmpcFrame`] per animation frame).
 
+use crate::frame_budget::{run_slice, Flow};
 use planlab::nmpc::controller::{NmpcController, NmpcReport, NmpcSettings};
 use planlab::nmpc::reference::ReferenceMode;
 use planlab::plan::Plan;
@@ -9,9 +10,8 @@ use planlab::robot::collision::{Collision, World};
 use planlab::robot::model::{Pose, RobotModel};
 use planlab::robot::preset::RobotPreset;
 use planlab::scenario::Scenario;
-use planlab::search::cbs::{Cbs, CbsOptions};
-use planlab::search::distance::SearchInstance;
 use planlab::search::outcome::Outcome;
+use planlab::search::planner::{planner, Algorithm, Planner, PlannerOptions};
 use planlab::stepper::{Step, Stepper};
 use std::rc::Rc;
 
@@ -68,7 +68,7 @@ pub struct NmpcFrame {
 }
 
 enum Phase {
-    Planning(Box<Cbs>),
+    Planning(Box<Planner>),
     /// The controller stays after the run ended (with its report), so its last state is drawn.
     Running(Box<NmpcController>, Option<NmpcReport>),
     Failed(String),
@@ -98,12 +98,18 @@ impl NmpcJob {
         let parameters = preset.parameters();
         let (cell_size_m, robot) = (parameters.cell_size_m, parameters.robot);
         let phase = match (&plan, settings.reference) {
-            (None, ReferenceMode::Plan) => match SearchInstance::new(&scenario) {
-                Ok(instance) => {
-                    Phase::Planning(Box::new(Cbs::new(Rc::new(instance), CbsOptions::default())))
+            (None, ReferenceMode::Plan) => {
+                match planner(&scenario, Algorithm::Cbs, PlannerOptions::default()) {
+                    Ok(cbs) => Phase::Planning(Box::new(cbs)),
+                    Err(problems) => Phase::Failed(format!(
+                        "planning with CBS: {}",
+                        problems
+                            .first()
+                            .map(ToString::to_string)
+                            .unwrap_or_default()
+                    )),
                 }
-                Err(e) => Phase::Failed(format!("planning with CBS: {e}")),
-            },
+            }
             _ => start(&scenario, plan.as_deref(), settings, cell_size_m, robot),
         };
         NmpcJob {
@@ -118,34 +124,37 @@ impl NmpcJob {
         }
     }
 
-    /// Works until `max_ticks` control ticks are done, the run ends or `now()` passes
-    /// `deadline_ms`. Returns whether the run is over.
-    pub fn work(&mut self, max_ticks: usize, deadline_ms: f64, now: &dyn Fn() -> f64) -> bool {
+    /// Works until `max_ticks` control ticks are done, the run ends or `budget_ms` of
+    /// `now()` time is spent. Returns whether the run is over.
+    pub fn work(&mut self, max_ticks: usize, budget_ms: f64, now: &dyn Fn() -> f64) -> bool {
         let mut ticks = 0;
-        loop {
+        run_slice(u64::MAX, budget_ms, &mut || now(), || {
             match &mut self.phase {
-                Phase::Planning(cbs) => match cbs.run_steps(CBS_STEPS_PER_CLOCK_READ) {
-                    Some(Outcome::Solved(solution)) => {
-                        let plan = Rc::new(solution.plan);
-                        self.phase = start(
-                            &self.scenario,
-                            Some(&plan),
-                            self.settings,
-                            self.cell_size_m,
-                            self.robot,
-                        );
-                        self.plan = Some(plan);
+                Phase::Planning(cbs) => {
+                    match cbs.run_steps(CBS_STEPS_PER_CLOCK_READ) {
+                        Some(Outcome::Solved(solution)) => {
+                            let plan = Rc::new(solution.plan);
+                            self.phase = start(
+                                &self.scenario,
+                                Some(&plan),
+                                self.settings,
+                                self.cell_size_m,
+                                self.robot,
+                            );
+                            self.plan = Some(plan);
+                        }
+                        Some(other) => {
+                            self.phase =
+                                Phase::Failed(format!("planning with CBS: {}", other.describe()))
+                        }
+                        None => {}
                     }
-                    Some(other) => {
-                        self.phase =
-                            Phase::Failed(format!("planning with CBS: {}", other.describe()))
-                    }
-                    None => {}
-                },
-                Phase::Running(_, Some(_)) | Phase::Failed(_) => return true,
+                    Flow::More
+                }
+                Phase::Running(_, Some(_)) | Phase::Failed(_) => Flow::Stop,
                 Phase::Running(controller, report) => {
                     if ticks >= max_ticks {
-                        return false;
+                        return Flow::Stop;
                     }
                     let robots = controller.robots().len().max(1) as f64;
                     let t0 = now();
@@ -160,12 +169,11 @@ impl NmpcJob {
                     if let Step::Finished(done) = step {
                         *report = Some(done);
                     }
+                    Flow::More
                 }
             }
-            if now() >= deadline_ms {
-                return self.is_over();
-            }
-        }
+        });
+        self.is_over()
     }
 
     pub fn is_over(&self) -> bool {
@@ -197,7 +205,7 @@ impl NmpcJob {
         };
         match &self.phase {
             Phase::Planning(cbs) => {
-                frame.status = format!("planning with CBS … {} nodes", cbs.node_count())
+                frame.status = format!("planning with CBS … {} nodes", cbs.tree_len())
             }
             Phase::Failed(e) => frame.status = e.clone(),
             Phase::Running(controller, report) => {
