@@ -205,6 +205,8 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   await page.uncheck('.cbs-options input[name=prioritize]');
   await page.uncheck('.cbs-options input[name=bypass]');
   await page.uncheck('.cbs-options input[name=target-reasoning]');
+  await page.uncheck('.cbs-options input[name=rectangle-reasoning]');
+  await page.uncheck('.cbs-options input[name=corridor-reasoning]');
   await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
 
   // The box follows the node being expanded: after each of a run of single steps, the

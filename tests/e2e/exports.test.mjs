@@ -3,7 +3,7 @@
 // cbs_output.yaml of a plan found in the page (statistics included; only runtime_s differs).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { execFileSync } from 'node:child_process';
+import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -83,7 +83,15 @@ for (const [choice, algo] of [['cbs', 'cbs'], ['staged', 'cbs-staged']]) {
     fs.writeFileSync(env, await download(page, '[data-cmd=export-env]'));
     const web = await download(page, '[data-cmd=export-plan]');
     const out = path.join(dir, `cli-${algo}.yaml`);
-    execFileSync(cli, ['plan', env, '--algo', algo, '-o', out], { stdio: 'pipe' });
+    // The staged plan has a seam conflict (t = 24, both robots at (6, 0)): the CLI writes it
+    // and says so with exit code 1, as the page marks it on the timeline.
+    const run = spawnSync(cli, ['plan', env, '--algo', algo, '-o', out], { encoding: 'utf8' });
+    if (algo === 'cbs-staged') {
+      assert.equal(run.status, 1, run.stderr);
+      assert.match(run.stderr, /t = 24: robots 1 and 2 are both at \(6, 0\)/);
+    } else {
+      assert.equal(run.status, 0, run.stderr);
+    }
     const expected = fs.readFileSync(out, 'utf8');
     assert.match(web, new RegExp(`\nstatistics:\n  algorithm: ${algo}\n`));
     assert.match(web, /\n {2}runtime_s: \d/);
