@@ -119,27 +119,10 @@ impl World {
             }
         }
         // Only blocked cells near the segment can be closer than the border already is.
-        let reach = best.0.min(limit);
-        let cell_range = |u0: f64, u1: f64| {
-            let lo = ((u0.min(u1) - reach) / s).round() as i64 - 1;
-            let hi = ((u0.max(u1) + reach) / s).round() as i64 + 1;
-            lo..=hi
-        };
-        for cy in cell_range(a.1, b.1) {
-            for cx in cell_range(a.0, b.0) {
-                let (Ok(x), Ok(y)) = (i32::try_from(cx), i32::try_from(cy)) else {
-                    continue;
-                };
-                if !self.grid.is_blocked(Cell::new(x, y)) {
-                    continue;
-                }
-                let centre = (cx as f64 * s, cy as f64 * s);
-                let lo = (centre.0 - s / 2.0, centre.1 - s / 2.0);
-                let hi = (centre.0 + s / 2.0, centre.1 + s / 2.0);
-                let found = segment_box_distance(a, b, lo, hi);
-                if found.0 < best.0 {
-                    best = found;
-                }
+        for (lo, hi) in self.blocked_boxes_near(a, b, best.0.min(limit)) {
+            let found = segment_box_distance(a, b, lo, hi);
+            if found.0 < best.0 {
+                best = found;
             }
         }
         best
@@ -161,27 +144,37 @@ impl World {
                 return true;
             }
         }
-        // Cell c spans [(c − ½)·s, (c + ½)·s]: those reaching into [u0 − r, u1 + r].
-        let cells = |u0: f64, u1: f64| {
-            ceil_to_i64((u0.min(u1) - r) / s - 0.5)..=floor_to_i64((u0.max(u1) + r) / s + 0.5)
+        self.blocked_boxes_near(a, b, r)
+            .any(|(lo, hi)| segment_box_distance(a, b, lo, hi).0 <= r)
+    }
+
+    /// The boxes `(lo, hi)` of the blocked cells that reach into the bounding box of `a → b`
+    /// grown by `reach`: the only cells that can come within `reach` of the segment. Cell c
+    /// spans [(c − ½)·s, (c + ½)·s].
+    fn blocked_boxes_near(
+        &self,
+        a: Point,
+        b: Point,
+        reach: f64,
+    ) -> impl Iterator<Item = (Point, Point)> + '_ {
+        let s = self.cell_size_m;
+        let cells = move |u0: f64, u1: f64| {
+            ceil_to_i64((u0.min(u1) - reach) / s - 0.5)
+                ..=floor_to_i64((u0.max(u1) + reach) / s + 0.5)
         };
-        for cy in cells(a.1, b.1) {
-            for cx in cells(a.0, b.0) {
-                let (Ok(x), Ok(y)) = (i32::try_from(cx), i32::try_from(cy)) else {
-                    continue;
-                };
-                if !self.grid.is_blocked(Cell::new(x, y)) {
-                    continue;
-                }
-                let centre = (cx as f64 * s, cy as f64 * s);
-                let lo = (centre.0 - s / 2.0, centre.1 - s / 2.0);
-                let hi = (centre.0 + s / 2.0, centre.1 + s / 2.0);
-                if segment_box_distance(a, b, lo, hi).0 <= r {
-                    return true;
-                }
-            }
-        }
-        false
+        let columns = cells(a.0, b.0);
+        cells(a.1, b.1)
+            .flat_map(move |cy| columns.clone().map(move |cx| (cx, cy)))
+            .filter_map(move |(cx, cy)| {
+                let cell = Cell::new(i32::try_from(cx).ok()?, i32::try_from(cy).ok()?);
+                self.grid.is_blocked(cell).then(|| {
+                    let centre = (cx as f64 * s, cy as f64 * s);
+                    (
+                        (centre.0 - s / 2.0, centre.1 - s / 2.0),
+                        (centre.0 + s / 2.0, centre.1 + s / 2.0),
+                    )
+                })
+            })
     }
 }
 
