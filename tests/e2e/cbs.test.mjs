@@ -2,27 +2,16 @@
 // points, step through constraint-tree nodes and check the tree and the marked conflict, run
 // to the end, play back, export cbs_output.yaml and check it with `planlab check`; and the
 // page keeps answering (short frames) while a long CBS runs.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
 import {
-  serveDist, launchBrowser, openPlayground, screenshot, clickCell, dragCells, walls, eventually,
+  sharedPlayground, scratchDir, openPlayground, screenshot, clickCell, dragCells, walls, eventually,
 } from './harness.mjs';
 
-let server, browser, dir;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-  dir = fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-cbs-'));
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-  fs.rmSync(dir, { recursive: true, force: true });
-});
+const { server, browser } = sharedPlayground();
+const dir = scratchDir('planlab-cbs-');
 
 async function download(page, selector, name) {
   const [d] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);

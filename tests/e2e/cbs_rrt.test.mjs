@@ -3,23 +3,15 @@
 // with the grid CBS tree component, shows a clicked node's continuous paths, conflict and
 // constraints, then runs to the end and the plan plays back on the main grid at float
 // positions (and matches the command line's plan for the same seed and samples).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { serveDist, launchBrowser, openPlayground, screenshot, eventually, repoRoot } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, eventually, repoRoot } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const { server, browser } = sharedPlayground();
 
 const panel = '.continuous-cbs-panel';
 

@@ -1,25 +1,17 @@
 // Issue 4's editing through the real UI: draw walls, place robots with fetch points, undo and
 // redo, reload restores, share links, the "?" overlay and keyboard use, and downloads that
 // the CLI accepts.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import {
-  serveDist, launchBrowser, openPlayground, screenshot, clickCell, dragCells, walls, robotRows, eventually,
+  sharedPlayground, launchBrowser, openPlayground, screenshot, clickCell, dragCells, walls, robotRows, eventually,
 } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const { server, browser } = sharedPlayground();
 
 /** An empty 6 × 5 arena with the corridor example's robots removed, built through the UI. */
 async function emptyArena(page) {

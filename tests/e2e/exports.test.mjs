@@ -1,26 +1,16 @@
 // What the playground downloads is exactly what the CLI writes for the same input: env.yaml
 // for an imported two-stage pair, the per-stage files of a plan with fetch points, and the
 // cbs_output.yaml of a plan found in the page (statistics included; only runtime_s differs).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
-import { serveDist, launchBrowser, openPlayground, fixture } from './harness.mjs';
+import { sharedPlayground, scratchDir, openPlayground, fixture } from './harness.mjs';
 
 const cli = process.env.PLANLAB_CLI;
-let server, browser, dir;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-  dir = fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-export-'));
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-  fs.rmSync(dir, { recursive: true, force: true });
-});
+const { server, browser } = sharedPlayground();
+const dir = scratchDir('planlab-export-');
 
 async function download(page, selector) {
   const [d] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);

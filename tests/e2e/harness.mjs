@@ -6,6 +6,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -52,6 +53,30 @@ export function serveDist() {
       resolve({ url: `http://127.0.0.1:${port}/`, close: () => new Promise((r) => server.close(r)) });
     });
   });
+}
+
+/** The static server and the browser that every test of the calling file shares: started
+ * before its first test, closed after its last. The two objects are filled in by `before`
+ * ({ url, close } and { context, close }). */
+export function sharedPlayground() {
+  const server = {};
+  const browser = {};
+  before(async () => {
+    Object.assign(server, await serveDist());
+    Object.assign(browser, await launchBrowser());
+  });
+  after(async () => {
+    await browser.close?.();
+    await server.close?.();
+  });
+  return { server, browser };
+}
+
+/** A scratch folder for the calling file's tests, removed after its last test. */
+export function scratchDir(prefix) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), prefix));
+  after(() => fs.rmSync(dir, { recursive: true, force: true }));
+  return dir;
 }
 
 /** Headless Chromium with a fresh profile; resolves to { context, close }. */

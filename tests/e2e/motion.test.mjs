@@ -3,13 +3,13 @@
 // async collision and its score, the fix applied and re-run without collision, the modes
 // switched, playback, and the real-arena files compared byte for byte with
 // `planlab export-real`.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { serveDist, launchBrowser, openPlayground, screenshot, fixture, repoRoot } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, fixture, repoRoot } from './harness.mjs';
 
 const STAGES = [
   fixture('lab/student/real_world/cbs_output_1_fetch.yaml'),
@@ -18,15 +18,7 @@ const STAGES = [
 const ENV = path.join(repoRoot, 'static/scenarios/final_challenge.yaml');
 const CLI = process.env.PLANLAB_CLI ?? path.join(repoRoot, 'target/debug/planlab');
 
-let server, browser;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const { server, browser } = sharedPlayground();
 
 /** Opens the playground (final challenge), loads the two stage files, picks the Burger with
  * the real robot's follower and waits until every mode's rollout is in the score table. */

@@ -1,18 +1,10 @@
 // Planning in the page: A* for one robot stepped, watched and run through the real buttons,
 // with the searched cells drawn, the outcome in plain words and the plan played back.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serveDist, launchBrowser, openPlayground, screenshot, eventually, fixture } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, eventually, fixture } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const { server, browser } = sharedPlayground();
 
 const expansions = async (page) => Number(await page.locator('[data-stat=expansions]').innerText());
 

@@ -3,20 +3,12 @@
 // RRT* cost plot), seeds (a new seed gives a different tree, the same seed the same tree),
 // the in-browser time per 10 000 RRT* samples (printed for the report), and the comparator
 // (table filled for every chosen planner, side-by-side plots, SVG download).
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { serveDist, launchBrowser, openPlayground, screenshot, eventually } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, eventually } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const { server, browser } = sharedPlayground();
 
 /** Edges drawn in every stage's tree: one `M` per edge in each path's d, checked against the
  * data-edges count the panel writes. */

@@ -1,19 +1,11 @@
 // Issue 2's front-end checks through the real page: the default scenario is drawn, fixture
 // files import (one file, and a map plus agents pair), and a broken file shows the core's
 // message while the previous scenario stays.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serveDist, launchBrowser, openPlayground, screenshot, fixture, walls, robotRows } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, fixture, walls, robotRows } from './harness.mjs';
 
-let server, browser;
-before(async () => {
-  server = await serveDist();
-  browser = await launchBrowser();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const { server, browser } = sharedPlayground();
 
 test('the final challenge is drawn: 10 × 10 cells, walls, two robots with fetch points', async () => {
   const started = Date.now();
