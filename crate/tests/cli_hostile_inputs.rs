@@ -201,8 +201,10 @@ fn rollouts_and_nmpc_runs_are_sized_before_they_start() {
 #[test]
 fn continuous_planners_honour_the_time_limit() {
     let dir = temp_dir("time");
-    // Two robots that must swap in a 2 × 1 corridor: no plan exists, so CBS would run to its
-    // (raised) node limit; the time limit ends it first.
+    // Two robots of radius 0.3 that must swap in a 2 × 1 corridor: they cannot pass (two
+    // diameters are 1.2 cells, the corridor 1), so no plan exists and CBS would run to its
+    // (raised) node limit; the time limit ends it first. (With the default radius they can
+    // pass, and a fast build finds that plan within the limit.)
     let swap = write(
         &dir,
         "swap.yaml",
@@ -219,6 +221,8 @@ fn continuous_planners_honour_the_time_limit() {
                 "1000000",
                 "--time-limit",
                 "0.5",
+                "--radius",
+                "0.3",
                 "-o",
                 "-",
             ],
