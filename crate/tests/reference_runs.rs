@@ -147,8 +147,9 @@ fn joint_cbs_plan_of_the_final_challenge_in_pybullet() {
 /// student's copies were left out of the fixtures as identical) and the joint plan
 /// `./final_challenge/cbs_output_rrt.yaml` — not the two stage files the reference's README
 /// names, which hold robot 1 only (rolled out, they take robot 1 51.7 s, 13 % slow: a
-/// different plan). With the file the script reads, robot 1 is within 3 %; robot 2 is 3.4 %
-/// early (known gap, docs/rollouts.md). No contact (closest approach 0.886 m).
+/// different plan). With the file the script reads both robots are within 3 % (robot 2 was
+/// 3.4 % early until the kobuki's slipping wheels were modelled: with a 0.2 m "reached"
+/// square its path is mostly turns). No contact (closest approach 0.886 m).
 #[test]
 fn students_own_rrt_plan_in_pybullet() {
     let r = Run::pybullet(
@@ -158,8 +159,7 @@ fn students_own_rrt_plan_in_pybullet() {
     )
     .roll();
     assert_eq!(r.collisions, vec![]);
-    assert_finish(&r.robots[..1], &[45.73], 0.03);
-    assert_finish(&r.robots[1..], &[52.43], 0.04);
+    assert_finish(&r.robots, &[45.73, 52.43], 0.03);
 }
 
 /// Robot 1 touches the wall cube (7, 4) and jams there, as in PyBullet: its wheels are

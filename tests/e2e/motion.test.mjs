@@ -9,7 +9,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { sharedPlayground, openPlayground, screenshot, fixture, repoRoot } from './harness.mjs';
+import { sharedPlayground, scratchDir, openPlayground, screenshot, fixture, repoRoot } from './harness.mjs';
 
 const STAGES = [
   fixture('lab/student/real_world/cbs_output_1_fetch.yaml'),
@@ -19,6 +19,7 @@ const ENV = path.join(repoRoot, 'static/scenarios/final_challenge.yaml');
 const CLI = process.env.PLANLAB_CLI ?? path.join(repoRoot, 'target/debug/planlab');
 
 const { server, browser } = sharedPlayground();
+const scratch = scratchDir('planlab-motion-');
 
 /** Opens the playground (final challenge), loads the two stage files, picks the Burger with
  * the real robot's follower and waits until every mode's rollout is in the score table. */
@@ -141,8 +142,8 @@ test('NMPC: every robot reaches its goal through its fetch point; solve time at 
   assert.ok(await page.isChecked('input[name=nmpc-preset][value=burger-sim]'));
   assert.equal(await page.locator('[data-note=nmpc-limits]').getAttribute('data-max-linear'), '0.22');
   await page.check('input[name=nmpc-preset][value=pybullet-course]');
-  await page.waitForSelector('[data-note=nmpc-limits][data-max-linear="0.7"]');
-  assert.match(await page.locator('[data-note=nmpc-limits]').innerText(), /Limits from pybullet-course: at most 0\.70 m\/s and 4\.78 rad\/s, body radius 0\.176 m/);
+  await page.waitForSelector('[data-note=nmpc-limits][data-max-linear="0.72"]');
+  assert.match(await page.locator('[data-note=nmpc-limits]').innerText(), /Limits from pybullet-course: at most 0\.72 m\/s and 4\.90 rad\/s, body radius 0\.176 m/);
   await page.check('input[name=nmpc-preset][value=burger-sim]');
   await page.click('[data-cmd=nmpc-run]');
   await page.waitForSelector('.nmpc-arena .nmpc-robot .predicted');
@@ -243,9 +244,9 @@ test('the preset picks the robots: PyBullet by default, the lab robots collide w
   assert.equal(note.split('ω =').length - 1, 1, `the law is shown once: ${note}`);
   assert.doesNotMatch(note, /\. [a-z]/, `no sentence starts in lower case: ${note}`);
   assert.match(await page.locator('[data-note=mode]').innerText(), /^Mode async: each robot follows its waypoints/);
-  // As planlab simulate (default preset): no collision, last robot at 39.2 s.
+  // As planlab simulate (default preset): no collision, last robot at 38.5 s.
   assert.equal(await cell(page, 'async', 'robot-collisions'), '0');
-  assert.equal(await cell(page, 'async', 'score'), '39.2 s');
+  assert.equal(await cell(page, 'async', 'score'), '38.5 s');
   // The page's own timing of the 2-robot final-challenge rollout (240 Hz, trace kept): a
   // figure for the docs, not an assertion on the clock.
   const asyncMs = await page.locator('.compute-time').getAttribute('data-async-ms');
@@ -268,6 +269,54 @@ test('the preset picks the robots: PyBullet by default, the lab robots collide w
   assert.equal(await cell(page, 'async', 'score'), '92.3 s');
   assert.equal(await page.locator('.preset-comparison tr.shown').getAttribute('data-preset'), 'turtlebot3-lab');
   await screenshot(page, 'motion-05-preset-lab');
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+test('on a skewed marker set the rollout maps every point through the homography, as planlab simulate --markers', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#plan-input', STAGES);
+  await page.waitForSelector('.motion-arena');
+  // Cells 0.074 m across and 0.09–0.10 m high: no one cell size fits this arena.
+  const markers = 'id500: [-0.44, 0.52]\nid501: [0.44, 0.5]\nid502: [0.42, -0.47]\nid503: [-0.43, -0.5]\n';
+  await page.click('.motion-calibration summary');
+  await page.fill('.motion-calibration textarea', markers);
+  await page.click('[data-cmd=read-markers]');
+  await page.waitForSelector('.motion-calibration [data-corner="500"][data-side=real][data-axis=x]');
+  await page.click('[data-cmd=use-arena]');
+  // PyBullet's solid cubes do not exist on the real arena: the lab robots drive there.
+  await page.waitForFunction(() =>
+    document.querySelector('[data-note=arena]')?.innerText.includes('homography'), null, { timeout: 10000 });
+  assert.ok(await page.isChecked('input[name=motion-preset][value=turtlebot3-lab]'));
+  // The arena is where the robots drive, not a slider moved off the preset.
+  assert.doesNotMatch(await page.locator('[data-note=preset]').innerText(), /Sliders moved/);
+  await page.waitForFunction(() => {
+    const rows = document.querySelectorAll('.score-table tbody tr');
+    return rows.length === 3 && !document.querySelector('.motion-panel .progress');
+  }, null, { timeout: 60000 });
+  // At t = 0 each robot stands on its start cell, mapped back from the camera frame.
+  const x0 = Number(await page.locator('.rollout-robot[data-robot="1"]').getAttribute('data-x'));
+  const y0 = Number(await page.locator('.rollout-robot[data-robot="1"]').getAttribute('data-y'));
+  const [, sx, sy] = fs.readFileSync(STAGES[0], 'utf8').match(/x: (\S+)\s+y: (\S+)/).map(Number);
+  assert.ok(Math.hypot(x0 - sx, y0 - sy) < 0.05, `robot 1 drawn at (${x0}, ${y0}), its start is (${sx}, ${sy})`);
+  const score = await cell(page, 'async', 'score');
+  const collisions = await cell(page, 'async', 'robot-collisions');
+  await screenshot(page, 'motion-05-arena');
+  if (fs.existsSync(CLI)) {
+    fs.writeFileSync(path.join(scratch, 'skewed_markers.yaml'), markers);
+    const out = JSON.parse(execFileSync(CLI, ['simulate', ENV, ...STAGES, '--markers', path.join(scratch, 'skewed_markers.yaml'),
+      '--preset', 'turtlebot3-lab', '--json'], { encoding: 'utf8' }).trim().split('\n')[0]);
+    assert.equal(score, `${out.score_s.toFixed(1)} s`, 'the page scores the arena run as the CLI does');
+    assert.equal(Number(collisions), out.collisions.filter((c) => c.kind === 'robot').length);
+  } else {
+    console.log(`no CLI at ${CLI}: the arena rollout compared with the CLI skipped`);
+  }
+  // Moving the cell-size slider goes back to square cells.
+  await page.$eval('#setting-cell-size', (el) => {
+    el.value = '0.5';
+    el.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await page.waitForFunction(() => !document.querySelector('[data-note=arena]'), null, { timeout: 10000 });
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

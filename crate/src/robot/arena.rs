@@ -126,14 +126,23 @@ impl Arena {
     /// Metres per simulation unit: the mean ratio of the four sides' lengths, so a rollout
     /// can run at the real arena's scale.
     pub fn cell_size_m(&self) -> f64 {
+        self.side_ratios().sum::<f64>() / 4.0
+    }
+
+    /// The shortest and longest metres per simulation unit along the four sides: equal for
+    /// a square marker set, apart for a skewed one.
+    pub fn cell_size_range_m(&self) -> (f64, f64) {
+        self.side_ratios()
+            .fold((f64::INFINITY, 0.0), |(lo, hi), r| (lo.min(r), hi.max(r)))
+    }
+
+    /// Each side's length in metres over its length in simulation units.
+    fn side_ratios(&self) -> impl Iterator<Item = f64> + '_ {
         let side = |p: &[Point; 4], k: usize| {
             let (a, b) = (p[k], p[(k + 1) % 4]);
             (a.0 - b.0).hypot(a.1 - b.1)
         };
-        (0..4)
-            .map(|k| side(&self.real, k) / side(&self.sim, k))
-            .sum::<f64>()
-            / 4.0
+        (0..4).map(move |k| side(&self.real, k) / side(&self.sim, k))
     }
 
     /// The plan's waypoints in the camera frame (floats, times kept), for the robots.

@@ -334,6 +334,7 @@ mod tests {
             max_linear: 0.7,
             max_angular: 4.78,
             radius_m: 0.176,
+            grip: None,
         };
         // The wall's normal points -x; the robot faces it at 75° from its surface.
         let normal = (-1.0, 0.0);

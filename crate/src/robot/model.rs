@@ -32,6 +32,19 @@ pub struct RobotModel {
     pub max_angular: f64,
     /// Radius of the disk that contains the robot's footprint (m).
     pub radius_m: f64,
+    /// How fast the wheels' grip lets the body change its twist; `None` for a robot taken to
+    /// follow its commands within one tick.
+    pub grip: Option<Grip>,
+}
+
+/// The fastest change of forward speed (m/s²) and of turn rate (rad/s²) the wheels can
+/// push the body to. Both come from the same friction at the wheels' contacts, so together
+/// they bound an ellipse: a robot braking hard turns slowly, as a kobuki in PyBullet does
+/// when it swings round from full speed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Grip {
+    pub linear_accel: f64,
+    pub angular_accel: f64,
 }
 
 impl Default for RobotModel {
@@ -41,6 +54,7 @@ impl Default for RobotModel {
             max_linear: 0.22,
             max_angular: 2.84,
             radius_m: 0.105,
+            grip: None,
         }
     }
 }
@@ -52,6 +66,27 @@ impl RobotModel {
         Twist {
             linear: clamp_finite(command.linear, self.max_linear),
             angular: clamp_finite(command.angular, self.max_angular),
+        }
+    }
+
+    /// The twist the body reaches over one tick of `dt` when the wheels ask for `wanted`
+    /// while it moves at `current`: all of it if the grip allows, else as far toward it as
+    /// the friction ellipse lets, keeping the direction of the change.
+    pub fn accelerate(&self, current: Twist, wanted: Twist, dt: f64) -> Twist {
+        let Some(grip) = self.grip else {
+            return wanted;
+        };
+        let (dv, dw) = (
+            wanted.linear - current.linear,
+            wanted.angular - current.angular,
+        );
+        let need = (dv / (grip.linear_accel * dt)).hypot(dw / (grip.angular_accel * dt));
+        if need <= 1.0 {
+            return wanted;
+        }
+        Twist {
+            linear: current.linear + dv / need,
+            angular: current.angular + dw / need,
         }
     }
 
@@ -133,6 +168,43 @@ mod tests {
             angular: 1.0,
         });
         assert!((left - 0.02).abs() < 1e-12 && (right - 0.18).abs() < 1e-12);
+    }
+
+    #[test]
+    fn grip_bounds_the_change_of_twist_by_an_ellipse() {
+        let kinematic = RobotModel::default();
+        let rest = Twist::default();
+        let full = Twist {
+            linear: 0.7,
+            angular: 0.0,
+        };
+        assert_eq!(kinematic.accelerate(rest, full, 0.01), full);
+        let m = RobotModel {
+            grip: Some(Grip {
+                linear_accel: 8.0,
+                angular_accel: 20.0,
+            }),
+            ..RobotModel::default()
+        };
+        // Straight from rest: 8 m/s² for 0.01 s.
+        let t = m.accelerate(rest, full, 0.01);
+        assert!((t.linear - 0.08).abs() < 1e-12 && t.angular == 0.0, "{t:?}");
+        // A small change within the grip is reached at once.
+        let near = Twist {
+            linear: 0.05,
+            angular: 0.1,
+        };
+        assert_eq!(m.accelerate(rest, near, 0.01), near);
+        // Braking and turning at once share the ellipse: the change keeps its direction
+        // and lies on the ellipse's edge.
+        let swing = Twist {
+            linear: -0.7,
+            angular: 3.0,
+        };
+        let t = m.accelerate(full, swing, 0.01);
+        let (dv, dw) = (t.linear - 0.7, t.angular);
+        assert!(((dv / 0.08).hypot(dw / 0.2) - 1.0).abs() < 1e-12, "{t:?}");
+        assert!((dw / dv - 3.0 / -1.4).abs() < 1e-12, "{t:?}");
     }
 
     #[test]

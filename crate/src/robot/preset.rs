@@ -6,9 +6,11 @@
 //! - [`RobotPreset::PybulletCourse`]: the course's PyBullet scripts (final_challenge.py and
 //!   its copies). Each robot's thread sets wheel velocities `20·cos θ ± 5·θ` rad/s on the
 //!   kobuki ("turtlebot.urdf") as fast as it can loop while PyBullet steps in real time at
-//!   240 Hz: about 0.70 m/s forward and ω = 1.52·θ, no other cap. A waypoint is reached
-//!   inside the square |dx|, |dy| < 0.4 m (`checkPosWithBias(…, 0.4)`). The body is a disk
-//!   of radius 0.176 m and starts facing +x (`getQuaternionFromEuler([0, 0, 0])`).
+//!   240 Hz: 0.72 m/s forward and ω = 1.56·θ as PyBullet moves the kobuki, no other cap,
+//!   the body's twist following the command as fast as the wheels' grip allows (8 m/s²,
+//!   20 rad/s², shared). A waypoint is reached inside the square |dx|, |dy| < 0.4 m
+//!   (`checkPosWithBias(…, 0.4)`). The body is a disk of radius 0.176 m and starts facing
+//!   +x (`getQuaternionFromEuler([0, 0, 0])`).
 //! - [`RobotPreset::PybulletStudent`]: the student's copy (final_challenge_rrt.py), the same
 //!   robot and law with `dis_th = 0.1`: reached inside |dx|, |dy| < 0.1 m.
 //! - [`RobotPreset::Turtlebot3Lab`]: the real TurtleBot3 Burgers with the lab's ROS follower
@@ -27,7 +29,7 @@
 //!   one body.
 
 use crate::robot::controller::{ControllerConfig, Disturbance, FollowerLaw, ReachedShape};
-use crate::robot::model::RobotModel;
+use crate::robot::model::{Grip, RobotModel};
 use crate::robot::rollout::RolloutConfig;
 use serde::{Deserialize, Serialize};
 
@@ -102,8 +104,8 @@ impl RobotPreset {
     pub fn help(self) -> &'static str {
         match self {
             RobotPreset::PybulletCourse => {
-                "the course's PyBullet scripts: kobuki r 0.176 m, 0.70 m/s, ω = 1.52·θ, \
-                 reached in a 0.8 m square (dis_th 0.4), 240 Hz, cubes are solid and the \
+                "the course's PyBullet scripts: kobuki r 0.176 m, 0.72 m/s, ω = 1.56·θ, \
+                 wheels that slip (8 m/s²), reached in a 0.8 m square (dis_th 0.4), 240 Hz, cubes are solid and the \
                  force-limited wheels can jam on them"
             }
             RobotPreset::PybulletStudent => {
@@ -216,11 +218,17 @@ impl RobotPreset {
 }
 
 /// The kobuki in the PyBullet scripts, whose "reached" square has half-width `dis_th`.
+///
+/// The figures are the kobuki's as PyBullet moves it (tools/pybullet/step_response.py, the
+/// URDF's bodies, wheels and casters under `setJointMotorControl2(…, force = 1)` at 240 Hz),
+/// not the nominal 20 rad/s × 0.035 m: its wheels roll on an effective radius of about
+/// 0.036 m, so the body drives at 0.72 m/s and turns at 1.56·θ; and it cannot follow a step
+/// in its command at once, because its wheels slip: from rest it reaches 0.72 m/s in about
+/// 0.09 s (8 m/s²), and swinging round from full speed it needs up to 0.3 s (turn changes
+/// at about 20 rad/s², sharing the grip with the braking).
 fn pybullet(dis_th: f64) -> PresetParameters {
-    // Wheel targets 20 rad/s × 0.035 m wheel radius; turning 2 × 5 rad/s × 0.035 m over the
-    // 0.23 m track.
-    let (speed, turn_gain) = (0.70, 1.52);
-    // ω = 1.52·θ with |θ| ≤ π: the script sets no other limit.
+    let (speed, turn_gain) = (0.72, 1.56);
+    // ω = 1.56·θ with |θ| ≤ π: the script sets no other limit.
     let top_turn = turn_gain * std::f64::consts::PI;
     PresetParameters {
         robot: RobotModel {
@@ -228,6 +236,10 @@ fn pybullet(dis_th: f64) -> PresetParameters {
             max_linear: speed,
             max_angular: top_turn,
             radius_m: 0.176,
+            grip: Some(Grip {
+                linear_accel: 8.0,
+                angular_accel: 20.0,
+            }),
         },
         controller: ControllerConfig {
             law: FollowerLaw::Sim {
@@ -247,7 +259,7 @@ fn pybullet(dis_th: f64) -> PresetParameters {
         force_limited_wheels: true,
         solid_walls: true,
         // Cutting a right-angle corner from inside the square strays up to about
-        // (1 − 1/√2)·dis_th from the polyline, plus the turn's overshoot at 0.70 m/s (0.05 m
+        // (1 − 1/√2)·dis_th from the polyline, plus the turn's overshoot at 0.72 m/s (0.05 m
         // let CCBS's final-challenge plan graze a cube under pybullet-student: 0.1 m does not).
         tracking_margin_m: 0.1 + 0.3 * dis_th,
         cell_size_m: 1.0,
@@ -291,7 +303,7 @@ mod tests {
         assert_eq!(p.controller.reached_shape, ReachedShape::Square);
         assert!((p.dt - 1.0 / 240.0).abs() < 1e-15);
         // The speed cap is the preset's, not the Burger's 0.22 m/s.
-        assert_eq!(p.robot.max_linear, 0.70);
+        assert_eq!(p.robot.max_linear, 0.72);
         let lab = RobotPreset::Turtlebot3Lab.parameters();
         // The script's navigation() caps; the Burger's own 0.22 m/s binds first.
         assert_eq!(

@@ -305,12 +305,21 @@ impl Rollout {
             );
         }
         let r = config.robot;
+        let grip = r.grip.map_or([None, None], |g| {
+            [
+                Some(("grip's top acceleration", g.linear_accel)),
+                Some(("grip's top turn acceleration", g.angular_accel)),
+            ]
+        });
         for (name, v) in [
             ("robot radius", r.radius_m),
             ("robot top speed", r.max_linear),
             ("robot top turn rate", r.max_angular),
             ("wheel separation", r.wheel_separation_m),
-        ] {
+        ]
+        .into_iter()
+        .chain(grip.into_iter().flatten())
+        {
             if !(v.is_finite() && v > 0.0) {
                 return problem(format!("{name} must be a positive number, got {v}"));
             }
@@ -671,7 +680,8 @@ impl Stepper for Rollout {
             {
                 robot.finish_time_s = Some(self.time_s);
             }
-            let mut applied = self.config.robot.saturate(robot.follower.actuate(decided));
+            let wheels_ask = self.config.robot.saturate(robot.follower.actuate(decided));
+            let mut applied = self.config.robot.accelerate(robot.twist, wheels_ask, dt);
             robot.pinned_against = self.pressed[i].filter(|&normal| {
                 self.config.force_limited_wheels
                     && contact::pinned(

@@ -360,14 +360,9 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
         let mode = mode.clone();
         Callback::from(move |m: ModeChoice| mode.set(m))
     };
-    let on_cell_size = {
+    let on_arena = {
         let settings = settings.clone();
-        Callback::from(move |cell_size_m: f64| {
-            settings.set(RolloutSettings {
-                cell_size_m,
-                ..(*settings).clone()
-            })
-        })
+        Callback::from(move |arena| settings.set(settings.on_arena(arena)))
     };
 
     let toggle = {
@@ -441,7 +436,7 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                             }
                             { fix_box(&fix, &holds) }
                             <Calibration scenario={props.scenario.clone()} loaded={(*loaded).clone()}
-                                         holds={(*holds).clone()} on_cell_size={on_cell_size} />
+                                         holds={(*holds).clone()} on_arena={on_arena} />
                         </div>
                         if let Some(set) = &*runs {
                             <div class="motion-plots">

@@ -58,21 +58,29 @@ pub fn ArenaView(props: &ArenaViewProps) -> Html {
             if let Some((set, run)) = run {
                 { for run.report.robots.iter().enumerate().map(|(i, robot)| {
                     let style = robot_style(props.scenario.agent_index(&robot.name).unwrap_or(i));
-                    let scale = 1.0 / set.cell_size_m;
+                    // The trace is in metres; the world maps it back to cells (through the
+                    // markers' homography on a real arena).
+                    let cells = |p: &planlab::robot::model::Pose| set.world.to_grid_units((p.x, p.y));
                     let samples = &run.trace[i];
                     let upto = ((t / run.dt).floor().max(0.0) as usize).min(samples.len());
                     let trail: Vec<String> = samples[..upto].iter().step_by(TRAIL_EVERY)
-                        .map(|s| point(s.pose.x * scale, s.pose.y * scale)).collect();
+                        .map(|s| { let (x, y) = cells(&s.pose); point(x, y) }).collect();
                     let Some(now) = run.sample_at(i, t) else { return html! {} };
-                    let (cx, cy) = at(now.pose.x * scale, now.pose.y * scale);
-                    let r = set.radius_m * scale;
+                    let (gx, gy) = cells(&now.pose);
+                    let (cx, cy) = at(gx, gy);
+                    let r = set.radius_m / set.world.cell_size_m();
                     // Long enough to see even when the robot is small next to a cell.
                     let tick = r.max(0.18) * 1.6;
-                    let (hx, hy) = (cx + tick * now.pose.heading.cos(), cy - tick * now.pose.heading.sin());
+                    // The heading in cells: a point just ahead mapped like the centre (a
+                    // real arena may turn or mirror the camera's frame).
+                    let step = 0.01 * set.world.cell_size_m();
+                    let ahead = set.world.to_grid_units((now.pose.x + step * now.pose.heading.cos(), now.pose.y + step * now.pose.heading.sin()));
+                    let heading = (ahead.1 - gy).atan2(ahead.0 - gx);
+                    let (hx, hy) = (cx + tick * heading.cos(), cy - tick * heading.sin());
                     let target = props.plan.agents.get(i).and_then(|a| a.waypoints.get(now.target));
                     html! {
                         <g class="rollout-robot" data-robot={robot.name.to_string()}
-                           data-x={format!("{:.3}", now.pose.x * scale)} data-y={format!("{:.3}", now.pose.y * scale)}>
+                           data-x={format!("{gx:.3}")} data-y={format!("{gy:.3}")}>
                             <polyline class="trail" points={trail.join(" ")} fill="none" stroke={style.colour}
                                       stroke-width="0.07" stroke-linejoin="round" stroke-linecap="round" opacity="0.85" />
                             if let Some(wp) = target {

@@ -85,8 +85,8 @@ pub struct CalibrationProps {
     pub scenario: Rc<Scenario>,
     pub loaded: Option<Rc<LoadedPlan>>,
     pub holds: Vec<Hold>,
-    /// Run the rollouts at the arena's metres per cell.
-    pub on_cell_size: Callback<f64>,
+    /// Run the rollouts on this arena, every point through its markers' homography.
+    pub on_arena: Callback<Arena>,
 }
 
 #[function_component]
@@ -249,8 +249,8 @@ pub fn Calibration(props: &CalibrationProps) -> Html {
                             { "sim → real: " }
                             <code>{ (0..3).map(|r| format!("[{:.5} {:.5} {:.5}]", h[(r, 0)], h[(r, 1)], h[(r, 2)])).collect::<Vec<_>>().join(" ") }</code>
                             { format!(" · {cell:.4} m per cell ") }
-                            <button class="small" data-cmd="use-arena-scale" title="Roll out at the real arena's scale"
-                                    onclick={props.on_cell_size.reform(move |_: MouseEvent| cell)}>{ "Roll out at this scale" }</button>
+                            <button class="small" data-cmd="use-arena" title="Roll out on the real arena: every point through the markers' homography, with the lab robots (turtlebot3-lab) if the preset's walls are solid"
+                                    onclick={{ let arena = arena.clone(); props.on_arena.reform(move |_: MouseEvent| arena.clone()) }}>{ "Roll out on this arena" }</button>
                         </p>
                         <p class="stage-names">
                             <label>{ "Stage files named " }

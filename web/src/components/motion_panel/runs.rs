@@ -41,7 +41,8 @@ impl ModeRun {
 pub struct RunSet {
     pub id: u64,
     pub runs: Vec<ModeRun>,
-    pub cell_size_m: f64,
+    /// Where the robots drove: the views map the trace's metres back to cells through it.
+    pub world: World,
     pub radius_m: f64,
 }
 
@@ -57,9 +58,13 @@ impl RunSet {
     }
 }
 
-/// The world the robots drive in: the scenario's walls at the chosen cell size.
+/// The world the robots drive in: the scenario's walls at the chosen cell size, or mapped
+/// onto the real arena through its markers.
 pub fn world(scenario: &Scenario, settings: &RolloutSettings) -> Result<World, String> {
-    World::new(scenario.grid.clone(), settings.cell_size_m)
+    match &settings.arena {
+        Some(arena) => Ok(World::on_arena(scenario.grid.clone(), arena.clone())),
+        None => World::new(scenario.grid.clone(), settings.cell_size_m),
+    }
 }
 
 pub struct RolloutBatch {
@@ -67,7 +72,7 @@ pub struct RolloutBatch {
     todo: Vec<(ModeChoice, Rollout)>,
     done: Vec<ModeRun>,
     spent_ms: f64,
-    cell_size_m: f64,
+    world: World,
     radius_m: f64,
 }
 
@@ -94,7 +99,7 @@ impl RolloutBatch {
             todo,
             done: Vec::new(),
             spent_ms: 0.0,
-            cell_size_m: settings.cell_size_m,
+            world,
             radius_m: settings.config(ModeChoice::Async, holds).robot.radius_m,
         })
     }
@@ -130,7 +135,7 @@ impl RolloutBatch {
             Rc::new(RunSet {
                 id: self.id,
                 runs: std::mem::take(&mut self.done),
-                cell_size_m: self.cell_size_m,
+                world: self.world.clone(),
                 radius_m: self.radius_m,
             })
         })

@@ -4,6 +4,7 @@
 //! is the only translation.
 
 use crate::components::widgets::slider::{slider, Slider};
+use planlab::robot::arena::Arena;
 use planlab::robot::controller::{ControllerConfig, FollowerLaw, ReachedShape};
 use planlab::robot::preset::RobotPreset;
 use planlab::robot::rollout::{Hold, Mode, RolloutConfig};
@@ -62,7 +63,11 @@ pub struct RolloutSettings {
     pub tolerance_m: f64,
     /// Timed mode's seconds per plan step; `None` follows the core's default for the caps.
     pub seconds_per_step: Option<f64>,
+    /// Metres per cell; on a real arena the mean of its sides' (for paces and sizes only).
     pub cell_size_m: f64,
+    /// The real arena the plan is rolled out on, if chosen in the calibration: then the
+    /// markers' homography, not the cell size, maps every point (skewed marker sets too).
+    pub arena: Option<Arena>,
 }
 
 impl Default for RolloutSettings {
@@ -83,12 +88,39 @@ impl RolloutSettings {
             tolerance_m: p.controller.tolerance_m,
             seconds_per_step: None,
             cell_size_m: p.cell_size_m,
+            arena: None,
         }
     }
 
-    /// True while no slider has moved the settings away from the preset.
+    /// These settings on the real arena of `arena`. The arena's obstacles are marks on the
+    /// floor (the core refuses solid walls there), so a preset with solid walls gives way
+    /// to the lab robots' own, turtlebot3-lab.
+    pub fn on_arena(&self, arena: Arena) -> Self {
+        let base = if self.preset.parameters().solid_walls {
+            RolloutSettings::of(RobotPreset::Turtlebot3Lab)
+        } else {
+            self.clone()
+        };
+        RolloutSettings {
+            cell_size_m: arena.cell_size_m(),
+            arena: Some(arena),
+            ..base
+        }
+    }
+
+    /// True while no slider has moved the settings away from the preset (a real arena, and
+    /// the cell size it gives, are where, not how, the robots drive).
     pub fn is_the_preset(&self) -> bool {
-        *self == RolloutSettings::of(self.preset)
+        let preset = RolloutSettings::of(self.preset);
+        let how = match self.arena {
+            Some(_) => RolloutSettings {
+                arena: None,
+                cell_size_m: preset.cell_size_m,
+                ..self.clone()
+            },
+            None => self.clone(),
+        };
+        how == preset
     }
 
     /// The core's configuration for one mode, with the holds applied and the trace kept for
@@ -217,6 +249,11 @@ pub fn SettingsForm(props: &SettingsFormProps) -> Html {
                 if !s.is_the_preset() {
                     <span class="preset-line">{ format!("Sliders moved: {} with the gains set below.", law_name(&s.law)) }</span>
                 }
+                if let Some(arena) = &s.arena {
+                    <span class="preset-line" data-note="arena">{ format!(
+                        "On the real arena: every point goes through the markers' homography (cells {:.3}–{:.3} m); moving the cell-size slider goes back to square cells.",
+                        arena.cell_size_range_m().0, arena.cell_size_range_m().1) }</span>
+                }
                 <span class="preset-line" data-note="mode">{ format!("Mode {}: {}.", props.mode.name(), props.mode.explain()) }</span>
             </p>
             <PresetComparison shown={s.preset} />
@@ -225,7 +262,7 @@ pub fn SettingsForm(props: &SettingsFormProps) -> Html {
                 { slider(Slider { id: "max-linear", label: "linear cap", unit: "m/s", min: 0.02, max: 1.0, step: 0.01 }, s.max_linear, edit(|s, v| s.max_linear = v)) }
                 { slider(Slider { id: "max-angular", label: "angular cap", unit: "rad/s", min: 0.1, max: 5.0, step: 0.01 }, s.max_angular, edit(|s, v| s.max_angular = v)) }
                 { slider(Slider { id: "tolerance", label: "waypoint tolerance", unit: "m", min: 0.01, max: 0.5, step: 0.01 }, s.tolerance_m, edit(|s, v| s.tolerance_m = v)) }
-                { slider(Slider { id: "cell-size", label: "cell size", unit: "m", min: 0.05, max: 1.0, step: 0.005 }, s.cell_size_m, edit(|s, v| s.cell_size_m = v)) }
+                { slider(Slider { id: "cell-size", label: "cell size", unit: "m", min: 0.05, max: 1.0, step: 0.005 }, s.cell_size_m, edit(|s, v| { s.cell_size_m = v; s.arena = None; })) }
                 { slider(Slider { id: "step-seconds", label: "timed: s per step", unit: "s", min: 0.5, max: 20.0, step: 0.05 }, pace, edit(|s, v| s.seconds_per_step = Some(v))) }
             </div>
         </div>
@@ -238,7 +275,8 @@ pub struct PresetComparisonProps {
 }
 
 /// Why predictions differ between presets: each preset's speed, turning, "reached" test,
-/// footprint, tick and walls side by side, the one in use highlighted.
+/// footprint, tick, walls and how fast its twist follows a command, side by side, the one
+/// in use highlighted.
 #[function_component]
 pub fn PresetComparison(props: &PresetComparisonProps) -> Html {
     html! {
@@ -248,7 +286,7 @@ pub fn PresetComparison(props: &PresetComparisonProps) -> Html {
                 <thead><tr>
                     <th>{ "preset" }</th><th>{ "top speed" }</th><th>{ "turn cap" }</th>
                     <th>{ "reached" }</th><th>{ "radius" }</th><th>{ "tick" }</th>
-                    <th>{ "cell" }</th><th>{ "walls" }</th>
+                    <th>{ "cell" }</th><th>{ "walls" }</th><th>{ "grip" }</th>
                 </tr></thead>
                 <tbody>
                 { for RobotPreset::ALL.into_iter().map(|p| {
@@ -268,6 +306,10 @@ pub fn PresetComparison(props: &PresetComparisonProps) -> Html {
                             <td>{ format!("{:.0} Hz", 1.0 / q.dt) }</td>
                             <td>{ format!("{:.3} m", q.cell_size_m) }</td>
                             <td>{ if q.solid_walls { "solid" } else { "drawn only" } }</td>
+                            <td>{ match q.robot.grip {
+                                Some(g) => format!("{:.0} m/s², {:.0} rad/s²", g.linear_accel, g.angular_accel),
+                                None => "at once".to_string(),
+                            } }</td>
                         </tr>
                     }
                 }) }
@@ -278,6 +320,8 @@ pub fn PresetComparison(props: &PresetComparisonProps) -> Html {
                    waypoint reached 0.4 m early, so they cut corners; the lab's ROS follower \
                    slows into every waypoint and, on the real arena's 9 cm cells, its robots are \
                    wider than a cell, so plans that are clear in PyBullet touch there. \
+                   PyBullet's kobukis slip: their twist takes up to 0.3 s to follow a sharp \
+                   turn, which is what a path of many small waypoints costs. \
                    Contacts are simulated: a robot that hits a cube slides along it or jams." }
             </p>
         </details>
