@@ -68,7 +68,15 @@ for (const [choice, algo] of [['cbs', 'cbs'], ['staged', 'cbs-staged']]) {
     await page.waitForFunction(() => /env_2\.yaml \+ env_2_stage\.yaml/.test(document.querySelector('.source').innerText));
     await page.selectOption('select[aria-label="Planner"]', choice);
     await page.click('[data-cmd=plan-run]');
-    await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
+    // The staged plan has a seam conflict: the page says so as the CLI does, not "Solved".
+    const outcome = algo === 'cbs-staged' ? 'violations' : 'solved';
+    await page.locator(`[data-outcome=${outcome}]`).waitFor({ timeout: 20000 });
+    if (algo === 'cbs-staged') {
+      const said = await page.locator('[data-outcome=violations]').innerText();
+      assert.match(said, /the independent check finds 1 problem/);
+      assert.match(said, /t = 24: robots 1 and 2 are both at \(6, 0\)/);
+      assert.match(said, /each stage on its own/);
+    }
     const env = path.join(dir, `${algo}-env.yaml`);
     fs.writeFileSync(env, await download(page, '[data-cmd=export-env]'));
     const web = await download(page, '[data-cmd=export-plan]');

@@ -91,12 +91,17 @@ test('a robot walled off from its goal is reported as unsolvable', async () => {
 
 test('the final challenge with the staged lab variant and with prioritised planning', async () => {
   const page = await openPlayground(browser.context, server.url);
-  for (const planner of ['staged', 'prioritised']) {
+  // The staged plan's robots meet at the seam (as `planlab plan --algo cbs-staged` reports,
+  // exit 1): planned, not solved. Prioritised planning's plan is sound.
+  for (const [planner, outcome, said] of [
+    ['staged', 'violations', /^Planned \(lab cost \d+, makespan \d+\), but the independent check finds 1 problem/],
+    ['prioritised', 'solved', /Solved: lab cost \d+/],
+  ]) {
     await page.selectOption('select[aria-label="Planner"]', planner);
     await page.click('[data-cmd=plan-run]');
-    const solved = page.locator('[data-outcome=solved]');
-    await solved.waitFor({ timeout: 20000 });
-    assert.match(await solved.innerText(), /Solved: lab cost \d+/);
+    const verdict = page.locator(`[data-outcome=${outcome}]`);
+    await verdict.waitFor({ timeout: 20000 });
+    assert.match(await verdict.innerText(), said);
     await page.locator('.timeline').waitFor();
     await page.click('[data-cmd=plan-reset]');
   }
@@ -111,7 +116,9 @@ test('the staged plan of the lab pair: its seam conflict marked on the timeline 
   await page.waitForFunction(() => /env_2\.yaml \+ env_2_stage\.yaml/.test(document.querySelector('.source').innerText));
   await page.selectOption('select[aria-label="Planner"]', 'staged');
   await page.click('[data-cmd=plan-run]');
-  await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
+  // Not "Solved": the planner's verdict is the independent check's, as `planlab plan`'s.
+  await page.locator('[data-outcome=violations]').waitFor({ timeout: 20000 });
+  assert.equal(await page.locator('[data-outcome=solved]').count(), 0);
   // `planlab check` finds the same one: "t = 24: robots 1 and 2 are both at (6, 0)".
   const items = page.locator('.plan-conflicts li');
   await items.first().waitFor();

@@ -9,6 +9,7 @@
 
 use crate::browser::now_ms;
 use crate::frame_budget::{run_frame, run_slice, Flow, Slice};
+use planlab::check::check_grid_plan;
 use planlab::grid::Cell;
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
@@ -99,6 +100,10 @@ pub struct Planner {
     /// The search's statistics when it found a plan (written into the downloaded
     /// cbs_output.yaml as `planlab plan` writes them, for the planners it has).
     pub statistics: Option<Statistics>,
+    /// What the independent check (`planlab::check`, which shares no code with the
+    /// planners) finds wrong with the plan found, as `planlab plan` reports it; empty for a
+    /// sound plan. Only cbs-staged can leave something: robots meeting at a stage's seam.
+    pub violations: Rc<Vec<String>>,
     /// Set once the page has found a plan and until Reset or another planner is chosen:
     /// edits of a small scenario then replan at once.
     pub live: bool,
@@ -154,6 +159,7 @@ impl Default for Planner {
             node_search: None,
             result: None,
             statistics: None,
+            violations: Rc::default(),
             live: false,
             version: 0,
         }
@@ -262,6 +268,14 @@ impl Planner {
             Outcome::Solved(solution) => {
                 self.live = true;
                 self.statistics = Some(solution.statistics);
+                if let Some(scenario) = &self.scenario {
+                    self.violations = Rc::new(
+                        check_grid_plan(scenario, &solution.plan)
+                            .iter()
+                            .map(ToString::to_string)
+                            .collect(),
+                    );
+                }
                 Ok(Rc::new(solution.plan))
             }
             other => Err(other.describe()),

@@ -74,10 +74,24 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
     };
     let disabled = blocked.is_some() || finished;
     let outcome = match (&p.result, current) {
-        (Some(Ok(plan)), true) => html! {
+        (Some(Ok(plan)), true) if p.violations.is_empty() => html! {
             <p class="outcome ok" data-outcome="solved">
                 { format!("Solved: lab cost {}, makespan {}.", plan.lab_cost(), plan.makespan()) }
             </p>
+        },
+        // Planned, but not a plan the robots can drive: said as `planlab plan` says it
+        // (which exits 1 for it), never as a green "Solved".
+        (Some(Ok(plan)), true) => html! {
+            <div class="outcome bad" data-outcome="violations" role="alert">
+                <p>{ format!(
+                    "Planned (lab cost {}, makespan {}), but the independent check finds {} {}:",
+                    plan.lab_cost(), plan.makespan(), p.violations.len(),
+                    if p.violations.len() == 1 { "problem" } else { "problems" }) }</p>
+                <ul>{ for p.violations.iter().map(|v| html! { <li>{ v }</li> }) }</ul>
+                if p.algorithm == Algorithm::CbsStaged {
+                    <p class="why">{ "CBS per stage plans each stage on its own, so robots can meet where one stage ends and the next begins; CBS plans all stages together." }</p>
+                }
+            </div>
         },
         (Some(Err(why)), true) => {
             html! { <p class="outcome bad" data-outcome="failed">{ why }</p> }
