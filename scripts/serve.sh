@@ -5,4 +5,6 @@ set -euo pipefail
 source "$(dirname "$0")/env.sh"
 "$root/scripts/setup.sh"
 cd "$root"
-exec trunk serve --release --offline --address 127.0.0.1 --port "${PORT:-8080}"
+# No live reload: its script would sit in dist/, which lab staff may host as it is, and log a
+# WebSocket error on every page there.
+exec trunk serve --release --offline --no-autoreload --address 127.0.0.1 --port "${PORT:-8080}"

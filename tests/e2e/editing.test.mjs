@@ -140,9 +140,15 @@ test('every control is reachable by keyboard; "?" lists the keys', async () => {
   await overlay.waitFor();
   await eventually(async () => assert.match(await overlay.innerText(), /Ctrl\+Z/));
   await eventually(async () => assert.match(await overlay.innerText(), /paint walls/));
+  // The playback keys too.
+  assert.match(await overlay.innerText(), /play or pause the plan/);
+  assert.match(await overlay.innerText(), /step the plan back or forward/);
   await screenshot(page, '13-help-overlay');
   await page.keyboard.press('Escape');
   await overlay.waitFor({ state: 'detached' });
+  // Tool buttons are named by their tool, not "Wallw" (label and key run together).
+  assert.equal(await page.getByRole('button', { name: 'Wall', exact: true }).count(), 1);
+  assert.equal(await page.getByRole('button', { name: 'Start', exact: true }).getAttribute('aria-keyshortcuts'), 's');
 
   // Tab reaches the grid; arrows move the cursor and Enter paints with the wall tool.
   let reachedGrid = false;

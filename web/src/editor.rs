@@ -123,17 +123,37 @@ pub enum Action {
     Redo,
 }
 
+/// One undo step: a scenario and what the header called it then, so undoing an import
+/// brings back the old name as well as the old map.
+#[derive(Clone, Debug, PartialEq)]
+struct Snapshot {
+    scenario: Rc<Scenario>,
+    source: String,
+}
+
+/// The header's name for a scenario changed by hand since it was loaded.
+fn edited(source: &str) -> String {
+    if source.ends_with(EDITED) {
+        source.to_owned()
+    } else {
+        format!("{source}{EDITED}")
+    }
+}
+
+const EDITED: &str = " (edited)";
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Editor {
     pub scenario: Rc<Scenario>,
-    /// Where the scenario came from ("final challenge", a file name), shown in the header.
+    /// Where the scenario came from ("final challenge", a file name), shown in the header;
+    /// marked "(edited)" once changed by hand.
     pub source: String,
     pub tool: Tool,
     pub selected: usize,
     /// The message of the last failed import, shown until dismissed or replaced.
     pub import_error: Option<String>,
-    undo: Vec<Rc<Scenario>>,
-    redo: Vec<Rc<Scenario>>,
+    undo: Vec<Snapshot>,
+    redo: Vec<Snapshot>,
     gesture: Option<Gesture>,
     /// The scenario as it was when the current press began, pushed to `undo` on release if
     /// the stroke changed anything.
@@ -173,8 +193,7 @@ impl Editor {
         let mut next = self.clone();
         match action {
             Action::Load { scenario, source } => {
-                next.commit(scenario);
-                next.source = source;
+                next.commit(scenario, source);
                 next.import_error = None;
                 next.selected = 0;
             }
@@ -189,7 +208,7 @@ impl Editor {
             Action::AddRobot => {
                 let scenario = with_new_robot(&self.scenario)?;
                 next.selected = scenario.agents.len() - 1;
-                next.commit(scenario);
+                next.edit(scenario);
             }
             Action::RemoveSelectedRobot => return self.apply(Action::RemoveRobot(self.selected)),
             Action::RemoveRobot(i) => {
@@ -199,7 +218,7 @@ impl Editor {
                 let mut scenario = (*self.scenario).clone();
                 scenario.agents.remove(i);
                 next.selected = self.selected.min(scenario.agents.len().saturating_sub(1));
-                next.commit(scenario);
+                next.edit(scenario);
             }
             Action::RemoveFetch { agent, index } => {
                 let mut scenario = (*self.scenario).clone();
@@ -208,43 +227,67 @@ impl Editor {
                     return None;
                 }
                 fetch.remove(index);
-                next.commit(scenario);
+                next.edit(scenario);
             }
-            Action::Resize { width, height } => {
-                next.commit(resized(&self.scenario, width, height)?)
-            }
+            Action::Resize { width, height } => next.edit(resized(&self.scenario, width, height)?),
             Action::ClearWalls => {
                 let mut scenario = (*self.scenario).clone();
                 scenario.grid =
                     Grid::new(scenario.grid.width().into(), scenario.grid.height().into())
                         .expect("the current size is valid");
-                next.commit(scenario);
+                next.edit(scenario);
             }
             Action::Undo => {
                 let previous = next.undo.pop()?;
-                next.redo
-                    .push(std::mem::replace(&mut next.scenario, previous));
-                next.clamp_selection();
+                let now = next.restore(previous);
+                next.redo.push(now);
             }
             Action::Redo => {
                 let later = next.redo.pop()?;
-                next.undo.push(std::mem::replace(&mut next.scenario, later));
-                next.clamp_selection();
+                let now = next.restore(later);
+                next.undo.push(now);
             }
         }
         (next != *self).then_some(next)
     }
 
-    /// Makes `scenario` current as one undoable edit (a no-op when it is the same).
-    fn commit(&mut self, scenario: Scenario) {
-        if scenario == *self.scenario {
+    /// Makes `scenario`, called `source`, current as one undoable step (a no-op when both
+    /// are the same).
+    fn commit(&mut self, scenario: Scenario, source: String) {
+        if scenario == *self.scenario && source == self.source {
             return;
         }
-        let previous = std::mem::replace(&mut self.scenario, Rc::new(scenario));
+        let previous = self.snapshot();
+        self.scenario = Rc::new(scenario);
+        self.source = source;
         self.push_undo(previous);
     }
 
-    fn push_undo(&mut self, previous: Rc<Scenario>) {
+    /// An edit by hand: the scenario changes and keeps its name, marked edited.
+    fn edit(&mut self, scenario: Scenario) {
+        if scenario != *self.scenario {
+            let source = edited(&self.source);
+            self.commit(scenario, source);
+        }
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            scenario: self.scenario.clone(),
+            source: self.source.clone(),
+        }
+    }
+
+    /// Makes `snapshot` current and returns what was current (for the other stack).
+    fn restore(&mut self, snapshot: Snapshot) -> Snapshot {
+        let now = self.snapshot();
+        self.scenario = snapshot.scenario;
+        self.source = snapshot.source;
+        self.clamp_selection();
+        now
+    }
+
+    fn push_undo(&mut self, previous: Snapshot) {
         self.undo.push(previous);
         if self.undo.len() > UNDO_DEPTH {
             self.undo.remove(0);
@@ -328,7 +371,11 @@ impl Editor {
         self.gesture = None;
         if let Some(base) = self.stroke_base.take() {
             if *base != *self.scenario {
-                self.push_undo(base);
+                self.push_undo(Snapshot {
+                    scenario: base,
+                    source: self.source.clone(),
+                });
+                self.source = edited(&self.source);
             }
         }
     }

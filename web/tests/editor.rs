@@ -232,3 +232,29 @@ fn half_scenarios_alone_are_refused_with_what_to_add() {
         "{err}"
     );
 }
+
+#[wasm_bindgen_test]
+fn the_header_name_is_marked_edited_and_undo_brings_the_old_name_back() {
+    let e = two_robots();
+    // A stroke, a cleared map, a new robot: each an edit of "test".
+    let painted = apply_all(e.clone(), stroke(Tool::Wall, &[(1, 1), (2, 1)]));
+    assert_eq!(painted.source, "test (edited)");
+    let cleared = painted.apply(Action::ClearWalls).unwrap();
+    assert_eq!(cleared.source, "test (edited)", "marked once");
+    assert_eq!(painted.apply(Action::Undo).unwrap().source, "test");
+    // An import, undone and redone, takes its name with it.
+    let loaded = cleared
+        .apply(Action::Load {
+            scenario: Scenario::new(Grid::new(3, 3).unwrap(), vec![]),
+            source: "env.yaml".into(),
+        })
+        .unwrap();
+    assert_eq!(loaded.source, "env.yaml");
+    let undone = loaded.apply(Action::Undo).unwrap();
+    assert_eq!(undone.source, "test (edited)");
+    assert_eq!(undone.scenario, cleared.scenario);
+    assert_eq!(undone.apply(Action::Redo).unwrap().source, "env.yaml");
+    // A stroke that changes nothing is no edit.
+    let same = apply_all(e.clone(), stroke(Tool::Erase, &[(1, 1)]));
+    assert_eq!(same.source, "test");
+}

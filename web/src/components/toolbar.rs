@@ -60,6 +60,7 @@ pub fn Toolbar(props: &ToolbarProps) -> Html {
                     <button class={classes!("tool", active.then_some("active"))}
                             data-tool={tool.label().to_lowercase()}
                             aria-pressed={active.to_string()}
+                            aria-label={tool.label()} aria-keyshortcuts={tool.key().to_string()}
                             title={format!("{} — {} ({})", tool.label(), tool.hint(), tool.key())}
                             onclick={dispatch.reform(move |_: MouseEvent| Action::SetTool(tool))}>
                         { tool.label() }<kbd>{ tool.key() }</kbd>
