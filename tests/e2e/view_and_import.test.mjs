@@ -3,7 +3,7 @@
 // message while the previous scenario stays.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { sharedPlayground, openPlayground, screenshot, fixture, walls, robotRows } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, fixture, walls, robotRows, eventually } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -126,6 +126,35 @@ test('a MovingAI map with its scen, and pasted YAML, import', async () => {
   await page.click('[data-cmd=import-paste]');
   await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 6);
   assert.deepEqual(await walls(page), ['1,1']);
+  await page.close();
+});
+
+test('a bad pasted YAML: its message is brought into view, the scenario kept; file pickers show keyboard focus', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.waitForSelector('rect.cell');
+  const before = await page.locator('rect.cell').count();
+  await page.click('.paste summary');
+  await page.locator('.paste textarea').scrollIntoViewIfNeeded();
+  await page.fill('.paste textarea', 'agents:\n- name: a\n  start: [0, 0\n');
+  await page.click('[data-cmd=import-paste]');
+  const error = page.locator('.import-error');
+  await error.waitFor();
+  // In the viewport, not hundreds of pixels above it.
+  await eventually(async () => {
+    const box = await error.boundingBox();
+    const height = page.viewportSize().height;
+    assert.ok(box && box.y >= -1 && box.y + box.height <= height + 1, `message at ${JSON.stringify(box)}, viewport ${height}`);
+  });
+  assert.match(await error.innerText(), /line \d+/);
+  assert.equal(await page.locator('rect.cell').count(), before);
+  await screenshot(page, '14-paste-error-in-view');
+  // The hidden file input's focus shows as a ring on its label.
+  await page.focus('#file-input');
+  await page.keyboard.press('Shift+Tab');
+  await page.keyboard.press('Tab');
+  const ring = await page.locator('.panel.files .file-pick').evaluate((el) => getComputedStyle(el).outlineStyle);
+  assert.equal(ring, 'solid');
+  assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
 

@@ -60,6 +60,16 @@ pub fn App(props: &AppProps) -> Html {
             None => editor,
         }
     });
+    // An import's message appears above the grid, wherever the user was: bring it into view.
+    let import_error_ref = use_node_ref();
+    {
+        let import_error_ref = import_error_ref.clone();
+        use_effect_with(editor.import_error.clone(), move |error| {
+            if let (Some(_), Some(element)) = (error, import_error_ref.cast::<web_sys::Element>()) {
+                browser::bring_into_view(&element);
+            }
+        });
+    }
     let help = use_reducer(|| HelpVisible(false));
     let playback = use_reducer(Playback::default);
     let planner = use_reducer(Planner::default);
@@ -141,7 +151,7 @@ pub fn App(props: &AppProps) -> Html {
             <main class="workspace">
                 <div class={classes!("stage", shown_plan.is_some().then_some("with-timeline"))} {ondragover} {ondrop}>
                     if let Some(message) = &editor.import_error {
-                        <div class="import-error" role="alert">
+                        <div class="import-error" role="alert" ref={import_error_ref}>
                             <strong aria-hidden="true">{ "⚠" }</strong>
                             <span class="message">{ message }</span>
                             <button class="small" aria-label="Dismiss"

@@ -116,6 +116,14 @@ pub fn copy_to_clipboard(text: &str) {
     }
 }
 
+/// Scrolls the page just enough that `element` is in view (a message that appears far from
+/// where the user is looking, e.g. above the files panel they pasted into).
+pub fn bring_into_view(element: &web_sys::Element) {
+    let options = web_sys::ScrollIntoViewOptions::new();
+    options.set_block(web_sys::ScrollLogicalPosition::Nearest);
+    element.scroll_into_view_with_scroll_into_view_options(&options);
+}
+
 /// Milliseconds since page load, for the planner's time budget per frame.
 pub fn now_ms() -> f64 {
     web_sys::window()
