@@ -53,6 +53,9 @@ test('stepping grows the tree: 100 samples, then 100 more', async () => {
   // steps run into the walls), and every node but a root hangs on one edge.
   assert.ok(after100 > 0 && after100 <= 100, `${after100} edges after 100 samples`);
   assert.equal(after100, (await nodesShown(page)) - 2, 'edges = nodes − one root per stage');
+  // The markers are drawn over the tree, not covered by it.
+  assert.ok(await page.locator('svg.rrt-tree').evaluate((svg) =>
+    svg.querySelector('path.tree-edges').compareDocumentPosition(svg.querySelector('g.stops')) & Node.DOCUMENT_POSITION_FOLLOWING));
   await page.click('#rrt-step');
   await eventually(async () => assert.equal(await samplesShown(page), 101));
   assert.equal(await page.locator('svg.rrt-tree circle.last-sample').count(), 1);

@@ -21,6 +21,13 @@ test('the final challenge is drawn: 10 × 10 cells, walls, two robots with fetch
   assert.equal(await page.locator('g.robot .marker-start').count(), 2);
   assert.equal(await page.locator('g.robot .marker-fetch').count(), 2);
   assert.equal(await page.locator('g.robot .marker-goal').count(), 2);
+  // Every robot's dotted stop order lies under every robot's markers (no line over a label).
+  assert.ok(await svg.evaluate((el) => {
+    const lines = [...el.querySelectorAll('g.robot-lines')];
+    const markers = [...el.querySelectorAll('g.robot')];
+    return lines.length === 2 && lines.every((l) => markers.every((m) => l.compareDocumentPosition(m) & Node.DOCUMENT_POSITION_FOLLOWING));
+  }));
+  assert.equal(await page.locator('g.robot-lines .route').first().getAttribute('stroke-dasharray'), '0 0.22');
   // y is up: row 9 is drawn above row 0.
   const top = await page.locator('rect.cell[data-x="0"][data-y="9"]').boundingBox();
   const bottom = await page.locator('rect.cell[data-x="0"][data-y="0"]').boundingBox();
@@ -147,7 +154,7 @@ test('a bad pasted YAML: its message is brought into view, the scenario kept; fi
   });
   assert.match(await error.innerText(), /line \d+/);
   assert.equal(await page.locator('rect.cell').count(), before);
-  await screenshot(page, '14-paste-error-in-view');
+  await screenshot(page, '15-paste-error-in-view');
   // The hidden file input's focus shows as a ring on its label.
   await page.focus('#file-input');
   await page.keyboard.press('Shift+Tab');

@@ -180,6 +180,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
         fmt(h as f64 + MARGIN + 0.1)
     );
 
+    let robot_layers = robot_layers(props, &top);
     html! {
         <svg ref={props.node_ref.clone()} class="grid-view" viewBox={view_box}
              xmlns="http://www.w3.org/2000/svg" role="application" tabindex="0"
@@ -202,67 +203,10 @@ pub fn GridView(props: &GridViewProps) -> Html {
                     }) }
                 </g>
             }) }
-            { for scenario.agents.iter().enumerate().map(|(i, robot)| {
-                let style = robot_style(i);
-                let centre = |c: Cell| (c.x as f64 + 0.5, top(c.y) + 0.5);
-                let route: Vec<String> = robot.stops().map(|c| {
-                    let (x, y) = centre(c);
-                    format!("{},{}", fmt(x), fmt(y))
-                }).collect();
-                let strong = i == props.selected;
-                let (gx, gy) = centre(robot.goal);
-                let (sx, sy) = centre(robot.start);
-                let planned = props.plan.as_ref().and_then(|p| p.agent(&robot.name));
-                // Plan points (x, y up) to SVG points (cell centres).
-                let svg_points = |points: &[(f64, f64)]| -> String {
-                    points.iter().map(|&(x, y)| format!("{},{}", fmt(x + 0.5), fmt(top(0) - y + 0.5)))
-                        .collect::<Vec<_>>().join(" ")
-                };
-                let task_route = html! {
-                    <polyline class="route" points={route.join(" ")} fill="none"
-                              stroke={style.colour} stroke-width={if strong { "0.055" } else { "0.04" }}
-                              stroke-dasharray="0.16 0.12" stroke-linecap="round"
-                              stroke-linejoin="round" opacity={if strong { "0.7" } else { "0.4" }} />
-                };
-                let start_or_body = match planned.and_then(|a| position(a, props.time).map(|p| (a, p))) {
-                    Some((agent, (x, y))) => {
-                        let whole: Vec<(f64, f64)> = agent.waypoints.iter().map(|w| (w.x, w.y)).collect();
-                        html! {
-                            <>
-                                <polyline class="planned-path" points={svg_points(&whole)} fill="none"
-                                          stroke={style.colour} stroke-width="0.05" opacity="0.35"
-                                          stroke-linecap="round" stroke-linejoin="round" />
-                                <polyline class="trail" points={svg_points(&trail(agent, props.time))} fill="none"
-                                          stroke={style.colour} stroke-width="0.12" opacity="0.75"
-                                          stroke-linecap="round" stroke-linejoin="round" />
-                                <g class="robot-body" data-x={format!("{x:.2}")} data-y={format!("{y:.2}")}>
-                                    <Marker style={style} role={Role::Start} cx={x + 0.5} cy={top(0) - y + 0.5}
-                                            label={robot.name.to_string()} />
-                                </g>
-                            </>
-                        }
-                    }
-                    None => html! {
-                        <>
-                            { task_route }
-                            <Marker style={style} role={Role::Start} cx={sx} cy={sy}
-                                    label={robot.name.to_string()} />
-                        </>
-                    },
-                };
-                html! {
-                    <g class="robot" data-robot={robot.name.to_string()}>
-                        <Marker style={style} role={Role::Goal} cx={gx} cy={gy}
-                                label={robot.name.to_string()} />
-                        { for robot.fetch.iter().enumerate().map(|(k, &f)| {
-                            let (fx, fy) = centre(f);
-                            html! { <Marker style={style} role={Role::Fetch} cx={fx} cy={fy}
-                                            label={(k + 1).to_string()} /> }
-                        }) }
-                        { start_or_body }
-                    </g>
-                }
-            }) }
+            // Every robot's lines first, then every robot's markers, so no route or path is
+            // drawn over a marker or its label.
+            { for robot_layers.iter().map(|(lines, _)| lines.clone()) }
+            { for robot_layers.iter().map(|(_, markers)| markers.clone()) }
             { for props.node_paths.iter().map(|paths| html! {
                 <g class="node-paths" pointer-events="none">
                     { for paths.iter().enumerate().map(|(i, path)| {
@@ -315,6 +259,73 @@ pub fn GridView(props: &GridViewProps) -> Html {
             }) }
         </svg>
     }
+}
+
+/// Per robot, what is drawn under every marker (the order of its stops, or its planned path
+/// and trail) and its markers (start or moving body, fetch points, goal).
+fn robot_layers(props: &GridViewProps, top: &dyn Fn(i32) -> f64) -> Vec<(Html, Html)> {
+    props.scenario.agents.iter().enumerate().map(|(i, robot)| {
+        let style = robot_style(i);
+        let centre = |c: Cell| (c.x as f64 + 0.5, top(c.y) + 0.5);
+        let route: Vec<String> = robot.stops().map(|c| {
+            let (x, y) = centre(c);
+            format!("{},{}", fmt(x), fmt(y))
+        }).collect();
+        let strong = i == props.selected;
+        let (gx, gy) = centre(robot.goal);
+        let (sx, sy) = centre(robot.start);
+        let planned = props.plan.as_ref().and_then(|p| p.agent(&robot.name));
+        // Plan points (x, y up) to SVG points (cell centres).
+        let svg_points = |points: &[(f64, f64)]| -> String {
+            points.iter().map(|&(x, y)| format!("{},{}", fmt(x + 0.5), fmt(top(0) - y + 0.5)))
+                .collect::<Vec<_>>().join(" ")
+        };
+        // The order of the robot's stops, as the crow flies: a row of dots, so it is not
+        // taken for a path (a planned path is a solid line, and goes round walls).
+        let task_route = html! {
+            <polyline class="route" points={route.join(" ")} fill="none"
+                      stroke={style.colour} stroke-width={if strong { "0.09" } else { "0.07" }}
+                      stroke-dasharray="0 0.22" stroke-linecap="round"
+                      stroke-linejoin="round" opacity={if strong { "0.75" } else { "0.45" }} />
+        };
+        let (lines, start_or_body) = match planned.and_then(|a| position(a, props.time).map(|p| (a, p))) {
+            Some((agent, (x, y))) => {
+                let whole: Vec<(f64, f64)> = agent.waypoints.iter().map(|w| (w.x, w.y)).collect();
+                (html! {
+                    <>
+                        <polyline class="planned-path" points={svg_points(&whole)} fill="none"
+                                  stroke={style.colour} stroke-width="0.05" opacity="0.35"
+                                  stroke-linecap="round" stroke-linejoin="round" />
+                        <polyline class="trail" points={svg_points(&trail(agent, props.time))} fill="none"
+                                  stroke={style.colour} stroke-width="0.12" opacity="0.75"
+                                  stroke-linecap="round" stroke-linejoin="round" />
+                    </>
+                }, html! {
+                    <g class="robot-body" data-x={format!("{x:.2}")} data-y={format!("{y:.2}")}>
+                        <Marker style={style} role={Role::Start} cx={x + 0.5} cy={top(0) - y + 0.5}
+                                label={robot.name.to_string()} />
+                    </g>
+                })
+            }
+            None => (task_route, html! {
+                <Marker style={style} role={Role::Start} cx={sx} cy={sy}
+                        label={robot.name.to_string()} />
+            }),
+        };
+        let markers = html! {
+            <g class="robot" data-robot={robot.name.to_string()}>
+                <Marker style={style} role={Role::Goal} cx={gx} cy={gy}
+                        label={robot.name.to_string()} />
+                { for robot.fetch.iter().enumerate().map(|(k, &f)| {
+                    let (fx, fy) = centre(f);
+                    html! { <Marker style={style} role={Role::Fetch} cx={fx} cy={fy}
+                                    label={(k + 1).to_string()} /> }
+                }) }
+                { start_or_body }
+            </g>
+        };
+        (html! { <g class="robot-lines" data-robot={robot.name.to_string()}>{ lines }</g> }, markers)
+    }).collect()
 }
 
 /// Floor and walls. Small grids get one rect per cell (class `cell`, and `wall` when

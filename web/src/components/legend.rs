@@ -43,7 +43,7 @@ pub fn Legend() -> Html {
                     <span>{ "on the open list" }</span>
                 </li>
             </ul>
-            <p class="note">{ "Each robot has its own colour and shape; dashes show the order it must visit its cells." }</p>
+            <p class="note">{ "Each robot has its own colour and shape; a row of dots shows the order it must visit its cells, as the crow flies (not a path: a planned path is a solid line)." }</p>
         </section>
     }
 }

@@ -137,13 +137,15 @@ pub fn tree_view(scenario: &Scenario, session: &RrtSession) -> Html {
             <rect x="-0.5" y="-0.5" width={w.to_string()} height={h.to_string()} fill={FLOOR}
                   stroke={WALL} stroke-width="0.06" />
             { walls }
-            <g opacity="0.55">{ stops }</g>
             { trees }
             <path class="rewired-old" d={old_edges} stroke={REWIRED} stroke-width="1.5" stroke-dasharray="3 3"
                   vector-effect="non-scaling-stroke" fill="none" opacity="0.7" />
             <path class="rewired" data-edges={rewired.to_string()} d={new_edges} stroke={REWIRED}
                   stroke-width="2.5" vector-effect="non-scaling-stroke" fill="none" />
             { best }
+            // The start, fetch and goal markers over the tree (a grown tree would cover
+            // them), a little transparent so the edges beneath still show.
+            <g class="stops" opacity="0.85">{ stops }</g>
             { last }
         </svg>
     }
