@@ -39,6 +39,7 @@ pub mod continuous;
 pub mod grid;
 pub mod io;
 pub mod nmpc;
+pub mod palette;
 pub mod plan;
 pub mod robot;
 pub mod scenario;

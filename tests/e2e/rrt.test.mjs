@@ -194,6 +194,12 @@ test('the comparator fills its table and draws one plot per planner', async () =
   assert.equal(await page.locator('.compare-plots svg g[id^=panel-]').count(), 5);
   const planned = rows.filter((r) => !r.failed).length;
   assert.equal(await page.locator('.compare-plots svg polyline').count(), 2 * planned);
+  // Each robot in the grid's colour (the comparator drew its own palette).
+  const gridColours = await page.locator('svg.grid-view g.robot .marker-goal').evaluateAll((ms) =>
+    ms.map((m) => (m.querySelector('[stroke]') ?? m).getAttribute('stroke')?.toLowerCase()));
+  const pathColours = await page.locator('.compare-plots svg g[id^=panel-]').first().locator('polyline')
+    .evaluateAll((ps) => ps.map((p) => p.getAttribute('stroke').toLowerCase()));
+  assert.deepEqual(pathColours, gridColours.slice(0, pathColours.length), `${pathColours} vs ${gridColours}`);
   await page.locator('.compare-plots').scrollIntoViewIfNeeded();
   await screenshot(page, 'rrt-05-comparator');
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#compare-download')]);

@@ -1,18 +1,9 @@
-//! How robots are told apart: a colour from the Okabe–Ito palette (distinguishable with the
-//! common colour-vision deficiencies) and a marker shape, so two robots differ in shape even
-//! where colours are hard to tell apart, plus the robot's name written on its markers.
+//! How robots are told apart: a colour from the core's Okabe–Ito palette
+//! ([`planlab::palette`], distinguishable with the common colour-vision deficiencies) and a
+//! marker shape, so two robots differ in shape even where colours are hard to tell apart,
+//! plus the robot's name written on its markers.
 
-/// Okabe–Ito colours, in an order where neighbours differ most; yellow is left out because it
-/// vanishes on the light floor.
-const COLOURS: [&str; 7] = [
-    "#0072B2", // blue
-    "#D55E00", // vermillion
-    "#009E73", // bluish green
-    "#CC79A7", // reddish purple
-    "#E69F00", // orange
-    "#56B4E9", // sky blue
-    "#000000", // black
-];
+use planlab::palette::robot_colour;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Shape {
@@ -78,7 +69,7 @@ pub struct RobotStyle {
 /// look different.
 pub fn robot_style(index: usize) -> RobotStyle {
     RobotStyle {
-        colour: COLOURS[index % COLOURS.len()],
+        colour: robot_colour(index),
         shape: SHAPES[index % SHAPES.len()],
     }
 }

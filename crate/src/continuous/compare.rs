@@ -6,6 +6,7 @@
 
 use super::geometry::Point;
 use super::{plan, ContinuousAlgo, Params, Stats};
+use crate::palette::robot_colour;
 use crate::plan::Plan;
 use crate::scenario::Scenario;
 use std::fmt::Write;
@@ -76,9 +77,6 @@ pub fn table(entries: &[Entry]) -> String {
 const PANEL: f64 = 320.0;
 const MARGIN: f64 = 12.0;
 const TITLE: f64 = 36.0;
-const COLOURS: [&str; 6] = [
-    "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-];
 
 /// Side-by-side plots, one panel per planner.
 pub fn svg(scenario: &Scenario, entries: &[Entry]) -> String {
@@ -145,7 +143,7 @@ pub fn svg(scenario: &Scenario, entries: &[Entry]) -> String {
                     );
                 }
                 for (i, a) in plan.agents.iter().enumerate() {
-                    let colour = COLOURS[i % COLOURS.len()];
+                    let colour = robot_colour(i);
                     let pts: Vec<String> = a
                         .waypoints
                         .iter()
@@ -172,7 +170,7 @@ pub fn svg(scenario: &Scenario, entries: &[Entry]) -> String {
             }
         }
         for (i, agent) in scenario.agents.iter().enumerate() {
-            let colour = COLOURS[i % COLOURS.len()];
+            let colour = robot_colour(i);
             let centre = |c: crate::grid::Cell| px(Point::new(c.x as f64, c.y as f64));
             let (sx, sy) = centre(agent.start);
             let _ = writeln!(
