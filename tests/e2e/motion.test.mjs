@@ -185,6 +185,10 @@ test('NMPC straight-line mode: a robot stalls at a wall (the seed\'s failure)', 
   await page.waitForFunction(() => document.querySelector('.nmpc-status')?.dataset.status === 'done', null, { timeout: 120000 });
   assert.ok((await page.locator('.nmpc-robot[data-finished=false]').count()) >= 1, 'at least one robot must stall');
   assert.match(await page.locator('.nmpc-collisions').innerText(), /score: none/);
+  // With no plan drawn, each robot's fetch point and goal show where it is driving.
+  assert.equal(await page.locator('.nmpc-arena .nmpc-targets').count(), 2);
+  assert.equal(await page.locator('.nmpc-arena .nmpc-targets .marker-goal').count(), 2);
+  assert.equal(await page.locator('.nmpc-arena .nmpc-targets .marker-fetch').count(), 2);
   await page.locator('.nmpc-panel').screenshot({ path: path.join(repoRoot, 'tests/e2e/screenshots/motion-08-nmpc-straight-stalls.png') });
   assert.deepEqual(page.pageErrors, []);
   await page.close();

@@ -1,9 +1,10 @@
-//! The NMPC run drawn now: the plan beneath, each robot's trail, the reference it tracks over
-//! the horizon (dashed, dark) and its predicted horizon ahead of it (its colour, one dot per
-//! step), its footprint with heading, and collisions.
+//! The NMPC run drawn now: the plan beneath, each robot's fetch points and goal (what it
+//! drives to, in straight mode the only thing that shows where it is going), its trail, the
+//! reference it tracks over the horizon (dashed, dark) and its predicted horizon ahead of it
+//! (its colour, one dot per step), its footprint with heading, and collisions.
 
 use super::job::NmpcFrame;
-use crate::components::marker::fmt;
+use crate::components::marker::{fmt, Marker, Role};
 use crate::components::widgets::arena::{floor, svg_point};
 use crate::palette::robot_style;
 use planlab::robot::model::RobotModel;
@@ -45,6 +46,19 @@ pub fn NmpcView(props: &NmpcViewProps) -> Html {
                                       stroke-width="0.05" stroke-dasharray="0.12 0.1" opacity="0.4" /> }
                 }) }
             }
+            { for props.scenario.agents.iter().enumerate().map(|(i, agent)| {
+                let style = robot_style(i);
+                let (gx, gy) = at(agent.goal.x as f64, agent.goal.y as f64);
+                html! {
+                    <g class="nmpc-targets" data-robot={agent.name.to_string()} opacity="0.8">
+                        { for agent.fetch.iter().enumerate().map(|(k, c)| {
+                            let (fx, fy) = at(c.x as f64, c.y as f64);
+                            html! { <Marker style={style} role={Role::Fetch} cx={fx} cy={fy} label={(k + 1).to_string()} /> }
+                        }) }
+                        <Marker style={style} role={Role::Goal} cx={gx} cy={gy} label={agent.name.to_string()} />
+                    </g>
+                }
+            }) }
             { for f.robots.iter().enumerate().map(|(i, robot)| {
                 let style = robot_style(props.scenario.agents.iter().position(|a| a.name.to_string() == robot.name).unwrap_or(i));
                 let (cx, cy) = at(robot.pose.x, robot.pose.y);
