@@ -7,6 +7,7 @@
 //! looks the same outside the page.
 
 use crate::components::marker::{fmt, Marker, Role};
+use crate::components::widgets::arena::{axes, view_box, MARGIN};
 use crate::palette::robot_style;
 use crate::playback::{position, trail};
 use planlab::grid::Cell;
@@ -21,15 +22,12 @@ use yew::prelude::*;
 /// Above this many cells the floor is one rectangle with a line pattern instead of one
 /// rectangle per cell, which keeps a 512 × 512 grid fast to draw.
 const MAX_DRAWN_CELLS: usize = 64 * 64;
-/// Room around the cells for the coordinate labels, in cells.
-const MARGIN: f64 = 0.9;
 
 pub const FLOOR: &str = "#f7f5f0";
 pub const FLOOR_ALT: &str = "#efece4";
 pub const WALL: &str = "#3d4451";
 const GRID_LINE: &str = "#d9d4c7";
 const PROBLEM: &str = "#c62828";
-const AXIS: &str = "#6b6f78";
 /// Search colours: expanded cells a calm blue, cells on the open list a light amber.
 pub const CLOSED: &str = "#9ecae1";
 pub const OPEN: &str = "#fdd49e";
@@ -172,13 +170,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
     };
 
     let top = |y: i32| f64::from(h as i32 - 1 - y);
-    let view_box = format!(
-        "{} {} {} {}",
-        fmt(-MARGIN),
-        fmt(-0.1),
-        fmt(w as f64 + MARGIN + 0.1),
-        fmt(h as f64 + MARGIN + 0.1)
-    );
+    let view_box = view_box(w as f64, h as f64);
 
     let robot_layers = robot_layers(props, &top);
     html! {
@@ -355,33 +347,6 @@ fn floor(scenario: &Scenario, top: &dyn Fn(i32) -> f64) -> Html {
             <rect x="0" y="0" width={w.to_string()} height={h.to_string()} fill={FLOOR} />
             { for grid.obstacles().map(|c| html! {
                 <rect class="wall" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1" fill={WALL} />
-            }) }
-        </g>
-    }
-}
-
-/// Column numbers below the grid and row numbers to its left, thinned out on big grids.
-fn axes(w: u32, h: u32) -> Html {
-    let every = |n: u32| match n {
-        0..=20 => 1,
-        21..=60 => 5,
-        61..=200 => 10,
-        _ => 50,
-    };
-    let (ex, ey) = (every(w), every(h));
-    let font = if w.max(h) <= 20 {
-        0.38
-    } else {
-        0.38 * w.max(h) as f64 / 20.0
-    };
-    html! {
-        <g class="axes" font-size={fmt(font.min(2.0))} fill={AXIS}
-           font-family="Inter, 'Segoe UI', system-ui, sans-serif" pointer-events="none">
-            { for (0..w).filter(|x| x % ex == 0).map(|x| html! {
-                <text x={fmt(x as f64 + 0.5)} y={fmt(h as f64 + 0.55)} text-anchor="middle">{ x }</text>
-            }) }
-            { for (0..h).filter(|y| y % ey == 0).map(|y| html! {
-                <text x={fmt(-0.3)} y={fmt((h - 1 - y) as f64 + 0.5)} dy="0.35em" text-anchor="end">{ y }</text>
             }) }
         </g>
     }

@@ -5,7 +5,7 @@
 use super::runs::RunSet;
 use super::settings::ModeChoice;
 use crate::components::marker::fmt;
-use crate::components::widgets::arena::{floor, svg_point};
+use crate::components::widgets::arena::{axes, floor, svg_point, view_box};
 use crate::palette::robot_style;
 use planlab::plan::Plan;
 use planlab::robot::collision::CollisionKind;
@@ -42,10 +42,11 @@ pub fn ArenaView(props: &ArenaViewProps) -> Html {
         .and_then(|r| r.run(props.mode).map(|m| (r, m)));
     let t = props.time;
     html! {
-        <svg class="motion-arena" viewBox={format!("-0.1 -0.1 {} {}", fmt(w + 0.2), fmt(h + 0.2))}
+        <svg class="motion-arena" viewBox={view_box(w, h)}
              xmlns="http://www.w3.org/2000/svg" role="img"
              aria-label={format!("Rollout at {t:.1} s")} data-time={format!("{t:.2}")}>
             { floor(grid) }
+            { axes(grid.width(), grid.height()) }
             { for props.plan.agents.iter().enumerate().map(|(i, a)| {
                 let style = robot_style(props.scenario.agent_index(&a.name).unwrap_or(i));
                 let points: Vec<String> = a.waypoints.iter().map(|wp| point(wp.x, wp.y)).collect();

@@ -5,7 +5,7 @@
 
 use super::job::NmpcFrame;
 use crate::components::marker::{fmt, Marker, Role};
-use crate::components::widgets::arena::{floor, svg_point};
+use crate::components::widgets::arena::{axes, floor, svg_point, view_box};
 use crate::palette::robot_style;
 use planlab::robot::model::RobotModel;
 use planlab::scenario::Scenario;
@@ -35,10 +35,11 @@ pub fn NmpcView(props: &NmpcViewProps) -> Html {
     let r = RobotModel::default().radius_m;
     let f = &props.frame;
     html! {
-        <svg class="nmpc-arena motion-arena" viewBox={format!("-0.1 -0.1 {} {}", fmt(w + 0.2), fmt(h + 0.2))}
+        <svg class="nmpc-arena motion-arena" viewBox={view_box(w, h)}
              xmlns="http://www.w3.org/2000/svg" role="img" aria-label={format!("NMPC at {:.1} s", f.time_s)}
              data-time={format!("{:.2}", f.time_s)}>
             { floor(grid) }
+            { axes(grid.width(), grid.height()) }
             if let Some(plan) = &f.plan {
                 { for plan.agents.iter().enumerate().map(|(i, a)| {
                     let pts: Vec<(f64, f64)> = a.waypoints.iter().map(|w| (w.x, w.y)).collect();

@@ -1,5 +1,6 @@
-//! The arena as the continuous views draw it in SVG (y up, grid units): the floor and walls,
-//! and positions as SVG points. The rollout and NMPC views share them.
+//! The arena as every view draws it in SVG (y up, grid units): the floor and walls, the
+//! cell numbers along two sides, and positions as SVG points. The grid, rollout and NMPC
+//! views share them.
 
 use crate::components::grid_view::{FLOOR, FLOOR_ALT, WALL};
 use crate::components::marker::fmt;
@@ -35,6 +36,48 @@ pub fn floor(grid: &Grid) -> Html {
                 }
                 let fill = if (c.x + c.y) % 2 == 0 { FLOOR } else { FLOOR_ALT };
                 html! { <rect x={c.x.to_string()} y={fmt(h - 1.0 - c.y as f64)} width="1" height="1" fill={fill} /> }
+            }) }
+        </g>
+    }
+}
+
+/// Room around the cells for the coordinate labels, in cells.
+pub const MARGIN: f64 = 0.9;
+const AXIS: &str = "#6b6f78";
+
+/// The SVG viewBox of a `w` × `h` arena with room for the [`axes`] on the left and below.
+pub fn view_box(w: f64, h: f64) -> String {
+    format!(
+        "{} {} {} {}",
+        fmt(-MARGIN),
+        fmt(-0.1),
+        fmt(w + MARGIN + 0.1),
+        fmt(h + MARGIN + 0.1)
+    )
+}
+
+/// Column numbers below the grid and row numbers to its left, thinned out on big grids.
+pub fn axes(w: u32, h: u32) -> Html {
+    let every = |n: u32| match n {
+        0..=20 => 1,
+        21..=60 => 5,
+        61..=200 => 10,
+        _ => 50,
+    };
+    let (ex, ey) = (every(w), every(h));
+    let font = if w.max(h) <= 20 {
+        0.38
+    } else {
+        0.38 * w.max(h) as f64 / 20.0
+    };
+    html! {
+        <g class="axes" font-size={fmt(font.min(2.0))} fill={AXIS}
+           font-family="Inter, 'Segoe UI', system-ui, sans-serif" pointer-events="none">
+            { for (0..w).filter(|x| x % ex == 0).map(|x| html! {
+                <text x={fmt(x as f64 + 0.5)} y={fmt(h as f64 + 0.55)} text-anchor="middle">{ x }</text>
+            }) }
+            { for (0..h).filter(|y| y % ey == 0).map(|y| html! {
+                <text x={fmt(-0.3)} y={fmt((h - 1 - y) as f64 + 0.5)} dy="0.35em" text-anchor="end">{ y }</text>
             }) }
         </g>
     }
