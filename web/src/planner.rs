@@ -310,7 +310,23 @@ impl Planner {
             .map_or_else(Vec::new, |s| s.borrow().constraints_at(id))
     }
 
+    /// Picking the picked node again lets go of it, so the finished plan is seen on its own.
     fn pick(&self, id: u32) -> Planner {
+        if self.picked != Some(id) {
+            return self.select(id);
+        }
+        Planner {
+            picked: None,
+            node_paths: None,
+            node_search: None,
+            closed: Rc::default(),
+            open: Rc::default(),
+            ..self.clone()
+        }
+    }
+
+    /// Shows node `id`'s paths over the grid.
+    fn select(&self, id: u32) -> Planner {
         let mut next = self.clone();
         if let Some(search) = &self.search {
             let planner = search.borrow();
@@ -327,7 +343,7 @@ impl Planner {
 
     /// Picks node `id` and colours the cells of the low-level search that made it.
     fn show_search(&self, id: u32) -> Planner {
-        let mut next = self.pick(id);
+        let mut next = self.select(id);
         let found = self
             .search
             .as_ref()

@@ -100,6 +100,11 @@ fn cbs_in_the_page_is_the_front_door_s_cbs() {
     assert_eq!(shown.node, child);
     assert!(!searched.closed.is_empty());
     assert_eq!(*searched.closed, shown.cells.closed());
+    // Picking it again lets go: nothing of the node is drawn over the plan any more.
+    let let_go = searched.apply(PlannerAction::Pick(child));
+    assert_eq!(let_go.picked, None);
+    assert!(let_go.node_paths.is_none() && let_go.node_search.is_none());
+    assert!(let_go.closed.is_empty() && let_go.open.is_empty());
 }
 
 #[wasm_bindgen_test]

@@ -25,7 +25,7 @@ pub fn ct_panel(planner: &UseReducerHandle<Planner>, scenario: &Rc<Scenario>) ->
         <section class="panel ct-panel" aria-label="Constraint tree">
             <div class="panel-head">
                 <h2>{ "Constraint tree" }</h2>
-                <span class="note">{ "click a node to see its paths and conflict" }</span>
+                <span class="note">{ "click a node to see its paths and conflict, again to let go of it" }</span>
             </div>
             <CtTree tree={Rc::new(grid_ct_nodes(scenario, &planner.drawn_tree))} total={planner.tree_len()}
                     expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
