@@ -20,6 +20,25 @@ async function download(page, selector, name) {
   return file;
 }
 
+/** Pastes a corridor `width` cells long (row 1, walls above and below) with one passing
+ * pocket above column `pocket`, robots going from x to x' along it, and picks plain CBS (no
+ * heuristic, no prioritisation, no bypass, no target, rectangle or corridor reasoning), so
+ * the constraint tree grows. */
+async function corridorWithPlainCbs(page, width, pocket, moves) {
+  const robots = moves.map(([from, to], k) => `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
+  const walls = [];
+  for (let x = 0; x < width; x++) { walls.push(`[${x}, 0]`); if (x !== pocket) walls.push(`[${x}, 2]`); }
+  const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [${width}, 3]\n  obstacles: [${walls.join(', ')}]\n`;
+  await page.click('text=Paste YAML');
+  await page.fill('.paste textarea', yaml);
+  await page.click('[data-cmd=import-paste]');
+  await page.waitForFunction((cells) => document.querySelectorAll('rect.cell').length === cells, 3 * width);
+  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning']) {
+    await page.uncheck(`.cbs-options input[name=${option}]`);
+  }
+  await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
+}
+
 test('draw, place two robots with fetch points, step CBS nodes, run, play back, check', async () => {
   const page = await openPlayground(browser.context, server.url);
   // A 7 × 3 corridor: walls along the middle of the top row leave one passing place.
@@ -106,21 +125,7 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   // Four robots trading places in a corridor with one passing pocket, with plain CBS (no
   // heuristic, no prioritisation, no bypass, no target, rectangle or corridor reasoning): the
   // constraint tree explodes.
-  const robots = [[0, 8], [8, 0], [1, 7], [7, 1]].map(([from, to], k) =>
-    `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
-  const walls = [];
-  for (let x = 0; x < 9; x++) { walls.push(`[${x}, 0]`); if (x !== 4) walls.push(`[${x}, 2]`); }
-  const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [9, 3]\n  obstacles: [${walls.join(', ')}]\n`;
-  await page.click('text=Paste YAML');
-  await page.fill('.paste textarea', yaml);
-  await page.click('[data-cmd=import-paste]');
-  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 27);
-  await page.uncheck('.cbs-options input[name=prioritize]');
-  await page.uncheck('.cbs-options input[name=bypass]');
-  await page.uncheck('.cbs-options input[name=target-reasoning]');
-  await page.uncheck('.cbs-options input[name=rectangle-reasoning]');
-  await page.uncheck('.cbs-options input[name=corridor-reasoning]');
-  await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
+  await corridorWithPlainCbs(page, 9, 4, [[0, 8], [8, 0], [1, 7], [7, 1]]);
   await page.fill('.cbs-options input[name=max-nodes]', '1000000');
   await page.locator('.cbs-options input[name=max-nodes]').dispatchEvent('change');
   // Record, in the page, the gaps between animation frames while CBS runs, and the main
@@ -182,21 +187,7 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
 // all drawn). The tree is checked from the laid-out geometry the SVG carries.
 test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the expanding node, keyboard inspect', async () => {
   const page = await openPlayground(browser.context, server.url);
-  const robots = [[0, 4], [5, 1], [2, 5]].map(([from, to], k) =>
-    `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
-  const walls = [];
-  for (let x = 0; x < 6; x++) { walls.push(`[${x}, 0]`); if (x !== 3) walls.push(`[${x}, 2]`); }
-  const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [6, 3]\n  obstacles: [${walls.join(', ')}]\n`;
-  await page.click('text=Paste YAML');
-  await page.fill('.paste textarea', yaml);
-  await page.click('[data-cmd=import-paste]');
-  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 18);
-  await page.uncheck('.cbs-options input[name=prioritize]');
-  await page.uncheck('.cbs-options input[name=bypass]');
-  await page.uncheck('.cbs-options input[name=target-reasoning]');
-  await page.uncheck('.cbs-options input[name=rectangle-reasoning]');
-  await page.uncheck('.cbs-options input[name=corridor-reasoning]');
-  await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
+  await corridorWithPlainCbs(page, 6, 3, [[0, 4], [5, 1], [2, 5]]);
 
   // The box follows the node being expanded: after each of a run of single steps, the
   // ringed node lies inside the scroll box.

@@ -224,19 +224,15 @@ fn constraint_text(scenario: &Scenario, c: &Constraint) -> String {
             c.lo,
             until(c.hi, "t = ")
         )
-    } else if c.positive {
-        format!(
-            "robot {robot} must start the move ({:.2}, {:.2}) → ({:.2}, {:.2}) at a step from {:.0}{} (exclusive)",
-            c.from.x,
-            c.from.y,
-            c.to.x,
-            c.to.y,
-            c.lo,
-            until(c.hi, "")
-        )
     } else {
+        // A positive constraint (disjoint splitting) obliges the move, a negative one forbids it.
+        let (rule, from) = if c.positive {
+            ("must start", "at a step from")
+        } else {
+            ("may not start", "from step")
+        };
         format!(
-            "robot {robot} may not start the move ({:.2}, {:.2}) → ({:.2}, {:.2}) from step {:.0}{} (exclusive)",
+            "robot {robot} {rule} the move ({:.2}, {:.2}) → ({:.2}, {:.2}) {from} {:.0}{} (exclusive)",
             c.from.x,
             c.from.y,
             c.to.x,
