@@ -99,15 +99,21 @@ pub fn GridView(props: &GridViewProps) -> Html {
             if e.button() != 0 {
                 return;
             }
+            // The cell first: focusing may scroll the page, and the event's position is
+            // where the pointer was before that.
+            let cell = to_cell(&e);
             // Keep receiving moves when the pointer leaves the grid mid-drag. (Not on
             // `current_target`: yew delegates events, so that is the page's root.)
             if let Some(svg) = node_ref.cast::<SvgGraphicsElement>() {
                 let _ = svg.set_pointer_capture(e.pointer_id());
                 // prevent_default below also stops the browser focusing the grid; focus it
-                // so that keys (undo, tools) go to the playground, not a field left focused.
-                let _ = svg.focus();
+                // so that keys (undo, tools) go to the playground, not a field left focused,
+                // without scrolling a grid that is partly out of view under the pointer.
+                let options = web_sys::FocusOptions::new();
+                options.set_prevent_scroll(true);
+                let _ = svg.focus_with_options(&options);
             }
-            if let Some(c) = to_cell(&e) {
+            if let Some(c) = cell {
                 e.prevent_default();
                 last_cell.borrow().set(Some(c));
                 on_press.emit(c);
