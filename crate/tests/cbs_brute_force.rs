@@ -185,13 +185,8 @@ fn all_options() -> Vec<CbsOptions> {
         }
     }
     let plain = CbsOptions {
-        prioritize_conflicts: false,
-        bypass: false,
-        heuristic: Heuristic::None,
-        target_reasoning: false,
-        rectangle_reasoning: false,
-        corridor_reasoning: false,
         max_nodes: 5_000,
+        ..CbsOptions::classic()
     };
     v.extend([
         plain,
@@ -336,13 +331,9 @@ fn rectangle_reasoning_keeps_cbs_optimal_on_open_grids() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
     let alone = CbsOptions {
-        prioritize_conflicts: false,
-        bypass: false,
-        heuristic: Heuristic::None,
-        target_reasoning: false,
         rectangle_reasoning: true,
-        corridor_reasoning: false,
         max_nodes: 5_000,
+        ..CbsOptions::classic()
     };
     let mut barrier_splits = 0;
     for _ in 0..120 {
@@ -394,13 +385,9 @@ fn corridor_reasoning_keeps_cbs_optimal_in_corridors() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
     let alone = CbsOptions {
-        prioritize_conflicts: false,
-        bypass: false,
-        heuristic: Heuristic::None,
-        target_reasoning: false,
-        rectangle_reasoning: false,
         corridor_reasoning: true,
         max_nodes: 5_000,
+        ..CbsOptions::classic()
     };
     let mut corridor_splits = 0;
     for _ in 0..100 {

@@ -44,6 +44,31 @@ fn corridor_swap() -> Scenario {
     )
 }
 
+/// Two rooms joined by one door, two robots in each that must cross to the far corner of the
+/// other room: the example whose constraint tree is worth showing in class, with every CBS
+/// option on (8 expansions) and with classic CBS (255 expansions). Its CBS plan stays
+/// contact-free under every preset (variants where robots follow each other through the door
+/// one step apart touch under pybullet-student, whose 0.2 m "reached" square makes it weave).
+fn two_rooms_one_door() -> Scenario {
+    let (width, height) = (9, 5);
+    let mut grid = Grid::new(width, height).unwrap();
+    for y in 0..height as i32 {
+        grid.set_blocked(Cell::new(4, y), y != 2);
+    }
+    let robot = |name, from: (i32, i32), to: (i32, i32)| {
+        Agent::new(name, Cell::new(from.0, from.1), Cell::new(to.0, to.1))
+    };
+    Scenario::new(
+        grid,
+        vec![
+            robot(1, (1, 0), (7, 4)),
+            robot(2, (1, 4), (7, 0)),
+            robot(3, (7, 1), (1, 3)),
+            robot(4, (7, 3), (1, 1)),
+        ],
+    )
+}
+
 /// The course's room_scene_4_bots: four robots fetch in the rooms and return to where they
 /// started (its stage 2 file). In the course's stage 1 file robot 1's goal (0, 5) is on a
 /// wall, while its stage 2 starts at (0, 6); the fetch point is taken to be (0, 6).
@@ -69,6 +94,7 @@ fn example_scenarios_are_written_by_our_writer_and_validate() {
         ("final_challenge.yaml", final_challenge()),
         ("corridor_swap.yaml", corridor_swap()),
         ("room_four_robots.yaml", room_four_robots()),
+        ("two_rooms_one_door.yaml", two_rooms_one_door()),
     ] {
         assert_eq!(scenario.validate(), vec![], "{file}");
         let path = format!("{EXAMPLES}/{file}");

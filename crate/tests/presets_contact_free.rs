@@ -52,7 +52,12 @@ fn roll(scenario: &Scenario, plan: &Plan, preset: RobotPreset, timed: bool) -> R
 #[test]
 fn every_example_cbs_plan_is_contact_free_under_every_preset() {
     let mut failures = Vec::new();
-    for name in ["final_challenge", "corridor_swap", "room_four_robots"] {
+    for name in [
+        "final_challenge",
+        "corridor_swap",
+        "room_four_robots",
+        "two_rooms_one_door",
+    ] {
         let scenario = example(name);
         let plan = cbs_plan(&scenario);
         let fits =

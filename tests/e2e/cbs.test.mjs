@@ -289,3 +289,32 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
+
+test('two rooms, one door: classic CBS and every improvement, one click each, and the trees they grow', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.selectOption('select[aria-label="Load an example scenario"]', { label: 'Two rooms, one door' });
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 45);
+  // Classic CBS as published: every option off, no heuristic.
+  await page.click('[data-cmd=cbs-classic]');
+  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning']) {
+    assert.equal(await page.isChecked(`.cbs-options input[name=${option}]`), false, option);
+  }
+  assert.equal(await page.locator('select[aria-label="CBS heuristic"]').inputValue(), 'none');
+  assert.match(await page.locator('[data-cmd=cbs-classic]').getAttribute('class'), /chosen/);
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
+  // As planlab plan with the same switches off: 255 expansions, cost 48.
+  assert.equal(await page.locator('[data-stat=expansions]').innerText(), '255');
+  assert.match(await page.locator('[data-outcome=solved]').innerText(), /lab cost 48/);
+  assert.ok((await page.locator('.ct-node').count()) >= 100, 'a tree worth showing');
+  await screenshot(page, '34-two-rooms-classic-cbs');
+  // Every improvement on: the same cost from far fewer nodes.
+  await page.click('[data-cmd=cbs-improved]');
+  assert.equal(await page.isChecked('.cbs-options input[name=corridor-reasoning]'), true);
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
+  assert.equal(await page.locator('[data-stat=expansions]').innerText(), '8');
+  assert.match(await page.locator('[data-outcome=solved]').innerText(), /lab cost 48/);
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});

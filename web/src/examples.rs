@@ -9,7 +9,7 @@ pub struct Example {
     pub yaml: &'static str,
 }
 
-pub const EXAMPLES: [Example; 3] = [
+pub const EXAMPLES: [Example; 4] = [
     Example {
         title: "Final challenge (lab)",
         file: "final_challenge.yaml",
@@ -24,6 +24,11 @@ pub const EXAMPLES: [Example; 3] = [
         title: "Room with four robots",
         file: "room_four_robots.yaml",
         yaml: include_str!("../../static/scenarios/room_four_robots.yaml"),
+    },
+    Example {
+        title: "Two rooms, one door",
+        file: "two_rooms_one_door.yaml",
+        yaml: include_str!("../../static/scenarios/two_rooms_one_door.yaml"),
     },
 ];
 

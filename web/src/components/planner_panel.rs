@@ -137,7 +137,9 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                     <span data-stat="planning-ms">{ format!("{:.0}", p.elapsed_ms) }</span>{ " ms" }
                 </p>
             }
-            { outcome }
+            // The verdict's line keeps its room while there is none (an edit, a replan), so
+            // the page does not shift under the pointer that is editing the grid.
+            <div class="outcome-slot">{ outcome }</div>
             if let Some(why) = blocked {
                 <p class="note" data-outcome="blocked">{ why }</p>
             }
@@ -200,8 +202,34 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
         };
         choose(o, options.suboptimality)
     });
+    // The two ends of CBS's history, one click each; the node limit is kept.
+    let preset = |cbs: CbsOptions| {
+        d.reform(move |_: MouseEvent| {
+            choose(
+                CbsOptions {
+                    max_nodes: o.max_nodes,
+                    ..cbs
+                },
+                options.suboptimality,
+            )
+        })
+    };
+    let is = |cbs: CbsOptions| {
+        CbsOptions {
+            max_nodes: o.max_nodes,
+            ..cbs
+        } == o
+    };
     html! {
         <div class="cbs-options">
+            <p class="cbs-presets">
+                <button class={classes!("small", is(CbsOptions::classic()).then_some("chosen"))} data-cmd="cbs-classic"
+                        title="CBS as Sharon et al. published it (2015): first conflict, no bypass, no heuristic, no reasoning — the tree lectures draw"
+                        onclick={preset(CbsOptions::classic())}>{ "Classic CBS" }</button>
+                <button class={classes!("small", is(CbsOptions::default()).then_some("chosen"))} data-cmd="cbs-improved"
+                        title="Every improvement on: cardinal conflicts first, bypass, WDG heuristic, target, rectangle and corridor reasoning (CBSH2-RTC)"
+                        onclick={preset(CbsOptions::default())}>{ "All improvements" }</button>
+            </p>
             <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
                 onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
             <label><input type="checkbox" checked={o.bypass} name="bypass"

@@ -84,6 +84,23 @@ impl Default for CbsOptions {
     }
 }
 
+impl CbsOptions {
+    /// CBS as Sharon et al. published it (2015): the first conflict found is split on, no
+    /// bypass, no heuristic, no target, rectangle or corridor reasoning. Its constraint tree
+    /// is the one lectures draw; the node limit stays the default.
+    pub fn classic() -> Self {
+        CbsOptions {
+            prioritize_conflicts: false,
+            bypass: false,
+            heuristic: Heuristic::None,
+            target_reasoning: false,
+            rectangle_reasoning: false,
+            corridor_reasoning: false,
+            max_nodes: DEFAULT_MAX_NODES,
+        }
+    }
+}
+
 /// Optimal CBS's open list: least lower bound f, then fewest conflicts, then oldest.
 #[derive(Default)]
 pub(crate) struct BestFirst {
