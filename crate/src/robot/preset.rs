@@ -105,8 +105,8 @@ impl RobotPreset {
         match self {
             RobotPreset::PybulletCourse => {
                 "the course's PyBullet scripts: kobuki r 0.176 m, 0.72 m/s, ω = 1.56·θ, \
-                 wheels that slip (8 m/s²), reached in a 0.8 m square (dis_th 0.4), 240 Hz, cubes are solid and the \
-                 force-limited wheels can jam on them"
+                 wheels that slip (8 m/s²), reached in a 0.8 m square (dis_th 0.4), 240 Hz, \
+                 cubes are solid and the force-limited wheels can jam on them"
             }
             RobotPreset::PybulletStudent => {
                 "the student's PyBullet script (final_challenge_rrt.py): as pybullet-course \
