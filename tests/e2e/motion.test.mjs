@@ -173,6 +173,12 @@ test('NMPC: every robot reaches its goal through its fetch point; solve time at 
     // A measurement, not a floor: the suite must pass on a busy machine (the README reports it).
     assert.ok(Number.isFinite(mean) && mean > 0 && max >= mean, `measured mean ${mean} ms, max ${max} ms`);
   }
+  // The footprint is the chosen preset's body: the Burger's 0.105 m, the kobuki's 0.176 m.
+  assert.equal(await page.locator('.nmpc-robot[data-robot="1"] .footprint').getAttribute('r'), '0.105');
+  await page.check('input[name=nmpc-preset][value=pybullet-course]');
+  await page.click('[data-cmd=nmpc-run]');
+  await page.waitForFunction(() =>
+    document.querySelector('.nmpc-robot[data-robot="1"] .footprint')?.getAttribute('r') === '0.176', null, { timeout: 30000 });
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

@@ -65,6 +65,8 @@ pub struct NmpcFrame {
     pub recent_ms: Vec<f64>,
     pub stats: SolveStats,
     pub report: Option<NmpcReport>,
+    /// The robots' body radius in cells (the chosen preset's body on its arena).
+    pub radius_cells: f64,
 }
 
 enum Phase {
@@ -202,6 +204,7 @@ impl NmpcJob {
             recent_ms: recent.to_vec(),
             stats: self.stats(),
             report: None,
+            radius_cells: self.robot.radius_m / self.cell_size_m,
         };
         match &self.phase {
             Phase::Planning(cbs) => {

@@ -7,7 +7,6 @@ use super::job::NmpcFrame;
 use crate::components::marker::{fmt, Marker, Role};
 use crate::components::widgets::arena::{axes, floor, svg_point, view_box};
 use crate::palette::robot_style;
-use planlab::robot::model::RobotModel;
 use planlab::scenario::Scenario;
 use std::rc::Rc;
 use yew::prelude::*;
@@ -32,8 +31,8 @@ pub fn NmpcView(props: &NmpcViewProps) -> Html {
             .join(" ")
     };
     let at = |x: f64, y: f64| (x + 0.5, h - 0.5 - y);
-    let r = RobotModel::default().radius_m;
     let f = &props.frame;
+    let r = f.radius_cells;
     html! {
         <svg class="nmpc-arena motion-arena" viewBox={view_box(w, h)}
              xmlns="http://www.w3.org/2000/svg" role="img" aria-label={format!("NMPC at {:.1} s", f.time_s)}
