@@ -120,6 +120,70 @@ impl Default for RolloutConfig {
 }
 
 impl RolloutConfig {
+    /// What is wrong with these settings for a rollout on `world`, every problem in its own
+    /// words (empty when they are usable).
+    pub fn problems(&self, world: &World) -> Vec<String> {
+        let mut out = Vec::new();
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+            out.push(format!("control tick must be in (0, 1] s, got {}", self.dt));
+        }
+        out.extend(
+            self.controller
+                .problems()
+                .into_iter()
+                .map(|p| format!("controller: {p}")),
+        );
+        if self.solid_walls && world.arena().is_some() {
+            out.push(
+                "the real arena's obstacles are marks on the floor, not walls: roll a plan \
+                 mapped through corner markers out with a preset whose walls are drawn only \
+                 (turtlebot3-lab)"
+                    .to_owned(),
+            );
+        }
+        let r = self.robot;
+        let grip = r.grip.map_or([None, None], |g| {
+            [
+                Some(("grip's top acceleration", g.linear_accel)),
+                Some(("grip's top turn acceleration", g.angular_accel)),
+            ]
+        });
+        for (name, v) in [
+            ("robot radius", r.radius_m),
+            ("robot top speed", r.max_linear),
+            ("robot top turn rate", r.max_angular),
+            ("wheel separation", r.wheel_separation_m),
+        ]
+        .into_iter()
+        .chain(grip.into_iter().flatten())
+        {
+            if !(v.is_finite() && v > 0.0) {
+                out.push(format!("{name} must be a positive number, got {v}"));
+            }
+        }
+        if let Mode::Timed { seconds_per_step } = self.mode {
+            if !(seconds_per_step.is_finite() && seconds_per_step > 0.0) {
+                out.push(format!(
+                    "seconds per step must be a positive number, got {seconds_per_step}"
+                ));
+            }
+        }
+        for (name, v) in [
+            ("wall friction", self.wall_friction),
+            ("detection margin", self.detection_margin_m),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                out.push(format!("{name} must be zero or more, got {v}"));
+            }
+        }
+        if let Some(limit) = self.time_limit_s {
+            if !(limit.is_finite() && limit > 0.0) {
+                out.push(format!("time limit must be a positive number, got {limit}"));
+            }
+        }
+        out
+    }
+
     /// The default seconds per plan step for timed mode: the time one cell takes under the
     /// follower's law, plus a quarter for turning. A law that slows into the waypoint
     /// (v = k·d, capped) drives at the cap until d = cap / k, then closes in exponentially
@@ -287,62 +351,10 @@ pub struct Rollout {
 impl Rollout {
     pub fn new(world: World, plan: &Plan, config: RolloutConfig) -> Result<Rollout, RolloutError> {
         let problem = |m: String| Err(RolloutError(m));
-        if !(config.dt.is_finite() && config.dt > 0.0 && config.dt <= 1.0) {
-            return problem(format!(
-                "control tick must be in (0, 1] s, got {}",
-                config.dt
-            ));
-        }
-        if let Some(p) = config.controller.problems().into_iter().next() {
-            return problem(format!("controller: {p}"));
-        }
-        if config.solid_walls && world.arena().is_some() {
-            return problem(
-                "the real arena's obstacles are marks on the floor, not walls: roll a plan \
-                 mapped through corner markers out with a preset whose walls are drawn only \
-                 (turtlebot3-lab)"
-                    .to_owned(),
-            );
-        }
-        let r = config.robot;
-        let grip = r.grip.map_or([None, None], |g| {
-            [
-                Some(("grip's top acceleration", g.linear_accel)),
-                Some(("grip's top turn acceleration", g.angular_accel)),
-            ]
-        });
-        for (name, v) in [
-            ("robot radius", r.radius_m),
-            ("robot top speed", r.max_linear),
-            ("robot top turn rate", r.max_angular),
-            ("wheel separation", r.wheel_separation_m),
-        ]
-        .into_iter()
-        .chain(grip.into_iter().flatten())
-        {
-            if !(v.is_finite() && v > 0.0) {
-                return problem(format!("{name} must be a positive number, got {v}"));
-            }
-        }
-        if let Mode::Timed { seconds_per_step } = config.mode {
-            if !(seconds_per_step.is_finite() && seconds_per_step > 0.0) {
-                return problem(format!(
-                    "seconds per step must be a positive number, got {seconds_per_step}"
-                ));
-            }
-        }
-        for (name, v) in [
-            ("wall friction", config.wall_friction),
-            ("detection margin", config.detection_margin_m),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return problem(format!("{name} must be zero or more, got {v}"));
-            }
-        }
-        if let Some(limit) = config.time_limit_s {
-            if !(limit.is_finite() && limit > 0.0) {
-                return problem(format!("time limit must be a positive number, got {limit}"));
-            }
+        // Every settings problem at once (a form with three bad fields says all three).
+        let settings = config.problems(&world);
+        if !settings.is_empty() {
+            return problem(settings.join("; "));
         }
         if plan.agents.is_empty() {
             return problem("the plan has no robots".into());
@@ -1185,6 +1197,17 @@ mod tests {
                 ..RolloutConfig::default()
             }),
             "control tick must be in (0, 1] s, got 0"
+        );
+        // Every bad setting is named, not only the first.
+        assert_eq!(
+            err(RolloutConfig {
+                dt: 0.0,
+                wall_friction: -1.0,
+                time_limit_s: Some(f64::NAN),
+                ..RolloutConfig::default()
+            }),
+            "control tick must be in (0, 1] s, got 0; wall friction must be zero or more, \
+             got -1; time limit must be a positive number, got NaN"
         );
     }
 
