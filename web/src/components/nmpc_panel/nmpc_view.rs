@@ -70,11 +70,17 @@ pub fn NmpcView(props: &NmpcViewProps) -> Html {
                                   stroke-width="0.06" opacity="0.8" stroke-linejoin="round" />
                         <polyline class="reference" points={line(&robot.reference)} fill="none" stroke={REFERENCE}
                                   stroke-width="0.05" stroke-dasharray="0.08 0.06" />
+                        // The horizon is short at the lab's speeds (N = 20 × 0.1 s at 0.22 m/s is
+                        // under half a cell): a white halo under it and a dot per step keep it
+                        // visible over the trail and the reference.
+                        <polyline class="predicted-halo" points={line(&robot.predicted)} fill="none" stroke="#ffffff"
+                                  stroke-width="0.2" stroke-linejoin="round" stroke-linecap="round" opacity="0.9" />
                         <polyline class="predicted" points={line(&robot.predicted)} fill="none" stroke={style.colour}
-                                  stroke-width="0.07" stroke-linejoin="round" />
+                                  stroke-width="0.1" stroke-linejoin="round" stroke-linecap="round" />
                         { for robot.predicted.iter().map(|&(x, y)| {
                             let (px, py) = at(x, y);
-                            html! { <circle class="horizon-step" cx={fmt(px)} cy={fmt(py)} r="0.045" fill={style.colour} /> }
+                            html! { <circle class="horizon-step" cx={fmt(px)} cy={fmt(py)} r="0.06" fill={style.colour}
+                                            stroke="#ffffff" stroke-width="0.02" /> }
                         }) }
                         <circle class="footprint" cx={fmt(cx)} cy={fmt(cy)} r={fmt(r.max(0.08))} fill={style.colour}
                                 fill-opacity="0.35" stroke={style.colour} stroke-width="0.04" />
