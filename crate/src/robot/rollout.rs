@@ -141,33 +141,6 @@ impl RolloutConfig {
                     .to_owned(),
             );
         }
-        let r = self.robot;
-        let grip = r.grip.map_or([None, None], |g| {
-            [
-                Some(("grip's top acceleration", g.linear_accel)),
-                Some(("grip's top turn acceleration", g.angular_accel)),
-            ]
-        });
-        for (name, v) in [
-            ("robot radius", r.radius_m),
-            ("robot top speed", r.max_linear),
-            ("robot top turn rate", r.max_angular),
-            ("wheel separation", r.wheel_separation_m),
-        ]
-        .into_iter()
-        .chain(grip.into_iter().flatten())
-        {
-            if !(v.is_finite() && v > 0.0) {
-                out.push(format!("{name} must be a positive number, got {v}"));
-            }
-        }
-        if let Mode::Timed { seconds_per_step } = self.mode {
-            if !(seconds_per_step.is_finite() && seconds_per_step > 0.0) {
-                out.push(format!(
-                    "seconds per step must be a positive number, got {seconds_per_step}"
-                ));
-            }
-        }
         for (name, v) in [
             ("wall friction", self.wall_friction),
             ("detection margin", self.detection_margin_m),
@@ -176,9 +149,31 @@ impl RolloutConfig {
                 out.push(format!("{name} must be zero or more, got {v}"));
             }
         }
-        if let Some(limit) = self.time_limit_s {
-            if !(limit.is_finite() && limit > 0.0) {
-                out.push(format!("time limit must be a positive number, got {limit}"));
+        let r = self.robot;
+        let grip = r.grip.into_iter().flat_map(|g| {
+            [
+                ("grip's top acceleration", g.linear_accel),
+                ("grip's top turn acceleration", g.angular_accel),
+            ]
+        });
+        let pace = match self.mode {
+            Mode::Timed { seconds_per_step } => Some(("seconds per step", seconds_per_step)),
+            Mode::Async | Mode::Dependency => None,
+        };
+        let limit = self.time_limit_s.map(|t| ("time limit", t));
+        for (name, v) in [
+            ("robot radius", r.radius_m),
+            ("robot top speed", r.max_linear),
+            ("robot top turn rate", r.max_angular),
+            ("wheel separation", r.wheel_separation_m),
+        ]
+        .into_iter()
+        .chain(grip)
+        .chain(pace)
+        .chain(limit)
+        {
+            if !(v.is_finite() && v > 0.0) {
+                out.push(format!("{name} must be a positive number, got {v}"));
             }
         }
         out
