@@ -7,7 +7,7 @@
 //! conflict and constraints here. The tree takes plain [`CtNode`]s, so grid CBS and
 //! continuous CBS (CBS-RRT / CBS-RRT*) draw the same tree.
 
-use crate::components::marker::fmt;
+use crate::components::marker::{fmt, SVG_FONT};
 use crate::tree_layout::tidy_layout;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, ConflictView};
@@ -136,7 +136,6 @@ const HEAD_SIZE: f64 = 0.32;
 /// A character's width as a share of the font size (a generous average for Inter).
 const CHAR_WIDTH: f64 = 0.6;
 const SOLUTION: &str = "#15803d";
-const FONT: &str = "Inter, 'Segoe UI', system-ui, sans-serif";
 
 /// The first line of a node's box: its id and its cost.
 fn head_text(n: &CtNode) -> String {
@@ -287,12 +286,12 @@ fn node_box(
                   stroke-width={if is_expanded || is_solution { "0.1" } else { "0.04" }}
                   stroke-dasharray={in_focal.then_some("0.12 0.06")} />
             <text x={fmt(x)} y={fmt(y - 0.08)} font-size={fmt(HEAD_SIZE)} font-weight="700"
-                  text-anchor="middle" fill={ink} font-family={FONT}>
+                  text-anchor="middle" fill={ink} font-family={SVG_FONT}>
                 { head_text(n) }{ if is_solution { " ✓" } else { "" } }</text>
             if n.parent.is_some() {
                 <text x={fmt(x)} y={fmt(y + 0.3)} font-size={fmt(LABEL_SIZE)} text-anchor="middle"
                       fill={if is_shown { "#ffffff" } else { "#4b5563" }} class="ct-constraint"
-                      font-family={FONT}>{ n.constraint.clone() }</text>
+                      font-family={SVG_FONT}>{ n.constraint.clone() }</text>
             }
         </g>
     }

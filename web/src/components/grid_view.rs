@@ -6,7 +6,7 @@
 //! Colours are SVG attributes rather than CSS classes so that the exported SVG (for slides)
 //! looks the same outside the page.
 
-use crate::components::marker::{fmt, Marker, Role};
+use crate::components::marker::{fmt, Marker, Role, SVG_FONT};
 use crate::components::widgets::arena::{axes, view_box, MARGIN};
 use crate::palette::robot_style;
 use crate::playback::{position, trail};
@@ -241,7 +241,7 @@ pub fn GridView(props: &GridViewProps) -> Html {
                         { shape }
                         <text x={fmt(anchor.x as f64 + 0.5)} y={fmt(top(anchor.y) - 0.05)} text-anchor="middle"
                               font-size="0.32" font-weight="700" fill={PROBLEM}
-                              font-family="Inter, 'Segoe UI', system-ui, sans-serif">{ label }</text>
+                              font-family={SVG_FONT}>{ label }</text>
                     </g>
                 }
             }) }

@@ -55,8 +55,7 @@ pub fn Marker(props: &MarkerProps) -> Html {
             { outline }
             <text x={fmt(cx)} y={fmt(cy)} dy="0.35em" text-anchor="middle"
                   font-size={fmt(font)} font-weight="700" fill={text_fill}
-                  font-family="Inter, 'Segoe UI', system-ui, sans-serif"
-                  pointer-events="none">{ label }</text>
+                  font-family={SVG_FONT} pointer-events="none">{ label }</text>
         </g>
     }
 }
@@ -90,6 +89,10 @@ pub fn shape(
         },
     }
 }
+
+/// The typeface of every label drawn in SVG (markers, axes, conflict times, tree boxes),
+/// the page's own (static/style.css).
+pub const SVG_FONT: &str = "Inter, 'Segoe UI', system-ui, sans-serif";
 
 /// SVG numbers with three decimals: enough for a cell-sized drawing, short in the DOM.
 pub fn fmt(v: f64) -> String {

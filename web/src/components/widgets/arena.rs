@@ -3,7 +3,7 @@
 //! views share them.
 
 use crate::components::grid_view::{FLOOR, FLOOR_ALT, WALL};
-use crate::components::marker::fmt;
+use crate::components::marker::{fmt, SVG_FONT};
 use planlab::grid::Grid;
 use yew::prelude::*;
 
@@ -72,7 +72,7 @@ pub fn axes(w: u32, h: u32) -> Html {
     };
     html! {
         <g class="axes" font-size={fmt(font.min(2.0))} fill={AXIS}
-           font-family="Inter, 'Segoe UI', system-ui, sans-serif" pointer-events="none">
+           font-family={SVG_FONT} pointer-events="none">
             { for (0..w).filter(|x| x % ex == 0).map(|x| html! {
                 <text x={fmt(x as f64 + 0.5)} y={fmt(h as f64 + 0.55)} text-anchor="middle">{ x }</text>
             }) }
