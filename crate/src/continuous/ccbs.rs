@@ -86,13 +86,17 @@ impl Default for CcbsOptions {
 /// One node of the constraint tree, kept for the views.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CbsNode {
+    /// The node's number: the root is 0, the rest count up in creation order.
     pub id: u32,
+    /// The node this one was split from; `None` for the root.
     pub parent: Option<u32>,
     /// The constraints this node added to its parent's, all on one robot (none at the
     /// root): the conflicting action's, and with a multi-constraint those of the similar
     /// moves from the same vertex.
     pub added: Vec<Constraint>,
+    /// Every constraint in force at this node: its ancestors' and its own `added`.
     pub constraints: Vec<Constraint>,
+    /// One timed path per robot, in the scenario's order, obeying `constraints`.
     pub paths: Vec<Arc<TimedPath>>,
     /// Sum over robots of the step each parks on its goal.
     pub cost: u64,
@@ -121,13 +125,20 @@ impl CbsNode {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum CbsEvent {
     /// Planned every robot alone.
-    Root { cost: u64 },
+    Root {
+        /// The root's cost: the sum over robots of the step each parks on its goal.
+        cost: u64,
+    },
     /// Split node `node` on `conflict`; `children` are the new nodes (a child whose robot
     /// cannot obey its constraints is dropped).
     Expanded {
+        /// The node that was expanded.
         node: u32,
+        /// The conflict it was split on.
         conflict: Conflict,
+        /// How the conflict was classified before the split (cardinal, semi-cardinal or neither).
         cardinality: Cardinality,
+        /// The ids of the children kept.
         children: Vec<u32>,
     },
 }
@@ -136,20 +147,32 @@ pub enum CbsEvent {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum CbsFailure {
     /// A robot has no path even alone.
-    NoPath { agent: usize, failure: StageFailure },
+    NoPath {
+        /// The robot without a path (index in the scenario's robot list, 0-based).
+        agent: usize,
+        /// Why its stage planner failed.
+        failure: StageFailure,
+    },
     /// The node budget ran out; the cheapest open node's conflict is reported.
     NodeLimit {
+        /// How many nodes had been expanded when the limit was hit.
         nodes: u32,
+        /// The conflict of the cheapest open node, if there was one (boxed to keep the type small).
         conflict: Option<Box<Conflict>>,
     },
     /// Every branch was dropped: no robot could obey its constraints.
-    Exhausted { nodes: u32 },
+    Exhausted {
+        /// How many nodes had been expanded when the open list ran dry.
+        nodes: u32,
+    },
 }
 
 /// The conflict-free node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CbsSolution {
+    /// The id of the constraint-tree node that holds the solution.
     pub node: u32,
+    /// One timed path per robot, in the scenario's order, free of conflicts.
     pub paths: Vec<Arc<TimedPath>>,
 }
 
@@ -178,7 +201,9 @@ const CONFLICTS_CLASSIFIED: usize = 4;
 /// Tree-search totals over every roadmap built.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct LowLevelTotals {
+    /// Tree samples drawn while building the roadmaps.
     pub samples: u64,
+    /// Tree nodes the roadmaps' trees ended with.
     pub nodes: u64,
     /// Low-level (SIPP) searches run.
     pub searches: u64,
@@ -214,19 +239,29 @@ enum Phase {
 /// Everything CCBS is built from.
 #[derive(Clone, Debug)]
 pub struct CcbsSetup {
+    /// The free space the robots' disks move in, with their radius.
     pub ws: Arc<Workspace>,
     /// Per robot: its points to visit, start first.
     pub stops: Vec<Vec<super::geometry::Point>>,
     /// Per robot: one planner per stage.
     pub planners: Vec<Vec<StagePlanner>>,
+    /// The RRT / RRT* settings for stages planned by a tree.
     pub tree_params: TreeParams,
+    /// How cells are joined on stages planned over the grid.
     pub grid_moves: GridMoves,
+    /// Nominal speed in cells per time step, the same for every robot; sets how long each roadmap
+    /// edge takes.
     pub speed: f64,
+    /// Base seed of the trees' random streams, so a run can be repeated.
     pub seed: u64,
+    /// Most high-level nodes expanded before giving up with [`CbsFailure::NodeLimit`].
     pub node_limit: u32,
+    /// Which CCBS improvements are on.
     pub options: CcbsOptions,
 }
 
+/// The CCBS search as a stepper: it first builds each robot's roadmap (a piece of work per
+/// [`Ccbs::advance`]), plans the root, then expands one constraint-tree node per step.
 pub struct Ccbs {
     setup: CcbsSetup,
     min_dist: f64,
@@ -265,10 +300,12 @@ impl Ccbs {
         }
     }
 
+    /// Every constraint-tree node made so far, by id.
     pub fn nodes(&self) -> &[CbsNode] {
         &self.nodes
     }
 
+    /// The low-level totals so far (samples, tree nodes, SIPP searches).
     pub fn totals(&self) -> &LowLevelTotals {
         &self.totals
     }

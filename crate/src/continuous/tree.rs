@@ -12,14 +12,20 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::sync::Arc;
 
+/// One tree node: a point in the workspace (grid units, cell centres at whole numbers) and how it
+/// hangs in the tree.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Node {
+    /// Where the node is, in grid units.
     pub point: Point,
+    /// The node's parent (an index into the tree's nodes); `None` only for the root.
     pub parent: Option<u32>,
     /// Length of the tree path from the root.
     pub cost: f64,
 }
 
+/// A tree rooted at a stage's start, with a spatial index for nearest and near-radius queries; node
+/// ids are indices in insertion order, the root is 0.
 #[derive(Clone, Debug)]
 pub struct Tree {
     nodes: Vec<Node>,
@@ -28,6 +34,8 @@ pub struct Tree {
 }
 
 impl Tree {
+    /// A tree holding only `root`, indexed with buckets `bucket` grid units wide over the
+    /// workspace's bounds.
     pub fn new(root: Point, ws: &Workspace, bucket: f64) -> Self {
         let mut tree = Tree {
             nodes: Vec::new(),
@@ -38,27 +46,34 @@ impl Tree {
         tree
     }
 
+    /// Every node, by id (the root first).
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
     }
 
+    /// Node `id`; panics if there is no such node.
     pub fn node(&self, id: u32) -> &Node {
         &self.nodes[id as usize]
     }
 
+    /// How many nodes the tree has (at least 1: the root).
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
+    /// Never true once built (the root is always there); kept for clippy's `len` convention.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
 
+    /// The id of the node closest to `q` (Euclidean, grid units).
     pub fn nearest(&self, q: Point) -> u32 {
         // The root is always there.
         self.index.nearest(q).unwrap_or(0)
     }
 
+    /// Puts into `out` the ids of every node within `radius` (grid units) of `q`, in no particular
+    /// order.
     pub fn within(&self, q: Point, radius: f64, out: &mut Vec<u32>) {
         self.index.within(q, radius, out)
     }
@@ -139,6 +154,7 @@ pub struct TreeParams {
     pub samples: u32,
 }
 
+/// Why a sample added nothing to the tree.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum Rejection {
     /// The steered point is in or too close to a wall.
@@ -149,26 +165,48 @@ pub enum Rejection {
     AlreadyInTree,
 }
 
+/// What a sample did to the tree: a new node, or why none.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub enum Extension {
-    Added { id: u32, point: Point, parent: u32 },
-    Rejected { point: Point, why: Rejection },
+    /// A new node joined the tree.
+    Added {
+        /// The new node's id.
+        id: u32,
+        /// Where it is (grid units): the sample, or the point `step` towards it.
+        point: Point,
+        /// The node it hangs under.
+        parent: u32,
+    },
+    /// Nothing was added.
+    Rejected {
+        /// The point that was tried (grid units).
+        point: Point,
+        /// Why it was turned down.
+        why: Rejection,
+    },
 }
 
 /// One rewired edge: `node` now hangs under `new_parent` instead of `old_parent`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Rewire {
+    /// The node that moved (tree node id).
     pub node: u32,
+    /// Its parent before the rewire.
     pub old_parent: u32,
+    /// Its parent after: a node through which its path from the root is shorter.
     pub new_parent: u32,
 }
 
 /// What one sample did.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TreeEvent {
+    /// The point drawn (the stage's goal with probability `goal_bias`), in grid units.
     pub sample: Point,
+    /// The tree node closest to the sample, from which the tree was extended.
     pub nearest: u32,
+    /// What came of the extension.
     pub extension: Extension,
+    /// Edges RRT* rewired through the new node (always empty for RRT).
     pub rewired: Vec<Rewire>,
     /// The best path's new cost, when this step made it shorter (or found the first one).
     pub improved_best: Option<f64>,
@@ -192,6 +230,8 @@ pub struct StageSearch {
 }
 
 impl StageSearch {
+    /// A search for `start → goal` with only the root in the tree; `seed` fixes its random stream
+    /// (see [`derive_seed`]). A stage that starts on its goal is done at once.
     pub fn new(
         ws: Arc<Workspace>,
         algo: TreeAlgo,
@@ -225,18 +265,22 @@ impl StageSearch {
         s
     }
 
+    /// The tree grown so far.
     pub fn tree(&self) -> &Tree {
         &self.tree
     }
 
+    /// The stage's start, the tree's root (grid units).
     pub fn start(&self) -> Point {
         self.start
     }
 
+    /// The point the stage must reach (grid units).
     pub fn goal(&self) -> Point {
         self.goal
     }
 
+    /// Samples drawn so far; the search stops at the params' `samples`.
     pub fn samples_done(&self) -> u32 {
         self.samples_done
     }

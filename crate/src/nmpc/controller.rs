@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 /// Everything a run can be tuned by. Distances in metres, times in seconds.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct NmpcSettings {
+    /// What each robot tracks: the plan's timed path, or a point running straight at its next stop.
     pub reference: ReferenceMode,
     /// Steps in the horizon (N).
     pub horizon: usize,
@@ -33,6 +34,7 @@ pub struct NmpcSettings {
     pub dt: f64,
     /// Solver iterations per robot per tick, at most.
     pub max_iterations: usize,
+    /// The horizon cost's weights (tracking, heading, effort, smoothness, walls, robots).
     pub weights: Weights,
     /// Plan mode: seconds per plan time step. `None`: the plan's longest move in one step
     /// takes 1.25 × the time it needs at full speed, leaving time to turn and to catch up
@@ -46,7 +48,10 @@ pub struct NmpcSettings {
     pub wall_margin_m: f64,
     /// Kept between two robots' edges by the cost.
     pub robot_margin_m: f64,
+    /// A fetch point counts as visited once the robot's centre is this close to it (m).
     pub fetch_tolerance_m: f64,
+    /// A robot can finish only within this distance (m) of its goal, and once slower than
+    /// `stopped_speed`.
     pub goal_tolerance_m: f64,
     /// A robot within the goal tolerance has stopped when slower than this (m/s).
     pub stopped_speed: f64,
@@ -153,10 +158,15 @@ impl std::error::Error for NmpcError {}
 /// The result of a run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NmpcReport {
+    /// What the robots tracked in this run.
     pub reference: ReferenceMode,
+    /// One outcome per robot, in the scenario's order.
     pub robots: Vec<RobotOutcome>,
+    /// Every contact in the run, robot–robot and robot–wall, in the order they began.
     pub collisions: Vec<Collision>,
+    /// The challenge's score: finish time plus collision penalties.
     pub score: Score,
+    /// Simulated time (s) when the run ended.
     pub end_time_s: f64,
     /// Ended at the time limit with a robot unfinished.
     pub timed_out: bool,
@@ -186,12 +196,15 @@ pub struct NmpcRobot {
 }
 
 impl NmpcRobot {
+    /// The robot's name in the scenario.
     pub fn name(&self) -> &AgentName {
         &self.name
     }
+    /// Where it is now (m, rad).
     pub fn pose(&self) -> Pose {
         self.pose
     }
+    /// The command (m/s, rad/s) it applied over the last tick.
     pub fn twist(&self) -> Twist {
         self.twist
     }
@@ -203,9 +216,11 @@ impl NmpcRobot {
     pub fn predicted(&self) -> &[Vector2<f64>] {
         &self.predicted
     }
+    /// Iterations the solver took in the last solve, at most the settings' `max_iterations`.
     pub fn last_iterations(&self) -> usize {
         self.last_iterations
     }
+    /// The horizon cost the last solve ended with.
     pub fn last_cost(&self) -> f64 {
         self.last_cost
     }
@@ -222,6 +237,8 @@ impl NmpcRobot {
     pub fn fetch_total(&self) -> usize {
         self.stops.len() - 1
     }
+    /// Simulated time (s) at which it finished (visited every fetch point and stopped at its goal);
+    /// `None` while it has not.
     pub fn finish_time_s(&self) -> Option<f64> {
         self.finish_time_s
     }
@@ -238,6 +255,8 @@ impl NmpcRobot {
     }
 }
 
+/// The NMPC run as a stepper, one control tick for every robot per step (see the module page);
+/// build it with [`NmpcController::new`].
 pub struct NmpcController {
     settings: NmpcSettings,
     world: World,
@@ -398,18 +417,22 @@ impl NmpcController {
         })
     }
 
+    /// Every robot's state now, in the scenario's order.
     pub fn robots(&self) -> &[NmpcRobot] {
         &self.robots
     }
 
+    /// The settings the run was built with.
     pub fn settings(&self) -> &NmpcSettings {
         &self.settings
     }
 
+    /// The arena the robots drive in (grid and cell size).
     pub fn world(&self) -> &World {
         &self.world
     }
 
+    /// Simulated time (s) since the start: ticks × `dt`.
     pub fn time_s(&self) -> f64 {
         self.time_s
     }
@@ -420,10 +443,12 @@ impl NmpcController {
         self.plan_clock_s
     }
 
+    /// Simulated time (s) at which the run stops even with robots unfinished.
     pub fn time_limit_s(&self) -> f64 {
         self.time_limit_s
     }
 
+    /// Every contact so far, in the order they began.
     pub fn collisions(&self) -> &[Collision] {
         &self.collisions
     }

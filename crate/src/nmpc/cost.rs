@@ -23,14 +23,23 @@ use serde::{Deserialize, Serialize};
 /// The cost weights. Units: per m² for positions, per (m/s)² and (rad/s)² for commands.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Weights {
+    /// Weight of the squared distance (m²) from the reference at steps 1 … N − 1.
     pub track: f64,
+    /// Weight of the squared distance (m²) from the reference at the horizon's last step, N.
     pub track_terminal: f64,
+    /// Weight of the heading's squared mismatch with the direction the reference moves in.
     pub heading: f64,
+    /// Weight of the squared linear speed command v ((m/s)²).
     pub effort_v: f64,
+    /// Weight of the squared turn rate command ω ((rad/s)²).
     pub effort_w: f64,
+    /// Weight of the squared change of v from the previous command.
     pub smooth_v: f64,
+    /// Weight of the squared change of ω from the previous command.
     pub smooth_w: f64,
+    /// Weight of the squared intrusion (m²) into the wall clearance.
     pub wall: f64,
+    /// Weight of the squared intrusion (m²) into another robot's clearance.
     pub robot: f64,
 }
 
@@ -74,7 +83,9 @@ impl Weights {
 /// `cell_size` centred on `cell·cell_size`, and everything outside the grid is wall.
 #[derive(Clone, Copy, Debug)]
 pub struct WallField<'a> {
+    /// The map; blocked cells and everything outside it are wall.
     pub grid: &'a Grid,
+    /// Side of one grid cell in metres.
     pub cell_size: f64,
 }
 
@@ -125,17 +136,24 @@ fn square_signed_distance(q: Vector2<f64>, h: f64) -> (f64, Vector2<f64>) {
 /// Derivatives of one stage's cost: gradient in z and u, and Gauss–Newton Hessian blocks.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageDerivatives {
+    /// Gradient of the cost in the state z = [x, y, heading, v_prev, ω_prev].
     pub lx: SMatrix<f64, 5, 1>,
+    /// Gradient of the cost in the command u = [v, ω].
     pub lu: Vector2<f64>,
+    /// Gauss–Newton Hessian block ∂²l/∂z².
     pub lxx: SMatrix<f64, 5, 5>,
+    /// Gauss–Newton Hessian block ∂²l/∂u².
     pub luu: SMatrix<f64, 2, 2>,
+    /// Gauss–Newton mixed block ∂²l/∂u∂z.
     pub lux: SMatrix<f64, 2, 5>,
 }
 
 /// One robot's cost over one horizon: everything the solver needs to know about the world.
 #[derive(Clone, Copy, Debug)]
 pub struct HorizonCost<'a> {
+    /// The weights of the cost's terms.
     pub weights: &'a Weights,
+    /// Signed distance to the walls, for the wall term.
     pub walls: WallField<'a>,
     /// Keep at least this far from walls (the robot's radius plus a margin), metres.
     pub wall_clearance: f64,
@@ -148,6 +166,7 @@ pub struct HorizonCost<'a> {
 }
 
 impl HorizonCost<'_> {
+    /// The number of steps N in the horizon (one less than the reference's points).
     pub fn horizon(&self) -> usize {
         self.reference.len() - 1
     }
@@ -169,10 +188,12 @@ impl HorizonCost<'_> {
         }
     }
 
+    /// Cost of the horizon's last state z_N: its position terms with the terminal tracking weight.
     pub fn terminal(&self, z: &State) -> f64 {
         self.position_cost(self.horizon(), z, self.weights.track_terminal)
     }
 
+    /// Writes into `d` the derivatives of stage k's cost ([`HorizonCost::stage`]) at `z`, `u`.
     pub fn stage_derivatives(&self, k: usize, z: &State, u: &Control, d: &mut StageDerivatives) {
         let w = self.weights;
         *d = StageDerivatives::default();
@@ -193,6 +214,8 @@ impl HorizonCost<'_> {
         }
     }
 
+    /// Writes into `d` the derivatives of the terminal cost ([`HorizonCost::terminal`]) at `z`; its
+    /// command blocks stay zero.
     pub fn terminal_derivatives(&self, z: &State, d: &mut StageDerivatives) {
         *d = StageDerivatives::default();
         self.position_derivatives(self.horizon(), z, self.weights.track_terminal, d);

@@ -9,7 +9,9 @@
 
 use nalgebra::{SMatrix, SVector, Vector2};
 
+/// The model's state `[x, y, heading, v_prev, ω_prev]` (m, m, rad, m/s, rad/s).
 pub type State = SVector<f64, 5>;
+/// The command `[v, ω]` (m/s, rad/s) held over one step.
 pub type Control = Vector2<f64>;
 /// ∂z'/∂z.
 pub type StateJacobian = SMatrix<f64, 5, 5>;

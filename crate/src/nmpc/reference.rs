@@ -10,6 +10,7 @@ use crate::scenario::Agent;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+/// What a robot under NMPC tracks (`plan` or `straight` in settings files).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ReferenceMode {

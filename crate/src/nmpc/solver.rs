@@ -18,7 +18,9 @@ type Gain = SMatrix<f64, 2, 5>;
 /// Symmetric box limits on the commands: |v| ≤ max_linear, |ω| ≤ max_angular.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
+    /// Largest |v| the solver may command (m/s).
     pub max_linear: f64,
+    /// Largest |ω| the solver may command (rad/s).
     pub max_angular: f64,
 }
 
@@ -36,6 +38,7 @@ impl Limits {
 pub struct SolveSummary {
     /// Iterations tried (accepted or not), at most the cap.
     pub iterations: usize,
+    /// The horizon cost at the solution kept.
     pub cost: f64,
 }
 
@@ -49,6 +52,7 @@ const SUFFICIENT_DECREASE: f64 = 1e-4;
 /// A solve stops when an iteration improves the cost by less than this, relative.
 const RELATIVE_TOLERANCE: f64 = 1e-7;
 
+/// One robot's horizon solver, holding its last solution to warm-start the next tick.
 pub struct Solver {
     dt: f64,
     limits: Limits,
@@ -81,6 +85,7 @@ impl Solver {
         }
     }
 
+    /// The number of steps N in the horizon.
     pub fn horizon(&self) -> usize {
         self.controls.len()
     }

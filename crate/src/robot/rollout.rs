@@ -26,15 +26,27 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fmt;
 
+/// When a robot may set off for its next waypoint (see the module page); serialised with a `mode`
+/// tag in snake case.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "mode", rename_all = "snake_case")]
 pub enum Mode {
+    /// As soon as it reached the current waypoint, whatever the schedule says (the lab's script).
     Async,
-    Timed { seconds_per_step: f64 },
+    /// Not before the schedule's time of the current waypoint, its time step × `seconds_per_step`
+    /// (s, positive), so the plan's waits are kept.
+    Timed {
+        /// Seconds of simulated time per plan time step (positive).
+        seconds_per_step: f64,
+    },
+    /// Only when every robot the plan put in the next waypoint's cell earlier has left it, so the
+    /// plan's order of passage holds at any speed.
     Dependency,
 }
 
 impl Mode {
+    /// The mode's name as the CLI, the reports and the page spell it: `async`, `timed` or
+    /// `dependency`.
     pub fn name(&self) -> &'static str {
         match self {
             Mode::Async => "async",
@@ -48,8 +60,11 @@ impl Mode {
 /// waypoints; 0 = before it starts).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Hold {
+    /// The held robot, by its name in the plan.
     pub robot: AgentName,
+    /// Index into the robot's waypoints of where it pauses; 0 holds it before it starts.
     pub waypoint: usize,
+    /// How long it pauses there, in seconds of simulated time.
     pub seconds: f64,
 }
 
@@ -71,10 +86,15 @@ impl fmt::Display for Hold {
     }
 }
 
+/// Everything a rollout needs besides the world and the plan; the default is the lab's robot in
+/// async mode with a 50 ms tick.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RolloutConfig {
+    /// When each robot may head for its next waypoint.
     pub mode: Mode,
+    /// The robot's body and wheel limits, the same for every robot.
     pub robot: RobotModel,
+    /// The waypoint follower's gains and tolerances.
     pub controller: ControllerConfig,
     /// Control tick (s); the robot is integrated exactly over it.
     pub dt: f64,
@@ -83,6 +103,7 @@ pub struct RolloutConfig {
     pub time_limit_s: Option<f64>,
     /// Heading at the start (rad); `None` faces each robot toward its first move.
     pub initial_heading: Option<f64>,
+    /// Extra pauses at named waypoints (from the fix search or the user); empty for none.
     pub holds: Vec<Hold>,
     /// Keep per-tick samples for plots (costs memory; searches turn it off).
     pub record_trace: bool,
@@ -215,6 +236,7 @@ pub struct Sample {
     pub twist: Twist,
     /// What the controller saw at the start of the tick (rad, m).
     pub heading_error: f64,
+    /// Distance (m) from the robot to that waypoint at the start of the tick.
     pub distance_m: f64,
     /// The waypoint it was heading for (or holding at).
     pub target: usize,
@@ -223,7 +245,9 @@ pub struct Sample {
 /// A robot as the views see it now.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RobotStatus {
+    /// The robot's name in the plan.
     pub name: AgentName,
+    /// Where it is now (m, rad), in the world's frame.
     pub pose: Pose,
     /// The twist the wheels applied over the last tick.
     pub twist: Twist,
@@ -231,13 +255,20 @@ pub struct RobotStatus {
     pub target: usize,
     /// Held by the mode or a hold, not by the controller.
     pub waiting: bool,
+    /// Simulated time (s) at which it came to rest on its goal; `None` while it is still on its
+    /// way.
     pub finish_time_s: Option<f64>,
 }
 
+/// How one robot's run ended, as the rollout report (and its JSON) gives it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RobotOutcome {
+    /// The robot's name in the plan.
     pub name: AgentName,
+    /// Whether it reached its goal before the rollout ended (the same as
+    /// `finish_time_s.is_some()`).
     pub finished: bool,
+    /// Simulated time (s) at which it came to rest on its goal; `None` if it never did.
     pub finish_time_s: Option<f64>,
 }
 
@@ -252,11 +283,16 @@ impl RobotOutcome {
     }
 }
 
+/// The result of a whole rollout: who finished when, every collision and the challenge score.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RolloutReport {
+    /// The execution mode's name (`async`, `timed` or `dependency`).
     pub mode: &'static str,
+    /// One outcome per robot, in the plan's order.
     pub robots: Vec<RobotOutcome>,
+    /// Every contact in the run, robot–robot and robot–wall, in the order they began.
     pub collisions: Vec<Collision>,
+    /// The challenge's score: finish time plus collision penalties.
     pub score: Score,
     /// Simulated time when the rollout ended.
     pub end_time_s: f64,
@@ -270,7 +306,9 @@ pub struct RolloutReport {
 /// What one tick did, for the views.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tick {
+    /// Simulated time (s) at the end of the tick.
     pub time_s: f64,
+    /// Contacts that began during this tick (usually none).
     pub new_collisions: Vec<Collision>,
 }
 
@@ -324,6 +362,8 @@ struct RobotRun {
     pinned_against: Option<Point>,
 }
 
+/// A plan being driven by the robots, one control tick per step; build it with [`Rollout::new`] and
+/// step it or [`Stepper::run_to_end`] it for a [`RolloutReport`].
 pub struct Rollout {
     world: World,
     config: RolloutConfig,
@@ -344,6 +384,9 @@ pub struct Rollout {
 }
 
 impl Rollout {
+    /// A rollout of `plan` in `world` at time 0, every robot on its start cell; fails if settings
+    /// of `config` are out of range (every such problem, joined by "; ") or the plan does not fit
+    /// the world.
     pub fn new(world: World, plan: &Plan, config: RolloutConfig) -> Result<Rollout, RolloutError> {
         let problem = |m: String| Err(RolloutError(m));
         // Every settings problem at once (a form with three bad fields says all three).
@@ -529,22 +572,28 @@ impl Rollout {
         })
     }
 
+    /// The arena the robots drive in.
     pub fn world(&self) -> &World {
         &self.world
     }
 
+    /// The settings the rollout was built with.
     pub fn config(&self) -> &RolloutConfig {
         &self.config
     }
 
+    /// Simulated time (s) since the rollout started.
     pub fn time_s(&self) -> f64 {
         self.time_s
     }
 
+    /// Simulated time (s) at which the rollout stops even if robots are still on their way (the
+    /// config's limit or one derived from the plan).
     pub fn time_limit_s(&self) -> f64 {
         self.time_limit_s
     }
 
+    /// Every contact so far, in the order they began.
     pub fn collisions(&self) -> &[Collision] {
         &self.collisions
     }
@@ -554,6 +603,7 @@ impl Rollout {
         &self.trace
     }
 
+    /// Every robot's state now, in the plan's order.
     pub fn robots(&self) -> Vec<RobotStatus> {
         self.robots
             .iter()

@@ -7,20 +7,30 @@ use crate::search::constraints::Constraint;
 /// edge conflict, `from → to` is robot a's move; robot b moves `to → from`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ConflictKind {
+    /// Both robots are on `cell` at time step `t`.
     Vertex {
+        /// The shared cell, as a row-major index into the search grid.
         cell: u32,
+        /// The time step of the clash (0 is the start).
         t: u32,
     },
+    /// The robots swap cells between time steps `t - 1` and `t`.
     Edge {
+        /// Robot a's cell before the move (row-major search-grid index).
         from: u32,
+        /// Robot a's cell after the move (row-major search-grid index).
         to: u32,
+        /// The time step at which the swap completes.
         t: u32,
     },
     /// Robot `parked` (a or b) finished on its goal `cell` by `t`, and the other one is there
     /// at `t` (target reasoning, Li et al. 2021).
     Target {
+        /// The parked robot's goal cell (row-major search-grid index).
         cell: u32,
+        /// The time step at which the other robot is on that goal.
         t: u32,
+        /// Which robot is parked there: `a` or `b` of the conflict.
         parked: usize,
     },
 }
@@ -28,8 +38,11 @@ pub enum ConflictKind {
 /// Two robots in one cell at once, or swapping cells.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Conflict {
+    /// The first robot, as an index into the search's robots; always less than `b`.
     pub a: usize,
+    /// The second robot, as an index into the search's robots.
     pub b: usize,
+    /// Where and when they meet.
     pub kind: ConflictKind,
 }
 

@@ -45,17 +45,18 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::rc::Rc;
 
-/// The improvements CBS (and EECBS) may use, each switchable.
 /// The CBS node limit both the command line (`--max-nodes`) and the playground start with:
 /// enough for every benchmark instance the reference solver solved.
 pub const DEFAULT_MAX_NODES: u64 = 1_000_000;
 
+/// The improvements CBS (and EECBS) may use, each switchable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct CbsOptions {
     /// Choose cardinal conflicts first, then semi-cardinal (needs MDDs).
     pub prioritize_conflicts: bool,
     /// Adopt a child's path instead of splitting when it is as good and conflicts less.
     pub bypass: bool,
+    /// Which admissible high-level heuristic raises the nodes' lower bounds (none, CG or WDG).
     pub heuristic: Heuristic,
     /// Target reasoning: a robot met on its goal after it arrived is split on as "it
     /// finishes later" / "the other keeps off that goal from then on".
@@ -141,6 +142,7 @@ pub struct Cbs {
 }
 
 impl Cbs {
+    /// A CBS search over `instance`, with nothing expanded yet; the first step plans the root.
     pub fn new(instance: Rc<SearchInstance>, options: CbsOptions) -> Cbs {
         Cbs::with_frontier(
             instance,
@@ -179,10 +181,12 @@ impl Cbs {
         }
     }
 
+    /// How many constraint-tree nodes have been made so far, the root included.
     pub fn node_count(&self) -> usize {
         self.core.tree.len()
     }
 
+    /// Node `id` as the views show it, or `None` if no such node has been made yet.
     pub fn node(&self, id: u32) -> Option<NodeView> {
         (id < self.core.tree.len() as u32).then(|| self.view(id))
     }

@@ -10,35 +10,51 @@ use crate::search::distance::SearchGrid;
 /// A ban as the views show it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BanView {
+    /// The robot may not be on `cell` at time step `t`.
     Vertex {
+        /// The banned grid cell.
         cell: Cell,
+        /// The banned time step (0 is the start).
         t: u32,
     },
+    /// The robot may not move `from → to` arriving at time step `t`.
     Edge {
+        /// The cell the banned move leaves.
         from: Cell,
+        /// The cell the banned move enters.
         to: Cell,
+        /// The time step at which the banned move would arrive at `to`.
         t: u32,
     },
     /// From `t` on, for good.
     From {
+        /// The cell the robot is kept off.
         cell: Cell,
+        /// The first banned time step; every later one is banned too.
         t: u32,
     },
     /// May not finish on its goal `cell` at or before `t`.
     Unfinished {
+        /// The robot's goal cell.
         cell: Cell,
+        /// The last time step at which the robot may not yet be parked on its goal for good.
         t: u32,
     },
     /// Rectangle reasoning's barrier: the straight line of cells `from` … `to`, each banned
     /// at the time a robot moving along it towards `to` would be there, `to` at `t`.
     Barrier {
+        /// The barrier's first cell, the end the robot comes from.
         from: Cell,
+        /// The barrier's last cell, reached at `t`.
         to: Cell,
+        /// The time step at which a robot moving along the barrier would reach `to`.
         t: u32,
     },
     /// Kept off `cell` from the start up to `t` (corridor reasoning).
     Before {
+        /// The cell the robot is kept off.
         cell: Cell,
+        /// The last banned time step; the ban covers every step from 0 up to it.
         t: u32,
     },
 }
@@ -46,17 +62,23 @@ pub enum BanView {
 /// A conflict as the views show it (robots by scenario index).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ConflictView {
+    /// The first robot of the conflict, as an index into the scenario's robot list (0-based).
     pub a: usize,
+    /// The second robot, as an index into the scenario's robot list (0-based).
     pub b: usize,
     /// For an edge conflict, robot a's move; robot b makes the opposite one.
     pub at: BanView,
+    /// How much the conflict matters by the robots' MDDs, or `None` when it was not classified
+    /// (conflict prioritisation off).
     pub class: Option<ConflictClass>,
 }
 
+/// One child of a split: which robot was constrained, how, and what came of it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ChildView {
     /// The robot that got the new constraint and was replanned.
     pub agent: usize,
+    /// The ban added for that robot.
     pub constraint: BanView,
     /// The new node and its cost, or `None` if the robot has no path any more.
     pub node: Option<(u32, u64)>,
@@ -65,7 +87,9 @@ pub struct ChildView {
 /// A constraint-tree node as the views show it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct NodeView {
+    /// The node's number in the tree: the root is 0, the rest count up in creation order.
     pub id: u32,
+    /// The node this one was split from; `None` for the root.
     pub parent: Option<u32>,
     /// Sum of costs of the node's paths.
     pub cost: u64,
@@ -76,24 +100,32 @@ pub struct NodeView {
     pub lower_bound: u64,
     /// The constraint (and its robot) that made this node; `None` for the root.
     pub constraint: Option<(usize, BanView)>,
+    /// How many conflicts remain between the node's paths (0 means they form a solution).
     pub conflicts: usize,
 }
 
+/// One step of CBS (or EECBS) as the views replay it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum CbsEvent {
     /// Planned every robot alone: the root node.
     Root(NodeView),
     /// Expanded a node: split on a conflict into (up to) two children.
     Split {
+        /// The node that was expanded.
         node: NodeView,
+        /// The conflict it was split on.
         conflict: ConflictView,
+        /// The children made, one per robot of the conflict (fewer when a robot has no path).
         children: Vec<ChildView>,
     },
     /// Resolved a conflict without splitting: robot `agent` found a path as good with fewer
     /// conflicts, and the node now uses it.
     Bypass {
+        /// The node that was expanded and now holds the new path.
         node: NodeView,
+        /// The conflict that was resolved.
         conflict: ConflictView,
+        /// The robot (scenario index, 0-based) whose path was replaced.
         agent: usize,
     },
 }
