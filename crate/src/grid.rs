@@ -12,15 +12,19 @@ pub const MAX_SIDE: u32 = 512;
 /// then rejected by [`Grid::in_bounds`], instead of wrapping around.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct Cell {
+    /// Column, counted from 0 at the left; negative or ≥ width is off the grid.
     pub x: i32,
+    /// Row, counted from 0 at the bottom (y points up); negative or ≥ height is off the grid.
     pub y: i32,
 }
 
 impl Cell {
+    /// The cell in column `x`, row `y`.
     pub const fn new(x: i32, y: i32) -> Self {
         Cell { x, y }
     }
 
+    /// The number of 4-connected moves between the two cells on an open grid.
     pub fn manhattan(self, other: Cell) -> u32 {
         self.x.abs_diff(other.x) + self.y.abs_diff(other.y)
     }
@@ -46,7 +50,9 @@ impl fmt::Display for Cell {
 /// Why a grid could not be made.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GridSizeError {
+    /// The width asked for, in cells.
     pub width: u64,
+    /// The height asked for, in cells.
     pub height: u64,
 }
 
@@ -62,6 +68,7 @@ impl fmt::Display for GridSizeError {
 
 impl std::error::Error for GridSizeError {}
 
+/// The map: `width × height` unit cells, each free or blocked, with wall all round.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Grid {
     width: u32,
@@ -85,18 +92,22 @@ impl Grid {
         })
     }
 
+    /// Columns, in cells (1 ..= [`MAX_SIDE`]).
     pub fn width(&self) -> u32 {
         self.width
     }
 
+    /// Rows, in cells (1 ..= [`MAX_SIDE`]).
     pub fn height(&self) -> u32 {
         self.height
     }
 
+    /// Every cell, free or blocked: `width × height`.
     pub fn cell_count(&self) -> usize {
         self.blocked.len()
     }
 
+    /// Whether `c` lies inside the rectangle (free or blocked).
     pub fn in_bounds(&self, c: Cell) -> bool {
         c.x >= 0 && c.y >= 0 && (c.x as u32) < self.width && (c.y as u32) < self.height
     }
@@ -118,6 +129,7 @@ impl Grid {
         self.index(c).is_some_and(|i| !self.blocked[i])
     }
 
+    /// Whether `c` is an obstacle cell; false off the grid (the border is not a cell).
     pub fn is_blocked(&self, c: Cell) -> bool {
         self.index(c).is_some_and(|i| self.blocked[i])
     }
@@ -142,6 +154,7 @@ impl Grid {
             .map(|(i, _)| self.cell_at(i))
     }
 
+    /// How many cells are blocked.
     pub fn obstacle_count(&self) -> usize {
         self.blocked.iter().filter(|&&b| b).count()
     }

@@ -10,12 +10,17 @@ use serde::{Deserialize, Serialize};
 /// in a straight line at constant speed, so a plan means exactly one motion.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Waypoint {
+    /// The time step the agent should be here (0 is the start; one step is one cell's move on a
+    /// grid).
     pub t: u32,
+    /// Column coordinate, in grid cells (cell centres are whole numbers).
     pub x: f64,
+    /// Row coordinate, in grid cells (cell centres are whole numbers).
     pub y: f64,
 }
 
 impl Waypoint {
+    /// A waypoint at the centre of cell `c` at time step `t`.
     pub fn at_cell(t: u32, c: Cell) -> Self {
         Waypoint {
             t,
@@ -29,19 +34,28 @@ impl Waypoint {
 /// CBS and RRT outputs are.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Coords {
+    /// Cell centres: whole-number x and y.
     Grid,
+    /// Any points: x and y written as floats.
     Continuous,
 }
 
+/// One agent's part of a plan: its timed waypoints, ordered by time, start first.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AgentPlan {
+    /// The agent's name, as in the scenario.
     pub name: AgentName,
+    /// Its waypoints in increasing time; the agent stays at the last one.
     pub waypoints: Vec<Waypoint>,
 }
 
+/// A timed path for every agent: what every planner produces and the checks, rollouts, views and
+/// export read.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
+    /// Whether the waypoints are cell centres or any points, which decides how they are written.
     pub coords: Coords,
+    /// One entry per agent, in the scenario's order.
     pub agents: Vec<AgentPlan>,
 }
 
@@ -86,6 +100,7 @@ impl Plan {
             .unwrap_or(0)
     }
 
+    /// The part of the plan for the agent called `name`, or `None` if it has none.
     pub fn agent(&self, name: &AgentName) -> Option<&AgentPlan> {
         self.agents.iter().find(|a| &a.name == name)
     }

@@ -14,7 +14,9 @@ pub const MAX_AGENTS: usize = 1000;
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum AgentName {
+    /// A numeric name, as the lab writes it (`name: 1`).
     Int(i64),
+    /// A text name, as other files write it (`agent0`).
     Str(String),
 }
 
@@ -39,16 +41,22 @@ impl From<&str> for AgentName {
     }
 }
 
+/// One robot's task: start on `start`, touch each fetch point in order, end on `goal` and stay
+/// there.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Agent {
+    /// The robot's name as its file wrote it; plans and schedules refer to the robot by it.
     pub name: AgentName,
+    /// The cell it starts on at time step 0.
     pub start: Cell,
     /// Visited in this order before the goal.
     pub fetch: Vec<Cell>,
+    /// The cell it must end on and stay on.
     pub goal: Cell,
 }
 
 impl Agent {
+    /// A robot going straight from `start` to `goal`, with no fetch points.
     pub fn new(name: impl Into<AgentName>, start: Cell, goal: Cell) -> Self {
         Agent {
             name: name.into(),
@@ -58,6 +66,7 @@ impl Agent {
         }
     }
 
+    /// The same robot with `fetch` as its fetch points, replacing any it had.
     pub fn with_fetch(mut self, fetch: Vec<Cell>) -> Self {
         self.fetch = fetch;
         self
@@ -71,9 +80,12 @@ impl Agent {
     }
 }
 
+/// A map and the robots to plan for; [`Scenario::validate`] lists what is wrong with one.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Scenario {
+    /// The map: its size and blocked cells.
     pub grid: Grid,
+    /// The robots, in the file's order; planners and plans keep this order.
     pub agents: Vec<Agent>,
 }
 
@@ -81,11 +93,14 @@ pub struct Scenario {
 /// (`agents[1].goal`), so the same message can point at a YAML node or a marker on the grid.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Problem {
+    /// Where the problem is: a path such as `agents[1].goal`, or `grid` for the map as a whole.
     pub at: String,
+    /// What is wrong, as a sentence for the user.
     pub message: String,
 }
 
 impl Problem {
+    /// A problem at `at` saying `message`.
     pub fn new(at: impl Into<String>, message: impl Into<String>) -> Self {
         Problem {
             at: at.into(),
@@ -105,10 +120,12 @@ impl fmt::Display for Problem {
 }
 
 impl Scenario {
+    /// A scenario of `agents` on `grid`, unchecked (see [`Scenario::validate`]).
     pub fn new(grid: Grid, agents: Vec<Agent>) -> Self {
         Scenario { grid, agents }
     }
 
+    /// The position of the robot called `name` in `agents`, or `None` if there is none.
     pub fn agent_index(&self, name: &AgentName) -> Option<usize> {
         self.agents.iter().position(|a| &a.name == name)
     }

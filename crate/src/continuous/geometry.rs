@@ -4,17 +4,22 @@
 use serde::{Deserialize, Serialize};
 use std::ops::{Add, Mul, Sub};
 
+/// A point or vector in the plane, in grid units (cell centres at whole numbers).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Point {
+    /// The coordinate to the right.
     pub x: f64,
+    /// The coordinate upwards.
     pub y: f64,
 }
 
 impl Point {
+    /// The point (`x`, `y`).
     pub const fn new(x: f64, y: f64) -> Self {
         Point { x, y }
     }
 
+    /// The dot product with `o`.
     pub fn dot(self, o: Point) -> f64 {
         self.x * o.x + self.y * o.y
     }
@@ -24,15 +29,18 @@ impl Point {
         self.x * o.y - self.y * o.x
     }
 
+    /// The length of the vector.
     pub fn norm(self) -> f64 {
         // Not `hypot`: it is several times slower, and coordinates here are small.
         self.dot(self).sqrt()
     }
 
+    /// The distance to `o`.
     pub fn dist(self, o: Point) -> f64 {
         (self - o).norm()
     }
 
+    /// The squared distance to `o` (no square root, for comparisons).
     pub fn dist2(self, o: Point) -> f64 {
         let d = self - o;
         d.dot(d)
@@ -73,17 +81,21 @@ impl Mul<f64> for Point {
 /// A closed axis-aligned box `[min.x, max.x] × [min.y, max.y]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
+    /// The corner with the smallest x and y.
     pub min: Point,
+    /// The corner with the largest x and y.
     pub max: Point,
 }
 
 impl Aabb {
+    /// The distance from `p` to the box (0 inside it).
     pub fn distance_to_point(&self, p: Point) -> f64 {
         let dx = (self.min.x - p.x).max(0.0).max(p.x - self.max.x);
         let dy = (self.min.y - p.y).max(0.0).max(p.y - self.max.y);
         (dx * dx + dy * dy).sqrt()
     }
 
+    /// The four corners, anticlockwise from `min`.
     pub fn corners(&self) -> [Point; 4] {
         [
             self.min,

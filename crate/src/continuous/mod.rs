@@ -82,6 +82,7 @@ impl ContinuousAlgo {
         }
     }
 
+    /// The algorithm's name as the CLI and the page spell it (`rrt`, `rrt-star`, …).
     pub fn name(&self) -> &'static str {
         match self {
             ContinuousAlgo::Rrt => "rrt",
@@ -213,8 +214,11 @@ pub fn default_gamma(ws: &Workspace) -> f64 {
 /// The edges of one stage's tree, for plots.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TreeSnapshot {
+    /// The robot, as an index in the scenario's robot list (0-based).
     pub agent: usize,
+    /// The stage of its task: 0 for the way to its first stop, and so on.
     pub stage: usize,
+    /// The tree's edges as (parent, child) points, in grid units.
     pub edges: Vec<(Point, Point)>,
 }
 
@@ -242,11 +246,14 @@ pub enum PlanFailure {
     Invalid(Vec<Problem>),
     /// A stage's tree found no path within its samples.
     NoPath {
+        /// The robot's name.
         agent: String,
+        /// Why its stage found no path.
         failure: StageFailure,
     },
     /// CBS gave up: its node budget ran out, or no branch could be resolved.
     Cbs {
+        /// What made CBS give up.
         failure: CbsFailure,
         /// Robot names in scenario order, for the message.
         names: Vec<String>,
@@ -255,10 +262,15 @@ pub enum PlanFailure {
     Stopped,
     /// Independently planned robots would collide.
     Collision {
+        /// The first robot's name.
         a: String,
+        /// The second robot's name.
         b: String,
+        /// The time step at which they first come too close (during the move to `t + 1`).
         t: usize,
+        /// How close their centres come, in grid units (less than two radii).
         distance: f64,
+        /// The name of the algorithm that planned them one by one.
         algo: &'static str,
     },
 }

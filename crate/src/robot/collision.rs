@@ -13,6 +13,7 @@ use crate::robot::arena::Arena;
 use crate::scenario::AgentName;
 use serde::Serialize;
 
+/// A point or vector (x, y) in metres, in the world's frame.
 pub type Point = (f64, f64);
 
 /// A contact must clear by this much (m) before the next contact counts as a new episode;
@@ -22,6 +23,8 @@ pub const RELEASE_MARGIN_M: f64 = 0.005;
 /// Disks the contact step left exactly touching count as touching despite rounding.
 const TOUCH_SLOP_M: f64 = 1e-9;
 
+/// Where the robots drive: the grid's walls in metres (or mapped onto a real arena) and the border
+/// round it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct World {
     grid: Grid,
@@ -32,6 +35,8 @@ pub struct World {
 }
 
 impl World {
+    /// A world of `grid` with square cells `cell_size_m` metres wide; fails unless the size is a
+    /// positive finite number.
     pub fn new(grid: Grid, cell_size_m: f64) -> Result<World, String> {
         if !(cell_size_m.is_finite() && cell_size_m > 0.0) {
             return Err(format!(
@@ -63,6 +68,7 @@ impl World {
         self.arena.as_ref()
     }
 
+    /// The map the world was made from.
     pub fn grid(&self) -> &Grid {
         &self.grid
     }
@@ -283,24 +289,31 @@ pub fn first_approach(a0: Point, a1: Point, b0: Point, b1: Point, reach: f64) ->
     (s <= 1.0).then_some(s.max(0.0))
 }
 
+/// What a robot touched.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CollisionKind {
+    /// A blocked cell or the border.
     Wall,
+    /// Another robot.
     Robot,
 }
 
 /// One contact episode: when it began, where (grid units, the plan's frame) and who.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Collision {
+    /// Whether it hit a wall or another robot.
     pub kind: CollisionKind,
+    /// The robot's name for a wall contact; both robots' names for a robot contact.
     pub who: Vec<AgentName>,
     /// The robots' indices in the rollout, in the order of `who`.
     #[serde(skip)]
     pub robots: Vec<usize>,
+    /// Simulated time (s) at which the contact began.
     pub time_s: f64,
     /// For a wall: the wall point touched; for two robots: the midpoint of their centres.
     pub x: f64,
+    /// The y coordinate of that point, in grid units (the plan's frame, as `x`).
     pub y: f64,
 }
 
@@ -357,6 +370,7 @@ impl WallClearance {
 }
 
 impl CollisionMonitor {
+    /// A monitor for `robots` disks of radius `radius_m` (m), none of them touching anything yet.
     pub fn new(robots: usize, radius_m: f64) -> Self {
         CollisionMonitor {
             radius_m,

@@ -15,10 +15,15 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
+/// The gains of one PID loop; `ki = 0` leaves out the integral (the report's P+D).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PidGains {
+    /// Proportional gain: command per unit of error.
     pub kp: f64,
+    /// Integral gain: command per unit of error × second (the integral is clamped so it alone never
+    /// exceeds the cap).
     pub ki: f64,
+    /// Derivative gain: command per unit of error per second.
     pub kd: f64,
 }
 
@@ -27,18 +32,35 @@ pub struct PidGains {
 #[serde(tag = "law", rename_all = "snake_case")]
 pub enum FollowerLaw {
     /// linear = k1·cos θ (m/s), angular = k2·θ (1/s): full speed until the waypoint.
-    Sim { k1: f64, k2: f64 },
+    Sim {
+        /// Forward speed gain (m/s).
+        k1: f64,
+        /// Turn gain (1/s): turn rate per radian of heading error.
+        k2: f64,
+    },
     /// linear = k_linear·d·cos θ (1/s), angular = k_angular·θ (1/s): slows into each waypoint.
-    Real { k_linear: f64, k_angular: f64 },
+    Real {
+        /// Forward speed per metre of distance to the waypoint (1/s).
+        k_linear: f64,
+        /// Turn rate per radian of heading error (1/s).
+        k_angular: f64,
+    },
     /// PID on the distance (times cos θ) and on the heading error.
-    Pid { linear: PidGains, angular: PidGains },
+    Pid {
+        /// The loop on the distance to the waypoint (m in, m/s out).
+        linear: PidGains,
+        /// The loop on the heading error (rad in, rad/s out).
+        angular: PidGains,
+    },
 }
 
 impl FollowerLaw {
+    /// The PyBullet script's law: k1 = 0.2 m/s, k2 = 2.0 /s.
     pub fn sim() -> Self {
         FollowerLaw::Sim { k1: 0.2, k2: 2.0 }
     }
 
+    /// The ROS script's law: k_linear = 0.5 /s, k_angular = 2.0 /s.
     pub fn real() -> Self {
         FollowerLaw::Real {
             k_linear: 0.5,
@@ -72,6 +94,7 @@ pub struct Disturbance {
     pub heading_sigma_rad: f64,
     /// Delay between computing a command and the wheels applying it (s), rounded to ticks.
     pub latency_s: f64,
+    /// Seed of the noise's random stream, so a disturbed run can be repeated.
     pub seed: u64,
 }
 
@@ -99,15 +122,20 @@ pub enum ReachedShape {
     Square,
 }
 
+/// How the follower turns the heading error and distance into a twist, and when a waypoint counts
+/// as reached.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerConfig {
+    /// The control law (simulation, real-robot or PID).
     pub law: FollowerLaw,
     /// The script's caps on the commands (m/s, rad/s), below the robot's own limits.
     pub max_linear: f64,
+    /// The cap on the turn rate command (rad/s); see `max_linear`.
     pub max_angular: f64,
     /// A waypoint counts as reached within this distance (m): the disk's radius or the
     /// square's half-width, by `reached_shape`.
     pub tolerance_m: f64,
+    /// Whether "reached" is a disk or a square around the waypoint.
     pub reached_shape: ReachedShape,
     /// Test "reached" against the pose of the previous tick, as the lab's ROS follower does
     /// (it checks the last pose message before waiting for the next one), so a robot turns
@@ -118,6 +146,7 @@ pub struct ControllerConfig {
     /// TurtleBot3 firmware's 0.5 s cmd_vel timeout, since the lab's script publishes no stop.
     /// 0 stops at once.
     pub command_timeout_s: f64,
+    /// Noise on the pose seen and latency of the wheels; all zero by default.
     pub disturbance: Disturbance,
 }
 
@@ -216,7 +245,9 @@ impl PidState {
 pub struct Decision {
     /// The capped command decided now (applied after the latency).
     pub command: Twist,
+    /// The heading error θ the law saw (rad, in [-π, π]).
     pub heading_error: f64,
+    /// The distance d to the waypoint the law saw (m).
     pub distance_m: f64,
 }
 

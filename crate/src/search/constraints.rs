@@ -11,24 +11,35 @@ use super::distance::{SearchGrid, NONE};
 /// forbids moving `from` → `to` between `t - 1` and `t`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Constraint {
+    /// The robot may not be on `cell` at time step `t`.
     Vertex {
+        /// The banned cell (row-major search-grid index).
         cell: u32,
+        /// The banned time step (0 is the start).
         t: u32,
     },
+    /// The robot may not move `from` → `to` arriving at time step `t`.
     Edge {
+        /// The cell the banned move leaves (row-major search-grid index).
         from: u32,
+        /// The cell the banned move enters (row-major search-grid index).
         to: u32,
+        /// The time step at which the banned move would arrive.
         t: u32,
     },
     /// Banned from `cell` at `t` and every time after (another robot parks there).
     From {
+        /// The banned cell (row-major search-grid index).
         cell: u32,
+        /// The first banned time step.
         t: u32,
     },
     /// May not finish (stay on its goal `goal` for good) at or before `t`: target
     /// reasoning's branch for the robot another one meets on its goal after it arrived.
     Unfinished {
+        /// The robot's goal cell (row-major search-grid index).
         goal: u32,
+        /// The latest time step at which it may not yet have finished.
         t: u32,
     },
     /// Rectangle reasoning's barrier (Li et al. 2019): a straight line of cells from `from`
@@ -36,19 +47,25 @@ pub enum Constraint {
     /// cell before it at `t - 1`, and so on back to `from` (cells whose time would be below
     /// 0 are not banned). CBSH2-RTC's `BARRIER` constraint.
     Barrier {
+        /// The barrier's first cell (row-major search-grid index).
         from: u32,
+        /// The barrier's last cell, banned at `t`.
         to: u32,
+        /// The time step at which `to` is banned; each cell before it is banned one step earlier.
         t: u32,
     },
     /// Banned from `cell` at every time from 0 to `t`: corridor reasoning's range
     /// constraint (CBSH2-RTC's `RANGE` over `[0, t]`), on the far end of a corridor.
     Before {
+        /// The banned cell (row-major search-grid index).
         cell: u32,
+        /// The last banned time step.
         t: u32,
     },
 }
 
 impl Constraint {
+    /// The constraint's time step `t` (for an edge or a barrier, the arrival time at its end).
     pub fn time(&self) -> u32 {
         match *self {
             Constraint::Vertex { t, .. }
@@ -119,6 +136,8 @@ impl ConstraintTable {
         (u64::from(horizon) * cells * 5).div_ceil(8) + cells * 4
     }
 
+    /// Rebuilds the table in place for a search of one robot whose goal is cell `goal`, from every
+    /// constraint on it (memory is reused across searches).
     pub fn rebuild<'a>(
         &mut self,
         grid: &SearchGrid,
@@ -177,10 +196,13 @@ impl ConstraintTable {
         }
     }
 
+    /// One more than the latest constrained time step; from then on only the bans for good (`From`)
+    /// apply.
     pub fn horizon(&self) -> u32 {
         self.horizon
     }
 
+    /// Is the robot banned from `cell` at time step `t`?
     pub fn vertex_banned(&self, cell: u32, t: u32) -> bool {
         t >= self.banned_from[cell as usize]
             || (t < self.horizon && get_bit(&self.vertex, t as usize * self.cells + cell as usize))
@@ -258,6 +280,7 @@ impl ConflictTable {
         self.horizon
     }
 
+    /// Whether no paths are recorded (no other robot moves).
     pub fn is_empty(&self) -> bool {
         self.horizon == 0
     }

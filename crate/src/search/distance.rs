@@ -15,13 +15,19 @@ pub const NONE: u32 = u32::MAX;
 /// 4-neighbours (right, up, left, down; [`NONE`] where blocked or outside).
 #[derive(Clone, Debug)]
 pub struct SearchGrid {
+    /// Columns of the grid, in cells.
     pub width: u32,
+    /// Rows of the grid, in cells.
     pub height: u32,
+    /// Per cell index, its neighbours' indices in the order right, up, left, down ([`NONE`] where
+    /// that side is blocked or off the grid; all [`NONE`] for a blocked cell).
     pub neighbours: Vec<[u32; 4]>,
+    /// Per cell index, whether the cell is free.
     pub free: Vec<bool>,
 }
 
 impl SearchGrid {
+    /// The tables of `grid`: every cell gets an index, blocked ones too (they have no neighbours).
     pub fn new(grid: &Grid) -> SearchGrid {
         let n = grid.cell_count();
         let mut neighbours = vec![[NONE; 4]; n];
@@ -46,15 +52,18 @@ impl SearchGrid {
         }
     }
 
+    /// Every cell of the grid, free or blocked: `width × height`.
     pub fn cell_count(&self) -> usize {
         self.free.len()
     }
 
+    /// The cell at row-major `index` (no bounds check).
     pub fn cell(&self, index: u32) -> Cell {
         let w = self.width;
         Cell::new((index % w) as i32, (index / w) as i32)
     }
 
+    /// The row-major index of `c`, which must be on the grid.
     pub fn index(&self, c: Cell) -> u32 {
         c.y as u32 * self.width + c.x as u32
     }
@@ -90,7 +99,9 @@ impl SearchGrid {
 /// the goal in the last stage (`stops.len() - 1`) and stays there.
 #[derive(Clone, Debug)]
 pub struct AgentTask {
+    /// The robot's start cell (row-major index).
     pub start: u32,
+    /// Its stops as cell indices: the fetch points in order, then the goal (never empty).
     pub stops: Vec<u32>,
     /// `dist[k][cell]`: steps from `cell` to stop `k`.
     dist: Vec<Vec<u32>>,
@@ -101,9 +112,11 @@ pub struct AgentTask {
 /// Why a robot's task cannot be done at all, whatever the other robots do.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Unreachable {
+    /// The robot's name in the scenario.
     pub agent: AgentName,
     /// "fetch point 1 (9, 6)" or "goal (3, 0)".
     pub stop: String,
+    /// Where the robot stands when it heads for that stop: its start, or the stop before.
     pub from: Cell,
 }
 
@@ -120,7 +133,9 @@ impl fmt::Display for Unreachable {
 /// Why the searches cannot take a robot's task: it is cut off, or its tables are too big.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum TaskError {
+    /// Walls cut the robot off from one of its stops.
     Unreachable(Unreachable),
+    /// The robot's distance maps would exceed the memory limit.
     OverBudget(OverBudget),
 }
 
@@ -139,6 +154,8 @@ fn distance_map_bytes(grid: &SearchGrid, stops: usize) -> u64 {
 }
 
 impl AgentTask {
+    /// The task of `agent` on `grid`: its stops and a distance map to each; fails if a stop cannot
+    /// be reached or the maps are too big.
     pub fn new(grid: &SearchGrid, agent: &Agent) -> Result<AgentTask, TaskError> {
         budget::check(
             || format!("the distance maps of robot {}", agent.name),
@@ -183,10 +200,12 @@ impl AgentTask {
         })
     }
 
+    /// The last stage, the one whose stop is the goal: `stops.len() - 1`.
     pub fn final_stage(&self) -> u32 {
         self.stops.len() as u32 - 1
     }
 
+    /// The goal's cell index.
     pub fn goal(&self) -> u32 {
         *self.stops.last().expect("a task always has a goal")
     }
@@ -200,6 +219,7 @@ impl AgentTask {
         stage
     }
 
+    /// The stage the robot is in at time 0: past any stops it starts on.
     pub fn start_stage(&self) -> u32 {
         self.advance(self.start, 0)
     }
@@ -220,6 +240,7 @@ impl AgentTask {
         self.remaining(self.start, self.start_stage())
     }
 
+    /// How many stages the task has: one per fetch point plus one for the goal.
     pub fn stage_count(&self) -> u32 {
         self.stops.len() as u32
     }
@@ -228,8 +249,11 @@ impl AgentTask {
 /// A scenario ready for the searches: the grid tables and every robot's task.
 #[derive(Clone, Debug)]
 pub struct SearchInstance {
+    /// The grid tables every search shares.
     pub grid: SearchGrid,
+    /// One task per robot, in the scenario's order.
     pub tasks: Vec<AgentTask>,
+    /// The robots' names, in the scenario's order, to turn results back into plans.
     pub names: Vec<AgentName>,
 }
 
@@ -264,6 +288,7 @@ impl SearchInstance {
         self.tasks.iter().map(|t| u64::from(t.lower_bound())).sum()
     }
 
+    /// The cells of `path`, a list of cell indices.
     pub fn cells(&self, path: &[u32]) -> Vec<Cell> {
         path.iter().map(|&c| self.grid.cell(c)).collect()
     }
