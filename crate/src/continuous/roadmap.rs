@@ -32,6 +32,7 @@ const CONNECT_NEAREST: usize = 10;
 /// An edge of the roadmap, stored at both its ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {
+    /// The vertex at the other end.
     pub to: u32,
     /// Whole time steps the move takes.
     pub steps: u32,
@@ -42,15 +43,20 @@ pub struct Edge {
 /// One stage's part of the graph in its own numbering: `start` and `goal` index `points`.
 #[derive(Clone, Debug, Default)]
 pub struct Block {
+    /// The block's vertices, in grid units.
     pub points: Vec<Point>,
+    /// Undirected edges as pairs of indices into `points`.
     pub edges: Vec<(u32, u32)>,
+    /// The index in `points` of the stage's start.
     pub start: u32,
+    /// The index in `points` of the stage's goal (its next stop).
     pub goal: u32,
 }
 
 /// How the grid's cells are joined in a grid block.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum GridMoves {
+    /// Right, up, left and down only.
     Four,
     /// Diagonal moves too, where the disk fits round the corner.
     Eight,
@@ -143,18 +149,22 @@ impl Roadmap {
         dist
     }
 
+    /// Vertex `v`'s position, in grid units.
     pub fn point(&self, v: u32) -> Point {
         self.points[v as usize]
     }
 
+    /// How many vertices the roadmap has, over all its stages.
     pub fn len(&self) -> usize {
         self.points.len()
     }
 
+    /// Whether the roadmap has no vertices (never, once built: it holds at least the stops).
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }
 
+    /// The edges leaving vertex `v`.
     pub fn edges_from(&self, v: u32) -> &[Edge] {
         &self.adj[v as usize]
     }
@@ -164,6 +174,7 @@ impl Roadmap {
         &self.stops
     }
 
+    /// How many stages the robot's task has: its stops less one.
     pub fn stages(&self) -> usize {
         self.stops.len() - 1
     }

@@ -34,22 +34,27 @@ use std::collections::{BinaryHeap, HashMap};
 /// One CCBS constraint on robot `agent`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Constraint {
+    /// The constrained robot, as an index in the scenario's robot list (0-based).
     pub agent: usize,
     /// The move u → v it is about; u = v: being on vertex u.
     pub u: u32,
+    /// The move's end vertex; equal to `u` for a vertex constraint.
     pub v: u32,
     /// Where u and v are, for the views.
     pub from: Point,
+    /// Where v is, in grid units.
     pub to: Point,
     /// A move may not start at the whole steps in [lo, hi); a robot may not be on the vertex
     /// at any moment of the open interval (lo, hi). `hi = None`: for ever.
     pub lo: f64,
+    /// The interval's end in time steps; `None`: it never ends.
     pub hi: Option<f64>,
     /// Turned round (moves only): the move *must* start at some whole step of [lo, hi).
     pub positive: bool,
 }
 
 impl Constraint {
+    /// Whether the constraint is about being on a vertex rather than a move.
     pub fn is_vertex(&self) -> bool {
         self.u == self.v
     }
@@ -74,7 +79,9 @@ struct Landmark {
 /// its goal; `cost` is the step it arrives there for good.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimedPath {
+    /// The actions in order from t = 0, the last one the park on the goal.
     pub actions: Vec<Action>,
+    /// The time step at which the robot arrives on its goal for good.
     pub cost: u32,
 }
 
@@ -132,6 +139,7 @@ struct State {
 /// The other robots' current paths, to break ties towards paths that miss them.
 #[derive(Clone, Copy, Debug)]
 pub struct Avoid<'a> {
+    /// The other robots' paths.
     pub paths: &'a [&'a TimedPath],
     /// Centres closer than this collide (2r).
     pub min_dist: f64,

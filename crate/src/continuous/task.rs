@@ -12,23 +12,31 @@ use std::sync::Arc;
 /// A stage's tree ran out of samples without reaching its goal.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StageFailure {
+    /// Which stage failed, from 0 (the way to the first stop).
     pub stage: usize,
+    /// Where the stage started, in grid units.
     pub from: Point,
+    /// The stop it had to reach, in grid units.
     pub to: Point,
+    /// Samples drawn before giving up (the stage's budget).
     pub samples: u32,
+    /// Nodes the tree had when it gave up.
     pub nodes: usize,
 }
 
 /// One sample, and which stage it was for.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TaskEvent {
+    /// The stage the sample was for, from 0.
     pub stage: usize,
+    /// What the sample did to that stage's tree.
     pub event: TreeEvent,
 }
 
 /// The path of each stage, in order; each starts where the previous one ended.
 pub type StagePaths = Vec<Vec<Point>>;
 
+/// One robot's task planned by a tree planner, stage after stage; one step is one sample.
 #[derive(Clone, Debug)]
 pub struct TaskSearch {
     stages: Vec<StageSearch>,
@@ -66,6 +74,7 @@ impl TaskSearch {
         &self.stages
     }
 
+    /// The stage being grown now, from 0 (equal to the number of stages once done).
     pub fn current_stage(&self) -> usize {
         self.current
     }

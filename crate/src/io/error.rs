@@ -8,25 +8,39 @@ pub enum LoadError {
     /// The text is not well formed (YAML syntax, or a MovingAI line that cannot be read).
     /// Lines and columns count from 1.
     Syntax {
+        /// The line of the fault, from 1.
         line: usize,
+        /// The column of the fault, from 1, when the parser knows it.
         column: Option<usize>,
+        /// What the parser objected to.
         message: String,
     },
     /// Well-formed, but not the shape the format needs. `at` is a path into the document,
     /// `agents[1].start`; empty for the document as a whole.
-    Shape { at: String, message: String },
+    Shape {
+        /// Where in the document, e.g. `agents[1].start`; empty for the whole document.
+        at: String,
+        /// What is wrong there.
+        message: String,
+    },
     /// Two documents that should go together do not (a two-stage pair, a `.map` and its
     /// `.scen`).
-    Mismatch { message: String },
+    Mismatch {
+        /// What does not match, as a sentence.
+        message: String,
+    },
     /// An error inside one of several documents: `document` names it (a file name,
     /// `stage 2`, `scen`).
     In {
+        /// Which document the error is in.
         document: String,
+        /// The error found in it.
         error: Box<LoadError>,
     },
 }
 
 impl LoadError {
+    /// A [`LoadError::Shape`] at the document path `at`.
     pub fn shape(at: impl Into<String>, message: impl Into<String>) -> Self {
         LoadError::Shape {
             at: at.into(),
@@ -34,12 +48,14 @@ impl LoadError {
         }
     }
 
+    /// A [`LoadError::Mismatch`] saying `message`.
     pub fn mismatch(message: impl Into<String>) -> Self {
         LoadError::Mismatch {
             message: message.into(),
         }
     }
 
+    /// A [`LoadError::Syntax`] at `line` (and `column`), both counted from 1.
     pub fn syntax(line: usize, column: Option<usize>, message: impl Into<String>) -> Self {
         LoadError::Syntax {
             line,

@@ -18,11 +18,17 @@ use crate::scenario::{Agent, AgentName, Scenario, MAX_AGENTS};
 pub struct MovingAiTask {
     /// Line number in the `.scen` file, for messages.
     pub line: usize,
+    /// The map file the task is for, as the `.scen` writes it.
     pub map_name: String,
+    /// The map's width in cells, as the `.scen` states it.
     pub map_width: u32,
+    /// The map's height in cells, as the `.scen` states it.
     pub map_height: u32,
+    /// The start as (column, row) in the file's frame: row 0 is the map's top.
     pub start: (u32, u32),
+    /// The goal as (column, row) in the file's frame: row 0 is the map's top.
     pub goal: (u32, u32),
+    /// The benchmark's optimal path length (octile, so not a whole number in general).
     pub optimal_length: f64,
 }
 
@@ -53,6 +59,7 @@ fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
         .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
 }
 
+/// Reads a `.map` file's text into a grid (row 0 of the file becomes the top row, y = H - 1).
 pub fn read_movingai_map(text: &str) -> Result<Grid, LoadError> {
     super::guard::check_size(text.len())?;
     let mut lines = numbered_lines(text);
@@ -171,6 +178,7 @@ fn truncate(line: &str) -> String {
     line.chars().take(40).collect()
 }
 
+/// Reads a `.scen` file's text into its tasks, in file order.
 pub fn read_movingai_scen(text: &str) -> Result<Vec<MovingAiTask>, LoadError> {
     super::guard::check_size(text.len())?;
     let mut tasks = Vec::new();

@@ -23,8 +23,10 @@ pub enum StageNames {
 }
 
 impl StageNames {
+    /// Every naming scheme, in the order the CLI's help and the page list them.
     pub const ALL: [StageNames; 2] = [StageNames::Planlab, StageNames::LabRos];
 
+    /// The scheme's name as the CLI (`--stage-names`) and the page spell it.
     pub fn name(self) -> &'static str {
         match self {
             StageNames::Planlab => "planlab",
@@ -32,6 +34,7 @@ impl StageNames {
         }
     }
 
+    /// A one-line description of the file names the scheme makes, for help texts.
     pub fn help(self) -> &'static str {
         match self {
             StageNames::Planlab => "<stem>_fetch_1.yaml, <stem>_fetch_2.yaml, …",
@@ -42,6 +45,7 @@ impl StageNames {
         }
     }
 
+    /// The scheme called `name`, or `None` if there is none.
     pub fn from_name(name: &str) -> Option<StageNames> {
         StageNames::ALL.into_iter().find(|n| n.name() == name)
     }
@@ -73,8 +77,10 @@ pub enum CornerPreset {
 }
 
 impl CornerPreset {
+    /// Every corner preset, in the order the CLI's help and the page list them.
     pub const ALL: [CornerPreset; 2] = [CornerPreset::Course, CornerPreset::Student];
 
+    /// The preset's name as the CLI and the page spell it.
     pub fn name(self) -> &'static str {
         match self {
             CornerPreset::Course => "course",
@@ -82,10 +88,13 @@ impl CornerPreset {
         }
     }
 
+    /// The preset called `name`, or `None` if there is none.
     pub fn from_name(name: &str) -> Option<CornerPreset> {
         CornerPreset::ALL.into_iter().find(|c| c.name() == name)
     }
 
+    /// The four markers' positions in simulation coordinates, in the order TL, TR, BR,
+    /// BL.
     pub fn sim_corners(self) -> [Point; 4] {
         match self {
             CornerPreset::Course => [(0.0, 10.0), (10.0, 10.0), (10.0, 0.0), (0.0, 0.0)],
@@ -111,7 +120,11 @@ pub fn sorted_by_name(plan: &Plan) -> Plan {
 /// The files' texts; `stages[k]` is stage k + 1 (`<stem>_fetch_<k+1>.yaml`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RealArenaFiles {
+    /// The whole plan in the arena's frame, with the holds under their extra key
+    /// (`cbs_output.yaml`'s format).
     pub whole: String,
+    /// One plan file per stage, in the arena's frame, without holds; empty when there are no
+    /// stages to write (see [`stages_of`]).
     pub stages: Vec<String>,
 }
 
@@ -133,6 +146,8 @@ pub fn stages_of(
     }
 }
 
+/// The texts of the real-arena files: `joined` (with `holds`) and each of `stages` taken through
+/// `arena`'s perspective transform into camera metres.
 pub fn real_arena_files(
     arena: &Arena,
     joined: &Plan,

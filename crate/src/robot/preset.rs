@@ -37,18 +37,26 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RobotPreset {
+    /// The course's PyBullet scripts with the kobuki (see the module page).
     PybulletCourse,
+    /// The student's PyBullet copy: the course's robot with a 0.1 m reached square.
     PybulletStudent,
+    /// The real TurtleBot3 Burgers with the lab's ROS follower; only robots are bodies.
     Turtlebot3Lab,
+    /// planlab's earlier Burger model with the report's simulation follower.
     BurgerSim,
+    /// planlab's earlier Burger model with the report's real-robot follower.
     BurgerReal,
+    /// planlab's earlier Burger model with the report's P+D follower.
     BurgerPid,
 }
 
 /// Every parameter a preset fixes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PresetParameters {
+    /// The body and wheel limits.
     pub robot: RobotModel,
+    /// The follower's law, gains, caps and reached test.
     pub controller: ControllerConfig,
     /// Control tick (s).
     pub dt: f64,
@@ -75,6 +83,7 @@ const ROS_GAINS: FollowerLaw = FollowerLaw::Real {
 };
 
 impl RobotPreset {
+    /// Every preset, in the order the CLI's help and the page list them.
     pub const ALL: [RobotPreset; 6] = [
         RobotPreset::PybulletCourse,
         RobotPreset::PybulletStudent,
@@ -96,6 +105,7 @@ impl RobotPreset {
         }
     }
 
+    /// The preset called `name` ([`RobotPreset::name`]), or `None` if there is none.
     pub fn from_name(name: &str) -> Option<RobotPreset> {
         RobotPreset::ALL.into_iter().find(|p| p.name() == name)
     }

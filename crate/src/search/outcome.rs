@@ -35,12 +35,15 @@ impl Statistics {
     }
 }
 
+/// A plan found, in every form the callers need.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Solution {
     /// One cell per time step per robot, in the scenario's order; each ends where the robot
     /// stays.
     pub paths: Vec<Vec<Cell>>,
+    /// The same paths as a plan, with each waypoint at its time step.
     pub plan: Plan,
+    /// Its costs and how hard the search worked.
     pub statistics: Statistics,
 }
 
@@ -64,15 +67,19 @@ impl Solution {
     }
 }
 
+/// How a grid planner's run ended.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
+    /// A plan was found.
     Solved(Solution),
     /// No plan exists at all; the message names the robot and what it cannot do.
     Unsolvable(String),
     /// The budget ran out first ("no solution within N nodes"); a plan may exist, and
     /// none costs less than `lower_bound` (sum of costs).
     BudgetExhausted {
+        /// Why it stopped, in one line for people.
         message: String,
+        /// No plan costs less than this sum of costs (0 when nothing is known).
         lower_bound: u64,
     },
 }
@@ -101,6 +108,7 @@ impl Outcome {
         }
     }
 
+    /// The solution, or `None` if there is none.
     pub fn solution(&self) -> Option<&Solution> {
         match self {
             Outcome::Solved(s) => Some(s),

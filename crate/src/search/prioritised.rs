@@ -15,6 +15,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::rc::Rc;
 
+/// How prioritised planning retries when a robot finds no path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PrioritisedOptions {
     /// How many other orders to try after the first fails.
@@ -32,18 +33,28 @@ impl Default for PrioritisedOptions {
     }
 }
 
+/// One step of prioritised planning, for the views.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PrioritisedEvent {
     /// Robot `agent` (scenario index) planned, with this path, as number `rank` in the order.
     Planned {
+        /// The robot, as an index in the scenario's robot list (0-based).
         agent: usize,
+        /// Its place in the current order, from 0.
         rank: usize,
+        /// Its path, one cell per time step, ending where it stays.
         path: Vec<Cell>,
     },
     /// Robot `agent` found no path around the ones before it: trying order number `attempt`.
-    Restart { agent: usize, attempt: u32 },
+    Restart {
+        /// The robot that was stuck (scenario index, 0-based).
+        agent: usize,
+        /// The number of the order now tried (the first order is 0).
+        attempt: u32,
+    },
 }
 
+/// Prioritised planning as a stepper: one step plans one robot (or starts a new order).
 pub struct Prioritised {
     instance: Rc<SearchInstance>,
     options: PrioritisedOptions,
@@ -60,6 +71,7 @@ pub struct Prioritised {
 }
 
 impl Prioritised {
+    /// A run over `instance` with the robots first in the scenario's order.
     pub fn new(instance: Rc<SearchInstance>, options: PrioritisedOptions) -> Self {
         let n = instance.tasks.len();
         Prioritised {

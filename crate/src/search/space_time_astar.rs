@@ -60,8 +60,11 @@ const NODE_BYTES: u64 = 2 * (std::mem::size_of::<Node>() + std::mem::size_of::<O
 /// A state put on the open list by an expansion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Opened {
+    /// The state's cell (row-major search-grid index).
     pub cell: u32,
+    /// The time step at which the robot is there.
     pub t: u32,
+    /// How many of the robot's stops are done in this state.
     pub stage: u32,
 }
 
@@ -69,7 +72,14 @@ pub struct Opened {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Expansion {
     /// Expanded the state `(cell, t, stage)`.
-    Expanded { cell: u32, t: u32, stage: u32 },
+    Expanded {
+        /// The state's cell (row-major search-grid index).
+        cell: u32,
+        /// Its time step.
+        t: u32,
+        /// How many of the robot's stops are done in it.
+        stage: u32,
+    },
     /// Found the path (one cell per time step, ending where the robot stays).
     Found(Vec<u32>),
     /// The open list ran dry: no path satisfies the constraints.
@@ -434,7 +444,9 @@ impl SpaceTimeSearch {
 /// One expansion of [`SpaceTimeAstar`], for the views.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SpaceTimeEvent {
+    /// The expanded state's cell.
     pub cell: Cell,
+    /// The time step of the expanded state.
     pub t: u32,
     /// Fetch points done when in this state.
     pub stage: u32,
@@ -451,6 +463,7 @@ pub struct SpaceTimeAstar {
 }
 
 impl SpaceTimeAstar {
+    /// A search for `task` under `constraints`, with no other robots to avoid.
     pub fn new(grid: SearchGrid, task: &AgentTask, constraints: &[Constraint]) -> Self {
         Self::avoiding(grid, task, constraints, std::iter::empty())
     }
