@@ -34,6 +34,8 @@
 //! assert!(report.robots.iter().all(|r| r.finished), "{report:?}");
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod check;
 pub mod continuous;
 pub mod grid;

@@ -18,12 +18,15 @@ pub enum Step<E, O> {
     Finished(O),
 }
 
+/// An algorithm run one visible piece at a time; see the module page.
 pub trait Stepper {
     /// What one step did (an expansion, a sample, a tick), for the views.
     type Event;
     /// The final result: a plan, or why there is none.
     type Outcome: Clone;
 
+    /// Does one unit of work and says what it did; once finished, returns the same outcome every
+    /// call.
     fn step(&mut self) -> Step<Self::Event, Self::Outcome>;
 
     /// Steps until finished or until `max_steps` steps have been taken; `None` if the budget

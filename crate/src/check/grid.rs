@@ -180,9 +180,11 @@ pub enum ConflictPlace {
 /// One robot-robot conflict of a grid plan, by robot index in the scenario's order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct GridConflict {
+    /// The two robots, as indices in the scenario's robot list (0-based).
     pub robots: (usize, usize),
     /// The time step it happens at (for a swap, the step the robots arrive at).
     pub time: usize,
+    /// Where they meet: a cell, or the pair of cells they swap.
     pub place: ConflictPlace,
 }
 

@@ -13,11 +13,14 @@ pub use grid::check_grid_plan;
 /// One thing wrong with a plan: where (a robot, a time) and what.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Violation {
+    /// Who or what it is about, usually `robot <name>` as the plan names it.
     pub at: String,
+    /// What is wrong, as a sentence for the user.
     pub message: String,
 }
 
 impl Violation {
+    /// A violation at `at` saying `message`.
     pub fn new(at: impl Into<String>, message: impl Into<String>) -> Self {
         Violation {
             at: at.into(),

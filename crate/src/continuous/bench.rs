@@ -15,11 +15,13 @@ use std::sync::Arc;
 /// One robot's figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BenchRow {
+    /// The robot's name.
     pub agent: String,
     /// Exact shortest length through every stop.
     pub optimal: f64,
     /// Mean RRT* length over the seeds.
     pub mean: f64,
+    /// The longest RRT* length over the seeds, in grid units.
     pub worst: f64,
     /// mean / optimal − 1.
     pub excess: f64,
@@ -30,10 +32,14 @@ pub struct BenchRow {
     pub fastest_ms_per_10k: f64,
 }
 
+/// The RRT* measurement for every robot of a scenario.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BenchReport {
+    /// How many seeds each robot's task was planned with.
     pub seeds: u64,
+    /// The sample budget of each stage's tree.
     pub samples_per_stage: u32,
+    /// One row per robot, in the scenario's order.
     pub rows: Vec<BenchRow>,
 }
 

@@ -19,10 +19,13 @@ pub const ALGOS: [&str; 3] = ["cbs-rrt-star", "cbs-rrt", "hybrid"];
 /// One planner on one scenario.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AlgoRun {
+    /// The planner's name, one of [`ALGOS`].
     pub algo: &'static str,
     /// The failure message, if it found no plan.
     pub failure: Option<String>,
+    /// Wall-clock planning time in milliseconds, by the clock passed in.
     pub ms: f64,
+    /// Constraint-tree nodes the high level generated.
     pub ct_nodes: u32,
     /// Sum over robots of the arrival step.
     pub sum_of_costs: u64,
@@ -33,10 +36,13 @@ pub struct AlgoRun {
 /// Every planner on one scenario.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ScenarioRow {
+    /// The scenario's name, as the caller gave it.
     pub name: String,
+    /// How many robots it has.
     pub robots: usize,
     /// Whether grid CBS solves it within its default node budget.
     pub grid_cbs_solves: bool,
+    /// One run per planner, in the order of [`ALGOS`].
     pub runs: Vec<AlgoRun>,
 }
 

@@ -10,11 +10,17 @@ use std::sync::Arc;
 /// `action_a` and `action_b`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Conflict {
+    /// The first robot, as an index in the scenario's robot list (0-based).
     pub a: usize,
+    /// The second robot, as an index in the scenario's robot list (0-based).
     pub b: usize,
+    /// What robot `a` is doing when they come too close.
     pub action_a: Action,
+    /// What robot `b` is doing when they come too close.
     pub action_b: Action,
+    /// The moment of closest approach, in time steps (not necessarily whole).
     pub t: f64,
+    /// Their centres' distance then, in grid units.
     pub distance: f64,
 }
 

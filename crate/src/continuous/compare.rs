@@ -14,7 +14,9 @@ use std::fmt::Write;
 /// One planner's result.
 #[derive(Clone, Debug)]
 pub struct Entry {
+    /// The planner that ran.
     pub algo: ContinuousAlgo,
+    /// Its wall-clock planning time in milliseconds, by the clock passed in.
     pub millis: f64,
     /// The plan and its figures, or why there is none.
     pub result: Result<(Plan, Stats), String>,

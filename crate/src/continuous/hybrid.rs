@@ -10,12 +10,17 @@ use serde::Serialize;
 /// The planner for one stage.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum StagePlanner {
+    /// 4-connected A* over the free cell centres.
     GridAStar,
+    /// RRT: the first path its tree finds.
     Rrt,
+    /// RRT*: the best path within the stage's sample budget.
     RrtStar,
 }
 
 impl StagePlanner {
+    /// The planner called `name` (`astar` or `a*`, `rrt`, `rrt-star` or `rrt*`), or `None`
+    /// if there is none.
     pub fn parse(name: &str) -> Option<StagePlanner> {
         Some(match name {
             "astar" | "a*" => StagePlanner::GridAStar,

@@ -5,6 +5,7 @@
 
 use super::geometry::{Aabb, Point};
 
+/// Points in square buckets of a fixed side over the arena, by id (their insertion order).
 #[derive(Clone, Debug)]
 pub struct BucketGrid {
     origin: Point,
@@ -32,10 +33,12 @@ impl BucketGrid {
         }
     }
 
+    /// How many points have been inserted.
     pub fn len(&self) -> usize {
         self.len
     }
 
+    /// Whether no point has been inserted yet.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }

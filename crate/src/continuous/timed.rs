@@ -23,7 +23,9 @@ pub struct Action {
     pub u: u32,
     /// Roadmap vertex the action ends on (= `u` for a wait or park).
     pub v: u32,
+    /// Where `u` is, in grid units.
     pub from: Point,
+    /// Where `v` is, in grid units.
     pub to: Point,
     /// Whole time step the action starts.
     pub t0: u32,

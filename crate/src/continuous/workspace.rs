@@ -8,6 +8,8 @@
 use super::geometry::{Aabb, Point};
 use crate::grid::{Cell, Grid};
 
+/// The free space of a grid for a disk robot of a given radius, in grid units (see the module
+/// page).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Workspace {
     grid: Grid,
@@ -24,10 +26,12 @@ impl Workspace {
         }
     }
 
+    /// The grid the workspace was made from.
     pub fn grid(&self) -> &Grid {
         &self.grid
     }
 
+    /// The robot's radius, in grid units (between 0 and ½).
     pub fn radius(&self) -> f64 {
         self.radius
     }
@@ -52,6 +56,7 @@ impl Workspace {
         }
     }
 
+    /// The centre of cell `c`, in grid units.
     pub fn cell_centre(c: Cell) -> Point {
         Point::new(c.x as f64, c.y as f64)
     }

@@ -12,6 +12,8 @@ use crate::search::outcome::Statistics;
 use serde_yaml::{Mapping, Value};
 use std::fmt::Write as _;
 
+/// Reads a schedule file's text (`cbs_output.yaml`) into a plan; any float coordinate makes it
+/// continuous.
 pub fn read_plan(text: &str) -> Result<Plan, LoadError> {
     plan_from(&node::parse(text)?)
 }

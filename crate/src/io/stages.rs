@@ -12,7 +12,9 @@ use std::fmt;
 /// Why a plan could not be cut into stages.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct StageError {
+    /// The robot whose path could not be cut.
     pub agent: AgentName,
+    /// What went wrong, as a sentence for the user.
     pub message: String,
 }
 

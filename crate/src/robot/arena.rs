@@ -48,6 +48,8 @@ pub fn apply(h: &Matrix3<f64>, p: Point) -> Point {
     (q.x / q.z, q.y / q.z)
 }
 
+/// The lab's real arena: the four corner markers in both frames and the perspective transforms
+/// between them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arena {
     /// Corner markers as the camera sees them (metres), TL, TR, BR, BL.
@@ -59,6 +61,8 @@ pub struct Arena {
 }
 
 impl Arena {
+    /// The arena whose markers sit at `real` in the camera frame (m) and at `sim` in the
+    /// simulation's; fails if a point is not finite or three corners of a side lie on one line.
     pub fn new(real: [Point; 4], sim: [Point; 4]) -> Result<Arena, String> {
         for (side, pts) in [("marker", &real), ("simulation", &sim)] {
             if let Some(i) = pts
@@ -107,18 +111,22 @@ impl Arena {
         Arena::new(real, LAB_SIM_CORNERS)
     }
 
+    /// The 3 × 3 homography from simulation to camera coordinates.
     pub fn sim_to_real_matrix(&self) -> &Matrix3<f64> {
         &self.to_real
     }
 
+    /// The 3 × 3 homography from camera to simulation coordinates (the inverse of the other).
     pub fn real_to_sim_matrix(&self) -> &Matrix3<f64> {
         &self.to_sim
     }
 
+    /// The camera-frame point (m) of the simulation point `sim`.
     pub fn to_real(&self, sim: Point) -> Point {
         apply(&self.to_real, sim)
     }
 
+    /// The simulation point of the camera-frame point `real` (m).
     pub fn to_sim(&self, real: Point) -> Point {
         apply(&self.to_sim, real)
     }

@@ -31,8 +31,10 @@ pub enum FixGoal {
     EarliestFinish,
 }
 
+/// The fix search's settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FixOptions {
+    /// What "smallest" means when several holds would do.
     pub goal: FixGoal,
     /// Extra gap (m) kept between robots during the search.
     pub margin_m: f64,
@@ -63,17 +65,21 @@ impl Default for FixOptions {
     }
 }
 
+/// What the fix found: the holds and the rollout that proves them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fix {
     /// Holds to add (beyond any the configuration already had), one per robot and place.
     pub holds: Vec<Hold>,
     /// The asynchronous rollout with every hold, re-run with the true footprint.
     pub verified: RolloutReport,
+    /// Rollouts the search ran, not counting the final verifying one.
     pub rollouts: usize,
 }
 
+/// Why the fix found no holds.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FixError {
+    /// The rollout could not be set up.
     Setup(RolloutError),
     /// No hold within the limits removed this collision.
     NotFound(String),

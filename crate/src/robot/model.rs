@@ -9,15 +9,20 @@ use serde::{Deserialize, Serialize};
 /// Where a robot is and which way it faces (radians, counter-clockwise from +x).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
+    /// Position to the right, in metres.
     pub x: f64,
+    /// Position upwards, in metres.
     pub y: f64,
+    /// Heading in radians, counter-clockwise from +x, kept in [-π, π].
     pub heading: f64,
 }
 
 /// A body velocity command: forward speed (m/s) and turn rate (rad/s).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Twist {
+    /// Forward speed (m/s); negative drives backwards.
     pub linear: f64,
+    /// Turn rate (rad/s), counter-clockwise positive.
     pub angular: f64,
 }
 
@@ -43,7 +48,9 @@ pub struct RobotModel {
 /// when it swings round from full speed.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Grip {
+    /// Fastest change of forward speed (m/s²).
     pub linear_accel: f64,
+    /// Fastest change of turn rate (rad/s²).
     pub angular_accel: f64,
 }
 

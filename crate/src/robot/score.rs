@@ -5,14 +5,19 @@
 use crate::robot::collision::{Collision, CollisionKind};
 use serde::Serialize;
 
+/// Seconds added to the score for each robot–wall collision.
 pub const WALL_PENALTY_S: f64 = 10.0;
+/// Seconds added to the score for each robot–robot collision.
 pub const ROBOT_PENALTY_S: f64 = 20.0;
 
+/// The challenge's score of one run, with its parts.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Score {
     /// When the last robot stopped at its goal; `None` if some robot never did.
     pub finish_time_s: Option<f64>,
+    /// How many robot–wall contact episodes the run had.
     pub wall_collisions: usize,
+    /// How many robot–robot contact episodes the run had.
     pub robot_collisions: usize,
     /// finish time + penalties; `None` when not every robot finished, because the challenge
     /// gives no score for an unfinished run.

@@ -15,17 +15,22 @@ use std::rc::Rc;
 /// One expansion, for the views.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AstarEvent {
+    /// The robot being planned, as an index in the scenario's robot list (0-based).
     pub agent: usize,
     /// The cell expanded (moved to the closed set) and the fetch points done there.
     pub cell: Cell,
+    /// Fetch points done in the expanded state.
     pub stage: u32,
     /// Cells newly put on (or improved in) the open list, with their stage.
     pub opened: Vec<(Cell, u32)>,
     /// Sizes of the open and closed sets after the expansion.
     pub open_len: usize,
+    /// Size of the closed set after the expansion.
     pub closed_len: usize,
 }
 
+/// Independent grid A* as a stepper: the robots one after another, one expansion per step, ignoring
+/// each other.
 pub struct Astar {
     instance: Rc<SearchInstance>,
     agent: usize,
@@ -41,6 +46,7 @@ pub struct Astar {
 }
 
 impl Astar {
+    /// A run over `instance`, starting with its first robot.
     pub fn new(instance: Rc<SearchInstance>) -> Astar {
         let mut a = Astar {
             instance,

@@ -16,8 +16,11 @@ pub const SEARCH_MEMORY_LIMIT: u64 = 512 << 20;
 pub struct OverBudget {
     /// What would be too big: "the space-time search for robot 3", "the distance maps".
     pub what: String,
+    /// The bytes it would take.
     pub bytes: u64,
+    /// The grid's width in cells, for the message.
     pub width: u32,
+    /// The grid's height in cells, for the message.
     pub height: u32,
     /// The time horizon, for tables indexed by time.
     pub steps: Option<u32>,

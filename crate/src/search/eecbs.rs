@@ -46,6 +46,7 @@ impl Suboptimality {
         }
     }
 
+    /// The factor w.
     pub fn get(self) -> f64 {
         self.0
     }
@@ -75,8 +76,11 @@ struct Keys {
 /// Which list a node was chosen from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ChosenFrom {
+    /// FOCAL: the cheap-enough node with the fewest conflicts.
     Focal,
+    /// OPEN: the node of least estimated cost f̂.
     Open,
+    /// CLEANUP: the node of least lower bound f, to raise the bound.
     Cleanup,
 }
 
@@ -243,6 +247,7 @@ impl Frontier for Ees {
 pub struct Eecbs(Cbs);
 
 impl Eecbs {
+    /// An EECBS search over `instance` with bound `w`, nothing expanded yet.
     pub fn new(instance: Rc<SearchInstance>, options: CbsOptions, w: Suboptimality) -> Eecbs {
         Eecbs(Cbs::with_frontier(
             instance,

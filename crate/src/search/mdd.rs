@@ -6,6 +6,8 @@
 use super::constraints::{Constraint, ConstraintTable};
 use super::distance::{AgentTask, SearchGrid, NONE};
 
+/// One robot's MDD: for each time step up to its cost, the (cell, stage) states it can be in on
+/// some path of exactly that cost.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Mdd {
     /// States `stage * cells + cell` per time step, sorted.
@@ -28,6 +30,7 @@ impl Mdd {
             .then_some(first)
     }
 
+    /// The path cost C the MDD was built for, in time steps.
     pub fn cost(&self) -> u32 {
         self.levels.len() as u32 - 1
     }
@@ -141,6 +144,7 @@ impl MddBuilder {
         self.generation
     }
 
+    /// The MDD of `task` under `constraints` for paths of exactly `cost` steps.
     pub fn build(
         &mut self,
         grid: &SearchGrid,

@@ -114,17 +114,22 @@ pub struct PlannerOptions {
     pub cbs: CbsOptions,
     /// For `eecbs`: the plan costs at most this factor times the optimum.
     pub suboptimality: Suboptimality,
+    /// For `prioritised`: restarts and their seed.
     pub prioritised: PrioritisedOptions,
 }
 
 /// What one step of a [`Planner`] did.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PlanEvent {
+    /// Independent A*: one expansion.
     Astar(AstarEvent),
     /// CBS or EECBS: the root, a split or a bypass.
     Cbs(CbsEvent),
+    /// Staged CBS: a CBS event of one stage.
     Staged(StagedEvent),
+    /// Prioritised planning: a robot planned or a restart.
     Prioritised(PrioritisedEvent),
+    /// Space-time A*: one expansion.
     SpaceTime(SpaceTimeEvent),
 }
 

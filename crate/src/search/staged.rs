@@ -15,10 +15,13 @@ use std::rc::Rc;
 /// A CBS event of stage `stage` (0-based).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct StagedEvent {
+    /// The stage, from 0 (every robot's way to its first stop).
     pub stage: usize,
+    /// What CBS did in that stage.
     pub event: CbsEvent,
 }
 
+/// Staged CBS as a stepper: one CBS per stage, one constraint-tree node per step.
 pub struct StagedCbs {
     scenario: Scenario,
     options: CbsOptions,
@@ -32,6 +35,7 @@ pub struct StagedCbs {
 }
 
 impl StagedCbs {
+    /// A run of `scenario`, stage by stage, each stage's CBS with `options`.
     pub fn new(scenario: &Scenario, options: CbsOptions) -> StagedCbs {
         let stage_count = scenario
             .agents

@@ -52,7 +52,9 @@ fn sorted(cells: &HashSet<Cell>) -> Vec<Cell> {
 /// on (or bypassed), once it has been expanded.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TreeNode {
+    /// The node as the views show it.
     pub view: NodeView,
+    /// The conflict it was split on or bypassed; `None` before it is expanded.
     pub conflict: Option<ConflictView>,
 }
 
@@ -65,6 +67,7 @@ pub struct NodeSearch {
     pub agent: usize,
     /// States the search expanded.
     pub expanded: u64,
+    /// The cells it expanded and opened.
     pub cells: SearchedCells,
 }
 
