@@ -6,32 +6,42 @@
 //! front door, [`search::planner`] (the CLI, the browser and the tests alike); its page
 //! shows how to step CBS and inspect its tree.
 //!
-//! Plan a scenario, then roll the plan out with the robots' follower:
+//! Read a scenario in the lab's YAML, plan it with CBS, check the plan with the independent
+//! checker and write it as the lab's `cbs_output.yaml`:
 //!
 //! ```
-//! use planlab::grid::{Cell, Grid};
-//! use planlab::robot::collision::World;
-//! use planlab::robot::rollout::{Rollout, RolloutConfig};
-//! use planlab::scenario::{Agent, Scenario};
+//! use planlab::check::check_grid_plan;
+//! use planlab::io::{read_plan, read_scenario, write_plan};
 //! use planlab::search::planner::{planner, Algorithm, PlannerOptions};
 //! use planlab::stepper::Stepper;
 //!
-//! // Two robots swapping the ends of an open 6 × 3 room.
-//! let grid = Grid::new(6, 3).unwrap();
-//! let robots = vec![
-//!     Agent::new(1, Cell::new(0, 1), Cell::new(5, 1)),
-//!     Agent::new(2, Cell::new(5, 1), Cell::new(0, 1)),
-//! ];
-//! let scenario = Scenario::new(grid.clone(), robots);
-//! let mut cbs = planner(&scenario, Algorithm::Cbs, PlannerOptions::default()).unwrap();
-//! let solution = cbs.run_to_end().solution().cloned().expect("they pass each other");
-//! assert_eq!(solution.statistics.sum_of_costs, 12); // one of them sidesteps
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     // Two robots swapping the ends of a corridor with one passing pocket (env.yaml's format:
+//!     // cells are [x, y], y up).
+//!     let env = "
+//! agents:
+//! - {name: 1, start: [0, 0], goal: [4, 0]}
+//! - {name: 2, start: [4, 0], goal: [0, 0]}
+//! map:
+//!   dimensions: [5, 2]
+//!   obstacles: [[0, 1], [1, 1], [3, 1], [4, 1]]
+//! ";
+//!     let scenario = read_scenario(env)?;
+//!     let mut cbs = planner(&scenario, Algorithm::Cbs, PlannerOptions::default())
+//!         .expect("the scenario has no problems");
+//!     let outcome = cbs.run_to_end();
+//!     let solution = outcome.solution().expect("one robot waits in the pocket");
+//!     assert_eq!(solution.statistics.sum_of_costs, 11);
 //!
-//! // The plan driven by the default robot preset, on cells of 1 m.
-//! let world = World::new(grid, 1.0).unwrap();
-//! let mut rollout = Rollout::new(world, &solution.plan, RolloutConfig::default()).unwrap();
-//! let report = rollout.run_to_end();
-//! assert!(report.robots.iter().all(|r| r.finished), "{report:?}");
+//!     // The checker shares no code with the planner: no conflicts, every rule kept.
+//!     assert!(check_grid_plan(&scenario, &solution.plan).is_empty());
+//!
+//!     // The lab's schedule file; its `cost` counts waypoints, starts included.
+//!     let yaml = write_plan(&solution.plan, &[]);
+//!     assert!(yaml.starts_with("cost: 13\nschedule:\n"));
+//!     assert_eq!(read_plan(&yaml)?, solution.plan);
+//!     Ok(())
+//! }
 //! ```
 
 #![warn(missing_docs)]

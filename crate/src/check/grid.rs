@@ -14,6 +14,29 @@ use crate::scenario::Scenario;
 use std::collections::HashMap;
 
 /// Every violation in the plan, in a stable order (per robot, then conflicts by time).
+///
+/// ```
+/// use planlab::check::check_grid_plan;
+/// use planlab::io::{read_plan, read_scenario};
+///
+/// let scenario = read_scenario(
+///     "agents:
+/// - {name: 1, start: [0, 0], goal: [2, 0]}
+/// - {name: 2, start: [2, 0], goal: [0, 0]}
+/// map: {dimensions: [3, 1], obstacles: []}",
+/// )
+/// .unwrap();
+/// // Both robots go straight for their goals: they meet in the middle cell at t = 1.
+/// let plan = read_plan(
+///     "schedule:
+///   1: [{t: 0, x: 0, y: 0}, {t: 1, x: 1, y: 0}, {t: 2, x: 2, y: 0}]
+///   2: [{t: 0, x: 2, y: 0}, {t: 1, x: 1, y: 0}, {t: 2, x: 0, y: 0}]",
+/// )
+/// .unwrap();
+/// let violations = check_grid_plan(&scenario, &plan);
+/// assert!(!violations.is_empty());
+/// assert!(violations[0].message.contains("(1, 0)"), "{violations:?}");
+/// ```
 pub fn check_grid_plan(scenario: &Scenario, plan: &Plan) -> Vec<Violation> {
     let mut violations = Vec::new();
     if plan.coords != Coords::Grid {

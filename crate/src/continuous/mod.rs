@@ -342,6 +342,26 @@ impl std::error::Error for PlanFailure {}
 
 /// Plans every robot of `scenario` with `algo`. Same inputs and seed, same plan, on every
 /// platform.
+///
+/// ```
+/// use planlab::check::check_continuous_plan;
+/// use planlab::continuous::{plan, ContinuousAlgo, Params};
+/// use planlab::grid::{Cell, Grid};
+/// use planlab::scenario::{Agent, Scenario};
+///
+/// // Two robots crossing an open 4 × 4 room diagonally, planned together by CBS over RRT
+/// // roadmaps with a small sample budget.
+/// let robots = vec![
+///     Agent::new(1, Cell::new(0, 0), Cell::new(3, 3)),
+///     Agent::new(2, Cell::new(3, 0), Cell::new(0, 3)),
+/// ];
+/// let scenario = Scenario::new(Grid::new(4, 4).unwrap(), robots);
+/// let params = Params { samples: 300, ..Params::default() };
+/// let (plan, stats) = plan(&scenario, &ContinuousAlgo::CbsRrt, &params, 7).unwrap();
+/// // Disks of the planning radius never touch a wall or each other.
+/// assert!(check_continuous_plan(&scenario, &plan, params.radius).is_empty());
+/// assert!(stats.path_length >= 2.0 * 18f64.sqrt() - 1e-9); // no shorter than straight lines
+/// ```
 pub fn plan(
     scenario: &Scenario,
     algo: &ContinuousAlgo,

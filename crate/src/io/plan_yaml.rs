@@ -171,6 +171,23 @@ pub fn check_plan_fits(plan: &Plan, scenario: &Scenario) -> Result<(), String> {
 /// continuous ones, then `extra` entries (such as `statistics`) in the order given. An extra
 /// entry named `cost` or `schedule` is left out, so the file has one of each and the lab
 /// script reads ours.
+///
+/// ```
+/// use planlab::grid::Cell;
+/// use planlab::io::{read_plan, write_plan};
+/// use planlab::plan::Plan;
+/// use planlab::scenario::AgentName;
+///
+/// // Robot 1 moves one cell to the right and stays.
+/// let names = [AgentName::Int(1)];
+/// let plan = Plan::from_cell_paths(&names, &[vec![Cell::new(0, 0), Cell::new(1, 0)]]);
+/// let yaml = write_plan(&plan, &[]);
+/// assert_eq!(
+///     yaml,
+///     "cost: 2\nschedule:\n  1:\n  - t: 0\n    x: 0\n    y: 0\n  - t: 1\n    x: 1\n    y: 0\n"
+/// );
+/// assert_eq!(read_plan(&yaml).unwrap(), plan);
+/// ```
 pub fn write_plan(plan: &Plan, extra: &[(&str, Value)]) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "cost: {}", plan.lab_cost());

@@ -387,6 +387,29 @@ impl Rollout {
     /// A rollout of `plan` in `world` at time 0, every robot on its start cell; fails if settings
     /// of `config` are out of range (every such problem, joined by "; ") or the plan does not fit
     /// the world.
+    ///
+    /// ```
+    /// use planlab::io::read_plan;
+    /// use planlab::grid::Grid;
+    /// use planlab::robot::collision::World;
+    /// use planlab::robot::rollout::{Rollout, RolloutConfig};
+    /// use planlab::stepper::Stepper;
+    ///
+    /// // Two robots on parallel rows of an open 4 × 3 room, each three cells to the right.
+    /// let plan = read_plan(
+    ///     "schedule:
+    ///   1: [{t: 0, x: 0, y: 0}, {t: 1, x: 1, y: 0}, {t: 2, x: 2, y: 0}, {t: 3, x: 3, y: 0}]
+    ///   2: [{t: 0, x: 0, y: 2}, {t: 1, x: 1, y: 2}, {t: 2, x: 2, y: 2}, {t: 3, x: 3, y: 2}]",
+    /// )
+    /// .unwrap();
+    /// // The default robot and follower on cells of 1 m.
+    /// let world = World::new(Grid::new(4, 3).unwrap(), 1.0).unwrap();
+    /// let mut rollout = Rollout::new(world, &plan, RolloutConfig::default()).unwrap();
+    /// let report = rollout.run_to_end();
+    /// assert!(report.robots.iter().all(|r| r.finished), "{report:?}");
+    /// assert!(report.collisions.is_empty());
+    /// assert!(report.score.total_s.unwrap() > 0.0);
+    /// ```
     pub fn new(world: World, plan: &Plan, config: RolloutConfig) -> Result<Rollout, RolloutError> {
         let problem = |m: String| Err(RolloutError(m));
         // Every settings problem at once (a form with three bad fields says all three).

@@ -182,6 +182,29 @@ enum Search {
 /// A planner for `algorithm` on `scenario` with `options`. A scenario with problems (or one
 /// the algorithm cannot take) is refused, every problem listed; a robot that cannot reach a
 /// stop, or distance maps too big for memory, make a planner whose first step says so.
+///
+/// ```
+/// use planlab::grid::{Cell, Grid};
+/// use planlab::scenario::{Agent, Scenario};
+/// use planlab::search::planner::{planner, Algorithm, PlannerOptions};
+/// use planlab::stepper::Stepper;
+///
+/// // One robot with a fetch point on the far side of a 4 × 2 room.
+/// let robot = Agent::new(1, Cell::new(0, 0), Cell::new(0, 1)).with_fetch(vec![Cell::new(3, 0)]);
+/// let scenario = Scenario::new(Grid::new(4, 2).unwrap(), vec![robot]);
+/// // Any planner by its command-line name.
+/// let algorithm = Algorithm::from_name("prioritised").unwrap();
+/// let mut p = planner(&scenario, algorithm, PlannerOptions::default()).unwrap();
+/// let outcome = p.run_to_end();
+/// assert_eq!(outcome.solution().unwrap().statistics.sum_of_costs, 7); // there and back
+///
+/// // A goal off the map is refused before anything is planned, every problem listed.
+/// let lost = Agent::new(1, Cell::new(0, 0), Cell::new(9, 0));
+/// let scenario = Scenario::new(Grid::new(4, 2).unwrap(), vec![lost]);
+/// let refused = planner(&scenario, Algorithm::Cbs, PlannerOptions::default()).err();
+/// let problems = refused.expect("the goal is off the map");
+/// assert_eq!(problems[0].at, "agents[0].goal");
+/// ```
 pub fn planner(
     scenario: &Scenario,
     algorithm: Algorithm,
