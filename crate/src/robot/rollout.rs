@@ -86,8 +86,8 @@ impl fmt::Display for Hold {
     }
 }
 
-/// Everything a rollout needs besides the world and the plan; the default is the lab's robot in
-/// async mode with a 50 ms tick.
+/// Everything a rollout needs besides the world and the plan. The default is the Burger's
+/// datasheet model with the simulation follower at the lab's caps, async, on a 50 ms tick.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RolloutConfig {
     /// When each robot may head for its next waypoint.

@@ -39,7 +39,7 @@ pub enum Constraint {
     Unfinished {
         /// The robot's goal cell (row-major search-grid index).
         goal: u32,
-        /// The latest time step at which it may not yet have finished.
+        /// It may not finish at this time step or any earlier one, only after it.
         t: u32,
     },
     /// Rectangle reasoning's barrier (Li et al. 2019): a straight line of cells from `from`

@@ -37,7 +37,7 @@ pub enum BanView {
     Unfinished {
         /// The robot's goal cell.
         cell: Cell,
-        /// The last time step at which the robot may not yet be parked on its goal for good.
+        /// It may not finish at this time step or any earlier one, only after it.
         t: u32,
     },
     /// Rectangle reasoning's barrier: the straight line of cells `from` … `to`, each banned
