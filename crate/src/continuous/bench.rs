@@ -15,7 +15,7 @@ use std::sync::Arc;
 /// One robot's figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BenchRow {
-    /// The robot's name.
+    /// The robot's name as the scenario writes it (`1`, `agent0`).
     pub agent: String,
     /// Exact shortest length through every stop.
     pub optimal: f64,

@@ -246,7 +246,7 @@ pub enum PlanFailure {
     Invalid(Vec<Problem>),
     /// A stage's tree found no path within its samples.
     NoPath {
-        /// The robot's name.
+        /// The robot's name as the scenario writes it (`1`, `agent0`).
         agent: String,
         /// Why its stage found no path.
         failure: StageFailure,
