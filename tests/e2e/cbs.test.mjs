@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import {
-  sharedPlayground, scratchDir, openPlayground, screenshot, clickCell, dragCells, walls, eventually,
+  sharedPlayground, scratchDir, openPlayground, screenshot, showMode, clickCell, dragCells, walls, eventually,
 } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
@@ -29,10 +29,12 @@ async function corridorWithPlainCbs(page, width, pocket, moves) {
   const walls = [];
   for (let x = 0; x < width; x++) { walls.push(`[${x}, 0]`); if (x !== pocket) walls.push(`[${x}, 2]`); }
   const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [${width}, 3]\n  obstacles: [${walls.join(', ')}]\n`;
+  await showMode(page, 'edit');
   await page.click('text=Paste YAML');
   await page.fill('.paste textarea', yaml);
   await page.click('[data-cmd=import-paste]');
   await page.waitForFunction((cells) => document.querySelectorAll('rect.cell').length === cells, 3 * width);
+  await showMode(page, 'grid');
   for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning']) {
     await page.uncheck(`.cbs-options input[name=${option}]`);
   }
@@ -53,6 +55,7 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
   await dragCells(page, [[0, 0], [1, 0], [2, 0], [3, 0], [4, 0], [5, 0], [6, 0]]);
   await eventually(async () => assert.equal((await walls(page)).length, 13));
   // The final challenge's fetch points are outside the new grid: remove them.
+  await showMode(page, 'edit');
   while ((await page.locator('.chip-remove').count()) > 0) await page.locator('.chip-remove').first().click();
   // Robot 1: (0, 1) → fetch (5, 1) → (6, 1); robot 2: (6, 1) → fetch (1, 1) → (0, 1).
   await page.keyboard.press('1');
@@ -66,6 +69,7 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
   await eventually(async () => assert.match(await page.locator('.problems').innerText(), /valid/));
 
   // Watch CBS node by node: the root, then splits.
+  await showMode(page, 'grid');
   for (let i = 0; i < 3; i++) await page.click('[data-cmd=plan-step]');
   await eventually(async () => assert.ok((await page.locator('.ct-node').count()) >= 3));
   assert.ok(await page.locator('.ct-node.expanded').count() === 1, 'the node expanded last is highlighted');
@@ -101,8 +105,10 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
   await page.waitForFunction(() => /Play/.test(document.querySelector('[data-cmd=play]').innerText), null, { timeout: 20000 });
   await screenshot(page, '31-cbs-solved-played');
 
-  const env = await download(page, '[data-cmd=export-env]', 'env.yaml');
   const plan = await download(page, '[data-cmd=export-plan]', 'cbs_output.yaml');
+  await showMode(page, 'edit');
+  const env = await download(page, '[data-cmd=export-env]', 'env.yaml');
+  await showMode(page, 'grid');
   if (process.env.PLANLAB_CLI) {
     const out = execFileSync(process.env.PLANLAB_CLI, ['check', env, plan], { encoding: 'utf8' });
     assert.doesNotMatch(out, /violation|error/i, out);
@@ -146,11 +152,14 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   });
   await page.click('[data-cmd=plan-run]');
   await new Promise((r) => setTimeout(r, 150));
-  // Clicks are answered while it runs: select robot 2.
+  // Clicks are answered while it runs: switch to the edit mode and select robot 2 (the
+  // search goes on meanwhile), then back.
   const clicked = Date.now();
+  await showMode(page, 'edit');
   await page.click('.robot-row[data-robot="2"] .robot-select');
   await page.locator('.robot-row[data-robot="2"].selected').waitFor();
   const answerMs = Date.now() - clicked;
+  await showMode(page, 'grid');
   // Let it run a while longer, so the measurement covers many frames of planning.
   await new Promise((r) => setTimeout(r, 600));
   const running = await page.locator('[data-outcome]').count() === 0;
@@ -199,6 +208,14 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   });
   for (let i = 0; i < 40; i++) {
     await page.click('[data-cmd=plan-step]');
+    // Every step is told in words beside the tree: the node expanded, the conflict, what
+    // each child forbids and the cost it came to.
+    await eventually(async () => {
+      const told = await page.locator('.ct-narration').innerText();
+      const id = await page.locator('.ct-node.expanded').getAttribute('data-node');
+      if (i === 0) assert.match(told, /^Last step: Node 0, the root: every robot planned alone/);
+      else assert.match(told, new RegExp(`^Last step: Node ${id} \\(cost \\d+.*\\) is expanded: robot \\d+ (and robot \\d+ both want|moves).*Child A .*(replans: cost \\d+ → \\d+|pruned)`, 's'));
+    });
     if (i % 8 === 7) {
       await eventually(async () => {
         const seen = await expandedInView();

@@ -9,7 +9,7 @@ import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { sharedPlayground, openPlayground, screenshot, eventually, repoRoot } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, showMode, eventually, repoRoot } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -21,7 +21,7 @@ async function nodesShown(page) {
 
 test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish and play back', async () => {
   const page = await openPlayground(browser.context, server.url);
-  await page.locator(panel).scrollIntoViewIfNeeded();
+  await showMode(page, 'ccbs');
   assert.equal(await page.locator('#ccbs-algo').inputValue(), '0', 'cbs-rrt-star is the first planner');
   assert.equal(await nodesShown(page), 0);
 

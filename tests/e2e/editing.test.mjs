@@ -28,7 +28,7 @@ async function emptyArena(page) {
 }
 
 test('draw a wall, place two robots with fetch points, undo and redo', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await emptyArena(page);
   await eventually(async () => assert.match(await page.locator('.problems').innerText(), /there are no robots/));
 
@@ -80,7 +80,7 @@ test('draw a wall, place two robots with fetch points, undo and redo', async () 
 });
 
 test('a goal on a wall and two robots with one goal are shown where they are', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   // Robot 1's goal in the final challenge is (3, 0): wall it.
   await page.keyboard.press('w');
   await clickCell(page, 3, 0);
@@ -98,7 +98,7 @@ test('a goal on a wall and two robots with one goal are shown where they are', a
 });
 
 test('reload restores the edited scenario; a share link opens it elsewhere', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.keyboard.press('w');
   await dragCells(page, [[0, 0], [1, 0], [2, 0]]);
   const edited = await walls(page);
@@ -134,7 +134,7 @@ test('reload restores the edited scenario; a share link opens it elsewhere', asy
 });
 
 test('every control is reachable by keyboard; "?" lists the keys', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.keyboard.press('?');
   const overlay = page.locator('.overlay');
   await overlay.waitFor();
@@ -143,6 +143,8 @@ test('every control is reachable by keyboard; "?" lists the keys', async () => {
   // The playback keys too.
   assert.match(await overlay.innerText(), /play or pause the plan/);
   assert.match(await overlay.innerText(), /step the plan back or forward/);
+  // And the modes' keys.
+  assert.match(await overlay.innerText(), /Shift\+3\s+RRT \/ RRT\*/);
   await screenshot(page, '13-help-overlay');
   await page.keyboard.press('Escape');
   await overlay.waitFor({ state: 'detached' });
@@ -170,7 +172,7 @@ test('every control is reachable by keyboard; "?" lists the keys', async () => {
 });
 
 test('downloads: env.yaml that planlab validate accepts, and a standalone SVG', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'planlab-dl-'));
   const [envDownload] = await Promise.all([page.waitForEvent('download'), page.click('[data-cmd=export-env]')]);
   assert.equal(envDownload.suggestedFilename(), 'env.yaml');

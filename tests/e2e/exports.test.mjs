@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
-import { sharedPlayground, scratchDir, openPlayground, fixture } from './harness.mjs';
+import { sharedPlayground, scratchDir, openPlayground, showMode, fixture } from './harness.mjs';
 
 const cli = process.env.PLANLAB_CLI;
 const { server, browser } = sharedPlayground();
@@ -22,7 +22,7 @@ async function download(page, selector) {
 test('env.yaml of an imported two-stage pair equals planlab convert --stages', { skip: !cli && 'PLANLAB_CLI not set (run.sh sets it)' }, async () => {
   const stages = 'lab/student/turtlebot_simulation_pybullet/final_challenge';
   const [s1, s2] = [fixture(`${stages}/env_2.yaml`), fixture(`${stages}/env_2_stage.yaml`)];
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.setInputFiles('#file-input', [s1, s2]);
   await page.waitForFunction(() => /env_2\.yaml \+ env_2_stage\.yaml/.test(document.querySelector('.source').innerText));
   const web = await download(page, '[data-cmd=export-env]');
@@ -77,9 +77,10 @@ for (const [choice, algo] of [['cbs', 'cbs'], ['staged', 'cbs-staged']]) {
       assert.match(said, /t = 24: robots 1 and 2 are both at \(6, 0\)/);
       assert.match(said, /each stage on its own/);
     }
+    const web = await download(page, '[data-cmd=export-plan]');
+    await showMode(page, 'edit');
     const env = path.join(dir, `${algo}-env.yaml`);
     fs.writeFileSync(env, await download(page, '[data-cmd=export-env]'));
-    const web = await download(page, '[data-cmd=export-plan]');
     const out = path.join(dir, `cli-${algo}.yaml`);
     // The staged plan has a seam conflict (t = 24, both robots at (6, 0)): the CLI writes it
     // and says so with exit code 1, as the page marks it on the timeline.

@@ -107,10 +107,10 @@ export async function launchBrowser() {
   };
 }
 
-/** Opens the playground and waits for the first drawn grid. Starts from an empty
- * localStorage unless `keepStorage` is set (the reload tests). Page errors are collected in
- * `page.pageErrors`. */
-export async function openPlayground(context, url, { keepStorage = false } = {}) {
+/** Opens the playground (in `mode`, by the URL, when given) and waits for the first drawn
+ * grid. Starts from an empty localStorage unless `keepStorage` is set (the reload tests).
+ * Page errors are collected in `page.pageErrors`. */
+export async function openPlayground(context, url, { keepStorage = false, mode } = {}) {
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
@@ -126,8 +126,8 @@ export async function openPlayground(context, url, { keepStorage = false } = {})
     await page.evaluate(() => localStorage.clear());
     errors.length = 0; // the 404 of that blank page is not the playground's
   }
-  await page.goto(url);
-  await page.waitForSelector('svg.grid-view rect.cell', { timeout: 20000 });
+  await page.goto(mode ? `${url}?mode=${mode}` : url);
+  await page.waitForSelector('svg.grid-view rect.cell', { state: 'attached', timeout: 20000 });
   page.pageErrors = errors;
   return page;
 }
@@ -196,4 +196,10 @@ export async function eventually(check, ms = 3000) {
       await new Promise((r) => setTimeout(r, 30));
     }
   }
+}
+
+/** Switches the page to `mode` (edit, grid, rrt, ccbs, motion, nmpc, compare) by its tab. */
+export async function showMode(page, mode) {
+  await page.click(`.mode-tab[data-mode=${mode}]`);
+  await page.waitForSelector(`.app[data-mode=${mode}]`);
 }

@@ -9,7 +9,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { sharedPlayground, scratchDir, openPlayground, screenshot, fixture, repoRoot } from './harness.mjs';
+import { sharedPlayground, scratchDir, openPlayground, screenshot, showMode, fixture, repoRoot } from './harness.mjs';
 
 const STAGES = [
   fixture('lab/student/real_world/cbs_output_1_fetch.yaml'),
@@ -24,7 +24,7 @@ const scratch = scratchDir('planlab-motion-');
 /** Opens the playground (final challenge), loads the two stage files, picks the Burger with
  * the real robot's follower and waits until every mode's rollout is in the score table. */
 async function loadDayPlan() {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'motion' });
   await page.setInputFiles('#plan-input', STAGES);
   await page.waitForSelector('.motion-arena');
   await page.check('input[name=motion-preset][value=burger-real]');
@@ -137,7 +137,7 @@ test('real-arena export equals planlab export-real, whole and per stage', async 
 });
 
 test('NMPC: every robot reaches its goal through its fetch point; solve time at N = 20 and 50', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'nmpc' });
   // Its limits come from the chosen preset (the Burger by default, as planlab nmpc).
   assert.ok(await page.isChecked('input[name=nmpc-preset][value=burger-sim]'));
   assert.equal(await page.locator('[data-note=nmpc-limits]').getAttribute('data-max-linear'), '0.22');
@@ -184,7 +184,7 @@ test('NMPC: every robot reaches its goal through its fetch point; solve time at 
 });
 
 test('NMPC straight-line mode: a robot stalls at a wall (the seed\'s failure)', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'nmpc' });
   await page.check('input[name=nmpc-reference][value=straight]');
   await page.click('[data-cmd=nmpc-run]');
   await page.selectOption('.nmpc-panel select', '1000');
@@ -204,6 +204,7 @@ test('the plan made in the playground (CBS) rolls out in every mode', async () =
   const page = await openPlayground(browser.context, server.url);
   await page.click('[data-cmd=plan-run]');
   await page.locator('.timeline').waitFor({ timeout: 60000 });
+  await showMode(page, 'motion');
   await page.click('[data-cmd=use-playground-plan]');
   await page.waitForFunction(() => document.querySelectorAll('.score-table tbody tr').length === 3 &&
     !document.querySelector('.motion-panel .progress'), null, { timeout: 30000 });
@@ -220,7 +221,7 @@ test('the plan made in the playground (CBS) rolls out in every mode', async () =
 });
 
 test('a file that is not a plan is named in the message, and a plan for other robots is flagged', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'motion' });
   await page.setInputFiles('#plan-input', ENV);
   const error = page.locator('.motion-panel .motion-error');
   await error.waitFor();
@@ -238,7 +239,7 @@ test('a file that is not a plan is named in the message, and a plan for other ro
 });
 
 test('the preset picks the robots: PyBullet by default, the lab robots collide where PyBullet does not', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'motion' });
   await page.setInputFiles('#plan-input', STAGES);
   await page.waitForSelector('.motion-arena');
   const settled = () => page.waitForFunction(() => {
@@ -284,7 +285,7 @@ test('the preset picks the robots: PyBullet by default, the lab robots collide w
 });
 
 test('on a skewed marker set the rollout maps every point through the homography, as planlab simulate --markers', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'motion' });
   await page.setInputFiles('#plan-input', STAGES);
   await page.waitForSelector('.motion-arena');
   // Cells 0.074 m across and 0.09–0.10 m high: no one cell size fits this arena.
@@ -332,7 +333,7 @@ test('on a skewed marker set the rollout maps every point through the homography
 });
 
 test('the export panel offers the corner presets, the ROS script\'s stage names, and says which file goes where', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'motion' });
   await page.setInputFiles('#plan-input', STAGES);
   await page.waitForSelector('.motion-arena');
   await page.click('.motion-calibration summary');

@@ -2,7 +2,7 @@
 // with the searched cells drawn, the outcome in plain words and the plan played back.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { sharedPlayground, openPlayground, screenshot, eventually, fixture } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, showMode, eventually, fixture } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -17,9 +17,10 @@ test('two robots: A* is not offered and says why', async () => {
 });
 
 test('one robot of the final challenge: step, watch, run, then play back', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.locator('.robot-row[data-robot="2"] button.danger').click();
   await eventually(async () => assert.equal(await page.locator('g.robot').count(), 1));
+  await showMode(page, 'grid');
   await page.selectOption('select[aria-label="Planner"]', 'astar');
   for (let i = 0; i < 3; i++) await page.click('[data-cmd=plan-step]');
   await eventually(async () => assert.equal(await expansions(page), 3));
@@ -75,12 +76,13 @@ test('one robot of the final challenge: step, watch, run, then play back', async
 });
 
 test('a robot walled off from its goal is reported as unsolvable', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.locator('.robot-row[data-robot="2"] button.danger').click();
   await page.click('text=Paste YAML');
   await page.fill('.paste textarea', 'agents:\n- name: 7\n  start: [0, 0]\n  goal: [2, 0]\nmap:\n  dimensions: [3, 1]\n  obstacles: [[1, 0]]\n');
   await page.click('[data-cmd=import-paste]');
   await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 3);
+  await showMode(page, 'grid');
   await page.selectOption('select[aria-label="Planner"]', 'astar');
   await page.click('[data-cmd=plan-run]');
   const failed = page.locator('[data-outcome=failed]');

@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { sharedPlayground, openPlayground, screenshot, eventually } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, showMode, eventually } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -37,7 +37,7 @@ async function nodesShown(page) {
 }
 
 async function openRrtPanel(page) {
-  await page.locator('.rrt-panel').scrollIntoViewIfNeeded();
+  await showMode(page, 'rrt');
   await page.waitForSelector('svg.rrt-tree');
 }
 
@@ -172,7 +172,7 @@ test('RRT* time per 10 000 samples in this browser', async () => {
 
 test('the comparator fills its table and draws one plot per planner', async () => {
   const page = await openPlayground(browser.context, server.url);
-  await page.locator('.comparator-panel').scrollIntoViewIfNeeded();
+  await showMode(page, 'compare');
   await page.click('#compare-cbs-rrt'); // all five planners
   await page.click('#compare-run');
   await page.waitForFunction(() => document.querySelectorAll('.compare-table tr.pending').length === 0

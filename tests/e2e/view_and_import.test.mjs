@@ -9,7 +9,7 @@ const { server, browser } = sharedPlayground();
 
 test('the final challenge is drawn: 10 × 10 cells, walls, two robots with fetch points', async () => {
   const started = Date.now();
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const firstGridMs = await page.evaluate(() => performance.now());
   console.log(`first grid drawn ${firstGridMs.toFixed(0)} ms after navigation start (test saw ${Date.now() - started} ms)`);
   const svg = page.locator('svg.grid-view');
@@ -47,7 +47,7 @@ test('the final challenge is drawn: 10 × 10 cells, walls, two robots with fetch
 });
 
 test('a lab fixture file imports and replaces the scenario', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.setInputFiles('#file-input', fixture('lab/course/turtlebot_simulation_pybullet/test_cases/input_9.yaml'));
   await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 81);
   assert.equal(await page.locator('g.robot').count(), 2);
@@ -58,7 +58,7 @@ test('a lab fixture file imports and replaces the scenario', async () => {
 });
 
 test('a map-only file and an agents-only file import together', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const dir = 'lab/course/turtlebot_simulation_pybullet/final_challenge';
   await page.setInputFiles('#file-input', [fixture(`${dir}/env.yaml`), fixture(`${dir}/actors.yaml`)]);
   await page.waitForFunction(() => /env\.yaml \+ actors\.yaml/.test(document.querySelector('.source').innerText));
@@ -68,7 +68,7 @@ test('a map-only file and an agents-only file import together', async () => {
 });
 
 test('a broken file shows the core message inline and keeps the previous scenario', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const before = await walls(page);
   await page.setInputFiles('#file-input', {
     name: 'broken.yaml',
@@ -101,7 +101,7 @@ test('a broken file shows the core message inline and keeps the previous scenari
 });
 
 test('a two-stage pair imports as one scenario with fetch points, in either order', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.click('[data-cmd=clear]');
   const dir = 'lab/student/turtlebot_simulation_pybullet/final_challenge';
   await page.setInputFiles('#file-input', [fixture(`${dir}/env_2_stage.yaml`), fixture(`${dir}/env_2.yaml`)]);
@@ -116,7 +116,7 @@ test('a two-stage pair imports as one scenario with fetch points, in either orde
 });
 
 test('a MovingAI map with its scen, and pasted YAML, import', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const map = 'type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n';
   const scen = 'version 1\n0\tt.map\t4\t3\t0\t0\t3\t2\t5\n0\tt.map\t4\t3\t3\t0\t0\t2\t5\n';
   await page.setInputFiles('#file-input', [
@@ -137,7 +137,7 @@ test('a MovingAI map with its scen, and pasted YAML, import', async () => {
 });
 
 test('a bad pasted YAML: its message is brought into view, the scenario kept; file pickers show keyboard focus', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.waitForSelector('rect.cell');
   const before = await page.locator('rect.cell').count();
   await page.click('.paste summary');
@@ -166,7 +166,7 @@ test('a bad pasted YAML: its message is brought into view, the scenario kept; fi
 });
 
 test('a cbs_output.yaml plays back on the scenario: play, step, seek, keys, download', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const planFile = fixture('lab/student/turtlebot_simulation_pybullet/final_challenge/cbs_output.yaml');
   await page.setInputFiles('#file-input', planFile);
   await page.locator('.timeline').waitFor();
@@ -212,7 +212,7 @@ test('a cbs_output.yaml plays back on the scenario: play, step, seek, keys, down
 });
 
 test('a plan for other robots is refused and the scenario stays', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   await page.setInputFiles('#file-input', {
     name: 'other.yaml', mimeType: 'application/x-yaml',
     buffer: Buffer.from('cost: 2\nschedule:\n  7:\n  - {t: 0, x: 0, y: 0}\n  - {t: 1, x: 1, y: 0}\n'),
@@ -224,7 +224,7 @@ test('a plan for other robots is refused and the scenario stays', async () => {
 });
 
 test('files dropped on the grid import', async () => {
-  const page = await openPlayground(browser.context, server.url);
+  const page = await openPlayground(browser.context, server.url, { mode: 'edit' });
   const text = 'agents:\n- name: 1\n  start: [0, 0]\n  goal: [3, 0]\nmap:\n  dimensions: [4, 2]\n  obstacles: [[1, 1]]\n';
   const dataTransfer = await page.evaluateHandle((t) => {
     const dt = new DataTransfer();

@@ -27,6 +27,7 @@ use crate::editor::{marker_position, problem_marker, Action, Editor};
 use crate::planner::{Planner, PlannerAction};
 use crate::playback::{Playback, PlaybackAction};
 use crate::scenario_files;
+use crate::view_mode::{use_page_view, ModeTabs, ViewAction};
 use planlab::check::grid::plan_conflicts;
 use planlab::grid::Cell;
 use planlab::scenario::Scenario;
@@ -71,6 +72,7 @@ pub fn App(props: &AppProps) -> Html {
         });
     }
     let help = use_reducer(|| HelpVisible(false));
+    let view = use_page_view();
     let playback = use_reducer(Playback::default);
     let planner = use_reducer(Planner::default);
     let planner_current = planner.scenario.as_deref() == Some(&*editor.scenario);
@@ -114,6 +116,7 @@ pub fn App(props: &AppProps) -> Html {
         editor.dispatcher(),
         help.dispatcher(),
         playback.dispatcher(),
+        view.dispatcher(),
     );
 
     let on_files = files::on_files(&dispatch, playback.dispatcher(), &editor.scenario);
@@ -141,10 +144,17 @@ pub fn App(props: &AppProps) -> Html {
         let help = help.dispatcher();
         Callback::from(move |a: HelpAction| help.dispatch(a))
     };
+    let view_dispatch = {
+        let view = view.dispatcher();
+        Callback::from(move |a: ViewAction| view.dispatch(a))
+    };
     let grid = &editor.scenario.grid;
+    // Which panels show is the stylesheet's business ("Modes" in static/style.css): every
+    // panel stays mounted, so a run in one mode goes on while another is looked at.
     html! {
-        <div class="app">
+        <div class={classes!("app", view.presenting.then_some("presenting"))} data-mode={view.mode.name()}>
             { stage::header(&editor, &help_dispatch) }
+            <ModeTabs view={*view} dispatch={view_dispatch} />
             <Toolbar tool={editor.tool} can_undo={editor.can_undo()} can_redo={editor.can_redo()}
                      width={grid.width()} height={grid.height()} dispatch={dispatch.clone()}
                      {on_example} />
@@ -177,9 +187,6 @@ pub fn App(props: &AppProps) -> Html {
                               on_press={dispatch.reform(Action::Press)}
                               on_hover={dispatch.reform(Action::Hover)}
                               on_release={dispatch.reform(|_: ()| Action::Release)} />
-                    if planner_current {
-                        { stage::ct_panel(&planner, &editor.scenario) }
-                    }
                     <p class="tool-hint">{ format!("{}: {}", editor.tool.label(), editor.tool.hint()) }</p>
                 </div>
                 <aside class="sidebar">
@@ -187,6 +194,17 @@ pub fn App(props: &AppProps) -> Html {
                     <PlannerPanel planner={(*planner).clone()} scenario={editor.scenario.clone()} dispatch={{
                         let d = planner.dispatcher();
                         Callback::from(move |a: PlannerAction| d.dispatch(a))
+                    }} />
+                    if planner_current {
+                        { stage::ct_panel(&planner, &editor.scenario) }
+                    }
+                    <ContinuousCbsPanel scenario={editor.scenario.clone()} on_plan={{
+                        let play = playback.dispatcher();
+                        Callback::from(move |(plan, scenario)| play.dispatch(PlaybackAction::Show {
+                            plan,
+                            source: "continuous CBS in the browser".into(),
+                            scenario,
+                        }))
                     }} />
                     if let Some(plan) = &shown_plan {
                         <Stats plan={plan.clone()} source={playback.source.clone()} on_export={on_export_plan} {on_export_stages} />
@@ -197,19 +215,12 @@ pub fn App(props: &AppProps) -> Html {
                     <Legend />
                 </aside>
             </main>
-            <MotionPanel scenario={editor.scenario.clone()} playground_plan={shown_plan.clone()} />
-            <section class="planner-panels" aria-label="Continuous planners">
+            // The modes with an arena of their own.
+            <div class="mode-panels">
+                <MotionPanel scenario={editor.scenario.clone()} playground_plan={shown_plan.clone()} />
                 <RrtPanel scenario={editor.scenario.clone()} />
-                <ContinuousCbsPanel scenario={editor.scenario.clone()} on_plan={{
-                    let play = playback.dispatcher();
-                    Callback::from(move |(plan, scenario)| play.dispatch(PlaybackAction::Show {
-                        plan,
-                        source: "continuous CBS in the browser".into(),
-                        scenario,
-                    }))
-                }} />
                 <ComparatorPanel scenario={editor.scenario.clone()} />
-            </section>
+            </div>
             if help.0 {
                 <HelpOverlay on_close={help_dispatch.reform(|_: ()| HelpAction::Close)} />
             }

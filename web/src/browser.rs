@@ -102,6 +102,25 @@ pub fn url_with_hash(name: &str, value: &str) -> Option<String> {
     Some(format!("{base}#{name}={encoded}"))
 }
 
+/// The address's query string, `?` included ("" when there is none).
+pub fn location_search() -> String {
+    web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .unwrap_or_default()
+}
+
+/// The page's address with `query` (starting with `?`) in place of its query string, the
+/// fragment kept (a shared scenario stays in it).
+pub fn url_with_query(query: &str) -> Option<String> {
+    let location = web_sys::window()?.location();
+    Some(format!(
+        "{}{}{query}{}",
+        location.origin().ok()?,
+        location.pathname().ok()?,
+        location.hash().ok()?
+    ))
+}
+
 /// Replaces the address bar's URL without reloading or adding a history entry.
 pub fn replace_url(url: &str) {
     if let Some(history) = web_sys::window().and_then(|w| w.history().ok()) {

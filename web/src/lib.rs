@@ -14,3 +14,4 @@ pub mod playback;
 pub mod scenario_files;
 pub mod startup;
 pub mod tree_layout;
+pub mod view_mode;

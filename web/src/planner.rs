@@ -20,7 +20,7 @@ use planlab::search::watch::{NodeSearch, TreeNode};
 use planlab::stepper::{Step, Stepper};
 use std::cell::RefCell;
 use std::rc::Rc;
-use yew::Reducible;
+use yew::{AttrValue, Reducible};
 
 /// Steps per frame offered for Play (watching the search).
 pub const WATCH_SPEEDS: [u32; 6] = [1, 2, 5, 20, 100, 1000];
@@ -86,6 +86,8 @@ pub struct Planner {
     pub drawn_tree: Rc<Vec<TreeNode>>,
     /// The CBS node expanded last; the node picked.
     pub expanded: Option<u32>,
+    /// The last CBS step in plain words (the core's [`CbsEvent::narrate`]).
+    pub narration: Option<AttrValue>,
     pub picked: Option<u32>,
     /// The CBS node whose paths are the plan, once found.
     pub solution: Option<u32>,
@@ -152,6 +154,7 @@ impl Default for Planner {
             open: Rc::default(),
             drawn_tree: Rc::default(),
             expanded: None,
+            narration: None,
             picked: None,
             solution: None,
             focal: Rc::default(),
@@ -215,9 +218,14 @@ impl Planner {
         };
         let mut planner = search.borrow_mut();
         let mut top_changed = false;
+        // Only the slice's last CBS step is told: a frame may take thousands.
+        let mut last_step = None;
         let mut unit = || match planner.step() {
             Step::Working(event) => {
                 next.record(&event, &mut top_changed);
+                if let PlanEvent::Cbs(step) = event {
+                    last_step = Some(step);
+                }
                 Flow::More
             }
             Step::Finished(outcome) => {
@@ -231,6 +239,10 @@ impl Planner {
             run_slice(max_steps, f64::INFINITY, &mut now_ms, &mut unit)
         };
         next.elapsed_ms += slice.elapsed_ms;
+        if let (Some(step), Some(scenario)) = (last_step, &next.scenario) {
+            let names: Vec<_> = scenario.agents.iter().map(|a| a.name.clone()).collect();
+            next.narration = Some(step.narrate(&names).into());
+        }
         if top_changed {
             next.drawn_tree = Rc::new(planner.tree_top(DRAWN_NODES));
         }

@@ -121,6 +121,10 @@ fn pack_row(subtrees: &[Contour], gap: f64) -> (Vec<f64>, Contour) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // The front end's unit tests run in headless Chromium, as its other tests do: a plain
+    // #[test] is never run on wasm32.
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+    wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
     const GAP: f64 = 0.3;
     const EPS: f64 = 1e-9;

@@ -1,10 +1,11 @@
-//! The playground's keys outside text fields: editing tools and undo, play-back, the help
-//! list. One window listener, installed once, turns a key into an action for the reducer
+//! The playground's keys outside text fields: editing tools and undo, play-back, modes and
+//! presentation, the help list. One window listener, installed once, turns a key into an action for the reducer
 //! it belongs to.
 
 use crate::components::help_overlay::{HelpAction, HelpVisible};
 use crate::editor::{Action, Editor, Tool};
 use crate::playback::{Playback, PlaybackAction};
+use crate::view_mode::{Mode, PageView, ViewAction};
 use gloo_events::{EventListener, EventListenerOptions};
 use wasm_bindgen::JsCast;
 use web_sys::KeyboardEvent;
@@ -16,6 +17,7 @@ pub fn use_keys(
     editor: UseReducerDispatcher<Editor>,
     help: UseReducerDispatcher<HelpVisible>,
     play: UseReducerDispatcher<Playback>,
+    view: UseReducerDispatcher<PageView>,
 ) {
     use_effect_with((), move |_| {
         // Not passive: prevent_default must stop the browser's own undo (which would
@@ -33,6 +35,7 @@ pub fn use_keys(
                 match command {
                     KeyCommand::Edit(a) => editor.dispatch(a),
                     KeyCommand::Play(a) => play.dispatch(a),
+                    KeyCommand::View(a) => view.dispatch(a),
                     KeyCommand::ToggleHelp => help.dispatch(HelpAction::Toggle),
                     KeyCommand::Escape => {
                         help.dispatch(HelpAction::Close);
@@ -52,6 +55,7 @@ fn browser_window() -> web_sys::Window {
 enum KeyCommand {
     Edit(Action),
     Play(PlaybackAction),
+    View(ViewAction),
     ToggleHelp,
     Escape,
 }
@@ -75,6 +79,17 @@ fn key_command(e: &KeyboardEvent) -> Option<KeyCommand> {
             "y" => Some(KeyCommand::Edit(Action::Redo)),
             _ => None,
         };
+    }
+    // Shift+digit: the key's text depends on the keyboard layout ("!" or "1"), its code not.
+    if e.shift_key() {
+        if let Some(mode) = e
+            .code()
+            .strip_prefix("Digit")
+            .and_then(|d| d.parse().ok())
+            .and_then(Mode::from_number)
+        {
+            return Some(KeyCommand::View(ViewAction::Show(mode)));
+        }
     }
     let edit = |a| Some(KeyCommand::Edit(a));
     let play = |a| Some(KeyCommand::Play(a));
@@ -107,6 +122,7 @@ fn key_command(e: &KeyboardEvent) -> Option<KeyCommand> {
         "ArrowUp" => play(PlaybackAction::Faster),
         "ArrowDown" => play(PlaybackAction::Slower),
         "r" => play(PlaybackAction::Reset),
+        "p" => Some(KeyCommand::View(ViewAction::TogglePresenting)),
         "a" => edit(Action::AddRobot),
         "c" => edit(Action::ClearWalls),
         "Delete" => edit(Action::RemoveSelectedRobot),

@@ -11,8 +11,8 @@ use planlab::search::cbs::{BanView, ConflictView};
 use std::rc::Rc;
 use yew::prelude::*;
 
-/// The constraint tree of the planner's search (nothing before it has a tree), the shown
-/// node's details under it.
+/// The constraint tree of the planner's search (nothing before it has a tree), the last
+/// step told in words and the shown node's details under it.
 pub fn ct_panel(planner: &UseReducerHandle<Planner>, scenario: &Rc<Scenario>) -> Html {
     if planner.tree_len() == 0 {
         return html! {};
@@ -30,6 +30,11 @@ pub fn ct_panel(planner: &UseReducerHandle<Planner>, scenario: &Rc<Scenario>) ->
             <CtTree tree={Rc::new(grid_ct_nodes(scenario, &planner.drawn_tree))} total={planner.tree_len()}
                     expanded={planner.expanded.filter(|&id| (id as usize) < DRAWN_NODES)} picked={planner.picked}
                     focal={planner.focal.clone()} solution={planner.solution} on_pick={dispatch(PlannerAction::Pick)} />
+            if let Some(told) = &planner.narration {
+                <p class="ct-narration" aria-live="polite">
+                    <strong>{ "Last step: " }</strong>{ told }
+                </p>
+            }
             if let Some(node) = planner.shown_node() {
                 <NodeDetails constraints={planner.constraints_at(node.view.id)} {node}
                              scenario={scenario.clone()} search={planner.node_search.clone()}

@@ -438,7 +438,7 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
             "not started: Step plans every robot alone (the root)".into()
         }
         (Ok(_), None) => "searching".into(),
-        (Ok(_), Some(Ok(_))) => "found a conflict-free plan: it plays on the grid above".into(),
+        (Ok(_), Some(Ok(_))) => "found a conflict-free plan: it plays on the arena".into(),
         (Ok(_), Some(Err(m))) => m.clone(),
     };
     let finished = session.is_finished();

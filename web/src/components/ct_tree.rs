@@ -167,17 +167,22 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     // in view (a picked node is left where the user put it).
     {
         let (scroller, layout_now) = (scroller.clone(), layout.clone());
-        let at = props
-            .expanded
-            .map(|id| id as usize)
-            .filter(|&i| i < layout_now.x.len());
+        // A node past the drawn part of the tree (or none yet): show the root rather than
+        // an empty corner of the drawing.
+        let at = (!layout_now.x.is_empty()).then(|| {
+            props
+                .expanded
+                .map(|id| id as usize)
+                .filter(|&i| i < layout_now.x.len())
+                .unwrap_or(0)
+        });
         use_effect_with((at, layout_now.width, layout_now.rows), move |_| {
             if let (Some(i), Some(el)) = (at, scroller.cast::<web_sys::Element>()) {
-                let (x, y) = (
-                    layout_now.x[i] * PX_PER_UNIT,
-                    (layout_now.depth[i] as f64 * ROW_PITCH + 0.7) * PX_PER_UNIT,
+                let centre = (
+                    layout_now.x[i],
+                    layout_now.depth[i] as f64 * ROW_PITCH + 0.7,
                 );
-                follow(&el, x, y);
+                follow(&el, centre, layout_now.width);
             }
         });
     }
@@ -225,19 +230,27 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     }
 }
 
-/// Scrolls `el` so that the point (`x`, `y`) of its content is in the middle, unless it is
-/// already well inside the visible part.
-fn follow(el: &web_sys::Element, x: f64, y: f64) {
-    let margin = 2.0 * PX_PER_UNIT;
+/// Scrolls `el` so that the point (`x`, `y`) of its tree (in layout units; the tree is
+/// `tree_width` units wide) is in the middle, unless it is already well inside the visible
+/// part.
+fn follow(el: &web_sys::Element, (x, y): (f64, f64), tree_width: f64) {
+    // Pixels per layout unit as drawn: PX_PER_UNIT, or more where the page zooms the tree
+    // (presentation mode).
+    let px = el
+        .first_element_child()
+        .map(|svg| svg.get_bounding_client_rect().width() / tree_width)
+        .filter(|px| px.is_finite() && *px > 0.0)
+        .unwrap_or(PX_PER_UNIT);
+    let margin = 2.0 * px;
     let axis = |at: f64, scrolled: i32, size: i32| {
         let (scrolled, size) = (scrolled as f64, size as f64);
         let inside = at - margin >= scrolled && at + margin <= scrolled + size;
         (!inside).then(|| (at - size / 2.0).max(0.0) as i32)
     };
-    if let Some(left) = axis(x, el.scroll_left(), el.client_width()) {
+    if let Some(left) = axis(x * px, el.scroll_left(), el.client_width()) {
         el.set_scroll_left(left);
     }
-    if let Some(top) = axis(y, el.scroll_top(), el.client_height()) {
+    if let Some(top) = axis(y * px, el.scroll_top(), el.client_height()) {
         el.set_scroll_top(top);
     }
 }

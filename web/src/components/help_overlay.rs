@@ -1,6 +1,7 @@
 //! The "?" overlay: every key the playground answers to. Closed by Escape, "?" or its button.
 
 use crate::editor::Tool;
+use crate::view_mode::Mode;
 use yew::prelude::*;
 
 #[derive(Properties, PartialEq)]
@@ -33,6 +34,14 @@ pub fn key_table() -> Vec<(String, &'static str)> {
         ("← →".to_owned(), "step the plan back or forward"),
         ("↑ ↓".to_owned(), "play faster or slower"),
         ("r".to_owned(), "back to the plan's start"),
+    ]);
+    keys.extend(
+        Mode::ALL
+            .into_iter()
+            .map(|m| (format!("Shift+{}", m.number()), m.label())),
+    );
+    keys.extend([
+        ("p".to_owned(), "presentation mode on or off"),
         ("Tab".to_owned(), "move between controls"),
         ("?".to_owned(), "show or hide this list"),
         ("Escape".to_owned(), "close this list or an error"),

@@ -26,6 +26,7 @@ mod choose;
 mod conflict;
 pub(crate) mod core;
 mod corridor;
+mod narration;
 mod rectangle;
 pub(crate) mod tree;
 mod view;
