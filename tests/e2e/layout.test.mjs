@@ -162,3 +162,60 @@ test('presentation mode: text of at least 18 px at 1920×1080, editing hidden, k
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });
+
+/** Presses Tab until `predicate` (run in the page on the focused element) holds. */
+async function tabTo(page, predicate, what) {
+  for (let i = 0; i < 80; i++) {
+    await page.keyboard.press('Tab');
+    if (await page.evaluate(predicate)) return;
+  }
+  throw new Error(`Tab never reached ${what}`);
+}
+
+test('keyboard only: edit a wall, plan, step the constraint tree, inspect a node, play back', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  // Edit: Shift+1, Tab to the arena, paint a wall with the cursor.
+  await page.keyboard.press('Shift+Digit1');
+  await page.waitForSelector('.app[data-mode=edit]');
+  await tabTo(page, () => document.activeElement?.classList.contains('grid-view'), 'the arena');
+  await page.keyboard.press('w');
+  // The cursor starts at the top-left cell (0, 9); the bottom-right corner (9, 0) is out of
+  // every robot's way.
+  for (let i = 0; i < 9; i++) await page.keyboard.press('ArrowRight');
+  for (let i = 0; i < 9; i++) await page.keyboard.press('ArrowDown');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('rect.cell.wall[data-x="9"][data-y="0"]');
+  // Plan: Shift+2, Tab to Step, three steps of CBS.
+  await page.keyboard.press('Shift+Digit2');
+  await page.waitForSelector('.app[data-mode=grid]');
+  await page.locator('.mode-tab[data-mode=grid]').focus();
+  await tabTo(page, () => document.activeElement?.dataset.cmd === 'cbs-classic', 'Classic CBS');
+  await page.keyboard.press('Enter');
+  await tabTo(page, () => document.activeElement?.dataset.cmd === 'plan-step', 'Step');
+  for (let i = 0; i < 3; i++) await page.keyboard.press('Enter');
+  await page.waitForFunction(() => document.querySelectorAll('.ct-node').length >= 3);
+  assert.match(await page.locator('.ct-narration').innerText(), /^Last step: Node \d/);
+  // Inspect a node of the tree: Tab to it, Enter.
+  await tabTo(page, () => document.activeElement?.classList.contains('ct-node') && document.activeElement.dataset.node === '1', 'tree node 1');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => /Node 1\b/.test(document.querySelector('.node-details')?.innerText ?? ''));
+  // Run to the end (Shift+Tab back to Run) unless the steps already found the plan, then
+  // play back with the arrow keys.
+  if ((await page.locator('[data-outcome=solved]').count()) === 0) {
+    let onRun = false;
+    for (let i = 0; i < 80 && !onRun; i++) {
+      await page.keyboard.press('Shift+Tab');
+      onRun = await page.evaluate(() => document.activeElement?.dataset.cmd === 'plan-run');
+    }
+    assert.ok(onRun, 'Shift+Tab reaches Run');
+    await page.keyboard.press('Enter');
+  }
+  await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
+  await page.locator('.timeline').waitFor();
+  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
+  await page.waitForFunction(() => /^t = 3\.0 /.test(document.querySelector('.timeline .time').innerText));
+  await screenshot(page, 'keyboard-only-run');
+  assert.equal(await page.locator('.tool.active').getAttribute('data-tool'), 'wall', 'no stray key press changed the tool');
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
