@@ -287,6 +287,34 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   await page.locator('.ct-panel').scrollIntoViewIfNeeded();
   await screenshot(page, '33-cbs-tidy-tree');
 
+  // Fit: the whole drawn tree in the box; + and − zoom by a quarter.
+  await page.click('[data-cmd=ct-fit]');
+  await eventually(async () => {
+    const fit = await page.evaluate(() => {
+      const box = document.querySelector('.ct-tree');
+      const svg = box.querySelector('svg').getBoundingClientRect();
+      return { w: svg.width, h: svg.height, cw: box.clientWidth, ch: box.clientHeight };
+    });
+    assert.ok(fit.w <= fit.cw + 1 && fit.h <= fit.ch + 1, `fitted tree ${fit.w}×${fit.h} in a ${fit.cw}×${fit.ch} box`);
+    assert.ok(fit.w >= fit.cw - 2 || fit.h >= fit.ch - 2, 'Fit fills the box one way');
+  });
+  await screenshot(page, '33b-cbs-tree-fitted');
+  const zoomOf = async () => Number(await page.locator('.ct-zoom .zoom-value').getAttribute('data-zoom'));
+  const fitted = await zoomOf();
+  await page.click('[data-cmd=ct-zoom-in]');
+  await eventually(async () => assert.ok(Math.abs(await zoomOf() - fitted * 1.25) < 0.002));
+  // Folding a subtree hides its nodes (the button says how many) and unfolding shows them.
+  const before = await page.locator('.ct-node').count();
+  const fold = page.locator('.ct-fold[data-node="1"]');
+  const hidden = Number(await fold.getAttribute('data-hidden'));
+  assert.ok(hidden >= 1, 'node 1 has a subtree');
+  await fold.click();
+  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), before - hidden));
+  assert.equal(await page.locator('.ct-fold.folded[data-node="1"]').count(), 1);
+  await page.locator('.ct-fold[data-node="1"]').press('Enter');
+  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), before));
+  await page.click('[data-cmd=ct-zoom-out]');
+
   // Keyboard: Tab reaches the nodes (role button, a visible focus ring); Enter and Space
   // inspect the focused one.
   const node = page.locator('.ct-node[data-node="3"]');

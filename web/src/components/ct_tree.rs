@@ -4,14 +4,17 @@
 //! scroll box), the picked node filled, the solution green. Nodes are buttons: Tab to one,
 //! Enter or Space to pick it.
 //! Clicking a node shows its paths on the grid with its conflict marked, and lists its
-//! conflict and constraints here. The tree takes plain [`CtNode`]s, so grid CBS and
-//! continuous CBS (CBS-RRT / CBS-RRT*) draw the same tree.
+//! conflict and constraints here. Big trees zoom (−, +, Fit: the whole drawn tree in the box)
+//! and fold: the small button under a split node hides its subtree ("+k" nodes) and shows it
+//! again. The tree takes plain [`CtNode`]s, so grid CBS and continuous CBS (CBS-RRT /
+//! CBS-RRT*) draw the same tree.
 
 use crate::components::marker::{fmt, SVG_FONT};
-use crate::tree_layout::tidy_layout;
+use crate::tree_layout::{tidy_layout, TreeLayout};
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, ConflictView};
 use planlab::search::watch::{NodeSearch, TreeNode};
+use std::collections::BTreeSet;
 use std::rc::Rc;
 use yew::prelude::*;
 
@@ -77,6 +80,73 @@ pub struct CtTreeProps {
 
 /// Focal-list entries named below the tree.
 const FOCAL_LISTED: usize = 12;
+
+/// Zoom steps of the − and + buttons, and the range zooming (and Fit) keeps to.
+const ZOOM_STEP: f64 = 1.25;
+const ZOOM_RANGE: (f64, f64) = (0.05, 3.0);
+
+/// What is drawn of a tree with some subtrees folded away.
+struct Drawing {
+    /// The drawn nodes, as indices into the tree (a node is drawn unless an ancestor is
+    /// folded); the layout and everything below go by position in this list.
+    shown: Vec<usize>,
+    /// Where each tree node is in `shown` (`None` when it is folded away).
+    position: Vec<Option<usize>>,
+    /// Each drawn node's parent, by position.
+    parents: Vec<Option<usize>>,
+    widths: Vec<f64>,
+    layout: TreeLayout,
+    /// How many descendants each tree node has (what folding it hides).
+    descendants: Vec<usize>,
+}
+
+impl Drawing {
+    fn new(tree: &[CtNode], folded: &BTreeSet<u32>) -> Drawing {
+        let (shown, descendants) = visible_nodes(tree, folded);
+        let mut position = vec![None; tree.len()];
+        for (k, &i) in shown.iter().enumerate() {
+            position[i] = Some(k);
+        }
+        let parents: Vec<Option<usize>> = shown
+            .iter()
+            .map(|&i| {
+                tree[i]
+                    .parent
+                    .and_then(|p| position.get(p as usize).copied().flatten())
+            })
+            .collect();
+        let widths: Vec<f64> = shown.iter().map(|&i| box_width(&tree[i])).collect();
+        let layout = tidy_layout(&parents, &widths, BOX_GAP);
+        Drawing {
+            shown,
+            position,
+            parents,
+            widths,
+            layout,
+            descendants,
+        }
+    }
+}
+
+/// The nodes drawn when the subtrees of `folded` are hidden: indices into `tree` (a node
+/// is drawn unless an ancestor is folded), and how many descendants each node has.
+fn visible_nodes(tree: &[CtNode], folded: &BTreeSet<u32>) -> (Vec<usize>, Vec<usize>) {
+    let mut hidden = vec![false; tree.len()];
+    let mut descendants = vec![0; tree.len()];
+    for (i, n) in tree.iter().enumerate() {
+        if let Some(p) = n.parent.map(|p| p as usize).filter(|&p| p < i) {
+            hidden[i] = hidden[p] || folded.contains(&tree[p].id);
+        }
+    }
+    // Parents come before their children, so one backward pass adds every subtree up.
+    for i in (0..tree.len()).rev() {
+        if let Some(p) = tree[i].parent.map(|p| p as usize).filter(|&p| p < i) {
+            descendants[p] += descendants[i] + 1;
+        }
+    }
+    let shown = (0..tree.len()).filter(|&i| !hidden[i]).collect();
+    (shown, descendants)
+}
 
 /// "robot 2 may not be at (3, 4) at t = 5", shortened for an edge label.
 /// A robot's name by its index, or the index if the scenario has no such robot.
@@ -152,17 +222,24 @@ fn box_width(n: &CtNode) -> f64 {
 pub fn CtTree(props: &CtTreeProps) -> Html {
     let nodes = &props.tree[..];
     let scroller = use_node_ref();
-    let layout = {
-        let tree = props.tree.clone();
-        use_memo(tree, |tree| {
-            let parents: Vec<Option<usize>> =
-                tree.iter().map(|n| n.parent.map(|p| p as usize)).collect();
-            let widths: Vec<f64> = tree.iter().map(box_width).collect();
-            (tidy_layout(&parents, &widths, BOX_GAP), widths)
-        })
+    let zoom = use_state(|| 1.0f64);
+    let folded = use_state(BTreeSet::<u32>::new);
+    let drawing = {
+        let (tree, folded) = (props.tree.clone(), (*folded).clone());
+        use_memo((tree, folded), |(tree, folded)| Drawing::new(tree, folded))
     };
-    let (layout, widths) = (&layout.0, &layout.1);
-    let centre = |i: usize| (layout.x[i], layout.depth[i] as f64 * ROW_PITCH + 0.7);
+    // A new search (the tree shrinks back to its root) starts with nothing folded.
+    {
+        let (folded, previous) = (folded.clone(), use_mut_ref(|| 0usize));
+        use_effect_with(props.total, move |&total| {
+            if total < *previous.borrow() {
+                folded.set(BTreeSet::new());
+            }
+            *previous.borrow_mut() = total;
+        });
+    }
+    let layout = &drawing.layout;
+    let centre = |k: usize| (layout.x[k], layout.depth[k] as f64 * ROW_PITCH + 0.7);
     // Follow the node being expanded: scroll it into the middle of the box when it is not
     // in view (a picked node is left where the user put it).
     {
@@ -172,11 +249,10 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
         let at = (!layout_now.x.is_empty()).then(|| {
             props
                 .expanded
-                .map(|id| id as usize)
-                .filter(|&i| i < layout_now.x.len())
+                .and_then(|id| drawing.position.get(id as usize).copied().flatten())
                 .unwrap_or(0)
         });
-        use_effect_with((at, layout_now.width, layout_now.rows), move |_| {
+        use_effect_with((at, layout_now.width, layout_now.rows, *zoom), move |_| {
             if let (Some(i), Some(el)) = (at, scroller.cast::<web_sys::Element>()) {
                 let centre = (
                     layout_now.x[i],
@@ -189,25 +265,68 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     if nodes.is_empty() {
         return html! {};
     }
-    let height = layout.rows as f64 * ROW_PITCH + 0.2;
+    let height = layout.rows as f64 * ROW_PITCH + 0.45;
     let view_box = format!("0 0 {} {}", fmt(layout.width), fmt(height));
     let shown = props.picked.or(props.expanded);
+    let px = PX_PER_UNIT * *zoom;
+    let zoom_by = |factor: f64| {
+        let zoom = zoom.clone();
+        Callback::from(move |_: MouseEvent| {
+            zoom.set((*zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1))
+        })
+    };
+    let fit = {
+        let (zoom, scroller) = (zoom.clone(), scroller.clone());
+        let (width, height) = (layout.width, height);
+        Callback::from(move |_: MouseEvent| {
+            if let Some(el) = scroller.cast::<web_sys::Element>() {
+                let across = el.client_width() as f64 / (width * PX_PER_UNIT);
+                let down = el.client_height() as f64 / (height * PX_PER_UNIT);
+                zoom.set(across.min(down).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1));
+            }
+        })
+    };
+    let fold = {
+        let folded = folded.clone();
+        Callback::from(move |id: u32| {
+            let mut next = (*folded).clone();
+            if !next.remove(&id) {
+                next.insert(id);
+            }
+            folded.set(next);
+        })
+    };
     html! {
         <div class="ct-tree-wrap">
+        <div class="ct-zoom" role="group" aria-label="Zoom the tree">
+            <button class="small" data-cmd="ct-zoom-out" aria-label="Zoom out" onclick={zoom_by(1.0 / ZOOM_STEP)}>{ "−" }</button>
+            <span class="zoom-value" data-zoom={format!("{:.3}", *zoom)}>{ format!("{:.0} %", *zoom * 100.0) }</span>
+            <button class="small" data-cmd="ct-zoom-in" aria-label="Zoom in" onclick={zoom_by(ZOOM_STEP)}>{ "+" }</button>
+            <button class="small" data-cmd="ct-fit" title="the whole drawn tree in the box" onclick={fit}>{ "Fit" }</button>
+            if !folded.is_empty() {
+                <button class="small" data-cmd="ct-unfold" onclick={{
+                    let folded = folded.clone();
+                    Callback::from(move |_: MouseEvent| folded.set(BTreeSet::new()))
+                }}>{ "Unfold all" }</button>
+            }
+        </div>
         <div class="ct-tree" ref={scroller}>
             <svg viewBox={view_box} role="group" aria-label="Constraint tree"
-                 width={fmt(layout.width * PX_PER_UNIT)} height={fmt(height * PX_PER_UNIT)}>
-                { for nodes.iter().enumerate().filter_map(|(i, n)| {
-                    let parent = n.parent? as usize;
-                    if parent >= nodes.len() { return None; }
-                    let ((x1, y1), (x2, y2)) = (centre(parent), centre(i));
+                 width={fmt(layout.width * px)} height={fmt(height * px)}>
+                { for drawing.parents.iter().enumerate().filter_map(|(k, parent)| {
+                    let parent = (*parent)?;
+                    let ((x1, y1), (x2, y2)) = (centre(parent), centre(k));
                     Some(html! {
-                        <line class="ct-edge" data-from={parent.to_string()} data-to={i.to_string()}
+                        <line class="ct-edge" data-from={nodes[drawing.shown[parent]].id.to_string()}
+                              data-to={nodes[drawing.shown[k]].id.to_string()}
                               x1={fmt(x1)} y1={fmt(y1 + BOX_HEIGHT / 2.0)} x2={fmt(x2)} y2={fmt(y2 - BOX_HEIGHT / 2.0)}
                               stroke="#9aa3af" stroke-width="0.04" />
                     })
                 }) }
-                { for nodes.iter().enumerate().map(|(i, n)| node_box(props, n, centre(i), widths[i], shown)) }
+                { for drawing.shown.iter().enumerate().map(|(k, &i)| node_box(props, &nodes[i], centre(k), drawing.widths[k], shown)) }
+                { for drawing.shown.iter().enumerate().filter(|&(_, &i)| drawing.descendants[i] > 0).map(|(k, &i)| {
+                    fold_button(nodes[i].id, drawing.descendants[i], folded.contains(&nodes[i].id), centre(k), &fold)
+                }) }
             </svg>
         </div>
             <p class="note ct-legend">
@@ -252,6 +371,51 @@ fn follow(el: &web_sys::Element, (x, y): (f64, f64), tree_width: f64) {
     }
     if let Some(top) = axis(y * px, el.scroll_top(), el.client_height()) {
         el.set_scroll_top(top);
+    }
+}
+
+/// The small round button under a split node that hides its `hidden` descendants, or shows
+/// them again when `folded`.
+fn fold_button(
+    id: u32,
+    hidden: usize,
+    folded: bool,
+    (x, y): (f64, f64),
+    fold: &Callback<u32>,
+) -> Html {
+    let cy = y + BOX_HEIGHT / 2.0 + 0.13;
+    let onclick = fold.reform(move |e: MouseEvent| {
+        e.stop_propagation();
+        id
+    });
+    let onkeydown = {
+        let fold = fold.clone();
+        Callback::from(move |e: KeyboardEvent| {
+            if e.key() == "Enter" || e.key() == " " {
+                e.prevent_default();
+                e.stop_propagation();
+                fold.emit(id);
+            }
+        })
+    };
+    let label = if folded {
+        format!("show the {hidden} nodes below node {id}")
+    } else {
+        format!("hide the {hidden} nodes below node {id}")
+    };
+    html! {
+        <g class={classes!("ct-fold", folded.then_some("folded"))} data-node={id.to_string()}
+           data-hidden={hidden.to_string()} role="button" tabindex="0" aria-label={label.clone()}
+           {onclick} {onkeydown} style="cursor: pointer">
+            <title>{ label }</title>
+            <circle cx={fmt(x)} cy={fmt(cy)} r="0.13" fill="#ffffff" stroke={ACCENT} stroke-width="0.03" />
+            <text x={fmt(x)} y={fmt(cy)} dy="0.33em" font-size="0.2" text-anchor="middle" fill={ACCENT}
+                  font-family={SVG_FONT} pointer-events="none">{ if folded { "+" } else { "−" } }</text>
+            if folded {
+                <text x={fmt(x + 0.2)} y={fmt(cy)} dy="0.33em" font-size="0.2" fill={ACCENT}
+                      font-family={SVG_FONT} pointer-events="none">{ format!("{hidden}") }</text>
+            }
+        </g>
     }
 }
 
