@@ -220,7 +220,10 @@ fn roll_out_with(preset: RobotPreset, scenario: &Scenario, plan: &Plan) -> ExitC
     };
     let report = match Rollout::new(world, plan, preset.rollout_config()) {
         Ok(mut r) => r.run_to_end(),
-        Err(e) => return report_problems(&[e.to_string()]),
+        Err(e) => {
+            let problems: Vec<String> = e.0.iter().map(|p| p.to_string()).collect();
+            return report_problems(&problems);
+        }
     };
     let unfinished: Vec<String> = report
         .robots

@@ -255,13 +255,18 @@ fn modes(arg: ModeArg, timed: Mode) -> Vec<Mode> {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    finish(simulate(&args).map_err(|e| vec![e]))
+    finish(simulate(&args))
 }
 
-fn simulate(args: &Args) -> Result<(), String> {
-    let (grid, plan, holds) = load(&args.env, &args.plan)?;
-    let world = world(args, grid)?;
-    let base = config(args, world.cell_size_m(), holds)?;
+/// One problem, as [`finish`] lists them.
+fn one(problem: String) -> Vec<String> {
+    vec![problem]
+}
+
+fn simulate(args: &Args) -> Result<(), Vec<String>> {
+    let (grid, plan, holds) = load(&args.env, &args.plan).map_err(one)?;
+    let world = world(args, grid).map_err(one)?;
+    let base = config(args, world.cell_size_m(), holds).map_err(one)?;
     if !args.json {
         println!("preset {}: {}", args.preset, args.preset.help());
     }
@@ -275,7 +280,8 @@ fn simulate(args: &Args) -> Result<(), String> {
                 ..base.clone()
             },
         )
-        .map_err(|e| e.to_string())?
+        // Every problem on its own line, each at the setting or plan place it is about.
+        .map_err(|e| e.0.iter().map(|p| p.to_string()).collect::<Vec<_>>())?
         .run_to_end();
         print_report(args, &report, &base.holds, mode);
     }
@@ -289,7 +295,8 @@ fn simulate(args: &Args) -> Result<(), String> {
         },
         ..FixOptions::default()
     };
-    let found = fix::find_holds(&world, &plan, &base, &options).map_err(|e| format!("fix: {e}"))?;
+    let found =
+        fix::find_holds(&world, &plan, &base, &options).map_err(|e| one(format!("fix: {e}")))?;
     let mut all_holds = base.holds.clone();
     all_holds.extend(found.holds.iter().cloned());
     if !args.json {
@@ -311,7 +318,7 @@ fn simulate(args: &Args) -> Result<(), String> {
     print_report(args, &found.verified, &all_holds, Mode::Async);
     if let Some(out) = &args.output {
         let text = io::write_plan(&plan, &[(fix::HOLDS_KEY, fix::holds_to_yaml(&all_holds))]);
-        write_text(out, &text)?;
+        write_text(out, &text).map_err(one)?;
         if !args.json {
             println!(
                 "wrote {} (the plan with key `{}`)",
@@ -323,7 +330,7 @@ fn simulate(args: &Args) -> Result<(), String> {
         // No file asked for: show the key to paste into the schedule file.
         let mut key = serde_yaml::Mapping::new();
         key.insert(fix::HOLDS_KEY.into(), fix::holds_to_yaml(&all_holds));
-        let yaml = serde_yaml::to_string(&key).map_err(|e| e.to_string())?;
+        let yaml = serde_yaml::to_string(&key).map_err(|e| one(e.to_string()))?;
         println!("add to the schedule file (or use -o FILE to write it):\n{yaml}");
     }
     Ok(())

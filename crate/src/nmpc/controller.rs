@@ -18,7 +18,7 @@ use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::rollout::{RobotOutcome, Tick};
 use crate::robot::score::Score;
-use crate::scenario::{AgentName, Scenario};
+use crate::scenario::{AgentName, Problem, Scenario};
 use crate::stepper::{Step, Stepper};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -84,72 +84,109 @@ impl Default for NmpcSettings {
 pub const MAX_HORIZON: usize = 500;
 
 impl NmpcSettings {
-    /// Every setting that is out of range, in words.
-    pub fn problems(&self) -> Vec<String> {
+    /// Every setting that is out of range, each at the field it is about (`horizon`,
+    /// `weights.track`, `max_lag_m`, …), in field order. Empty when the settings are usable.
+    pub fn problems(&self) -> Vec<Problem> {
         let mut p = Vec::new();
         if !(1..=MAX_HORIZON).contains(&self.horizon) {
-            p.push(format!(
-                "horizon {} must be between 1 and {MAX_HORIZON} steps",
-                self.horizon
+            p.push(Problem::new(
+                "horizon",
+                format!(
+                    "horizon {} must be between 1 and {MAX_HORIZON} steps",
+                    self.horizon
+                ),
             ));
         }
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            p.push(format!("dt {} s must be above 0 and at most 1 s", self.dt));
-        }
-        if !(1..=1000).contains(&self.max_iterations) {
-            p.push(format!(
-                "iteration cap {} must be between 1 and 1000",
-                self.max_iterations
+            p.push(Problem::new(
+                "dt",
+                format!("dt {} s must be above 0 and at most 1 s", self.dt),
             ));
         }
-        if let Some(name) = self.weights.invalid() {
-            p.push(format!("weight {name} must be a number at least 0"));
+        if !(1..=1000).contains(&self.max_iterations) {
+            p.push(Problem::new(
+                "max_iterations",
+                format!(
+                    "iteration cap {} must be between 1 and 1000",
+                    self.max_iterations
+                ),
+            ));
+        }
+        for name in self.weights.invalid() {
+            p.push(Problem::new(
+                format!("weights.{name}"),
+                format!("weight {name} must be a number at least 0"),
+            ));
         }
         if self.weights.effort_v + self.weights.smooth_v <= 0.0
             || self.weights.effort_w + self.weights.smooth_w <= 0.0
         {
-            p.push("effort or smoothness weights must be above 0 for v and for ω".into());
+            p.push(Problem::new(
+                "weights",
+                "effort or smoothness weights must be above 0 for v and for ω",
+            ));
         }
         let positive = [
-            ("max lag", self.max_lag_m),
-            ("fetch tolerance", self.fetch_tolerance_m),
-            ("goal tolerance", self.goal_tolerance_m),
-            ("stopped speed", self.stopped_speed),
+            ("max_lag_m", "max lag", self.max_lag_m),
+            (
+                "fetch_tolerance_m",
+                "fetch tolerance",
+                self.fetch_tolerance_m,
+            ),
+            ("goal_tolerance_m", "goal tolerance", self.goal_tolerance_m),
+            ("stopped_speed", "stopped speed", self.stopped_speed),
         ];
-        for (name, value) in positive {
+        for (at, name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                p.push(format!("{name} {value} must be above 0"));
+                p.push(Problem::new(at, format!("{name} {value} must be above 0")));
             }
         }
-        for (name, value) in [
-            ("wall margin", self.wall_margin_m),
-            ("robot margin", self.robot_margin_m),
+        for (at, name, value) in [
+            ("wall_margin_m", "wall margin", self.wall_margin_m),
+            ("robot_margin_m", "robot margin", self.robot_margin_m),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                p.push(format!("{name} {value} must be at least 0"));
+                p.push(Problem::new(
+                    at,
+                    format!("{name} {value} must be at least 0"),
+                ));
             }
         }
         if let Some(s) = self.seconds_per_step {
             if !(s.is_finite() && s > 0.0) {
-                p.push(format!("seconds per step {s} must be above 0"));
+                p.push(Problem::new(
+                    "seconds_per_step",
+                    format!("seconds per step {s} must be above 0"),
+                ));
             }
         }
         if let Some(t) = self.time_limit_s {
             if !(t.is_finite() && t > 0.0) {
-                p.push(format!("time limit {t} s must be above 0"));
+                p.push(Problem::new(
+                    "time_limit_s",
+                    format!("time limit {t} s must be above 0"),
+                ));
             }
         }
         p
     }
 }
 
-/// Why a run cannot be set up: every problem found, one line each.
+/// Why a run cannot be set up: every problem found, each at the setting (`horizon`), the
+/// robot model (`robot.radius_m`), the scenario (`agents[1].goal`) or the robot's path in the
+/// plan (`schedule.2`) it is about. Never empty. Displayed one problem a line.
 #[derive(Clone, Debug, PartialEq)]
-pub struct NmpcError(pub Vec<String>);
+pub struct NmpcError(pub Vec<Problem>);
 
 impl std::fmt::Display for NmpcError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0.join("\n"))
+        for (k, p) in self.0.iter().enumerate() {
+            if k > 0 {
+                f.write_str("\n")?;
+            }
+            write!(f, "{p}")?;
+        }
+        Ok(())
     }
 }
 
@@ -290,31 +327,49 @@ impl NmpcController {
         settings: NmpcSettings,
     ) -> Result<NmpcController, NmpcError> {
         let mut problems = settings.problems();
-        problems.extend(scenario.validate().iter().map(|p| p.to_string()));
+        problems.extend(scenario.validate());
         if world.grid() != &scenario.grid {
-            problems.push("the world's grid is not the scenario's grid".into());
+            problems.push(Problem::new(
+                "grid",
+                "the world's grid is not the scenario's grid",
+            ));
         }
         let clearance = model.radius_m + settings.wall_margin_m;
         if !(model.radius_m.is_finite() && model.radius_m > 0.0) {
-            problems.push(format!("robot radius {} m must be above 0", model.radius_m));
+            problems.push(Problem::new(
+                "robot.radius_m",
+                format!("robot radius {} m must be above 0", model.radius_m),
+            ));
         }
         if !(model.max_linear > 0.0 && model.max_angular > 0.0) {
-            problems.push("the robot's speed limits must be above 0".into());
+            problems.push(Problem::new(
+                "robot",
+                "the robot's speed limits must be above 0",
+            ));
         }
-        if !problems.is_empty() {
-            return Err(NmpcError(problems));
-        }
+        // The plan is checked whatever the settings say, so that every problem is named at
+        // once; robots (and their horizons) are built only when there is none.
         let cell = world.cell_size_m();
         if clearance >= cell / 2.0 {
-            problems.push(format!(
-                "robot radius plus wall margin ({clearance} m) must be under half a cell \
-                 ({} m), or no robot fits between walls",
-                cell / 2.0
+            problems.push(Problem::new(
+                "wall_margin_m",
+                format!(
+                    "robot radius plus wall margin ({clearance} m) must be under half a cell \
+                     ({} m), or no robot fits between walls",
+                    cell / 2.0
+                ),
             ));
         }
         let seconds_per_step = settings.seconds_per_step.unwrap_or_else(|| {
             1.25 * plan.map_or(1.0, longest_move_per_step) * cell / model.max_linear
         });
+        if settings.reference == ReferenceMode::Plan && plan.is_none() {
+            problems.push(Problem::new(
+                "reference",
+                "the plan reference needs a plan; give one or use straight mode",
+            ));
+            return Err(NmpcError(problems));
+        }
         let n = settings.horizon;
         let limits = Limits {
             max_linear: model.max_linear,
@@ -333,13 +388,15 @@ impl NmpcController {
             let (path, fetch_due_s, first_move) = match settings.reference {
                 ReferenceMode::Straight => (None, Vec::new(), stops[0]),
                 ReferenceMode::Plan => {
+                    // Checked before the loop: plan mode has a plan.
                     let Some(plan) = plan else {
-                        return Err(NmpcError(vec![
-                            "the plan reference needs a plan; give one or use straight mode".into(),
-                        ]));
+                        unreachable!("plan mode without a plan is refused above")
                     };
                     let Some(agent_plan) = plan.agent(&agent.name) else {
-                        problems.push(format!("robot {}: has no path in the plan", agent.name));
+                        problems.push(Problem::new(
+                            format!("schedule.{}", agent.name),
+                            format!("robot {}: has no path in the plan", agent.name),
+                        ));
                         continue;
                     };
                     match plan_reference(agent, agent_plan, plan.coords, seconds_per_step, cell) {
@@ -348,12 +405,18 @@ impl NmpcController {
                             (Some(path), due, first)
                         }
                         Err(message) => {
-                            problems.push(format!("robot {}: {message}", agent.name));
+                            problems.push(Problem::new(
+                                format!("schedule.{}", agent.name),
+                                format!("robot {}: {message}", agent.name),
+                            ));
                             continue;
                         }
                     }
                 }
             };
+            if !problems.is_empty() {
+                continue;
+            }
             let heading = if (first_move - start).norm() > 1e-9 {
                 (first_move.y - start.y).atan2(first_move.x - start.x)
             } else {
@@ -397,7 +460,8 @@ impl NmpcController {
             bytes: (count * count) as f64
                 + 4.0 * count as f64 * horizon * std::mem::size_of::<Vector2<f64>>() as f64,
         };
-        budget::check_run("the NMPC run", &scenario.grid, &size).map_err(|e| NmpcError(vec![e]))?;
+        budget::check_run("the NMPC run", &scenario.grid, &size)
+            .map_err(|e| NmpcError(vec![Problem::new("", e)]))?;
         let names: Vec<AgentName> = robots.iter().map(|r| r.name.clone()).collect();
         Ok(NmpcController {
             settings,
@@ -806,11 +870,10 @@ mod tests {
         plan.agents[0].waypoints.retain(|w| w.x != 1.0);
         let err = controller(&plan, NmpcSettings::default()).err().unwrap();
         assert_eq!(
-            err.0,
-            vec![
-                "robot 1: the plan does not pass through fetch point (1, 2) (fetch[0]) in order",
-                "robot 2: the plan ends at (2, 3), not at its goal (2, 4)",
-            ]
+            err.to_string(),
+            "schedule.1: robot 1: the plan does not pass through fetch point (1, 2) (fetch[0]) \
+             in order\n\
+             schedule.2: robot 2: the plan ends at (2, 3), not at its goal (2, 4)"
         );
         let settings = NmpcSettings {
             horizon: 0,
@@ -819,8 +882,10 @@ mod tests {
         };
         let err = controller(&crossing_plan(), settings).err().unwrap();
         assert_eq!(err.0.len(), 2, "{err}");
-        assert!(err.0[0].starts_with("horizon 0"));
-        assert!(err.0[1].starts_with("dt NaN"));
+        assert_eq!(err.0[0].at, "horizon");
+        assert!(err.0[0].message.starts_with("horizon 0"));
+        assert_eq!(err.0[1].at, "dt");
+        assert!(err.0[1].message.starts_with("dt NaN"));
         let straight_without_plan = NmpcSettings {
             reference: ReferenceMode::Straight,
             ..NmpcSettings::default()
@@ -844,6 +909,7 @@ mod tests {
         )
         .err()
         .unwrap();
-        assert!(err.0[0].contains("needs a plan"), "{err}");
+        assert_eq!(err.0[0].at, "reference");
+        assert!(err.0[0].message.contains("needs a plan"), "{err}");
     }
 }

@@ -60,8 +60,8 @@ impl Default for Weights {
 }
 
 impl Weights {
-    /// The first weight that is negative or not a number, by name.
-    pub fn invalid(&self) -> Option<&'static str> {
+    /// Every weight that is negative or not a number, by its field name, in field order.
+    pub fn invalid(&self) -> Vec<&'static str> {
         let all = [
             ("track", self.track),
             ("track_terminal", self.track_terminal),
@@ -74,8 +74,9 @@ impl Weights {
             ("robot", self.robot),
         ];
         all.into_iter()
-            .find(|(_, w)| !(w.is_finite() && *w >= 0.0))
+            .filter(|(_, w)| !(w.is_finite() && *w >= 0.0))
             .map(|(name, _)| name)
+            .collect()
     }
 }
 

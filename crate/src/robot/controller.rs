@@ -10,6 +10,7 @@
 //! (as from the ArUco camera) and a latency between deciding a command and the wheels doing it.
 
 use crate::robot::model::{wrap_angle, Pose, Twist};
+use crate::scenario::Problem;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -166,46 +167,72 @@ impl Default for ControllerConfig {
 }
 
 impl ControllerConfig {
-    /// Every setting that would make the follower misbehave, named.
-    pub fn problems(&self) -> Vec<String> {
+    /// Every setting that would make the follower misbehave, each at the field it is about
+    /// (`max_linear`, `disturbance.latency_s`, `law.k1`, …; a rollout puts them under
+    /// `controller.`), in field order. Empty when the follower is usable.
+    pub fn problems(&self) -> Vec<Problem> {
         let mut out = Vec::new();
-        let mut positive = |name: &str, v: f64| {
+        let mut positive = |at: &str, name: &str, v: f64| {
             if !(v.is_finite() && v > 0.0) {
-                out.push(format!("{name} must be a positive number, got {v}"));
+                out.push(Problem::new(
+                    at,
+                    format!("{name} must be a positive number, got {v}"),
+                ));
             }
         };
-        positive("linear cap", self.max_linear);
-        positive("angular cap", self.max_angular);
-        positive("waypoint tolerance", self.tolerance_m);
+        positive("max_linear", "linear cap", self.max_linear);
+        positive("max_angular", "angular cap", self.max_angular);
+        positive("tolerance_m", "waypoint tolerance", self.tolerance_m);
         let d = &self.disturbance;
-        for (name, v) in [
-            ("position noise", d.position_sigma_m),
-            ("heading noise", d.heading_sigma_rad),
-            ("latency", d.latency_s),
-            ("command timeout", self.command_timeout_s),
+        for (at, name, v) in [
+            (
+                "disturbance.position_sigma_m",
+                "position noise",
+                d.position_sigma_m,
+            ),
+            (
+                "disturbance.heading_sigma_rad",
+                "heading noise",
+                d.heading_sigma_rad,
+            ),
+            ("disturbance.latency_s", "latency", d.latency_s),
+            (
+                "command_timeout_s",
+                "command timeout",
+                self.command_timeout_s,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                out.push(format!("{name} must be zero or more, got {v}"));
+                out.push(Problem::new(
+                    at,
+                    format!("{name} must be zero or more, got {v}"),
+                ));
             }
         }
-        let gains: Vec<(&str, f64)> = match self.law {
-            FollowerLaw::Sim { k1, k2 } => vec![("K1", k1), ("K2", k2)],
+        let gains: Vec<(&str, &str, f64)> = match self.law {
+            FollowerLaw::Sim { k1, k2 } => vec![("law.k1", "K1", k1), ("law.k2", "K2", k2)],
             FollowerLaw::Real {
                 k_linear,
                 k_angular,
-            } => vec![("k_linear", k_linear), ("k_angular", k_angular)],
+            } => vec![
+                ("law.k_linear", "k_linear", k_linear),
+                ("law.k_angular", "k_angular", k_angular),
+            ],
             FollowerLaw::Pid { linear, angular } => vec![
-                ("linear kp", linear.kp),
-                ("linear ki", linear.ki),
-                ("linear kd", linear.kd),
-                ("angular kp", angular.kp),
-                ("angular ki", angular.ki),
-                ("angular kd", angular.kd),
+                ("law.linear.kp", "linear kp", linear.kp),
+                ("law.linear.ki", "linear ki", linear.ki),
+                ("law.linear.kd", "linear kd", linear.kd),
+                ("law.angular.kp", "angular kp", angular.kp),
+                ("law.angular.ki", "angular ki", angular.ki),
+                ("law.angular.kd", "angular kd", angular.kd),
             ],
         };
-        for (name, g) in gains {
+        for (at, name, g) in gains {
             if !(g.is_finite() && g >= 0.0) {
-                out.push(format!("gain {name} must be zero or more, got {g}"));
+                out.push(Problem::new(
+                    at,
+                    format!("gain {name} must be zero or more, got {g}"),
+                ));
             }
         }
         out
@@ -566,12 +593,12 @@ mod tests {
             k1: f64::NAN,
             k2: 1.0,
         };
-        let p = c.problems();
+        let p: Vec<String> = c.problems().iter().map(|p| p.to_string()).collect();
         assert_eq!(
             p,
             vec![
-                "linear cap must be a positive number, got 0",
-                "gain K1 must be zero or more, got NaN"
+                "max_linear: linear cap must be a positive number, got 0",
+                "law.k1: gain K1 must be zero or more, got NaN"
             ]
         );
         assert!(ControllerConfig::default().problems().is_empty());

@@ -20,7 +20,7 @@ use crate::robot::contact;
 use crate::robot::controller::{ControllerConfig, Follower, FollowerLaw};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
-use crate::scenario::AgentName;
+use crate::scenario::{AgentName, Problem};
 use crate::stepper::{Step, Stepper};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -141,52 +141,79 @@ impl Default for RolloutConfig {
 }
 
 impl RolloutConfig {
-    /// What is wrong with these settings for a rollout on `world`, every problem in its own
-    /// words (empty when they are usable).
-    pub fn problems(&self, world: &World) -> Vec<String> {
+    /// What is wrong with these settings for a rollout on `world`: every problem, each at the
+    /// field it is about (`dt`, `controller.max_linear`, `robot.radius_m`,
+    /// `mode.seconds_per_step`, …), in field order. Empty when they are usable.
+    pub fn problems(&self, world: &World) -> Vec<Problem> {
         let mut out = Vec::new();
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            out.push(format!("control tick must be in (0, 1] s, got {}", self.dt));
+            out.push(Problem::new(
+                "dt",
+                format!("control tick must be in (0, 1] s, got {}", self.dt),
+            ));
         }
         out.extend(
             self.controller
                 .problems()
                 .into_iter()
-                .map(|p| format!("controller: {p}")),
+                .map(|p| Problem::new(format!("controller.{}", p.at), p.message)),
         );
         if self.solid_walls && world.arena().is_some() {
-            out.push(
+            out.push(Problem::new(
+                "solid_walls",
                 "the real arena's obstacles are marks on the floor, not walls: roll a plan \
                  mapped through corner markers out with a preset whose walls are drawn only \
-                 (turtlebot3-lab)"
-                    .to_owned(),
-            );
+                 (turtlebot3-lab)",
+            ));
         }
-        for (name, v) in [
-            ("wall friction", self.wall_friction),
-            ("detection margin", self.detection_margin_m),
+        for (at, name, v) in [
+            ("wall_friction", "wall friction", self.wall_friction),
+            (
+                "detection_margin_m",
+                "detection margin",
+                self.detection_margin_m,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                out.push(format!("{name} must be zero or more, got {v}"));
+                out.push(Problem::new(
+                    at,
+                    format!("{name} must be zero or more, got {v}"),
+                ));
             }
         }
         let r = self.robot;
         let grip = r.grip.into_iter().flat_map(|g| {
             [
-                ("grip's top acceleration", g.linear_accel),
-                ("grip's top turn acceleration", g.angular_accel),
+                (
+                    "robot.grip.linear_accel",
+                    "grip's top acceleration",
+                    g.linear_accel,
+                ),
+                (
+                    "robot.grip.angular_accel",
+                    "grip's top turn acceleration",
+                    g.angular_accel,
+                ),
             ]
         });
         let pace = match self.mode {
-            Mode::Timed { seconds_per_step } => Some(("seconds per step", seconds_per_step)),
+            Mode::Timed { seconds_per_step } => Some((
+                "mode.seconds_per_step",
+                "seconds per step",
+                seconds_per_step,
+            )),
             Mode::Async | Mode::Dependency => None,
         };
-        let limit = self.time_limit_s.map(|t| ("time limit", t));
-        for (name, v) in [
-            ("robot radius", r.radius_m),
-            ("robot top speed", r.max_linear),
-            ("robot top turn rate", r.max_angular),
-            ("wheel separation", r.wheel_separation_m),
+        let limit = self.time_limit_s.map(|t| ("time_limit_s", "time limit", t));
+        for (at, name, v) in [
+            ("robot.radius_m", "robot radius", r.radius_m),
+            ("robot.max_linear", "robot top speed", r.max_linear),
+            ("robot.max_angular", "robot top turn rate", r.max_angular),
+            (
+                "robot.wheel_separation_m",
+                "wheel separation",
+                r.wheel_separation_m,
+            ),
         ]
         .into_iter()
         .chain(grip)
@@ -194,7 +221,79 @@ impl RolloutConfig {
         .chain(limit)
         {
             if !(v.is_finite() && v > 0.0) {
-                out.push(format!("{name} must be a positive number, got {v}"));
+                out.push(Problem::new(
+                    at,
+                    format!("{name} must be a positive number, got {v}"),
+                ));
+            }
+        }
+        out
+    }
+
+    /// What is wrong with `plan` for a rollout with these settings' holds: every problem, at
+    /// the robot (`schedule.2`), the waypoint (`schedule.2[7]`) or the hold (`holds[0].waypoint`)
+    /// it is about, in the plan's order and then the holds'. Empty when the plan can be driven.
+    pub fn plan_problems(&self, plan: &Plan) -> Vec<Problem> {
+        let mut out = Vec::new();
+        if plan.agents.is_empty() {
+            out.push(Problem::new("schedule", "the plan has no robots"));
+        }
+        for (i, agent) in plan.agents.iter().enumerate() {
+            let at = format!("schedule.{}", agent.name);
+            if agent.waypoints.is_empty() {
+                out.push(Problem::new(
+                    &at,
+                    format!("robot {} has no waypoints in the plan", agent.name),
+                ));
+            }
+            if plan.agents[..i].iter().any(|a| a.name == agent.name) {
+                out.push(Problem::new(
+                    &at,
+                    format!("robot {} appears twice in the plan", agent.name),
+                ));
+            }
+            // The first bad waypoint of each robot: a broken file says it once per robot.
+            if let Some((k, w)) = agent
+                .waypoints
+                .iter()
+                .enumerate()
+                .find(|(_, w)| !(w.x.is_finite() && w.y.is_finite()))
+            {
+                out.push(Problem::new(
+                    format!("{at}[{k}]"),
+                    format!(
+                        "robot {}: waypoint at t = {} is not a finite point",
+                        agent.name, w.t
+                    ),
+                ));
+            }
+        }
+        for (h, hold) in self.holds.iter().enumerate() {
+            let at = |field: &str| format!("holds[{h}].{field}");
+            match plan.agents.iter().find(|a| a.name == hold.robot) {
+                None => out.push(Problem::new(
+                    at("robot"),
+                    format!("hold for robot {}: no such robot in the plan", hold.robot),
+                )),
+                Some(agent) if hold.waypoint >= agent.waypoints.len() => out.push(Problem::new(
+                    at("waypoint"),
+                    format!(
+                        "hold for robot {}: waypoint {} does not exist (it has {})",
+                        hold.robot,
+                        hold.waypoint,
+                        agent.waypoints.len()
+                    ),
+                )),
+                Some(_) => {}
+            }
+            if !(hold.seconds.is_finite() && hold.seconds >= 0.0) {
+                out.push(Problem::new(
+                    at("seconds"),
+                    format!(
+                        "hold for robot {}: {} s is not a duration",
+                        hold.robot, hold.seconds
+                    ),
+                ));
             }
         }
         out
@@ -312,13 +411,28 @@ pub struct Tick {
     pub new_collisions: Vec<Collision>,
 }
 
-/// Why a rollout cannot be set up.
+/// Why a rollout cannot be set up: every problem found, each at the setting, robot, waypoint or
+/// hold it is about (as [`Scenario::validate`](crate::scenario::Scenario::validate) names its
+/// problems). Never empty. Displayed on one line, the problems joined by "; ".
 #[derive(Clone, Debug, PartialEq)]
-pub struct RolloutError(pub String);
+pub struct RolloutError(pub Vec<Problem>);
+
+impl RolloutError {
+    /// An error of one problem with no place (a whole-run limit, or plans that do not join).
+    fn general(message: impl Into<String>) -> Self {
+        RolloutError(vec![Problem::new("", message)])
+    }
+}
 
 impl fmt::Display for RolloutError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        for (k, p) in self.0.iter().enumerate() {
+            if k > 0 {
+                f.write_str("; ")?;
+            }
+            write!(f, "{p}")?;
+        }
+        Ok(())
     }
 }
 
@@ -384,9 +498,9 @@ pub struct Rollout {
 }
 
 impl Rollout {
-    /// A rollout of `plan` in `world` at time 0, every robot on its start cell; fails if settings
-    /// of `config` are out of range (every such problem, joined by "; ") or the plan does not fit
-    /// the world.
+    /// A rollout of `plan` in `world` at time 0, every robot on its start cell; fails with every
+    /// problem of `config` ([`RolloutConfig::problems`]) and of the plan and its holds
+    /// ([`RolloutConfig::plan_problems`]), or if the run would be too big.
     ///
     /// ```
     /// use planlab::io::read_plan;
@@ -411,32 +525,11 @@ impl Rollout {
     /// assert!(report.score.total_s.unwrap() > 0.0);
     /// ```
     pub fn new(world: World, plan: &Plan, config: RolloutConfig) -> Result<Rollout, RolloutError> {
-        let problem = |m: String| Err(RolloutError(m));
-        // Every settings problem at once (a form with three bad fields says all three).
-        let settings = config.problems(&world);
-        if !settings.is_empty() {
-            return problem(settings.join("; "));
-        }
-        if plan.agents.is_empty() {
-            return problem("the plan has no robots".into());
-        }
-        for (i, agent) in plan.agents.iter().enumerate() {
-            if agent.waypoints.is_empty() {
-                return problem(format!("robot {} has no waypoints in the plan", agent.name));
-            }
-            if plan.agents[..i].iter().any(|a| a.name == agent.name) {
-                return problem(format!("robot {} appears twice in the plan", agent.name));
-            }
-            if let Some(w) = agent
-                .waypoints
-                .iter()
-                .find(|w| !(w.x.is_finite() && w.y.is_finite()))
-            {
-                return problem(format!(
-                    "robot {}: waypoint at t = {} is not a finite point",
-                    agent.name, w.t
-                ));
-            }
+        // Every problem at once (a form with three bad fields says all three).
+        let mut problems = config.problems(&world);
+        problems.extend(config.plan_problems(plan));
+        if !problems.is_empty() {
+            return Err(RolloutError(problems));
         }
         let mut pause_s: Vec<Vec<f64>> = plan
             .agents
@@ -444,27 +537,10 @@ impl Rollout {
             .map(|a| vec![0.0; a.waypoints.len()])
             .collect();
         for hold in &config.holds {
-            let Some(i) = plan.agents.iter().position(|a| a.name == hold.robot) else {
-                return problem(format!(
-                    "hold for robot {}: no such robot in the plan",
-                    hold.robot
-                ));
-            };
-            let Some(slot) = pause_s[i].get_mut(hold.waypoint) else {
-                return problem(format!(
-                    "hold for robot {}: waypoint {} does not exist (it has {})",
-                    hold.robot,
-                    hold.waypoint,
-                    plan.agents[i].waypoints.len()
-                ));
-            };
-            if !(hold.seconds.is_finite() && hold.seconds >= 0.0) {
-                return problem(format!(
-                    "hold for robot {}: {} s is not a duration",
-                    hold.robot, hold.seconds
-                ));
+            // Checked above: the robot and the waypoint exist.
+            if let Some(i) = plan.agents.iter().position(|a| a.name == hold.robot) {
+                pause_s[i][hold.waypoint] += hold.seconds;
             }
-            *slot += hold.seconds;
         }
 
         // Sized before anything is allocated: the latency line holds a command per tick of
@@ -479,7 +555,7 @@ impl Rollout {
             latency_bytes,
             latency_ticks,
         )
-        .map_err(RolloutError)?;
+        .map_err(RolloutError::general)?;
         let cells: Vec<Vec<Cell>> = plan
             .agents
             .iter()
@@ -569,7 +645,7 @@ impl Rollout {
             world.grid(),
             &size,
         )
-        .map_err(RolloutError)?;
+        .map_err(RolloutError::general)?;
         let monitor = CollisionMonitor::new(
             robots.len(),
             config.robot.radius_m + config.detection_margin_m,
@@ -928,7 +1004,7 @@ fn generous_time_limit(robots: &[RobotRun], config: &RolloutConfig, makespan: u3
 /// and the joined plan can be written as a schedule file.
 pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
     let Some(first) = stages.first() else {
-        return Err(RolloutError("no plan given".into()));
+        return Err(RolloutError::general("no plan given"));
     };
     let mut joined = first.clone();
     let mut offset = first.makespan();
@@ -938,7 +1014,7 @@ pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
         }
         for agent in &joined.agents {
             if stage.agent(&agent.name).is_none() {
-                return Err(RolloutError(format!(
+                return Err(RolloutError::general(format!(
                     "plan {} has no robot {} (plan 1 has)",
                     s + 1,
                     agent.name
@@ -947,7 +1023,7 @@ pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
         }
         for agent in &stage.agents {
             let Some(target) = joined.agents.iter_mut().find(|a| a.name == agent.name) else {
-                return Err(RolloutError(format!(
+                return Err(RolloutError::general(format!(
                     "plan {} has robot {}, which plan 1 does not",
                     s + 1,
                     agent.name
@@ -1246,7 +1322,7 @@ mod tests {
                 }],
                 ..RolloutConfig::default()
             }),
-            "hold for robot 9: no such robot in the plan"
+            "holds[0].robot: hold for robot 9: no such robot in the plan"
         );
         assert_eq!(
             err(RolloutConfig {
@@ -1257,14 +1333,14 @@ mod tests {
                 }],
                 ..RolloutConfig::default()
             }),
-            "hold for robot 1: waypoint 2 does not exist (it has 2)"
+            "holds[0].waypoint: hold for robot 1: waypoint 2 does not exist (it has 2)"
         );
         assert_eq!(
             err(RolloutConfig {
                 dt: 0.0,
                 ..RolloutConfig::default()
             }),
-            "control tick must be in (0, 1] s, got 0"
+            "dt: control tick must be in (0, 1] s, got 0"
         );
         // Every bad setting is named, not only the first.
         assert_eq!(
@@ -1274,8 +1350,8 @@ mod tests {
                 time_limit_s: Some(f64::NAN),
                 ..RolloutConfig::default()
             }),
-            "control tick must be in (0, 1] s, got 0; wall friction must be zero or more, \
-             got -1; time limit must be a positive number, got NaN"
+            "dt: control tick must be in (0, 1] s, got 0; wall_friction: wall friction must be \
+             zero or more, got -1; time_limit_s: time limit must be a positive number, got NaN"
         );
     }
 

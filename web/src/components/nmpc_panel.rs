@@ -303,9 +303,9 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                             { slider(Slider { id: "nmpc-wall", label: "wall", unit: "", min: 0.0, max: 2000.0, step: 10.0 }, wt.wall, edit(|s, v| s.weights.wall = v)) }
                             { slider(Slider { id: "nmpc-robot", label: "robot", unit: "", min: 0.0, max: 2000.0, step: 10.0 }, wt.robot, edit(|s, v| s.weights.robot = v)) }
                         </div>
-                        if let Some(p) = s.problems().first() {
-                            <p class="motion-error" role="alert">{ p }</p>
-                        }
+                        { for s.problems().iter().map(|p| html! {
+                            <p class="motion-error" role="alert" data-at={p.at.clone()}>{ p.message.clone() }</p>
+                        }) }
                     </div>
                     if let Some(f) = &*frame {
                         <section aria-label="NMPC status">
