@@ -2,7 +2,8 @@
 //! its horizon from its measured pose, given the other robots' latest predicted trajectories
 //! (from the previous tick, shifted by one tick: every robot decides at the same time, so
 //! the order of robots does not matter), applies the first command, and the true motion,
-//! collisions and score come from the rollout's robot model, collision monitor and score.
+//! collisions and clock come from the fleet tick the rollout uses too
+//! ([`crate::robot::fleet`]), the score from the rollout's score.
 //!
 //! A robot has visited a fetch point when its centre comes within `fetch_tolerance_m` of it,
 //! in order; it has finished when it has visited them all and has stopped within
@@ -14,9 +15,11 @@ use super::reference::{plan_reference, sample_straight, ReferenceMode, TimedPath
 use super::solver::{Limits, Solver};
 use crate::plan::Plan;
 use crate::robot::budget::{self, RunSize};
-use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
+use crate::robot::collision::{Collision, World};
+use crate::robot::fleet::Tick;
+use crate::robot::fleet::{Bodies, Fleet, FleetConfig};
 use crate::robot::model::{Pose, RobotModel, Twist};
-use crate::robot::rollout::{RobotOutcome, Tick};
+use crate::robot::rollout::RobotOutcome;
 use crate::robot::score::Score;
 use crate::scenario::{AgentName, Problem, Scenario};
 use crate::stepper::{Step, Stepper};
@@ -296,21 +299,17 @@ impl NmpcRobot {
 /// build it with [`NmpcController::new`].
 pub struct NmpcController {
     settings: NmpcSettings,
-    world: World,
     model: RobotModel,
-    names: Vec<AgentName>,
     robots: Vec<NmpcRobot>,
+    /// The bodies, the contacts and the clock, moved by the shared fleet tick; each robot's
+    /// `pose` and `twist` are copied from it after every tick.
+    fleet: Fleet,
     /// Scratch: the other robots' predictions for the robot being solved.
     others: Vec<Vector2<f64>>,
     /// Scratch: the predictions every robot solves against this tick.
     previous_predictions: Vec<Vec<Vector2<f64>>>,
-    monitor: CollisionMonitor,
-    collisions: Vec<Collision>,
-    /// Control ticks done; the time is ticks × dt, so it does not drift by summing dt.
-    ticks: u64,
     /// Plan mode: how far along the plan (s) every robot's reference is.
     plan_clock_s: f64,
-    time_s: f64,
     time_limit_s: f64,
     outcome: Option<NmpcReport>,
 }
@@ -462,20 +461,33 @@ impl NmpcController {
         };
         budget::check_run("the NMPC run", &scenario.grid, &size)
             .map_err(|e| NmpcError(vec![Problem::new("", e)]))?;
-        let names: Vec<AgentName> = robots.iter().map(|r| r.name.clone()).collect();
+        let fleet = Fleet::new(
+            world,
+            robots.iter().map(|r| r.name.clone()).collect(),
+            robots.iter().map(|r| r.pose).collect(),
+            FleetConfig {
+                // The solver's commands are applied as it planned them: its unicycle has no
+                // grip to limit how fast a command is reached.
+                model: RobotModel {
+                    grip: None,
+                    ..model
+                },
+                dt: settings.dt,
+                bodies: Bodies::Ghosts,
+                walls: true,
+                detection_margin_m: 0.0,
+                // A tick that ends within a nanosecond of the limit ends the run.
+                time_limit_s: time_limit_s - 1e-9,
+            },
+        );
         Ok(NmpcController {
             settings,
-            monitor: CollisionMonitor::new(count, model.radius_m),
-            world,
             model,
-            names,
             others: Vec::with_capacity(count.saturating_sub(1) * (n + 1)),
             previous_predictions: vec![vec![Vector2::zeros(); n + 1]; count],
             robots,
-            collisions: Vec::new(),
-            ticks: 0,
+            fleet,
             plan_clock_s: 0.0,
-            time_s: 0.0,
             time_limit_s,
             outcome: None,
         })
@@ -493,12 +505,12 @@ impl NmpcController {
 
     /// The arena the robots drive in (grid and cell size).
     pub fn world(&self) -> &World {
-        &self.world
+        self.fleet.world()
     }
 
     /// Simulated time (s) since the start: ticks × `dt`.
     pub fn time_s(&self) -> f64 {
-        self.time_s
+        self.fleet.time_s()
     }
 
     /// Plan mode: how far along the plan (s) the references are; behind `time_s` by the
@@ -514,7 +526,7 @@ impl NmpcController {
 
     /// Every contact so far, in the order they began.
     pub fn collisions(&self) -> &[Collision] {
-        &self.collisions
+        self.fleet.collisions()
     }
 
     /// Fills each robot's reference for the horizon starting now.
@@ -545,8 +557,8 @@ impl NmpcController {
         let cost = HorizonCost {
             weights: &self.settings.weights,
             walls: WallField {
-                grid: self.world.grid(),
-                cell_size: self.world.cell_size_m(),
+                grid: self.fleet.world().grid(),
+                cell_size: self.fleet.world().cell_size_m(),
             },
             wall_clearance: self.model.radius_m + self.settings.wall_margin_m,
             robot_clearance: 2.0 * self.model.radius_m + self.settings.robot_margin_m,
@@ -571,7 +583,7 @@ impl NmpcController {
     /// After the move: fetch points, finishing, the warm start.
     fn after_move(&mut self, i: usize) {
         let s = self.settings;
-        let time_s = self.time_s;
+        let time_s = self.fleet.time_s();
         let robot = &mut self.robots[i];
         let here = robot.position();
         if robot.next_stop < robot.fetch_total()
@@ -626,9 +638,9 @@ impl NmpcController {
                 .iter()
                 .map(|r| RobotOutcome::new(r.name.clone(), r.finish_time_s))
                 .collect(),
-            collisions: self.collisions.clone(),
-            score: Score::new(&finish, &self.collisions),
-            end_time_s: self.time_s,
+            collisions: self.fleet.collisions().to_vec(),
+            score: Score::new(&finish, self.fleet.collisions()),
+            end_time_s: self.fleet.time_s(),
             timed_out: finish.iter().any(Option::is_none),
         }
     }
@@ -649,37 +661,32 @@ impl Stepper for NmpcController {
             self.update_reference(i);
             self.solve(i);
         }
-        let dt = self.settings.dt;
-        let from: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
-        for robot in &mut self.robots {
-            let command = robot.solver.controls()[0];
-            let applied = self.model.saturate(Twist {
-                linear: command[0],
-                angular: command[1],
-            });
-            robot.twist = applied;
-            robot.pose = self.model.advance(robot.pose, applied, dt);
+        let asks: Vec<Twist> = self
+            .robots
+            .iter()
+            .map(|robot| {
+                let command = robot.solver.controls()[0];
+                Twist {
+                    linear: command[0],
+                    angular: command[1],
+                }
+            })
+            .collect();
+        let tick = self.fleet.tick(&asks);
+        let moved = self.fleet.poses().iter().zip(self.fleet.twists());
+        for (robot, (&pose, &twist)) in self.robots.iter_mut().zip(moved) {
+            robot.pose = pose;
+            robot.twist = twist;
         }
-        let to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
-        let new_collisions =
-            self.monitor
-                .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
-        self.collisions.extend(new_collisions.iter().cloned());
-        self.ticks += 1;
-        // Rounded to the nanosecond, so 403 ticks read 40.3 s, not 40.300000000000004.
-        self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         for i in 0..self.robots.len() {
             self.after_move(i);
         }
         self.advance_plan_clock();
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
-        if all_done || self.time_s >= self.time_limit_s - 1e-9 {
+        if all_done || self.fleet.out_of_time() {
             self.outcome = Some(self.report());
         }
-        Step::Working(Tick {
-            time_s: self.time_s,
-            new_collisions,
-        })
+        Step::Working(tick)
     }
 }
 

@@ -11,13 +11,17 @@
 //!
 //! Holds (from [`crate::robot::fix`] or the user) add a pause at a named waypoint; a pause
 //! at waypoint 0 is a start delay.
+//!
+//! Each tick the followers decide every robot's command from where it is; the bodies are
+//! then moved, pushed apart and checked for contacts by the fleet tick the NMPC run shares
+//! ([`crate::robot::fleet`]).
 
 use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
 use crate::robot::budget::{self, RunSize};
-use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
-use crate::robot::contact;
+use crate::robot::collision::{Collision, Point, World};
 use crate::robot::controller::{ControllerConfig, Follower, FollowerLaw};
+use crate::robot::fleet::{Bodies, Fleet, FleetConfig};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
 use crate::scenario::{AgentName, Problem};
@@ -110,7 +114,7 @@ pub struct RolloutConfig {
     /// Coulomb friction between a robot and a wall in the contact step.
     pub wall_friction: f64,
     /// Whether the wheels are force-limited velocity motors (PyBullet's), so a robot pressed
-    /// against a wall may be unable to turn ([`contact::pinned`]). False: the turn
+    /// against a wall may be unable to turn ([`crate::robot::contact::pinned`]). False: the turn
     /// command is always carried out.
     pub force_limited_wheels: bool,
     /// Whether blocked cells and the border are bodies the robots hit. False for an arena
@@ -402,14 +406,7 @@ pub struct RolloutReport {
     pub deadlock: Vec<(AgentName, AgentName)>,
 }
 
-/// What one tick did, for the views.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Tick {
-    /// Simulated time (s) at the end of the tick.
-    pub time_s: f64,
-    /// Contacts that began during this tick (usually none).
-    pub new_collisions: Vec<Collision>,
-}
+pub use crate::robot::fleet::Tick;
 
 /// Why a rollout cannot be set up: every problem found, each at the setting, robot, waypoint or
 /// hold it is about (as [`Scenario::validate`](crate::scenario::Scenario::validate) names its
@@ -456,10 +453,8 @@ struct RobotRun {
     wait_for: Vec<Vec<Dependency>>,
     /// Per waypoint: extra pause after arriving (holds).
     pause_s: Vec<f64>,
-    pose: Pose,
     /// The pose the follower sensed on the previous tick (for a "reached" test that lags).
     last_seen: Option<Pose>,
-    twist: Twist,
     follower: Follower,
     target: usize,
     /// Highest waypoint index reached so far.
@@ -472,26 +467,17 @@ struct RobotRun {
     finish_time_s: Option<f64>,
     /// The last command the follower sent, and when.
     last_command: (Twist, f64),
-    /// The normal of the wall it is pinned against this tick ([`contact::pinned`]).
-    pinned_against: Option<Point>,
 }
 
 /// A plan being driven by the robots, one control tick per step; build it with [`Rollout::new`] and
 /// step it or [`Stepper::run_to_end`] it for a [`RolloutReport`].
 pub struct Rollout {
-    world: World,
     config: RolloutConfig,
-    names: Vec<AgentName>,
     robots: Vec<RobotRun>,
-    monitor: CollisionMonitor,
-    collisions: Vec<Collision>,
-    /// Per robot, the normal of the wall it was pushed out of on the last tick.
-    pressed: Vec<Option<Point>>,
-    /// Buffers for each tick's start and end positions.
-    positions: (Vec<Point>, Vec<Point>),
-    /// Ticks done; time is ticks × dt, so it does not drift by summing dt.
-    ticks: u64,
-    time_s: f64,
+    /// The bodies, the contacts and the clock, moved by the shared fleet tick.
+    fleet: Fleet,
+    /// Scratch: each robot's wheel command this tick.
+    asks: Vec<Twist>,
     time_limit_s: f64,
     trace: Vec<Vec<Sample>>,
     outcome: Option<RolloutReport>,
@@ -570,6 +556,7 @@ impl Rollout {
                 .collect(),
         };
         let names: Vec<AgentName> = plan.agents.iter().map(|a| a.name.clone()).collect();
+        let mut poses = Vec::with_capacity(robot_count);
         let robots = plan
             .agents
             .iter()
@@ -595,19 +582,18 @@ impl Rollout {
                         .find(|p| **p != path[0])
                         .map_or(0.0, |p| (p.1 - path[0].1).atan2(p.0 - path[0].0))
                 });
+                poses.push(Pose {
+                    x: path[0].0,
+                    y: path[0].1,
+                    heading,
+                });
                 RobotRun {
                     name: agent.name.clone(),
-                    pose: Pose {
-                        x: path[0].0,
-                        y: path[0].1,
-                        heading,
-                    },
                     path,
                     last_seen: None,
                     not_before_s,
                     wait_for,
                     pause_s,
-                    twist: Twist::default(),
                     follower: Follower::new(config.controller, i, config.dt),
                     target: 0,
                     reached: 0,
@@ -616,7 +602,6 @@ impl Rollout {
                     waiting: false,
                     blocked_by: None,
                     finish_time_s: None,
-                    pinned_against: None,
                     last_command: (Twist::default(), 0.0),
                 }
             })
@@ -646,26 +631,28 @@ impl Rollout {
             &size,
         )
         .map_err(RolloutError::general)?;
-        let monitor = CollisionMonitor::new(
-            robots.len(),
-            config.robot.radius_m + config.detection_margin_m,
+        let fleet = Fleet::new(
+            world,
+            names,
+            poses,
+            FleetConfig {
+                model: config.robot,
+                dt: config.dt,
+                bodies: Bodies::Solid {
+                    wall_friction: config.wall_friction,
+                    force_limited_wheels: config.force_limited_wheels,
+                },
+                walls: config.solid_walls,
+                detection_margin_m: config.detection_margin_m,
+                time_limit_s,
+            },
         );
         Ok(Rollout {
-            monitor: if config.solid_walls {
-                monitor
-            } else {
-                monitor.without_walls()
-            },
             trace: vec![Vec::new(); robots.len()],
-            pressed: vec![None; robots.len()],
-            positions: (Vec::new(), Vec::new()),
-            world,
+            asks: Vec::with_capacity(robots.len()),
+            fleet,
             config,
-            names,
             robots,
-            collisions: Vec::new(),
-            ticks: 0,
-            time_s: 0.0,
             time_limit_s,
             outcome: None,
         })
@@ -673,7 +660,7 @@ impl Rollout {
 
     /// The arena the robots drive in.
     pub fn world(&self) -> &World {
-        &self.world
+        self.fleet.world()
     }
 
     /// The settings the rollout was built with.
@@ -683,7 +670,7 @@ impl Rollout {
 
     /// Simulated time (s) since the rollout started.
     pub fn time_s(&self) -> f64 {
-        self.time_s
+        self.fleet.time_s()
     }
 
     /// Simulated time (s) at which the rollout stops even if robots are still on their way (the
@@ -694,7 +681,7 @@ impl Rollout {
 
     /// Every contact so far, in the order they began.
     pub fn collisions(&self) -> &[Collision] {
-        &self.collisions
+        self.fleet.collisions()
     }
 
     /// Per robot, every tick so far (empty unless `record_trace`).
@@ -706,10 +693,12 @@ impl Rollout {
     pub fn robots(&self) -> Vec<RobotStatus> {
         self.robots
             .iter()
-            .map(|r| RobotStatus {
+            .zip(self.fleet.poses())
+            .zip(self.fleet.twists())
+            .map(|((r, &pose), &twist)| RobotStatus {
                 name: r.name.clone(),
-                pose: r.pose,
-                twist: r.twist,
+                pose,
+                twist,
                 target: r.target,
                 waiting: r.waiting,
                 finish_time_s: r.finish_time_s,
@@ -726,9 +715,9 @@ impl Rollout {
                 .iter()
                 .map(|r| RobotOutcome::new(r.name.clone(), r.finish_time_s))
                 .collect(),
-            score: Score::new(&finish, &self.collisions),
-            collisions: self.collisions.clone(),
-            end_time_s: self.time_s,
+            score: Score::new(&finish, self.fleet.collisions()),
+            collisions: self.fleet.collisions().to_vec(),
+            end_time_s: self.fleet.time_s(),
             timed_out: finish.iter().any(Option::is_none),
             deadlock: if self.deadlocked() {
                 self.robots
@@ -756,7 +745,7 @@ impl Rollout {
     /// Moves the robot's target on past every waypoint it may leave now; returns whether
     /// it must stay where it is (held, waiting for its time or for another robot, or done).
     fn advance_targets(&mut self, i: usize, seen: Pose) -> bool {
-        let now = self.time_s;
+        let now = self.fleet.time_s();
         loop {
             let robot = &self.robots[i];
             let k = robot.target;
@@ -800,12 +789,14 @@ impl Stepper for Rollout {
             return Step::Finished(done.clone());
         }
         let dt = self.config.dt;
-        // The tick's start and end positions, in buffers kept from tick to tick.
-        let (mut from, mut to) = std::mem::take(&mut self.positions);
-        from.clear();
-        from.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
+        let now = self.fleet.time_s();
+        // Each robot's follower decides from where the robot is at the start of the tick;
+        // then the fleet moves them all at once.
+        let mut asks = std::mem::take(&mut self.asks);
+        asks.clear();
+        let mut decisions = Vec::new();
         for i in 0..self.robots.len() {
-            let truth = self.robots[i].pose;
+            let truth = self.fleet.poses()[i];
             let seen = self.robots[i].follower.sense(truth);
             self.robots[i].blocked_by = None;
             let check = if self.config.controller.reached_on_previous_pose {
@@ -819,10 +810,9 @@ impl Stepper for Rollout {
             let target = robot.path[robot.target];
             let decision = robot.follower.decide(seen, target, dt);
             let decided = if !stay {
-                robot.last_command = (decision.command, self.time_s);
+                robot.last_command = (decision.command, now);
                 decision.command
-            } else if self.time_s < robot.last_command.1 + self.config.controller.command_timeout_s
-            {
+            } else if now < robot.last_command.1 + self.config.controller.command_timeout_s {
                 // Nothing is sent while it waits: the wheels keep the last command until the
                 // firmware's timeout.
                 robot.last_command.0
@@ -834,80 +824,33 @@ impl Stepper for Rollout {
                 && robot.finish_time_s.is_none()
                 && !robot.follower.has_commands_in_flight()
             {
-                robot.finish_time_s = Some(self.time_s);
+                robot.finish_time_s = Some(now);
             }
-            let wheels_ask = self.config.robot.saturate(robot.follower.actuate(decided));
-            let mut applied = self.config.robot.accelerate(robot.twist, wheels_ask, dt);
-            robot.pinned_against = self.pressed[i].filter(|&normal| {
-                self.config.force_limited_wheels
-                    && contact::pinned(
-                        applied,
-                        robot.pose.heading,
-                        normal,
-                        &self.config.robot,
-                        self.config.wall_friction,
-                    )
-            });
-            if robot.pinned_against.is_some() {
-                applied = Twist::default();
-            }
-            robot.twist = applied;
-            robot.pose = self.config.robot.advance(robot.pose, applied, dt);
+            asks.push(robot.follower.actuate(decided));
             if self.config.record_trace {
+                decisions.push(decision);
+            }
+        }
+        let tick = self.fleet.tick(&asks);
+        self.asks = asks;
+        if self.config.record_trace {
+            let moved = self.fleet.poses().iter().zip(self.fleet.twists());
+            for (i, ((&pose, &twist), decision)) in moved.zip(decisions).enumerate() {
                 self.trace[i].push(Sample {
-                    time_s: self.time_s,
-                    pose: robot.pose,
-                    twist: applied,
+                    time_s: now,
+                    pose,
+                    twist,
                     heading_error: decision.heading_error,
                     distance_m: decision.distance_m,
-                    target: robot.target,
+                    target: self.robots[i].target,
                 });
             }
         }
-        to.clear();
-        to.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
-        contact::resolve(
-            self.config.solid_walls.then_some(&self.world),
-            self.config.robot.radius_m,
-            self.config.wall_friction,
-            &from,
-            &mut to,
-            &mut self.pressed,
-            self.monitor.wall_clearances(),
-        );
-        for (i, robot) in self.robots.iter().enumerate() {
-            // A pinned robot did not move, so it still touches the wall it pressed against
-            // (unless another robot shoved it off).
-            if self.pressed[i].is_none() && to[i] == from[i] {
-                self.pressed[i] = robot.pinned_against;
-            }
-        }
-        for (i, &(x, y)) in to.iter().enumerate() {
-            self.robots[i].pose.x = x;
-            self.robots[i].pose.y = y;
-            if self.config.record_trace {
-                if let Some(last) = self.trace[i].last_mut() {
-                    last.pose.x = x;
-                    last.pose.y = y;
-                }
-            }
-        }
-        let new_collisions =
-            self.monitor
-                .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
-        self.positions = (from, to);
-        self.collisions.extend(new_collisions.iter().cloned());
-        self.ticks += 1;
-        // Rounded to nanoseconds so reports read 226.6, not 226.60000000000002.
-        self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
-        if all_done || self.deadlocked() || self.time_s >= self.time_limit_s {
+        if all_done || self.deadlocked() || self.fleet.out_of_time() {
             self.outcome = Some(self.report());
         }
-        Step::Working(Tick {
-            time_s: self.time_s,
-            new_collisions,
-        })
+        Step::Working(tick)
     }
 }
 
