@@ -2,7 +2,8 @@
 //! its horizon from its measured pose, given the other robots' latest predicted trajectories
 //! (from the previous tick, shifted by one tick: every robot decides at the same time, so
 //! the order of robots does not matter), applies the first command, and the true motion,
-//! collisions and score come from the rollout's robot model, collision monitor and score.
+//! collisions and clock come from the fleet tick the rollout uses too
+//! ([`crate::robot::fleet`]), the score from the rollout's score.
 //!
 //! A robot has visited a fetch point when its centre comes within `fetch_tolerance_m` of it,
 //! in order; it has finished when it has visited them all and has stopped within
@@ -14,11 +15,13 @@ use super::reference::{plan_reference, sample_straight, ReferenceMode, TimedPath
 use super::solver::{Limits, Solver};
 use crate::plan::Plan;
 use crate::robot::budget::{self, RunSize};
-use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
+use crate::robot::collision::{Collision, World};
+use crate::robot::fleet::Tick;
+use crate::robot::fleet::{Bodies, Fleet, FleetConfig};
 use crate::robot::model::{Pose, RobotModel, Twist};
-use crate::robot::rollout::{RobotOutcome, Tick};
+use crate::robot::rollout::RobotOutcome;
 use crate::robot::score::Score;
-use crate::scenario::{AgentName, Scenario};
+use crate::scenario::{AgentName, Problem, Scenario};
 use crate::stepper::{Step, Stepper};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -84,72 +87,109 @@ impl Default for NmpcSettings {
 pub const MAX_HORIZON: usize = 500;
 
 impl NmpcSettings {
-    /// Every setting that is out of range, in words.
-    pub fn problems(&self) -> Vec<String> {
+    /// Every setting that is out of range, each at the field it is about (`horizon`,
+    /// `weights.track`, `max_lag_m`, …), in field order. Empty when the settings are usable.
+    pub fn problems(&self) -> Vec<Problem> {
         let mut p = Vec::new();
         if !(1..=MAX_HORIZON).contains(&self.horizon) {
-            p.push(format!(
-                "horizon {} must be between 1 and {MAX_HORIZON} steps",
-                self.horizon
+            p.push(Problem::new(
+                "horizon",
+                format!(
+                    "horizon {} must be between 1 and {MAX_HORIZON} steps",
+                    self.horizon
+                ),
             ));
         }
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            p.push(format!("dt {} s must be above 0 and at most 1 s", self.dt));
-        }
-        if !(1..=1000).contains(&self.max_iterations) {
-            p.push(format!(
-                "iteration cap {} must be between 1 and 1000",
-                self.max_iterations
+            p.push(Problem::new(
+                "dt",
+                format!("dt {} s must be above 0 and at most 1 s", self.dt),
             ));
         }
-        if let Some(name) = self.weights.invalid() {
-            p.push(format!("weight {name} must be a number at least 0"));
+        if !(1..=1000).contains(&self.max_iterations) {
+            p.push(Problem::new(
+                "max_iterations",
+                format!(
+                    "iteration cap {} must be between 1 and 1000",
+                    self.max_iterations
+                ),
+            ));
+        }
+        for name in self.weights.invalid() {
+            p.push(Problem::new(
+                format!("weights.{name}"),
+                format!("weight {name} must be a number at least 0"),
+            ));
         }
         if self.weights.effort_v + self.weights.smooth_v <= 0.0
             || self.weights.effort_w + self.weights.smooth_w <= 0.0
         {
-            p.push("effort or smoothness weights must be above 0 for v and for ω".into());
+            p.push(Problem::new(
+                "weights",
+                "effort or smoothness weights must be above 0 for v and for ω",
+            ));
         }
         let positive = [
-            ("max lag", self.max_lag_m),
-            ("fetch tolerance", self.fetch_tolerance_m),
-            ("goal tolerance", self.goal_tolerance_m),
-            ("stopped speed", self.stopped_speed),
+            ("max_lag_m", "max lag", self.max_lag_m),
+            (
+                "fetch_tolerance_m",
+                "fetch tolerance",
+                self.fetch_tolerance_m,
+            ),
+            ("goal_tolerance_m", "goal tolerance", self.goal_tolerance_m),
+            ("stopped_speed", "stopped speed", self.stopped_speed),
         ];
-        for (name, value) in positive {
+        for (at, name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                p.push(format!("{name} {value} must be above 0"));
+                p.push(Problem::new(at, format!("{name} {value} must be above 0")));
             }
         }
-        for (name, value) in [
-            ("wall margin", self.wall_margin_m),
-            ("robot margin", self.robot_margin_m),
+        for (at, name, value) in [
+            ("wall_margin_m", "wall margin", self.wall_margin_m),
+            ("robot_margin_m", "robot margin", self.robot_margin_m),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                p.push(format!("{name} {value} must be at least 0"));
+                p.push(Problem::new(
+                    at,
+                    format!("{name} {value} must be at least 0"),
+                ));
             }
         }
         if let Some(s) = self.seconds_per_step {
             if !(s.is_finite() && s > 0.0) {
-                p.push(format!("seconds per step {s} must be above 0"));
+                p.push(Problem::new(
+                    "seconds_per_step",
+                    format!("seconds per step {s} must be above 0"),
+                ));
             }
         }
         if let Some(t) = self.time_limit_s {
             if !(t.is_finite() && t > 0.0) {
-                p.push(format!("time limit {t} s must be above 0"));
+                p.push(Problem::new(
+                    "time_limit_s",
+                    format!("time limit {t} s must be above 0"),
+                ));
             }
         }
         p
     }
 }
 
-/// Why a run cannot be set up: every problem found, one line each.
+/// Why a run cannot be set up: every problem found, each at the setting (`horizon`), the
+/// robot model (`robot.radius_m`), the scenario (`agents[1].goal`) or the robot's path in the
+/// plan (`schedule.2`) it is about. Never empty. Displayed one problem a line.
 #[derive(Clone, Debug, PartialEq)]
-pub struct NmpcError(pub Vec<String>);
+pub struct NmpcError(pub Vec<Problem>);
 
 impl std::fmt::Display for NmpcError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0.join("\n"))
+        for (k, p) in self.0.iter().enumerate() {
+            if k > 0 {
+                f.write_str("\n")?;
+            }
+            write!(f, "{p}")?;
+        }
+        Ok(())
     }
 }
 
@@ -259,21 +299,17 @@ impl NmpcRobot {
 /// build it with [`NmpcController::new`].
 pub struct NmpcController {
     settings: NmpcSettings,
-    world: World,
     model: RobotModel,
-    names: Vec<AgentName>,
     robots: Vec<NmpcRobot>,
+    /// The bodies, the contacts and the clock, moved by the shared fleet tick; each robot's
+    /// `pose` and `twist` are copied from it after every tick.
+    fleet: Fleet,
     /// Scratch: the other robots' predictions for the robot being solved.
     others: Vec<Vector2<f64>>,
     /// Scratch: the predictions every robot solves against this tick.
     previous_predictions: Vec<Vec<Vector2<f64>>>,
-    monitor: CollisionMonitor,
-    collisions: Vec<Collision>,
-    /// Control ticks done; the time is ticks × dt, so it does not drift by summing dt.
-    ticks: u64,
     /// Plan mode: how far along the plan (s) every robot's reference is.
     plan_clock_s: f64,
-    time_s: f64,
     time_limit_s: f64,
     outcome: Option<NmpcReport>,
 }
@@ -290,31 +326,49 @@ impl NmpcController {
         settings: NmpcSettings,
     ) -> Result<NmpcController, NmpcError> {
         let mut problems = settings.problems();
-        problems.extend(scenario.validate().iter().map(|p| p.to_string()));
+        problems.extend(scenario.validate());
         if world.grid() != &scenario.grid {
-            problems.push("the world's grid is not the scenario's grid".into());
+            problems.push(Problem::new(
+                "grid",
+                "the world's grid is not the scenario's grid",
+            ));
         }
         let clearance = model.radius_m + settings.wall_margin_m;
         if !(model.radius_m.is_finite() && model.radius_m > 0.0) {
-            problems.push(format!("robot radius {} m must be above 0", model.radius_m));
+            problems.push(Problem::new(
+                "robot.radius_m",
+                format!("robot radius {} m must be above 0", model.radius_m),
+            ));
         }
         if !(model.max_linear > 0.0 && model.max_angular > 0.0) {
-            problems.push("the robot's speed limits must be above 0".into());
+            problems.push(Problem::new(
+                "robot",
+                "the robot's speed limits must be above 0",
+            ));
         }
-        if !problems.is_empty() {
-            return Err(NmpcError(problems));
-        }
+        // The plan is checked whatever the settings say, so that every problem is named at
+        // once; robots (and their horizons) are built only when there is none.
         let cell = world.cell_size_m();
         if clearance >= cell / 2.0 {
-            problems.push(format!(
-                "robot radius plus wall margin ({clearance} m) must be under half a cell \
-                 ({} m), or no robot fits between walls",
-                cell / 2.0
+            problems.push(Problem::new(
+                "wall_margin_m",
+                format!(
+                    "robot radius plus wall margin ({clearance} m) must be under half a cell \
+                     ({} m), or no robot fits between walls",
+                    cell / 2.0
+                ),
             ));
         }
         let seconds_per_step = settings.seconds_per_step.unwrap_or_else(|| {
             1.25 * plan.map_or(1.0, longest_move_per_step) * cell / model.max_linear
         });
+        if settings.reference == ReferenceMode::Plan && plan.is_none() {
+            problems.push(Problem::new(
+                "reference",
+                "the plan reference needs a plan; give one or use straight mode",
+            ));
+            return Err(NmpcError(problems));
+        }
         let n = settings.horizon;
         let limits = Limits {
             max_linear: model.max_linear,
@@ -333,13 +387,15 @@ impl NmpcController {
             let (path, fetch_due_s, first_move) = match settings.reference {
                 ReferenceMode::Straight => (None, Vec::new(), stops[0]),
                 ReferenceMode::Plan => {
+                    // Checked before the loop: plan mode has a plan.
                     let Some(plan) = plan else {
-                        return Err(NmpcError(vec![
-                            "the plan reference needs a plan; give one or use straight mode".into(),
-                        ]));
+                        unreachable!("plan mode without a plan is refused above")
                     };
                     let Some(agent_plan) = plan.agent(&agent.name) else {
-                        problems.push(format!("robot {}: has no path in the plan", agent.name));
+                        problems.push(Problem::new(
+                            format!("schedule.{}", agent.name),
+                            format!("robot {}: has no path in the plan", agent.name),
+                        ));
                         continue;
                     };
                     match plan_reference(agent, agent_plan, plan.coords, seconds_per_step, cell) {
@@ -348,12 +404,18 @@ impl NmpcController {
                             (Some(path), due, first)
                         }
                         Err(message) => {
-                            problems.push(format!("robot {}: {message}", agent.name));
+                            problems.push(Problem::new(
+                                format!("schedule.{}", agent.name),
+                                format!("robot {}: {message}", agent.name),
+                            ));
                             continue;
                         }
                     }
                 }
             };
+            if !problems.is_empty() {
+                continue;
+            }
             let heading = if (first_move - start).norm() > 1e-9 {
                 (first_move.y - start.y).atan2(first_move.x - start.x)
             } else {
@@ -397,21 +459,35 @@ impl NmpcController {
             bytes: (count * count) as f64
                 + 4.0 * count as f64 * horizon * std::mem::size_of::<Vector2<f64>>() as f64,
         };
-        budget::check_run("the NMPC run", &scenario.grid, &size).map_err(|e| NmpcError(vec![e]))?;
-        let names: Vec<AgentName> = robots.iter().map(|r| r.name.clone()).collect();
+        budget::check_run("the NMPC run", &scenario.grid, &size)
+            .map_err(|e| NmpcError(vec![Problem::new("", e)]))?;
+        let fleet = Fleet::new(
+            world,
+            robots.iter().map(|r| r.name.clone()).collect(),
+            robots.iter().map(|r| r.pose).collect(),
+            FleetConfig {
+                // The solver's commands are applied as it planned them: its unicycle has no
+                // grip to limit how fast a command is reached.
+                model: RobotModel {
+                    grip: None,
+                    ..model
+                },
+                dt: settings.dt,
+                bodies: Bodies::Ghosts,
+                walls: true,
+                detection_margin_m: 0.0,
+                // A tick that ends within a nanosecond of the limit ends the run.
+                time_limit_s: time_limit_s - 1e-9,
+            },
+        );
         Ok(NmpcController {
             settings,
-            monitor: CollisionMonitor::new(count, model.radius_m),
-            world,
             model,
-            names,
             others: Vec::with_capacity(count.saturating_sub(1) * (n + 1)),
             previous_predictions: vec![vec![Vector2::zeros(); n + 1]; count],
             robots,
-            collisions: Vec::new(),
-            ticks: 0,
+            fleet,
             plan_clock_s: 0.0,
-            time_s: 0.0,
             time_limit_s,
             outcome: None,
         })
@@ -429,12 +505,12 @@ impl NmpcController {
 
     /// The arena the robots drive in (grid and cell size).
     pub fn world(&self) -> &World {
-        &self.world
+        self.fleet.world()
     }
 
     /// Simulated time (s) since the start: ticks × `dt`.
     pub fn time_s(&self) -> f64 {
-        self.time_s
+        self.fleet.time_s()
     }
 
     /// Plan mode: how far along the plan (s) the references are; behind `time_s` by the
@@ -450,7 +526,7 @@ impl NmpcController {
 
     /// Every contact so far, in the order they began.
     pub fn collisions(&self) -> &[Collision] {
-        &self.collisions
+        self.fleet.collisions()
     }
 
     /// Fills each robot's reference for the horizon starting now.
@@ -481,8 +557,8 @@ impl NmpcController {
         let cost = HorizonCost {
             weights: &self.settings.weights,
             walls: WallField {
-                grid: self.world.grid(),
-                cell_size: self.world.cell_size_m(),
+                grid: self.fleet.world().grid(),
+                cell_size: self.fleet.world().cell_size_m(),
             },
             wall_clearance: self.model.radius_m + self.settings.wall_margin_m,
             robot_clearance: 2.0 * self.model.radius_m + self.settings.robot_margin_m,
@@ -507,7 +583,7 @@ impl NmpcController {
     /// After the move: fetch points, finishing, the warm start.
     fn after_move(&mut self, i: usize) {
         let s = self.settings;
-        let time_s = self.time_s;
+        let time_s = self.fleet.time_s();
         let robot = &mut self.robots[i];
         let here = robot.position();
         if robot.next_stop < robot.fetch_total()
@@ -562,9 +638,9 @@ impl NmpcController {
                 .iter()
                 .map(|r| RobotOutcome::new(r.name.clone(), r.finish_time_s))
                 .collect(),
-            collisions: self.collisions.clone(),
-            score: Score::new(&finish, &self.collisions),
-            end_time_s: self.time_s,
+            collisions: self.fleet.collisions().to_vec(),
+            score: Score::new(&finish, self.fleet.collisions()),
+            end_time_s: self.fleet.time_s(),
             timed_out: finish.iter().any(Option::is_none),
         }
     }
@@ -585,37 +661,32 @@ impl Stepper for NmpcController {
             self.update_reference(i);
             self.solve(i);
         }
-        let dt = self.settings.dt;
-        let from: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
-        for robot in &mut self.robots {
-            let command = robot.solver.controls()[0];
-            let applied = self.model.saturate(Twist {
-                linear: command[0],
-                angular: command[1],
-            });
-            robot.twist = applied;
-            robot.pose = self.model.advance(robot.pose, applied, dt);
+        let asks: Vec<Twist> = self
+            .robots
+            .iter()
+            .map(|robot| {
+                let command = robot.solver.controls()[0];
+                Twist {
+                    linear: command[0],
+                    angular: command[1],
+                }
+            })
+            .collect();
+        let tick = self.fleet.tick(&asks);
+        let moved = self.fleet.poses().iter().zip(self.fleet.twists());
+        for (robot, (&pose, &twist)) in self.robots.iter_mut().zip(moved) {
+            robot.pose = pose;
+            robot.twist = twist;
         }
-        let to: Vec<Point> = self.robots.iter().map(|r| (r.pose.x, r.pose.y)).collect();
-        let new_collisions =
-            self.monitor
-                .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
-        self.collisions.extend(new_collisions.iter().cloned());
-        self.ticks += 1;
-        // Rounded to the nanosecond, so 403 ticks read 40.3 s, not 40.300000000000004.
-        self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         for i in 0..self.robots.len() {
             self.after_move(i);
         }
         self.advance_plan_clock();
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
-        if all_done || self.time_s >= self.time_limit_s - 1e-9 {
+        if all_done || self.fleet.out_of_time() {
             self.outcome = Some(self.report());
         }
-        Step::Working(Tick {
-            time_s: self.time_s,
-            new_collisions,
-        })
+        Step::Working(tick)
     }
 }
 
@@ -806,11 +877,10 @@ mod tests {
         plan.agents[0].waypoints.retain(|w| w.x != 1.0);
         let err = controller(&plan, NmpcSettings::default()).err().unwrap();
         assert_eq!(
-            err.0,
-            vec![
-                "robot 1: the plan does not pass through fetch point (1, 2) (fetch[0]) in order",
-                "robot 2: the plan ends at (2, 3), not at its goal (2, 4)",
-            ]
+            err.to_string(),
+            "schedule.1: robot 1: the plan does not pass through fetch point (1, 2) (fetch[0]) \
+             in order\n\
+             schedule.2: robot 2: the plan ends at (2, 3), not at its goal (2, 4)"
         );
         let settings = NmpcSettings {
             horizon: 0,
@@ -819,8 +889,10 @@ mod tests {
         };
         let err = controller(&crossing_plan(), settings).err().unwrap();
         assert_eq!(err.0.len(), 2, "{err}");
-        assert!(err.0[0].starts_with("horizon 0"));
-        assert!(err.0[1].starts_with("dt NaN"));
+        assert_eq!(err.0[0].at, "horizon");
+        assert!(err.0[0].message.starts_with("horizon 0"));
+        assert_eq!(err.0[1].at, "dt");
+        assert!(err.0[1].message.starts_with("dt NaN"));
         let straight_without_plan = NmpcSettings {
             reference: ReferenceMode::Straight,
             ..NmpcSettings::default()
@@ -844,6 +916,7 @@ mod tests {
         )
         .err()
         .unwrap();
-        assert!(err.0[0].contains("needs a plan"), "{err}");
+        assert_eq!(err.0[0].at, "reference");
+        assert!(err.0[0].message.contains("needs a plan"), "{err}");
     }
 }

@@ -11,16 +11,20 @@
 //!
 //! Holds (from [`crate::robot::fix`] or the user) add a pause at a named waypoint; a pause
 //! at waypoint 0 is a start delay.
+//!
+//! Each tick the followers decide every robot's command from where it is; the bodies are
+//! then moved, pushed apart and checked for contacts by the fleet tick the NMPC run shares
+//! ([`crate::robot::fleet`]).
 
 use crate::grid::Cell;
 use crate::plan::{Coords, Plan, Waypoint};
 use crate::robot::budget::{self, RunSize};
-use crate::robot::collision::{Collision, CollisionMonitor, Point, World};
-use crate::robot::contact;
+use crate::robot::collision::{Collision, Point, World};
 use crate::robot::controller::{ControllerConfig, Follower, FollowerLaw};
+use crate::robot::fleet::{Bodies, Fleet, FleetConfig};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
-use crate::scenario::AgentName;
+use crate::scenario::{AgentName, Problem};
 use crate::stepper::{Step, Stepper};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -110,7 +114,7 @@ pub struct RolloutConfig {
     /// Coulomb friction between a robot and a wall in the contact step.
     pub wall_friction: f64,
     /// Whether the wheels are force-limited velocity motors (PyBullet's), so a robot pressed
-    /// against a wall may be unable to turn ([`contact::pinned`]). False: the turn
+    /// against a wall may be unable to turn ([`crate::robot::contact::pinned`]). False: the turn
     /// command is always carried out.
     pub force_limited_wheels: bool,
     /// Whether blocked cells and the border are bodies the robots hit. False for an arena
@@ -141,52 +145,79 @@ impl Default for RolloutConfig {
 }
 
 impl RolloutConfig {
-    /// What is wrong with these settings for a rollout on `world`, every problem in its own
-    /// words (empty when they are usable).
-    pub fn problems(&self, world: &World) -> Vec<String> {
+    /// What is wrong with these settings for a rollout on `world`: every problem, each at the
+    /// field it is about (`dt`, `controller.max_linear`, `robot.radius_m`,
+    /// `mode.seconds_per_step`, …), in field order. Empty when they are usable.
+    pub fn problems(&self, world: &World) -> Vec<Problem> {
         let mut out = Vec::new();
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            out.push(format!("control tick must be in (0, 1] s, got {}", self.dt));
+            out.push(Problem::new(
+                "dt",
+                format!("control tick must be in (0, 1] s, got {}", self.dt),
+            ));
         }
         out.extend(
             self.controller
                 .problems()
                 .into_iter()
-                .map(|p| format!("controller: {p}")),
+                .map(|p| Problem::new(format!("controller.{}", p.at), p.message)),
         );
         if self.solid_walls && world.arena().is_some() {
-            out.push(
+            out.push(Problem::new(
+                "solid_walls",
                 "the real arena's obstacles are marks on the floor, not walls: roll a plan \
                  mapped through corner markers out with a preset whose walls are drawn only \
-                 (turtlebot3-lab)"
-                    .to_owned(),
-            );
+                 (turtlebot3-lab)",
+            ));
         }
-        for (name, v) in [
-            ("wall friction", self.wall_friction),
-            ("detection margin", self.detection_margin_m),
+        for (at, name, v) in [
+            ("wall_friction", "wall friction", self.wall_friction),
+            (
+                "detection_margin_m",
+                "detection margin",
+                self.detection_margin_m,
+            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                out.push(format!("{name} must be zero or more, got {v}"));
+                out.push(Problem::new(
+                    at,
+                    format!("{name} must be zero or more, got {v}"),
+                ));
             }
         }
         let r = self.robot;
         let grip = r.grip.into_iter().flat_map(|g| {
             [
-                ("grip's top acceleration", g.linear_accel),
-                ("grip's top turn acceleration", g.angular_accel),
+                (
+                    "robot.grip.linear_accel",
+                    "grip's top acceleration",
+                    g.linear_accel,
+                ),
+                (
+                    "robot.grip.angular_accel",
+                    "grip's top turn acceleration",
+                    g.angular_accel,
+                ),
             ]
         });
         let pace = match self.mode {
-            Mode::Timed { seconds_per_step } => Some(("seconds per step", seconds_per_step)),
+            Mode::Timed { seconds_per_step } => Some((
+                "mode.seconds_per_step",
+                "seconds per step",
+                seconds_per_step,
+            )),
             Mode::Async | Mode::Dependency => None,
         };
-        let limit = self.time_limit_s.map(|t| ("time limit", t));
-        for (name, v) in [
-            ("robot radius", r.radius_m),
-            ("robot top speed", r.max_linear),
-            ("robot top turn rate", r.max_angular),
-            ("wheel separation", r.wheel_separation_m),
+        let limit = self.time_limit_s.map(|t| ("time_limit_s", "time limit", t));
+        for (at, name, v) in [
+            ("robot.radius_m", "robot radius", r.radius_m),
+            ("robot.max_linear", "robot top speed", r.max_linear),
+            ("robot.max_angular", "robot top turn rate", r.max_angular),
+            (
+                "robot.wheel_separation_m",
+                "wheel separation",
+                r.wheel_separation_m,
+            ),
         ]
         .into_iter()
         .chain(grip)
@@ -194,7 +225,79 @@ impl RolloutConfig {
         .chain(limit)
         {
             if !(v.is_finite() && v > 0.0) {
-                out.push(format!("{name} must be a positive number, got {v}"));
+                out.push(Problem::new(
+                    at,
+                    format!("{name} must be a positive number, got {v}"),
+                ));
+            }
+        }
+        out
+    }
+
+    /// What is wrong with `plan` for a rollout with these settings' holds: every problem, at
+    /// the robot (`schedule.2`), the waypoint (`schedule.2[7]`) or the hold (`holds[0].waypoint`)
+    /// it is about, in the plan's order and then the holds'. Empty when the plan can be driven.
+    pub fn plan_problems(&self, plan: &Plan) -> Vec<Problem> {
+        let mut out = Vec::new();
+        if plan.agents.is_empty() {
+            out.push(Problem::new("schedule", "the plan has no robots"));
+        }
+        for (i, agent) in plan.agents.iter().enumerate() {
+            let at = format!("schedule.{}", agent.name);
+            if agent.waypoints.is_empty() {
+                out.push(Problem::new(
+                    &at,
+                    format!("robot {} has no waypoints in the plan", agent.name),
+                ));
+            }
+            if plan.agents[..i].iter().any(|a| a.name == agent.name) {
+                out.push(Problem::new(
+                    &at,
+                    format!("robot {} appears twice in the plan", agent.name),
+                ));
+            }
+            // The first bad waypoint of each robot: a broken file says it once per robot.
+            if let Some((k, w)) = agent
+                .waypoints
+                .iter()
+                .enumerate()
+                .find(|(_, w)| !(w.x.is_finite() && w.y.is_finite()))
+            {
+                out.push(Problem::new(
+                    format!("{at}[{k}]"),
+                    format!(
+                        "robot {}: waypoint at t = {} is not a finite point",
+                        agent.name, w.t
+                    ),
+                ));
+            }
+        }
+        for (h, hold) in self.holds.iter().enumerate() {
+            let at = |field: &str| format!("holds[{h}].{field}");
+            match plan.agents.iter().find(|a| a.name == hold.robot) {
+                None => out.push(Problem::new(
+                    at("robot"),
+                    format!("hold for robot {}: no such robot in the plan", hold.robot),
+                )),
+                Some(agent) if hold.waypoint >= agent.waypoints.len() => out.push(Problem::new(
+                    at("waypoint"),
+                    format!(
+                        "hold for robot {}: waypoint {} does not exist (it has {})",
+                        hold.robot,
+                        hold.waypoint,
+                        agent.waypoints.len()
+                    ),
+                )),
+                Some(_) => {}
+            }
+            if !(hold.seconds.is_finite() && hold.seconds >= 0.0) {
+                out.push(Problem::new(
+                    at("seconds"),
+                    format!(
+                        "hold for robot {}: {} s is not a duration",
+                        hold.robot, hold.seconds
+                    ),
+                ));
             }
         }
         out
@@ -303,22 +406,30 @@ pub struct RolloutReport {
     pub deadlock: Vec<(AgentName, AgentName)>,
 }
 
-/// What one tick did, for the views.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Tick {
-    /// Simulated time (s) at the end of the tick.
-    pub time_s: f64,
-    /// Contacts that began during this tick (usually none).
-    pub new_collisions: Vec<Collision>,
-}
+pub use crate::robot::fleet::Tick;
 
-/// Why a rollout cannot be set up.
+/// Why a rollout cannot be set up: every problem found, each at the setting, robot, waypoint or
+/// hold it is about (as [`Scenario::validate`](crate::scenario::Scenario::validate) names its
+/// problems). Never empty. Displayed on one line, the problems joined by "; ".
 #[derive(Clone, Debug, PartialEq)]
-pub struct RolloutError(pub String);
+pub struct RolloutError(pub Vec<Problem>);
+
+impl RolloutError {
+    /// An error of one problem with no place (a whole-run limit, or plans that do not join).
+    fn general(message: impl Into<String>) -> Self {
+        RolloutError(vec![Problem::new("", message)])
+    }
+}
 
 impl fmt::Display for RolloutError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        for (k, p) in self.0.iter().enumerate() {
+            if k > 0 {
+                f.write_str("; ")?;
+            }
+            write!(f, "{p}")?;
+        }
+        Ok(())
     }
 }
 
@@ -342,10 +453,8 @@ struct RobotRun {
     wait_for: Vec<Vec<Dependency>>,
     /// Per waypoint: extra pause after arriving (holds).
     pause_s: Vec<f64>,
-    pose: Pose,
     /// The pose the follower sensed on the previous tick (for a "reached" test that lags).
     last_seen: Option<Pose>,
-    twist: Twist,
     follower: Follower,
     target: usize,
     /// Highest waypoint index reached so far.
@@ -358,35 +467,26 @@ struct RobotRun {
     finish_time_s: Option<f64>,
     /// The last command the follower sent, and when.
     last_command: (Twist, f64),
-    /// The normal of the wall it is pinned against this tick ([`contact::pinned`]).
-    pinned_against: Option<Point>,
 }
 
 /// A plan being driven by the robots, one control tick per step; build it with [`Rollout::new`] and
 /// step it or [`Stepper::run_to_end`] it for a [`RolloutReport`].
 pub struct Rollout {
-    world: World,
     config: RolloutConfig,
-    names: Vec<AgentName>,
     robots: Vec<RobotRun>,
-    monitor: CollisionMonitor,
-    collisions: Vec<Collision>,
-    /// Per robot, the normal of the wall it was pushed out of on the last tick.
-    pressed: Vec<Option<Point>>,
-    /// Buffers for each tick's start and end positions.
-    positions: (Vec<Point>, Vec<Point>),
-    /// Ticks done; time is ticks × dt, so it does not drift by summing dt.
-    ticks: u64,
-    time_s: f64,
+    /// The bodies, the contacts and the clock, moved by the shared fleet tick.
+    fleet: Fleet,
+    /// Scratch: each robot's wheel command this tick.
+    asks: Vec<Twist>,
     time_limit_s: f64,
     trace: Vec<Vec<Sample>>,
     outcome: Option<RolloutReport>,
 }
 
 impl Rollout {
-    /// A rollout of `plan` in `world` at time 0, every robot on its start cell; fails if settings
-    /// of `config` are out of range (every such problem, joined by "; ") or the plan does not fit
-    /// the world.
+    /// A rollout of `plan` in `world` at time 0, every robot on its start cell; fails with every
+    /// problem of `config` ([`RolloutConfig::problems`]) and of the plan and its holds
+    /// ([`RolloutConfig::plan_problems`]), or if the run would be too big.
     ///
     /// ```
     /// use planlab::io::read_plan;
@@ -411,32 +511,11 @@ impl Rollout {
     /// assert!(report.score.total_s.unwrap() > 0.0);
     /// ```
     pub fn new(world: World, plan: &Plan, config: RolloutConfig) -> Result<Rollout, RolloutError> {
-        let problem = |m: String| Err(RolloutError(m));
-        // Every settings problem at once (a form with three bad fields says all three).
-        let settings = config.problems(&world);
-        if !settings.is_empty() {
-            return problem(settings.join("; "));
-        }
-        if plan.agents.is_empty() {
-            return problem("the plan has no robots".into());
-        }
-        for (i, agent) in plan.agents.iter().enumerate() {
-            if agent.waypoints.is_empty() {
-                return problem(format!("robot {} has no waypoints in the plan", agent.name));
-            }
-            if plan.agents[..i].iter().any(|a| a.name == agent.name) {
-                return problem(format!("robot {} appears twice in the plan", agent.name));
-            }
-            if let Some(w) = agent
-                .waypoints
-                .iter()
-                .find(|w| !(w.x.is_finite() && w.y.is_finite()))
-            {
-                return problem(format!(
-                    "robot {}: waypoint at t = {} is not a finite point",
-                    agent.name, w.t
-                ));
-            }
+        // Every problem at once (a form with three bad fields says all three).
+        let mut problems = config.problems(&world);
+        problems.extend(config.plan_problems(plan));
+        if !problems.is_empty() {
+            return Err(RolloutError(problems));
         }
         let mut pause_s: Vec<Vec<f64>> = plan
             .agents
@@ -444,27 +523,10 @@ impl Rollout {
             .map(|a| vec![0.0; a.waypoints.len()])
             .collect();
         for hold in &config.holds {
-            let Some(i) = plan.agents.iter().position(|a| a.name == hold.robot) else {
-                return problem(format!(
-                    "hold for robot {}: no such robot in the plan",
-                    hold.robot
-                ));
-            };
-            let Some(slot) = pause_s[i].get_mut(hold.waypoint) else {
-                return problem(format!(
-                    "hold for robot {}: waypoint {} does not exist (it has {})",
-                    hold.robot,
-                    hold.waypoint,
-                    plan.agents[i].waypoints.len()
-                ));
-            };
-            if !(hold.seconds.is_finite() && hold.seconds >= 0.0) {
-                return problem(format!(
-                    "hold for robot {}: {} s is not a duration",
-                    hold.robot, hold.seconds
-                ));
+            // Checked above: the robot and the waypoint exist.
+            if let Some(i) = plan.agents.iter().position(|a| a.name == hold.robot) {
+                pause_s[i][hold.waypoint] += hold.seconds;
             }
-            *slot += hold.seconds;
         }
 
         // Sized before anything is allocated: the latency line holds a command per tick of
@@ -479,7 +541,7 @@ impl Rollout {
             latency_bytes,
             latency_ticks,
         )
-        .map_err(RolloutError)?;
+        .map_err(RolloutError::general)?;
         let cells: Vec<Vec<Cell>> = plan
             .agents
             .iter()
@@ -494,6 +556,7 @@ impl Rollout {
                 .collect(),
         };
         let names: Vec<AgentName> = plan.agents.iter().map(|a| a.name.clone()).collect();
+        let mut poses = Vec::with_capacity(robot_count);
         let robots = plan
             .agents
             .iter()
@@ -519,19 +582,18 @@ impl Rollout {
                         .find(|p| **p != path[0])
                         .map_or(0.0, |p| (p.1 - path[0].1).atan2(p.0 - path[0].0))
                 });
+                poses.push(Pose {
+                    x: path[0].0,
+                    y: path[0].1,
+                    heading,
+                });
                 RobotRun {
                     name: agent.name.clone(),
-                    pose: Pose {
-                        x: path[0].0,
-                        y: path[0].1,
-                        heading,
-                    },
                     path,
                     last_seen: None,
                     not_before_s,
                     wait_for,
                     pause_s,
-                    twist: Twist::default(),
                     follower: Follower::new(config.controller, i, config.dt),
                     target: 0,
                     reached: 0,
@@ -540,7 +602,6 @@ impl Rollout {
                     waiting: false,
                     blocked_by: None,
                     finish_time_s: None,
-                    pinned_against: None,
                     last_command: (Twist::default(), 0.0),
                 }
             })
@@ -569,27 +630,29 @@ impl Rollout {
             world.grid(),
             &size,
         )
-        .map_err(RolloutError)?;
-        let monitor = CollisionMonitor::new(
-            robots.len(),
-            config.robot.radius_m + config.detection_margin_m,
+        .map_err(RolloutError::general)?;
+        let fleet = Fleet::new(
+            world,
+            names,
+            poses,
+            FleetConfig {
+                model: config.robot,
+                dt: config.dt,
+                bodies: Bodies::Solid {
+                    wall_friction: config.wall_friction,
+                    force_limited_wheels: config.force_limited_wheels,
+                },
+                walls: config.solid_walls,
+                detection_margin_m: config.detection_margin_m,
+                time_limit_s,
+            },
         );
         Ok(Rollout {
-            monitor: if config.solid_walls {
-                monitor
-            } else {
-                monitor.without_walls()
-            },
             trace: vec![Vec::new(); robots.len()],
-            pressed: vec![None; robots.len()],
-            positions: (Vec::new(), Vec::new()),
-            world,
+            asks: Vec::with_capacity(robots.len()),
+            fleet,
             config,
-            names,
             robots,
-            collisions: Vec::new(),
-            ticks: 0,
-            time_s: 0.0,
             time_limit_s,
             outcome: None,
         })
@@ -597,7 +660,7 @@ impl Rollout {
 
     /// The arena the robots drive in.
     pub fn world(&self) -> &World {
-        &self.world
+        self.fleet.world()
     }
 
     /// The settings the rollout was built with.
@@ -607,7 +670,7 @@ impl Rollout {
 
     /// Simulated time (s) since the rollout started.
     pub fn time_s(&self) -> f64 {
-        self.time_s
+        self.fleet.time_s()
     }
 
     /// Simulated time (s) at which the rollout stops even if robots are still on their way (the
@@ -618,7 +681,7 @@ impl Rollout {
 
     /// Every contact so far, in the order they began.
     pub fn collisions(&self) -> &[Collision] {
-        &self.collisions
+        self.fleet.collisions()
     }
 
     /// Per robot, every tick so far (empty unless `record_trace`).
@@ -630,10 +693,12 @@ impl Rollout {
     pub fn robots(&self) -> Vec<RobotStatus> {
         self.robots
             .iter()
-            .map(|r| RobotStatus {
+            .zip(self.fleet.poses())
+            .zip(self.fleet.twists())
+            .map(|((r, &pose), &twist)| RobotStatus {
                 name: r.name.clone(),
-                pose: r.pose,
-                twist: r.twist,
+                pose,
+                twist,
                 target: r.target,
                 waiting: r.waiting,
                 finish_time_s: r.finish_time_s,
@@ -650,9 +715,9 @@ impl Rollout {
                 .iter()
                 .map(|r| RobotOutcome::new(r.name.clone(), r.finish_time_s))
                 .collect(),
-            score: Score::new(&finish, &self.collisions),
-            collisions: self.collisions.clone(),
-            end_time_s: self.time_s,
+            score: Score::new(&finish, self.fleet.collisions()),
+            collisions: self.fleet.collisions().to_vec(),
+            end_time_s: self.fleet.time_s(),
             timed_out: finish.iter().any(Option::is_none),
             deadlock: if self.deadlocked() {
                 self.robots
@@ -680,7 +745,7 @@ impl Rollout {
     /// Moves the robot's target on past every waypoint it may leave now; returns whether
     /// it must stay where it is (held, waiting for its time or for another robot, or done).
     fn advance_targets(&mut self, i: usize, seen: Pose) -> bool {
-        let now = self.time_s;
+        let now = self.fleet.time_s();
         loop {
             let robot = &self.robots[i];
             let k = robot.target;
@@ -724,12 +789,14 @@ impl Stepper for Rollout {
             return Step::Finished(done.clone());
         }
         let dt = self.config.dt;
-        // The tick's start and end positions, in buffers kept from tick to tick.
-        let (mut from, mut to) = std::mem::take(&mut self.positions);
-        from.clear();
-        from.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
+        let now = self.fleet.time_s();
+        // Each robot's follower decides from where the robot is at the start of the tick;
+        // then the fleet moves them all at once.
+        let mut asks = std::mem::take(&mut self.asks);
+        asks.clear();
+        let mut decisions = Vec::new();
         for i in 0..self.robots.len() {
-            let truth = self.robots[i].pose;
+            let truth = self.fleet.poses()[i];
             let seen = self.robots[i].follower.sense(truth);
             self.robots[i].blocked_by = None;
             let check = if self.config.controller.reached_on_previous_pose {
@@ -743,10 +810,9 @@ impl Stepper for Rollout {
             let target = robot.path[robot.target];
             let decision = robot.follower.decide(seen, target, dt);
             let decided = if !stay {
-                robot.last_command = (decision.command, self.time_s);
+                robot.last_command = (decision.command, now);
                 decision.command
-            } else if self.time_s < robot.last_command.1 + self.config.controller.command_timeout_s
-            {
+            } else if now < robot.last_command.1 + self.config.controller.command_timeout_s {
                 // Nothing is sent while it waits: the wheels keep the last command until the
                 // firmware's timeout.
                 robot.last_command.0
@@ -758,80 +824,33 @@ impl Stepper for Rollout {
                 && robot.finish_time_s.is_none()
                 && !robot.follower.has_commands_in_flight()
             {
-                robot.finish_time_s = Some(self.time_s);
+                robot.finish_time_s = Some(now);
             }
-            let wheels_ask = self.config.robot.saturate(robot.follower.actuate(decided));
-            let mut applied = self.config.robot.accelerate(robot.twist, wheels_ask, dt);
-            robot.pinned_against = self.pressed[i].filter(|&normal| {
-                self.config.force_limited_wheels
-                    && contact::pinned(
-                        applied,
-                        robot.pose.heading,
-                        normal,
-                        &self.config.robot,
-                        self.config.wall_friction,
-                    )
-            });
-            if robot.pinned_against.is_some() {
-                applied = Twist::default();
-            }
-            robot.twist = applied;
-            robot.pose = self.config.robot.advance(robot.pose, applied, dt);
+            asks.push(robot.follower.actuate(decided));
             if self.config.record_trace {
+                decisions.push(decision);
+            }
+        }
+        let tick = self.fleet.tick(&asks);
+        self.asks = asks;
+        if self.config.record_trace {
+            let moved = self.fleet.poses().iter().zip(self.fleet.twists());
+            for (i, ((&pose, &twist), decision)) in moved.zip(decisions).enumerate() {
                 self.trace[i].push(Sample {
-                    time_s: self.time_s,
-                    pose: robot.pose,
-                    twist: applied,
+                    time_s: now,
+                    pose,
+                    twist,
                     heading_error: decision.heading_error,
                     distance_m: decision.distance_m,
-                    target: robot.target,
+                    target: self.robots[i].target,
                 });
             }
         }
-        to.clear();
-        to.extend(self.robots.iter().map(|r| (r.pose.x, r.pose.y)));
-        contact::resolve(
-            self.config.solid_walls.then_some(&self.world),
-            self.config.robot.radius_m,
-            self.config.wall_friction,
-            &from,
-            &mut to,
-            &mut self.pressed,
-            self.monitor.wall_clearances(),
-        );
-        for (i, robot) in self.robots.iter().enumerate() {
-            // A pinned robot did not move, so it still touches the wall it pressed against
-            // (unless another robot shoved it off).
-            if self.pressed[i].is_none() && to[i] == from[i] {
-                self.pressed[i] = robot.pinned_against;
-            }
-        }
-        for (i, &(x, y)) in to.iter().enumerate() {
-            self.robots[i].pose.x = x;
-            self.robots[i].pose.y = y;
-            if self.config.record_trace {
-                if let Some(last) = self.trace[i].last_mut() {
-                    last.pose.x = x;
-                    last.pose.y = y;
-                }
-            }
-        }
-        let new_collisions =
-            self.monitor
-                .observe(&self.world, &self.names, self.time_s, dt, &from, &to);
-        self.positions = (from, to);
-        self.collisions.extend(new_collisions.iter().cloned());
-        self.ticks += 1;
-        // Rounded to nanoseconds so reports read 226.6, not 226.60000000000002.
-        self.time_s = (self.ticks as f64 * dt * 1e9).round() / 1e9;
         let all_done = self.robots.iter().all(|r| r.finish_time_s.is_some());
-        if all_done || self.deadlocked() || self.time_s >= self.time_limit_s {
+        if all_done || self.deadlocked() || self.fleet.out_of_time() {
             self.outcome = Some(self.report());
         }
-        Step::Working(Tick {
-            time_s: self.time_s,
-            new_collisions,
-        })
+        Step::Working(tick)
     }
 }
 
@@ -928,7 +947,7 @@ fn generous_time_limit(robots: &[RobotRun], config: &RolloutConfig, makespan: u3
 /// and the joined plan can be written as a schedule file.
 pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
     let Some(first) = stages.first() else {
-        return Err(RolloutError("no plan given".into()));
+        return Err(RolloutError::general("no plan given"));
     };
     let mut joined = first.clone();
     let mut offset = first.makespan();
@@ -938,7 +957,7 @@ pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
         }
         for agent in &joined.agents {
             if stage.agent(&agent.name).is_none() {
-                return Err(RolloutError(format!(
+                return Err(RolloutError::general(format!(
                     "plan {} has no robot {} (plan 1 has)",
                     s + 1,
                     agent.name
@@ -947,7 +966,7 @@ pub fn join_stages(stages: &[Plan]) -> Result<Plan, RolloutError> {
         }
         for agent in &stage.agents {
             let Some(target) = joined.agents.iter_mut().find(|a| a.name == agent.name) else {
-                return Err(RolloutError(format!(
+                return Err(RolloutError::general(format!(
                     "plan {} has robot {}, which plan 1 does not",
                     s + 1,
                     agent.name
@@ -1246,7 +1265,7 @@ mod tests {
                 }],
                 ..RolloutConfig::default()
             }),
-            "hold for robot 9: no such robot in the plan"
+            "holds[0].robot: hold for robot 9: no such robot in the plan"
         );
         assert_eq!(
             err(RolloutConfig {
@@ -1257,14 +1276,14 @@ mod tests {
                 }],
                 ..RolloutConfig::default()
             }),
-            "hold for robot 1: waypoint 2 does not exist (it has 2)"
+            "holds[0].waypoint: hold for robot 1: waypoint 2 does not exist (it has 2)"
         );
         assert_eq!(
             err(RolloutConfig {
                 dt: 0.0,
                 ..RolloutConfig::default()
             }),
-            "control tick must be in (0, 1] s, got 0"
+            "dt: control tick must be in (0, 1] s, got 0"
         );
         // Every bad setting is named, not only the first.
         assert_eq!(
@@ -1274,8 +1293,8 @@ mod tests {
                 time_limit_s: Some(f64::NAN),
                 ..RolloutConfig::default()
             }),
-            "control tick must be in (0, 1] s, got 0; wall friction must be zero or more, \
-             got -1; time limit must be a positive number, got NaN"
+            "dt: control tick must be in (0, 1] s, got 0; wall_friction: wall friction must be \
+             zero or more, got -1; time_limit_s: time limit must be a positive number, got NaN"
         );
     }
 
