@@ -4,11 +4,14 @@
 //! starts, fetch points, goals, paths, trees). The clock is passed in, since library code
 //! never reads one (`Instant` natively, `performance.now()` in the browser).
 
+use super::ccbs::{Ccbs, Progress};
 use super::geometry::Point;
-use super::{plan, ContinuousAlgo, Params, Stats};
+use super::{cbs_result, cbs_search, plan, ContinuousAlgo, Params, PlanFailure, Stats};
 use crate::palette::robot_colour;
 use crate::plan::Plan;
 use crate::scenario::Scenario;
+use crate::stepper::{Step, Stepper};
+use std::collections::VecDeque;
 use std::fmt::Write;
 
 /// One planner's result.
@@ -30,18 +33,118 @@ pub fn compare(
     seed: u64,
     now_ms: &mut dyn FnMut() -> f64,
 ) -> Vec<Entry> {
-    algos
-        .iter()
-        .map(|algo| {
-            let started = now_ms();
-            let result = plan(scenario, algo, params, seed).map_err(|e| e.to_string());
-            Entry {
-                algo: algo.clone(),
-                millis: now_ms() - started,
-                result,
+    Comparison::new(scenario.clone(), algos, *params, seed, now_ms).run_to_end()
+}
+
+/// The comparison as a stepper, so that the page can spread it over frames: one step is one
+/// piece of one planner's work — a CBS planner's roadmap piece, low-level search or node
+/// ([`Ccbs::advance`]), or a whole RRT / RRT* plan (robots planned alone, quick) — and the
+/// step that finishes a planner carries its [`Entry`]. A planner's time is the sum of its
+/// steps' times on the clock `C` (the page's frames in between are not counted), so it
+/// matches what [`compare`] measures in one go. The clock only measures: what is planned
+/// never depends on it, as with every stepper.
+pub struct Comparison<C> {
+    scenario: Scenario,
+    pending: VecDeque<ContinuousAlgo>,
+    /// The CBS planner being stepped, with the time spent on it so far.
+    current: Option<(ContinuousAlgo, Ccbs, f64)>,
+    entries: Vec<Entry>,
+    params: Params,
+    seed: u64,
+    clock: C,
+}
+
+impl<C: FnMut() -> f64> Comparison<C> {
+    /// Compares `algos` in that order on `scenario`, with `params` and `seed` for each.
+    pub fn new(
+        scenario: Scenario,
+        algos: &[ContinuousAlgo],
+        params: Params,
+        seed: u64,
+        clock: C,
+    ) -> Self {
+        Comparison {
+            scenario,
+            pending: algos.iter().cloned().collect(),
+            current: None,
+            entries: Vec::new(),
+            params,
+            seed,
+            clock,
+        }
+    }
+
+    /// The entries of the planners finished so far, in order.
+    pub fn entries(&self) -> &[Entry] {
+        &self.entries
+    }
+
+    /// The planners not finished yet, the one being stepped first.
+    pub fn pending(&self) -> impl Iterator<Item = &ContinuousAlgo> {
+        self.current
+            .iter()
+            .map(|(algo, ..)| algo)
+            .chain(&self.pending)
+    }
+
+    fn record(
+        &mut self,
+        algo: ContinuousAlgo,
+        millis: f64,
+        result: Result<(Plan, Stats), PlanFailure>,
+    ) -> Entry {
+        let entry = Entry {
+            algo,
+            millis,
+            result: result.map_err(|e| e.to_string()),
+        };
+        self.entries.push(entry.clone());
+        entry
+    }
+}
+
+impl<C: FnMut() -> f64> Stepper for Comparison<C> {
+    /// The planner finished by this step, if one was.
+    type Event = Option<Entry>;
+    type Outcome = Vec<Entry>;
+
+    fn step(&mut self) -> Step<Option<Entry>, Vec<Entry>> {
+        let started = (self.clock)();
+        if let Some((algo, mut cbs, spent)) = self.current.take() {
+            let progress = cbs.advance();
+            let spent = spent + (self.clock)() - started;
+            return match progress {
+                Progress::Step(Step::Finished(outcome)) => {
+                    let result = cbs_result(&self.scenario, &cbs, outcome);
+                    Step::Working(Some(self.record(algo, spent, result)))
+                }
+                Progress::Step(Step::Working(_)) | Progress::Partial => {
+                    self.current = Some((algo, cbs, spent));
+                    Step::Working(None)
+                }
+            };
+        }
+        let Some(algo) = self.pending.pop_front() else {
+            return Step::Finished(self.entries.clone());
+        };
+        match algo.stage_choice() {
+            Some(choice) => match cbs_search(&self.scenario, &choice, &self.params, self.seed) {
+                Ok(cbs) => {
+                    self.current = Some((algo, cbs, (self.clock)() - started));
+                    Step::Working(None)
+                }
+                Err(failure) => {
+                    let spent = (self.clock)() - started;
+                    Step::Working(Some(self.record(algo, spent, Err(failure))))
+                }
+            },
+            None => {
+                let result = plan(&self.scenario, &algo, &self.params, self.seed);
+                let spent = (self.clock)() - started;
+                Step::Working(Some(self.record(algo, spent, result)))
             }
-        })
-        .collect()
+        }
+    }
 }
 
 /// A plain-text table, one row per planner.
@@ -234,6 +337,46 @@ mod tests {
     use crate::continuous::test_support::lab_grid;
     use crate::grid::Cell;
     use crate::scenario::Agent;
+
+    #[test]
+    fn stepping_a_comparison_gives_each_planners_own_plan_a_piece_at_a_time() {
+        let scenario = Scenario::new(
+            lab_grid(),
+            vec![
+                Agent::new(1, Cell::new(9, 9), Cell::new(3, 0)),
+                Agent::new(2, Cell::new(0, 9), Cell::new(6, 0)),
+            ],
+        );
+        let params = Params {
+            samples: 600,
+            ..Params::default()
+        };
+        let algos = [ContinuousAlgo::CbsRrt, ContinuousAlgo::Rrt];
+        let mut comparison = Comparison::new(scenario.clone(), &algos, params, 3, || 0.0);
+        assert_eq!(comparison.pending().count(), 2);
+        let (mut steps, mut finished) = (0, Vec::new());
+        let entries = loop {
+            match comparison.step() {
+                Step::Working(Some(entry)) => finished.push(entry.algo.clone()),
+                Step::Working(None) => {}
+                Step::Finished(entries) => break entries,
+            }
+            steps += 1;
+        };
+        // CBS over RRT took many pieces (roadmaps, low-level searches, nodes), not one.
+        assert!(steps > 4, "{steps} steps");
+        assert_eq!(finished, algos);
+        assert_eq!(comparison.pending().count(), 0);
+        for (entry, algo) in entries.iter().zip(&algos) {
+            let alone = plan(&scenario, algo, &params, 3).map(|(p, _)| p);
+            assert_eq!(
+                entry.result.as_ref().map(|(p, _)| p).ok(),
+                alone.as_ref().ok(),
+                "{}",
+                algo.name()
+            );
+        }
+    }
 
     #[test]
     fn compares_planners_in_a_table_and_side_by_side() {

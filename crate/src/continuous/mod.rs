@@ -30,7 +30,7 @@ pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
 use crate::scenario::{Problem, Scenario};
-use ccbs::{CbsFailure, Ccbs, CcbsOptions, CcbsSetup};
+use ccbs::{CbsFailure, CbsSolution, Ccbs, CcbsOptions, CcbsSetup};
 use geometry::Point;
 use hybrid::{StageChoice, StagePlanner};
 use roadmap::GridMoves;
@@ -402,6 +402,17 @@ pub fn plan_within(
     let mut cbs = cbs_search(scenario, &choice, params, seed)?;
     // A constraint-tree node replans a robot: ask before each one.
     let outcome = drive(&mut cbs, 1, keep_going).ok_or(PlanFailure::Stopped)?;
+    cbs_result(scenario, &cbs, outcome)
+}
+
+/// The plan and figures of a finished continuous CBS search `cbs` of `scenario` (its
+/// `outcome`), or why there is none: what [`plan`] returns for the CBS planners, for drivers
+/// that step the search themselves (the playground's comparator).
+pub fn cbs_result(
+    scenario: &Scenario,
+    cbs: &Ccbs,
+    outcome: Result<CbsSolution, CbsFailure>,
+) -> Result<(Plan, Stats), PlanFailure> {
     let solution = outcome.map_err(|failure| PlanFailure::Cbs {
         failure,
         names: agent_names(scenario),

@@ -2,16 +2,20 @@
 //! one seed through the core's `continuous::compare` and shows path length, planning time
 //! (performance.now() around each planner), tree nodes and smoothness (total turning angle)
 //! in a table, and the core's side-by-side plots (obstacles, starts, fetch points, goals,
-//! paths, trees), which can be downloaded as SVG. One planner runs per animation frame, so
-//! the page redraws (and shows progress) between planners. The hybrid planner takes the
-//! planner of each stage of each robot from the panel (grid A*, RRT or RRT*).
+//! paths, trees), which can be downloaded as SVG. The core's `Comparison` stepper runs under
+//! the frame budget ([`run_frame`]): a CBS planner is stepped a roadmap piece, a low-level
+//! search or a node at a time, so no frame waits for one that runs to its node limit, and the
+//! table fills in (with progress) as planners finish. The hybrid planner takes the planner of
+//! each stage of each robot from the panel (grid A*, RRT or RRT*).
 
 use crate::browser::{self, now_ms};
-use gloo_render::{request_animation_frame, AnimationFrame};
-use planlab::continuous::compare::{compare, svg, Entry};
+use crate::frame_budget::{run_frame, Flow};
+use crate::frame_loop::FrameLoop;
+use planlab::continuous::compare::{svg, Comparison, Entry};
 use planlab::continuous::hybrid::{StageChoice, StagePlanner};
 use planlab::continuous::{ContinuousAlgo, Params};
 use planlab::scenario::Scenario;
+use planlab::stepper::{Step, Stepper};
 use std::rc::Rc;
 use web_sys::HtmlInputElement;
 use yew::prelude::*;
@@ -62,12 +66,26 @@ pub struct ComparatorPanelProps {
     pub scenario: Rc<Scenario>,
 }
 
-/// A run in progress or done: the scenario it was for and the entries so far.
+/// A run in progress or done, as shown: the scenario it was for, the entries so far and the
+/// planners still to finish.
 #[derive(Clone)]
 struct Run {
     scenario: Rc<Scenario>,
     pending: Vec<ContinuousAlgo>,
     entries: Vec<Entry>,
+}
+
+/// The core's comparison, stepped by the frame loop; the page's clock times each planner.
+type Stepped = Comparison<fn() -> f64>;
+
+impl Run {
+    fn of(scenario: Rc<Scenario>, comparison: &Stepped) -> Run {
+        Run {
+            scenario,
+            pending: comparison.pending().cloned().collect(),
+            entries: comparison.entries().to_vec(),
+        }
+    }
 }
 
 #[function_component]
@@ -76,30 +94,34 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
     let samples = use_state(|| 2000u32);
     let seed = use_state(|| 1u64);
     let run = use_state(|| None::<Run>);
-    let frame = use_mut_ref(|| None::<AnimationFrame>);
+    let comparison = use_mut_ref(|| None::<Stepped>);
     let error = use_state(|| None::<String>);
     let stage_choice = use_state(|| None::<Vec<Vec<StagePlanner>>>);
     let stages = stage_planners(&stage_choice, &props.scenario);
 
-    // Runs the next pending planner one frame later, until none is left.
+    // While planners are pending, each frame steps the comparison for the frame's budget
+    // (handing the frame back early when a planner finishes, so its row shows at once).
+    let running = run.as_ref().is_some_and(|r| !r.pending.is_empty());
     {
-        let (run, frame, samples, seed) = (run.clone(), frame.clone(), *samples, *seed);
-        use_effect_with(run.as_ref().map(|r| r.entries.len()), move |_| {
-            let next = run.as_ref().filter(|r| !r.pending.is_empty()).cloned();
-            if let Some(mut current) = next {
-                let handle = request_animation_frame(move |_| {
-                    let algo = current.pending.remove(0);
-                    let params = Params {
-                        samples,
-                        ..Params::default()
-                    };
-                    let mut entries =
-                        compare(&current.scenario, &[algo], &params, seed, &mut now_ms);
-                    current.entries.append(&mut entries);
-                    run.set(Some(current));
-                });
-                *frame.borrow_mut() = Some(handle);
-            }
+        let (run, comparison) = (run.clone(), comparison.clone());
+        use_effect_with(running, move |&running| {
+            let frames = running.then(|| {
+                FrameLoop::start(move |_| {
+                    let mut stepped = comparison.borrow_mut();
+                    let Some(c) = stepped.as_mut() else { return };
+                    run_frame(u64::MAX, || match c.step() {
+                        Step::Working(None) => Flow::More,
+                        Step::Working(Some(_)) | Step::Finished(_) => Flow::Stop,
+                    });
+                    if let Some(shown) = run.as_ref() {
+                        if shown.entries.len() != c.entries().len() || c.pending().next().is_none()
+                        {
+                            run.set(Some(Run::of(shown.scenario.clone(), c)));
+                        }
+                    }
+                })
+            });
+            move || drop(frames)
         });
     }
 
@@ -129,16 +151,16 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
         })
     };
     let on_run = {
-        let (run, chosen, scenario, frame, stages) = (
+        let (run, chosen, scenario, comparison, stages) = (
             run.clone(),
             chosen.clone(),
             props.scenario.clone(),
-            frame.clone(),
+            comparison.clone(),
             stages.clone(),
         );
+        let (samples, seed) = (*samples, *seed);
         Callback::from(move |_: MouseEvent| {
-            frame.borrow_mut().take();
-            let pending = PLANNERS
+            let algos: Vec<ContinuousAlgo> = PLANNERS
                 .iter()
                 .zip(chosen.iter())
                 .filter(|(_, &on)| on)
@@ -149,11 +171,27 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
                     algo => Some(algo),
                 })
                 .collect();
-            run.set(Some(Run {
-                scenario: scenario.clone(),
-                pending,
-                entries: Vec::new(),
-            }));
+            let params = Params {
+                samples,
+                ..Params::default()
+            };
+            let stepped: Stepped =
+                Comparison::new((*scenario).clone(), &algos, params, seed, now_ms);
+            run.set(Some(Run::of(scenario.clone(), &stepped)));
+            *comparison.borrow_mut() = Some(stepped);
+        })
+    };
+    // Stop keeps the planners finished so far and drops the rest.
+    let on_stop = {
+        let (run, comparison) = (run.clone(), comparison.clone());
+        Callback::from(move |_: MouseEvent| {
+            comparison.borrow_mut().take();
+            if let Some(shown) = run.as_ref() {
+                run.set(Some(Run {
+                    pending: Vec::new(),
+                    ..shown.clone()
+                }));
+            }
         })
     };
     let on_download = {
@@ -218,7 +256,6 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
             html! { <div class="stage-row"><span class="stage-robot">{ format!("robot {}", agent.name) }</span>{ selects }</div> }
         })
         .collect();
-    let running = run.as_ref().is_some_and(|r| !r.pending.is_empty());
     let stale = run
         .as_ref()
         .is_some_and(|r| !running && *r.scenario != *props.scenario);
@@ -240,6 +277,9 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
                            value={seed.to_string()} oninput={number_input(seed.clone(), 9999)} /></label>
                 <button id="compare-run" onclick={on_run} disabled={running || !chosen.iter().any(|&c| c)}>
                     { if running { "Running…" } else { "Run" } }</button>
+                if running {
+                    <button id="compare-stop" onclick={on_stop}>{ "Stop" }</button>
+                }
                 <button id="compare-download" onclick={on_download}
                         disabled={running || run.as_ref().is_none_or(|r| r.entries.is_empty())}>
                     { "Download SVG" }</button>
@@ -279,7 +319,13 @@ fn view_run(run: &Run) -> Html {
     let pending: Html = run
         .pending
         .iter()
-        .map(|a| html! { <tr class="pending"><th scope="row">{ a.name() }</th><td colspan="6">{ "waiting…" }</td></tr> })
+        .enumerate()
+        .map(|(i, a)| {
+            html! {
+                <tr class="pending"><th scope="row">{ a.name() }</th>
+                    <td colspan="6">{ if i == 0 { "running…" } else { "waiting…" } }</td></tr>
+            }
+        })
         .collect();
     let plots = (!run.entries.is_empty())
         .then(|| Html::from_html_unchecked(AttrValue::from(svg(&run.scenario, &run.entries))));
