@@ -53,6 +53,7 @@ pub mod io;
 pub mod nmpc;
 pub mod palette;
 pub mod plan;
+pub mod planner_choice;
 pub mod robot;
 pub mod scenario;
 pub mod search;

@@ -2,11 +2,12 @@
 
 use super::continuous_args::ContinuousArgs;
 use super::files::{load_scenario, report_problems, write_text};
-use super::planning::{Choice, PlanningArgs};
+use super::planning::PlanningArgs;
 use planlab::check::check_grid_plan;
 use planlab::continuous::ContinuousAlgo;
 use planlab::io;
 use planlab::plan::Plan;
+use planlab::planner_choice::Family;
 use planlab::robot::collision::{CollisionKind, World};
 use planlab::robot::preset::RobotPreset;
 use planlab::robot::rollout::Rollout;
@@ -54,7 +55,7 @@ pub fn run(args: Args) -> ExitCode {
         Ok(s) => s,
         Err(problems) => return report_problems(&problems),
     };
-    if let Choice::Continuous(algo) = args.planning.choice() {
+    if let Family::Continuous(algo) = args.planning.choice() {
         return plan_continuous(&args, &scenario, &algo);
     }
     let (outcome, took) = match args.planning.run(&scenario) {
@@ -68,7 +69,7 @@ pub fn run(args: Args) -> ExitCode {
         }
     };
     let st = &solution.statistics;
-    let stats = io::grid_statistics(&algorithm_name(&args), st, took.as_secs_f64());
+    let stats = io::grid_statistics(algorithm_name(&args), st, took.as_secs_f64());
     if let Err(e) = write(&args, &solution.plan, stats) {
         return report_problems(&[e]);
     }
@@ -112,12 +113,8 @@ fn report_violations(args: &Args, scenario: &Scenario, plan: &Plan) -> ExitCode 
     ExitCode::FAILURE
 }
 
-fn algorithm_name(args: &Args) -> String {
-    use clap::ValueEnum;
-    args.planning
-        .algo
-        .to_possible_value()
-        .map_or_else(String::new, |v| v.get_name().to_owned())
+fn algorithm_name(args: &Args) -> &'static str {
+    args.planning.algo.name()
 }
 
 /// Writes the plan with its statistics section.
@@ -163,7 +160,7 @@ fn plan_continuous(args: &Args, scenario: &Scenario, algo: &ContinuousAlgo) -> E
     let mut put = |k: &str, v: Value| {
         stats.insert(Value::String(k.into()), v);
     };
-    put("algorithm", Value::String(algorithm_name(args)));
+    put("algorithm", Value::String(algorithm_name(args).to_owned()));
     put("seed", args.planning.seed.into());
     put("radius", params.radius.into());
     put("path_length", st.path_length.into());

@@ -2,8 +2,7 @@
 //! planner under a time limit.
 
 use super::numbers::{whole, WALL_SECONDS};
-use planlab::continuous::hybrid::StageChoice;
-use planlab::continuous::ContinuousAlgo;
+use planlab::planner_choice::{Family, PlannerChoice};
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{CbsOptions, DEFAULT_MAX_NODES};
 use planlab::search::eecbs::Suboptimality;
@@ -13,44 +12,6 @@ use planlab::search::planner::{planner, Algorithm, PlannerOptions};
 use planlab::search::prioritised::PrioritisedOptions;
 use planlab::stepper::run_with_time_limit;
 use std::time::{Duration, Instant};
-
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum AlgoArg {
-    /// Each robot alone by grid A* (robots ignore each other).
-    Astar,
-    /// Optimal CBS, planning all fetch stages jointly.
-    Cbs,
-    /// Bounded-suboptimal EECBS: cost at most --suboptimality times the optimum.
-    Eecbs,
-    /// The lab's old way: CBS per stage, concatenated.
-    CbsStaged,
-    /// Prioritised planning: fast, suboptimal.
-    Prioritised,
-    /// RRT per robot in the continuous workspace (refused if the robots would collide).
-    Rrt,
-    /// RRT* per robot in the continuous workspace (refused if the robots would collide).
-    RrtStar,
-    /// CBS in continuous time with RRT for every stage.
-    CbsRrt,
-    /// CBS in continuous time with RRT* for every stage.
-    CbsRrtStar,
-    /// CBS in continuous time, grid A* to the fetch points and RRT* to the goal.
-    Hybrid,
-}
-
-/// Which family a chosen algorithm belongs to: grid plans (integer cells, one per time step)
-/// or continuous plans (float waypoints, robots as disks).
-pub enum Choice {
-    Grid(Algorithm),
-    Continuous(ContinuousAlgo),
-}
-
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum HeuristicArg {
-    None,
-    Cg,
-    Wdg,
-}
 
 /// `--suboptimality W`: a number ≥ 1.
 fn parse_suboptimality(text: &str) -> Result<Suboptimality, String> {
@@ -65,7 +26,7 @@ fn parse_suboptimality(text: &str) -> Result<Suboptimality, String> {
 #[derive(clap::Args, Clone, Debug)]
 pub struct PlanningArgs {
     #[arg(long, value_enum, default_value = "cbs")]
-    pub algo: AlgoArg,
+    pub algo: PlannerChoice,
     /// Stop CBS after expanding this many nodes (1..=1000000000).
     #[arg(long, default_value_t = DEFAULT_MAX_NODES, value_name = "N",
           value_parser = whole(1u64..=1_000_000_000))]
@@ -93,7 +54,7 @@ pub struct PlanningArgs {
     pub suboptimality: Suboptimality,
     /// CBS high-level heuristic.
     #[arg(long, value_enum, default_value = "wdg")]
-    pub heuristic: HeuristicArg,
+    pub heuristic: Heuristic,
     /// Prioritised planning: robot orders to try after the first fails.
     #[arg(long, default_value_t = 200, value_name = "N", value_parser = whole(0u32..=1_000_000))]
     pub restarts: u32,
@@ -103,28 +64,16 @@ pub struct PlanningArgs {
 }
 
 impl PlanningArgs {
-    pub fn choice(&self) -> Choice {
-        match self.algo {
-            AlgoArg::Astar => Choice::Grid(Algorithm::Astar),
-            AlgoArg::Cbs => Choice::Grid(Algorithm::Cbs),
-            AlgoArg::Eecbs => Choice::Grid(Algorithm::Eecbs),
-            AlgoArg::CbsStaged => Choice::Grid(Algorithm::CbsStaged),
-            AlgoArg::Prioritised => Choice::Grid(Algorithm::Prioritised),
-            AlgoArg::Rrt => Choice::Continuous(ContinuousAlgo::Rrt),
-            AlgoArg::RrtStar => Choice::Continuous(ContinuousAlgo::RrtStar),
-            AlgoArg::CbsRrt => Choice::Continuous(ContinuousAlgo::CbsRrt),
-            AlgoArg::CbsRrtStar => Choice::Continuous(ContinuousAlgo::CbsRrtStar),
-            AlgoArg::Hybrid => {
-                Choice::Continuous(ContinuousAlgo::Hybrid(StageChoice::AStarThenRrtStar))
-            }
-        }
+    /// The chosen planner's family: a grid or a continuous planner.
+    pub fn choice(&self) -> Family {
+        self.algo.family()
     }
 
     /// The grid planner chosen, or why a continuous one cannot be used here.
     pub fn grid_algorithm(&self) -> Result<Algorithm, Vec<String>> {
         match self.choice() {
-            Choice::Grid(a) => Ok(a),
-            Choice::Continuous(c) => Err(vec![format!(
+            Family::Grid(a) => Ok(a),
+            Family::Continuous(c) => Err(vec![format!(
                 "--algo {}: a continuous planner; `planlab plan` runs it, and \
                  `planlab bench-rrt` measures it",
                 c.name()
@@ -140,11 +89,7 @@ impl PlanningArgs {
                 target_reasoning: !self.no_target_reasoning,
                 rectangle_reasoning: !self.no_rectangle_reasoning,
                 corridor_reasoning: !self.no_corridor_reasoning,
-                heuristic: match self.heuristic {
-                    HeuristicArg::None => Heuristic::None,
-                    HeuristicArg::Cg => Heuristic::Cg,
-                    HeuristicArg::Wdg => Heuristic::Wdg,
-                },
+                heuristic: self.heuristic,
                 max_nodes: self.max_nodes,
             },
             suboptimality: self.suboptimality,

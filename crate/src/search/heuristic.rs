@@ -10,8 +10,9 @@
 //! Both are admissible for any subset of edges, so a component too large to solve exactly
 //! falls back to a weight-sum over a greedy matching, still a lower bound.
 
-/// Which high-level heuristic CBS uses.
+/// Which high-level heuristic CBS uses (`--heuristic none|cg|wdg`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Heuristic {
     /// h = 0: plain (I)CBS.
     None,
