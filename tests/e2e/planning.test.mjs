@@ -2,6 +2,7 @@
 // with the searched cells drawn, the outcome in plain words and the plan played back.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
 import { sharedPlayground, openPlayground, screenshot, showMode, eventually, fixture } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
@@ -142,6 +143,32 @@ test('the staged plan of the lab pair: its seam conflict marked on the timeline 
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
   await eventually(async () => assert.equal(await page.locator('.plan-conflicts').count(), 0));
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+// Issue 14: the same CBS in the page as natively. The page times one benchmark instance
+// (32 × 32, 40 robots) in frame-sized slices; the nodes it expands must be the native run's,
+// and both times are printed side by side (a measurement, not an assertion).
+test('CBS on a benchmark instance in this browser: the native run\'s nodes, and its time next to native', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.click('[data-cmd=time-benchmark]');
+  const result = page.locator('.speed-result');
+  await result.waitFor({ timeout: 120000 });
+  const wasm = { ms: Number(await result.getAttribute('data-ms')), nodes: Number(await result.getAttribute('data-nodes')), soc: Number(await result.getAttribute('data-sum-of-costs')) };
+  const cli = process.env.PLANLAB_RELEASE_CLI ?? process.env.PLANLAB_CLI;
+  if (!cli) {
+    console.log(`benchmark in the browser: ${wasm.nodes} nodes, sum of costs ${wasm.soc}, ${wasm.ms} ms (no CLI to compare with)`);
+  } else {
+    const out = execFileSync(cli, ['bench', fixture('benchmark'), '--algo', 'cbs', '--filter', 'agents40_ex15'], { encoding: 'utf8' });
+    const row = out.split('\n').find((l) => l.includes('agents40_ex15'));
+    const [, , soc, , seconds, nodes] = row.trim().split(/\s+/);
+    assert.equal(wasm.nodes, Number(nodes), `the browser expanded ${wasm.nodes} nodes, natively ${nodes}`);
+    assert.equal(wasm.soc, Number(soc));
+    const native = Number(seconds) * 1000;
+    const kind = process.env.PLANLAB_RELEASE_CLI ? 'release' : 'debug';
+    console.log(`benchmark agents40_ex15: ${wasm.nodes} nodes, sum of costs ${wasm.soc}; browser (wasm) ${wasm.ms.toFixed(0)} ms, native ${kind} ${native.toFixed(0)} ms, ratio ${(wasm.ms / native).toFixed(2)}`);
+  }
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

@@ -15,4 +15,8 @@ trunk build --release
 # The CLI checks what the playground downloads (env.yaml, cbs_output.yaml).
 cargo build -q -p planlab --bin planlab
 export PLANLAB_CLI="$root/target/debug/planlab"
+# The release binary, when a release stage built it, for timings the page is compared with.
+if [ -x "$root/target/release/planlab" ]; then
+  export PLANLAB_RELEASE_CLI="$root/target/release/planlab"
+fi
 node --test --test-concurrency=1 tests/e2e/

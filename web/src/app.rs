@@ -20,6 +20,7 @@ use crate::components::planner_panel::PlannerPanel;
 use crate::components::problems::Problems;
 use crate::components::robot_list::RobotList;
 use crate::components::rrt_panel::RrtPanel;
+use crate::components::speed_panel::SpeedPanel;
 use crate::components::stats::Stats;
 use crate::components::timeline::Timeline;
 use crate::components::toolbar::Toolbar;
@@ -213,6 +214,7 @@ pub fn App(props: &AppProps) -> Html {
                     <FilesPanel {on_files} {on_error} {on_export_env} {on_export_svg} {on_share}
                                 share_url={(*share_url).clone()} />
                     <Legend />
+                    <SpeedPanel />
                 </aside>
             </main>
             // The modes with an arena of their own.

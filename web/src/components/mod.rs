@@ -15,6 +15,7 @@ pub mod planner_panel;
 pub mod problems;
 pub mod robot_list;
 pub mod rrt_panel;
+pub mod speed_panel;
 pub mod stats;
 pub mod timeline;
 pub mod toolbar;
