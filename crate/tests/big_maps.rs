@@ -1,7 +1,8 @@
 //! Huge maps and huge instances end cleanly: on a 512 × 512 map with robots crossing it,
 //! every planner either plans (a plan that checks) or says which table would not fit in
-//! memory, within a bounded number of steps, and 1000 robots are refused before any big
-//! table is built. The same checks run natively and in the browser, where running out of
+//! memory, within a bounded number of steps; 20 robots crossing it (1000-step paths) are
+//! planned by every planner, a search that really fills the memory limit stops with what it
+//! stored, and 1000 robots are refused before any big table is built. The same checks run natively and in the browser, where running out of
 //! memory would kill the page. The 200-robot run builds 200 distance maps of 262 144 cells
 //! per planner, which takes a minute unoptimised, so it runs in release only:
 //! `cargo test --release -p planlab --test big_maps`.
@@ -87,8 +88,8 @@ fn outcome(s: &Scenario, algorithm: Algorithm) -> Outcome {
 }
 
 /// A plan that checks (conflicts allowed only where the algorithm ignores other robots), or
-/// a memory refusal naming the map size and the limit.
-fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm, outcome: Outcome) {
+/// (unless `must_plan`) a memory refusal naming the map size and the limit.
+fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm, outcome: Outcome, must_plan: bool) {
     match outcome {
         Outcome::Solved(sol) => {
             assert_eq!(sol.plan.agents.len(), s.agents.len());
@@ -101,6 +102,7 @@ fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm, outcome: Outcome)
             }
         }
         Outcome::BudgetExhausted { message, .. } => {
+            assert!(!must_plan, "{}: {message}", algorithm.name());
             assert!(
                 message.contains("MB for a 512 × 512 map") && message.contains("the limit is"),
                 "{}: {message}",
@@ -111,15 +113,32 @@ fn assert_plans_or_refuses(s: &Scenario, algorithm: Algorithm, outcome: Outcome)
     }
 }
 
-fn long_paths_are_refused_with_the_memory_they_would_need() {
-    // Two robots crossing: the second one's space-time table spans the first one's path.
-    let s = crossing(2);
+/// A 512 × 512 map split by a wall down column 256 with one gap, at its top: robot 1 crosses
+/// the right half (765 steps) to park in the gap just before robot 2, from the far corner of
+/// the left half, could pass it (767 steps). Robot 2 then has no path, and its space-time
+/// search, with a horizon of 766 steps, has some 100 million states left of the wall to rule
+/// out: far more than fit in the memory limit.
+fn walled_off() -> Scenario {
+    let side = MAX_SIDE as i32;
+    let mut grid = Grid::new(MAX_SIDE.into(), MAX_SIDE.into()).unwrap();
+    for y in 1..side {
+        grid.set_blocked(Cell::new(side / 2, y), true);
+    }
+    let agents = vec![
+        Agent::new(1, Cell::new(side - 1, side - 2), Cell::new(side / 2, 0)),
+        Agent::new(2, Cell::new(0, side - 1), Cell::new(side - 1, side - 1)),
+    ];
+    Scenario::new(grid, agents)
+}
+
+fn a_search_that_fills_the_memory_limit_stops_with_what_it_stored() {
+    let s = walled_off();
     let Outcome::BudgetExhausted { message, .. } = outcome(&s, Algorithm::Prioritised) else {
         panic!("expected a memory refusal");
     };
     assert!(
-        message.starts_with("planning robot 2: the space-time search would need")
-            && message.ends_with("MB for a 512 × 512 map over 1023 steps; the limit is 512 MB"),
+        message.starts_with("planning robot 2: the space-time search (")
+            && message.contains(" states) would need 513 MB for a 512 × 512 map over 766 steps; the limit is 512 MB"),
         "{message}"
     );
 }
@@ -169,10 +188,10 @@ fn wide_crossing() -> Scenario {
 mod native {
     use super::*;
 
-    fn every_planner_ends_cleanly_on_robots_crossing_a_512_map(robots: i32) {
+    fn every_planner_ends_cleanly_on_robots_crossing_a_512_map(robots: i32, must_plan: bool) {
         let s = crossing(robots);
         for algorithm in Algorithm::ALL {
-            assert_plans_or_refuses(&s, algorithm, outcome(&s, algorithm));
+            assert_plans_or_refuses(&s, algorithm, outcome(&s, algorithm), must_plan);
         }
     }
 
@@ -195,20 +214,21 @@ mod native {
         }
     }
 
+    /// Paths of 1000 steps and more: the space-time searches store only what they visit.
     #[test]
-    fn every_planner_ends_cleanly_on_20_robots_crossing_a_512_map() {
-        every_planner_ends_cleanly_on_robots_crossing_a_512_map(20);
+    fn every_planner_plans_20_robots_crossing_a_512_map() {
+        every_planner_ends_cleanly_on_robots_crossing_a_512_map(20, true);
     }
 
     #[test]
     #[cfg_attr(debug_assertions, ignore = "a minute unoptimised: run with --release")]
     fn every_planner_ends_cleanly_on_200_robots_crossing_a_512_map() {
-        every_planner_ends_cleanly_on_robots_crossing_a_512_map(200);
+        every_planner_ends_cleanly_on_robots_crossing_a_512_map(200, false);
     }
 
     #[test]
-    fn long_paths_are_refused_with_the_memory_they_would_need() {
-        super::long_paths_are_refused_with_the_memory_they_would_need();
+    fn a_search_that_fills_the_memory_limit_stops_with_what_it_stored() {
+        super::a_search_that_fills_the_memory_limit_stops_with_what_it_stored();
     }
 
     #[test]
@@ -240,7 +260,7 @@ mod browser {
     }
 
     #[wasm_bindgen_test]
-    async fn every_planner_ends_cleanly_on_20_robots_crossing_a_512_map() {
+    async fn every_planner_plans_20_robots_crossing_a_512_map() {
         let s = crossing(20);
         for algorithm in Algorithm::ALL {
             let mut run = Run::new(&s, algorithm);
@@ -250,13 +270,13 @@ mod browser {
                 }
                 yield_to_browser().await;
             };
-            assert_plans_or_refuses(&s, algorithm, outcome);
+            assert_plans_or_refuses(&s, algorithm, outcome, true);
         }
     }
 
     #[wasm_bindgen_test]
-    fn long_paths_are_refused_with_the_memory_they_would_need() {
-        super::long_paths_are_refused_with_the_memory_they_would_need();
+    fn a_search_that_fills_the_memory_limit_stops_with_what_it_stored() {
+        super::a_search_that_fills_the_memory_limit_stops_with_what_it_stored();
     }
 
     #[wasm_bindgen_test]

@@ -2,8 +2,11 @@
 //! times, moves it must not make, and (as a soft preference) where the other robots are, so
 //! that among equally short paths it picks one that gets in their way least.
 //!
-//! Both tables are flat arrays indexed by (time, cell), rebuilt in place for every search so
-//! that the hot loop does a shift and a mask, never a hash.
+//! Both tables are [`CellTimes`], rebuilt in place for every search and looked up once per
+//! move at (arrival cell, arrival time): flat arrays by (time, cell) when cells × horizon is
+//! small (the hot loop then does a shift and a mask), sparse by cell above that, so that
+//! their memory grows with the constraints and the other robots' path steps, not with
+//! cells × time. Never a hash.
 
 use super::distance::{SearchGrid, NONE};
 
@@ -89,61 +92,191 @@ pub fn opposite(d: usize) -> usize {
     (d + 2) % 4
 }
 
-/// Constraints of one robot as bit tables by (time, cell).
+/// Values by (cell, time) below a horizon, for one search. Small tables (cells × horizon up
+/// to [`DENSE_CELL_TIMES`]) are a flat array by (time, cell), the fastest lookup; bigger ones
+/// are sparse: per cell, its entries sorted by time (compressed rows, built by a counting
+/// sort), so memory grows with the entries, not with cells × time. Both answer the same.
+#[derive(Debug, Default)]
+pub struct CellTimes {
+    cells: usize,
+    dense: bool,
+    /// Dense: the value per `t * cells + cell`.
+    flat: Vec<u16>,
+    /// Sparse: `starts[cell]..starts[cell + 1]` index `entries`.
+    starts: Vec<u32>,
+    /// Sparse: (time, value), by cell then time, one per (cell, time).
+    entries: Vec<(u32, u32)>,
+    /// Sparse, while recording: (cell, time, value), before sorting.
+    pending: Vec<(u32, u32, u32)>,
+    /// How the values recorded at one (cell, time) combine.
+    combine: Option<fn(u32, u32) -> u32>,
+    /// Tests: sparse whatever the size.
+    #[cfg(test)]
+    pub(crate) never_dense: bool,
+}
+
+/// The most (cell, time) slots a [`CellTimes`] table holds densely (2 bytes each: 8 MB).
+const DENSE_CELL_TIMES: u64 = 4 << 20;
+
+impl CellTimes {
+    /// Empties the table for `cells` cells and times below `horizon`; values recorded at one
+    /// (cell, time) combine with `combine` (commutative and associative, so the order they
+    /// come in does not matter).
+    fn begin(&mut self, cells: usize, horizon: u32, combine: fn(u32, u32) -> u32) {
+        self.cells = cells;
+        self.combine = Some(combine);
+        self.dense = cells as u64 * u64::from(horizon) <= DENSE_CELL_TIMES;
+        #[cfg(test)]
+        {
+            self.dense &= !self.never_dense;
+        }
+        self.pending.clear();
+        if self.dense {
+            self.flat.clear();
+            self.flat.resize(cells * horizon as usize, 0);
+            self.starts = Vec::new();
+            self.entries = Vec::new();
+            self.pending = Vec::new();
+        } else {
+            self.flat = Vec::new();
+        }
+    }
+
+    /// Records `value` (below 2^16) at (cell, t), t below the horizon.
+    fn record(&mut self, cell: u32, t: u32, value: u32) {
+        debug_assert!(value <= u32::from(u16::MAX));
+        if self.dense {
+            let combine = self.combine.expect("begun");
+            let slot = &mut self.flat[t as usize * self.cells + cell as usize];
+            *slot = combine(u32::from(*slot), value) as u16;
+        } else {
+            self.pending.push((cell, t, value));
+        }
+    }
+
+    /// Makes what was recorded ready for lookups.
+    fn finish(&mut self) {
+        if self.dense {
+            return;
+        }
+        let (cells, combine) = (self.cells, self.combine.expect("begun"));
+        self.starts.clear();
+        self.starts.resize(cells + 1, 0);
+        for &(cell, _, _) in &self.pending {
+            self.starts[cell as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.entries.clear();
+        self.entries.resize(self.pending.len(), (0, 0));
+        // Scatter, using starts[cell] as the cell's fill position, then shift back.
+        for &(cell, t, value) in &self.pending {
+            let at = &mut self.starts[cell as usize];
+            self.entries[*at as usize] = (t, value);
+            *at += 1;
+        }
+        for c in (1..=cells).rev() {
+            self.starts[c] = self.starts[c - 1];
+        }
+        self.starts[0] = 0;
+        // Sort each cell's run by time and combine equal times, compacting in place.
+        let mut out = 0;
+        for c in 0..cells {
+            let (from, to) = (self.starts[c] as usize, self.starts[c + 1] as usize);
+            self.starts[c] = out as u32;
+            self.entries[from..to].sort_unstable_by_key(|&(t, _)| t);
+            for i in from..to {
+                let (t, v) = self.entries[i];
+                if out > self.starts[c] as usize && self.entries[out - 1].0 == t {
+                    let prev = &mut self.entries[out - 1].1;
+                    *prev = combine(*prev, v);
+                } else {
+                    self.entries[out] = (t, v);
+                    out += 1;
+                }
+            }
+        }
+        self.starts[cells] = out as u32;
+        self.entries.truncate(out);
+        self.pending.clear();
+    }
+
+    /// The value at (cell, t), t below the horizon; 0 if none.
+    fn get(&self, cell: u32, t: u32) -> u32 {
+        if self.dense {
+            return u32::from(self.flat[t as usize * self.cells + cell as usize]);
+        }
+        let c = cell as usize;
+        let run = &self.entries[self.starts[c] as usize..self.starts[c + 1] as usize];
+        if run.is_empty() {
+            return 0;
+        }
+        run.binary_search_by_key(&t, |&(s, _)| s)
+            .map_or(0, |i| run[i].1)
+    }
+
+    /// Calls `f` on the values at `cell` at times from `after` + 1 to `below` - 1.
+    fn each_between(&self, cell: u32, after: u32, below: u32, mut f: impl FnMut(u32)) {
+        if self.dense {
+            for t in after.saturating_add(1)..below {
+                f(self.get(cell, t));
+            }
+        } else {
+            let c = cell as usize;
+            let run = &self.entries[self.starts[c] as usize..self.starts[c + 1] as usize];
+            run.iter()
+                .filter(|&&(t, _)| t > after && t < below)
+                .for_each(|&(_, v)| f(v));
+        }
+    }
+
+    /// Bytes held (by capacity).
+    fn bytes(&self) -> u64 {
+        (self.flat.capacity() * 2
+            + self.starts.capacity() * 4
+            + self.entries.capacity() * 8
+            + self.pending.capacity() * 12) as u64
+    }
+}
+
+/// The vertex-ban bit of a [`ConstraintTable`] entry; bit `d` (0–3) bans arriving at the
+/// cell by a move in direction `d`.
+const VERTEX_BAN: u32 = 1 << 4;
+
+/// Constraints of one robot, sparse by (cell, time).
 #[derive(Debug, Default)]
 pub struct ConstraintTable {
-    cells: usize,
     /// One more than the latest constrained time; nothing is banned from then on.
     horizon: u32,
-    vertex: Vec<u64>,
-    /// Index `(t * cells + from) * 4 + direction`.
-    edge: Vec<u64>,
+    /// Per cell and time: [`VERTEX_BAN`] if the robot may not be there, bit `d` if it may
+    /// not arrive there by a move in direction `d`.
+    pub(crate) bans: CellTimes,
     /// The latest time the robot's goal is banned, if ever: it may only finish after that.
     goal_banned_until: Option<u32>,
     /// Per cell, the time from which it is banned for good ([`NONE`] if never).
     banned_from: Vec<u32>,
 }
 
-fn set_bit(bits: &mut [u64], i: usize) {
-    bits[i / 64] |= 1 << (i % 64);
-}
-
-fn get_bit(bits: &[u64], i: usize) -> bool {
-    bits[i / 64] >> (i % 64) & 1 == 1
-}
-
 impl ConstraintTable {
-    /// Bytes the table takes for constraints up to (not including) time `horizon`.
-    pub fn bytes_needed(grid: &SearchGrid, horizon: u32) -> u64 {
-        let cells = grid.cell_count() as u64;
-        (u64::from(horizon) * cells * 5).div_ceil(8) + cells * 4
-    }
-
     pub fn rebuild<'a>(
         &mut self,
         grid: &SearchGrid,
         goal: u32,
         constraints: impl Iterator<Item = &'a Constraint> + Clone,
     ) {
-        self.cells = grid.cell_count();
+        let cells = grid.cell_count();
         self.horizon = constraints.clone().map(|c| c.time() + 1).max().unwrap_or(0);
-        let slots = self.horizon as usize * self.cells;
-        self.vertex.clear();
-        self.vertex.resize(slots.div_ceil(64), 0);
-        self.edge.clear();
-        self.edge.resize((slots * 4).div_ceil(64), 0);
+        self.bans.begin(cells, self.horizon, |a, b| a | b);
         self.goal_banned_until = None;
         self.banned_from.clear();
-        self.banned_from.resize(self.cells, NONE);
+        self.banned_from.resize(cells, NONE);
         for c in constraints {
             match *c {
                 Constraint::Vertex { cell, t } => self.ban_vertex(goal, cell, t),
                 Constraint::Edge { from, to, t } => {
                     if let Some(d) = direction(grid, from, to) {
-                        set_bit(
-                            &mut self.edge,
-                            (t as usize * self.cells + from as usize) * 4 + d,
-                        );
+                        self.bans.record(to, t, 1 << d);
                     }
                 }
                 Constraint::Unfinished { t, .. } => {
@@ -168,10 +301,11 @@ impl ConstraintTable {
                 }
             }
         }
+        self.bans.finish();
     }
 
     fn ban_vertex(&mut self, goal: u32, cell: u32, t: u32) {
-        set_bit(&mut self.vertex, t as usize * self.cells + cell as usize);
+        self.bans.record(cell, t, VERTEX_BAN);
         if cell == goal {
             self.goal_banned_until = Some(self.goal_banned_until.map_or(t, |g| g.max(t)));
         }
@@ -181,18 +315,27 @@ impl ConstraintTable {
         self.horizon
     }
 
-    pub fn vertex_banned(&self, cell: u32, t: u32) -> bool {
-        t >= self.banned_from[cell as usize]
-            || (t < self.horizon && get_bit(&self.vertex, t as usize * self.cells + cell as usize))
+    /// Bytes the table holds.
+    pub fn bytes(&self) -> u64 {
+        self.bans.bytes() + (self.banned_from.capacity() * 4) as u64
     }
 
-    /// Is the move out of `from` in direction `d`, arriving at `t`, banned?
-    pub fn edge_banned(&self, from: u32, d: usize, t: u32) -> bool {
-        t < self.horizon
-            && get_bit(
-                &self.edge,
-                (t as usize * self.cells + from as usize) * 4 + d,
-            )
+    pub fn vertex_banned(&self, cell: u32, t: u32) -> bool {
+        t >= self.banned_from[cell as usize]
+            || (t < self.horizon && self.bans.get(cell, t) & VERTEX_BAN != 0)
+    }
+
+    /// Is arriving at `to` at `t` banned, by a move in direction `d` (or by waiting if `d` is
+    /// `None`)? One lookup for the vertex and the edge bans.
+    pub fn move_banned(&self, to: u32, d: Option<usize>, t: u32) -> bool {
+        if t >= self.banned_from[to as usize] {
+            return true;
+        }
+        if t >= self.horizon {
+            return false;
+        }
+        let bans = self.bans.get(to, t);
+        bans & VERTEX_BAN != 0 || d.is_some_and(|d| bans >> d & 1 == 1)
     }
 
     /// May the robot arrive at its goal at `t` and stay there for good?
@@ -202,55 +345,51 @@ impl ConstraintTable {
     }
 }
 
-/// Where the other robots are, by (time, cell), for tie-breaking only.
+/// A [`ConflictTable`] entry: how many other robots are in the cell (bits 8 up, at most 255)
+/// and bit `d` if one of them leaves it in direction `d`, arriving at that time.
+const OCCUPANT: u32 = 1 << 8;
+
+/// Where the other robots are, sparse by (cell, time), for tie-breaking only.
 #[derive(Debug, Default)]
 pub struct ConflictTable {
-    cells: usize,
     /// Paths are recorded up to (not including) this time; later, robots are parked.
     horizon: u32,
-    /// How many other robots are in a cell at a time (before they are parked).
-    occupied: Vec<u8>,
-    /// Bit `d` at (t, cell): some robot moved out of `cell` in direction `d`, arriving at `t`.
-    moves: Vec<u8>,
+    /// Per cell and time: occupants (before they are parked) and moves out, see
+    /// [`OCCUPANT`].
+    pub(crate) steps: CellTimes,
     /// The time another robot parks on a cell for good (its goal), or [`NONE`].
     parked_from: Vec<u32>,
 }
 
 impl ConflictTable {
-    /// Bytes the table takes for paths up to `horizon` steps long.
-    pub fn bytes_needed(grid: &SearchGrid, horizon: u32) -> u64 {
-        let cells = grid.cell_count() as u64;
-        u64::from(horizon) * cells * 2 + cells * 4
-    }
-
     /// Records `paths` (cell per time step; the last cell is where the robot stays).
     pub fn rebuild<'a>(
         &mut self,
         grid: &SearchGrid,
         paths: impl Iterator<Item = &'a [u32]> + Clone,
     ) {
-        self.cells = grid.cell_count();
+        let cells = grid.cell_count();
         self.horizon = paths.clone().map(|p| p.len() as u32).max().unwrap_or(0);
-        let slots = self.horizon as usize * self.cells;
-        self.occupied.clear();
-        self.occupied.resize(slots, 0);
-        self.moves.clear();
-        self.moves.resize(slots, 0);
+        // Occupants add up (saturating at 255, as the table's bytes always did); moves or.
+        self.steps.begin(cells, self.horizon, |a, b| {
+            let occupants = ((a >> 8) + (b >> 8)).min(255);
+            occupants << 8 | (a | b) & 0xff
+        });
         self.parked_from.clear();
-        self.parked_from.resize(self.cells, NONE);
+        self.parked_from.resize(cells, NONE);
         for path in paths {
             let last = path.len() - 1;
             for (t, &c) in path.iter().enumerate().take(last) {
-                let slot = &mut self.occupied[t * self.cells + c as usize];
-                *slot = slot.saturating_add(1);
+                self.steps.record(c, t as u32, OCCUPANT);
             }
             for t in 1..path.len() {
                 if let Some(d) = direction(grid, path[t - 1], path[t]) {
-                    self.moves[t * self.cells + path[t - 1] as usize] |= 1 << d;
+                    self.steps.record(path[t - 1], t as u32, 1 << d);
                 }
             }
             self.parked_from[path[last] as usize] = last as u32;
         }
+        self.steps.finish();
     }
 
     /// Latest time with any recorded movement; from then on only parked robots remain.
@@ -262,16 +401,21 @@ impl ConflictTable {
         self.horizon == 0
     }
 
+    /// Bytes the table holds.
+    pub fn bytes(&self) -> u64 {
+        self.steps.bytes() + (self.parked_from.capacity() * 4) as u64
+    }
+
     /// Conflicts made by arriving at `to` at time `t` (by a move in direction `d`, or by
     /// waiting if `d` is `None`).
     pub fn conflicts(&self, to: u32, d: Option<usize>, t: u32) -> u32 {
         let mut n = u32::from(self.parked_from[to as usize] <= t);
         if t < self.horizon {
-            let i = t as usize * self.cells;
-            n += u32::from(self.occupied[i + to as usize]);
+            let here = self.steps.get(to, t);
+            n += here >> 8;
             if let Some(d) = d {
                 // Someone moving to -> from at the same time swaps with us.
-                n += u32::from(self.moves[i + to as usize] >> opposite(d) & 1);
+                n += here >> opposite(d) & 1;
             }
         }
         n
@@ -279,8 +423,57 @@ impl ConflictTable {
 
     /// Conflicts from staying on `goal` for good from `t` on: robots passing later.
     pub fn conflicts_after(&self, goal: u32, t: u32) -> u32 {
-        (t + 1..self.horizon)
-            .map(|s| u32::from(self.occupied[s as usize * self.cells + goal as usize]))
-            .sum()
+        let mut n = 0;
+        self.steps
+            .each_between(goal, t, self.horizon, |v| n += v >> 8);
+        n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dense_and_sparse_cell_times_agree() {
+        let records = [
+            (2, 5, 1),
+            (0, 3, 4),
+            (2, 1, 2),
+            (2, 5, 8),
+            (0, 3, 1),
+            (1, 7, 3),
+        ];
+        let mut dense = CellTimes::default();
+        dense.begin(3, 8, |a, b| a + b);
+        assert!(dense.dense);
+        let mut sparse = CellTimes {
+            never_dense: true,
+            ..Default::default()
+        };
+        sparse.begin(3, 8, |a, b| a + b);
+        assert!(!sparse.dense);
+        for &(cell, t, v) in &records {
+            dense.record(cell, t, v);
+            sparse.record(cell, t, v);
+        }
+        dense.finish();
+        sparse.finish();
+        assert_eq!(sparse.entries.len(), 4);
+        for cell in 0..3 {
+            for t in 0..8 {
+                assert_eq!(dense.get(cell, t), sparse.get(cell, t), "({cell}, {t})");
+            }
+            for after in 0..8 {
+                let (mut a, mut b) = (vec![], vec![]);
+                dense.each_between(cell, after, 8, |v| a.push(v));
+                sparse.each_between(cell, after, 8, |v| b.push(v));
+                a.retain(|&v| v != 0);
+                assert_eq!(a, b);
+            }
+        }
+        assert_eq!(sparse.get(2, 5), 9);
+        assert_eq!(sparse.get(0, 3), 5);
+        assert_eq!(sparse.get(1, 0), 0);
     }
 }

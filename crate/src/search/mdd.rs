@@ -110,7 +110,7 @@ fn successors(
             .map(|(d, n)| (n, Some(d))),
     );
     for (to, d) in moves {
-        if table.vertex_banned(to, t) || d.is_some_and(|d| table.edge_banned(cell, d, t)) {
+        if table.move_banned(to, d, t) {
             continue;
         }
         if f(task.advance(to, stage) * cells + to) {

@@ -18,9 +18,13 @@
 //! lower f (past the time cap) or as low an f with fewer conflicts is reopened, which keeps
 //! the bound sound.
 //!
-//! The tables are sized (cells × capped times × stages) against [`SEARCH_MEMORY_LIMIT`]
-//! before they are allocated, and the node list is bounded by what is left, so a huge map
-//! with long paths ends the search with [`OverBudget`] instead of exhausting memory.
+//! What the search remembers per state lives in a [`StateTable`], a hash map holding only
+//! the states reached, so memory grows with what the search visits, not with cells ×
+//! horizon; the constraint and conflict tables are sparse on big maps too. The search counts
+//! what it stores (nodes, states, tables) as it goes and ends with [`OverBudget`] when that
+//! would pass [`SEARCH_MEMORY_LIMIT`], instead of exhausting memory. The hash map is only
+//! ever looked up, never iterated, and its hasher has no seed, so no order depends on
+//! hashing: same input, same plan.
 
 use super::budget::{self, OverBudget, SEARCH_MEMORY_LIMIT};
 use super::constraints::{ConflictTable, Constraint, ConstraintTable};
@@ -28,7 +32,8 @@ use super::distance::{AgentTask, SearchGrid, NONE};
 use crate::grid::Cell;
 use crate::stepper::{Step, Stepper};
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
 
 #[derive(Clone, Copy, Debug)]
 struct Node {
@@ -45,17 +50,107 @@ struct Node {
 /// (deepest first), then node id.
 type OpenEntry = (Reverse<(u32, u32)>, u32, u32);
 
-/// Bytes per (cell, time, stage) slot: the closed and seen stamps and the seen conflicts;
-/// focal searches add the seen f.
-const SLOT_BYTES: u64 = 3 * std::mem::size_of::<u32>() as u64;
-const FOCAL_SLOT_BYTES: u64 = SLOT_BYTES + std::mem::size_of::<u32>() as u64;
-
 /// A focal-list entry: fewest conflicts, then least f, then latest time, then node id.
 type FocalEntry = Reverse<(u32, u32, Reverse<u32>, u32)>;
 
 /// Bytes per generated node at worst: the node and its open-list entry, with room for the
 /// vectors' doubling.
 const NODE_BYTES: u64 = 2 * (std::mem::size_of::<Node>() + std::mem::size_of::<OpenEntry>()) as u64;
+/// Focal searches also keep each node on the by-f list and on the focal or waiting list.
+const FOCAL_NODE_BYTES: u64 = NODE_BYTES
+    + 2 * (std::mem::size_of::<Reverse<(u32, u32)>>() + std::mem::size_of::<FocalEntry>()) as u64;
+
+/// What the search keeps of one (cell, time, stage) state: the conflicts of the best path
+/// to it (the top bit: expanded), and its f (for focal searches).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Slot {
+    conflicts_closed: u32,
+    f: u32,
+}
+
+const CLOSED: u32 = 1 << 31;
+
+impl Slot {
+    fn open(conflicts: u32, f: u32) -> Self {
+        Slot {
+            conflicts_closed: conflicts.min(CLOSED - 1),
+            f,
+        }
+    }
+
+    fn conflicts(self) -> u32 {
+        self.conflicts_closed & !CLOSED
+    }
+
+    fn closed(self) -> bool {
+        self.conflicts_closed & CLOSED != 0
+    }
+
+    fn close(&mut self) {
+        self.conflicts_closed |= CLOSED;
+    }
+}
+
+/// Bytes per state stored at worst: key, slot and control byte at a load of 7/8, with room
+/// for the table's doubling.
+const STATE_BYTES: u64 = 2 * (std::mem::size_of::<(u64, Slot)>() as u64 + 1) * 8 / 7;
+
+/// A fixed, seedless hash for state keys (a multiply and a fold), so that a run never depends
+/// on a random seed; only lookups are made, so order never matters either.
+#[derive(Clone, Copy, Debug, Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u64(&mut self, k: u64) {
+        let h = (self.0 ^ k).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        self.0 = h ^ (h >> 32);
+    }
+}
+
+/// The per-state memory of a search, keyed by (stage, capped time, cell) as one number:
+/// only the states reached are stored. (A dense slot per key, tried too, was no faster on
+/// the 32 × 32 benchmark, where its table is a few hundred kB, and is hundreds of MB on big
+/// maps.)
+#[derive(Debug, Default)]
+struct StateTable {
+    slots: HashMap<u64, Slot, BuildHasherDefault<KeyHasher>>,
+}
+
+impl StateTable {
+    fn clear(&mut self) {
+        self.slots.clear();
+    }
+
+    fn get(&self, k: u64) -> Option<Slot> {
+        self.slots.get(&k).copied()
+    }
+
+    fn set(&mut self, k: u64, slot: Slot) {
+        self.slots.insert(k, slot);
+    }
+
+    /// Marks a stored state expanded.
+    fn close(&mut self, k: u64) {
+        if let Some(s) = self.slots.get_mut(&k) {
+            s.close();
+        }
+    }
+
+    /// States stored.
+    fn len(&self) -> usize {
+        self.slots.len()
+    }
+}
 
 /// A state put on the open list by an expansion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,18 +174,14 @@ pub enum Expansion {
 }
 
 /// The reusable workspace of space-time A*: tables and lists keep their memory between
-/// searches, and a generation stamp clears the per-state tables in O(1).
+/// searches.
 #[derive(Debug, Default)]
 pub struct SpaceTimeSearch {
     constraints: ConstraintTable,
     avoid: ConflictTable,
     nodes: Vec<Node>,
     open: BinaryHeap<OpenEntry>,
-    closed: Vec<u32>,
-    seen: Vec<u32>,
-    seen_conflicts: Vec<u32>,
-    /// Focal searches: the f of the best node seen per slot.
-    seen_f: Vec<u32>,
+    states: StateTable,
     /// The suboptimality factor w (1: plain A*).
     w: f64,
     /// Focal searches: every open node by f (for the least f), those not yet within w of it,
@@ -100,10 +191,10 @@ pub struct SpaceTimeSearch {
     focal: BinaryHeap<FocalEntry>,
     /// The least f of an open node: a lower bound on the path's cost.
     f_min: u32,
-    generation: u32,
     time_cap: u32,
-    /// Most nodes this search may generate within the memory limit.
-    node_limit: usize,
+    /// Bytes this search holds besides its nodes and states: the constraint and conflict
+    /// tables.
+    fixed_bytes: u64,
     /// Set when this search ran out of memory budget; it then ends with that.
     over_budget: Option<OverBudget>,
     expanded: u64,
@@ -134,43 +225,19 @@ impl SpaceTimeSearch {
         self.time_cap = constraint_horizon
             .unwrap_or(0)
             .max(avoid_horizon.unwrap_or(0));
-        let cells = grid.cell_count() as u64;
-        let slots = cells * (u64::from(self.time_cap) + 1) * u64::from(task.stage_count());
-        let slot_bytes = if self.focal_search() {
-            FOCAL_SLOT_BYTES
-        } else {
-            SLOT_BYTES
-        };
-        let tables = slots * slot_bytes
-            + ConstraintTable::bytes_needed(grid, constraint_horizon.unwrap_or(0))
-            + ConflictTable::bytes_needed(grid, avoid_horizon.unwrap_or(0));
+        self.constraints
+            .rebuild(grid, task.goal(), constraints.iter());
+        self.avoid.rebuild(grid, others);
+        self.states.clear();
+        self.fixed_bytes = self.constraints.bytes() + self.avoid.bytes();
         if let Err(e) = budget::check(
             || "the space-time search".into(),
-            tables,
+            self.fixed_bytes,
             grid,
             Some(self.time_cap),
         ) {
             self.over_budget = Some(e.clone());
             return Err(e);
-        }
-        self.node_limit = ((SEARCH_MEMORY_LIMIT - tables) / NODE_BYTES) as usize;
-        self.constraints
-            .rebuild(grid, task.goal(), constraints.iter());
-        self.avoid.rebuild(grid, others);
-        let slots = slots as usize;
-        if self.closed.len() < slots {
-            self.closed.resize(slots, 0);
-            self.seen.resize(slots, 0);
-            self.seen_conflicts.resize(slots, 0);
-        }
-        if self.focal_search() && self.seen_f.len() < slots {
-            self.seen_f.resize(slots, 0);
-        }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.closed.iter_mut().for_each(|g| *g = 0);
-            self.seen.iter_mut().for_each(|g| *g = 0);
-            self.generation = 1;
         }
         let stage = task.start_stage();
         let h = task.remaining(task.start, stage);
@@ -189,9 +256,9 @@ impl SpaceTimeSearch {
     fn live(&self, grid: &SearchGrid, id: u32) -> bool {
         let n = self.nodes[id as usize];
         let k = self.key(grid, n.cell, n.t, n.stage);
-        self.closed[k] != self.generation
-            && self.seen_f[k] == n.f
-            && self.seen_conflicts[k] == n.conflicts
+        self.states
+            .get(k)
+            .is_some_and(|s| !s.closed() && s.f == n.f && s.conflicts() == n.conflicts)
     }
 
     /// Takes the next node to expand off the open list and closes its slot.
@@ -201,8 +268,8 @@ impl SpaceTimeSearch {
                 let (Reverse((f, _)), _, id) = self.open.pop()?;
                 let node = self.nodes[id as usize];
                 let k = self.key(grid, node.cell, node.t, node.stage);
-                if self.closed[k] != self.generation {
-                    self.closed[k] = self.generation;
+                if self.states.get(k).is_some_and(|s| !s.closed()) {
+                    self.states.close(k);
                     self.f_min = f;
                     return Some(id);
                 }
@@ -236,7 +303,7 @@ impl SpaceTimeSearch {
             if self.live(grid, id) {
                 let n = self.nodes[id as usize];
                 let k = self.key(grid, n.cell, n.t, n.stage);
-                self.closed[k] = self.generation;
+                self.states.close(k);
                 return Some(id);
             }
         }
@@ -248,10 +315,26 @@ impl SpaceTimeSearch {
         self.f_min
     }
 
-    fn key(&self, grid: &SearchGrid, cell: u32, t: u32, stage: u32) -> usize {
-        let slots_t = self.time_cap as usize + 1;
-        (stage as usize * slots_t + t.min(self.time_cap) as usize) * grid.cell_count()
-            + cell as usize
+    fn key(&self, grid: &SearchGrid, cell: u32, t: u32, stage: u32) -> u64 {
+        let slots_t = u64::from(self.time_cap) + 1;
+        (u64::from(stage) * slots_t + u64::from(t.min(self.time_cap))) * grid.cell_count() as u64
+            + u64::from(cell)
+    }
+
+    /// Bytes this search holds at worst: its tables, nodes and hashed states.
+    fn bytes(&self) -> u64 {
+        self.fixed_bytes
+            + self.nodes.len() as u64 * self.node_bytes()
+            + self.states.len() as u64 * STATE_BYTES
+    }
+
+    /// Bytes per generated node at worst.
+    fn node_bytes(&self) -> u64 {
+        if self.focal_search() {
+            FOCAL_NODE_BYTES
+        } else {
+            NODE_BYTES
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -267,30 +350,28 @@ impl SpaceTimeSearch {
     ) -> bool {
         let k = self.key(grid, cell, t, stage);
         let f = t + h;
+        let seen = self.states.get(k);
         if self.focal_search() {
             // Reopen or replace only what this node beats.
-            if self.seen[k] == self.generation
-                && (self.seen_f[k], self.seen_conflicts[k]) <= (f, conflicts)
-            {
+            if seen.is_some_and(|s| (s.f, s.conflicts()) <= (f, conflicts)) {
                 return false;
             }
-        } else if self.closed[k] == self.generation
-            || (self.seen[k] == self.generation && self.seen_conflicts[k] <= conflicts)
-        {
+        } else if seen.is_some_and(|s| s.closed() || s.conflicts() <= conflicts) {
             return false;
         }
-        if self.nodes.len() >= self.node_limit {
+        let state_bytes = if seen.is_none() { STATE_BYTES } else { 0 };
+        let need = self.bytes() + self.node_bytes() + state_bytes;
+        if need > SEARCH_MEMORY_LIMIT {
             self.over_budget = Some(OverBudget {
-                what: format!("the space-time search ({} states)", self.nodes.len()),
-                bytes: SEARCH_MEMORY_LIMIT + NODE_BYTES,
+                what: format!("the space-time search ({} states)", self.nodes.len() + 1),
+                bytes: need,
                 width: grid.width,
                 height: grid.height,
                 steps: Some(self.time_cap),
             });
             return false;
         }
-        self.seen[k] = self.generation;
-        self.seen_conflicts[k] = conflicts;
+        self.states.set(k, Slot::open(conflicts, f));
         let id = self.nodes.len() as u32;
         self.nodes.push(Node {
             cell,
@@ -301,10 +382,6 @@ impl SpaceTimeSearch {
             parent,
         });
         if self.focal_search() {
-            self.seen_f[k] = f;
-            if self.closed[k] == self.generation {
-                self.closed[k] = 0;
-            }
             self.by_f.push(Reverse((f, id)));
             if f64::from(f) <= self.w * f64::from(self.f_min) {
                 self.focal.push(Reverse((conflicts, f, Reverse(t), id)));
@@ -350,9 +427,7 @@ impl SpaceTimeSearch {
                     .map(|(d, &n)| (n, Some(d))),
             );
             for (to, d) in candidates {
-                if self.constraints.vertex_banned(to, t)
-                    || d.is_some_and(|d| self.constraints.edge_banned(node.cell, d, t))
-                {
+                if self.constraints.move_banned(to, d, t) {
                     continue;
                 }
                 let stage = task.advance(to, node.stage);
@@ -610,5 +685,91 @@ mod tests {
         assert!(first.opened.contains(&(Cell::new(1, 0), 1, 0)));
         let path = st.run_to_end().unwrap();
         assert_eq!(path, (0..5).map(|x| Cell::new(x, 0)).collect::<Vec<_>>());
+    }
+
+    /// Random instances: a 10 × 10 map with walls, a robot with up to two fetch points, a mix
+    /// of every kind of constraint, other robots' random walks, plain and focal. The dense
+    /// and the sparse constraint and conflict tables must give the same search: the same
+    /// path (so the same cost), bound and expansions.
+    #[test]
+    fn dense_and_sparse_tables_give_the_same_search_on_random_instances() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let mut checked = 0;
+        for _ in 0..300 {
+            let mut g = Grid::new(10, 10).unwrap();
+            for _ in 0..15 {
+                g.set_blocked(
+                    Cell::new(rng.random_range(0..10), rng.random_range(0..10)),
+                    true,
+                );
+            }
+            let free = |rng: &mut rand_chacha::ChaCha8Rng| loop {
+                let c = Cell::new(rng.random_range(0..10), rng.random_range(0..10));
+                if !g.is_blocked(c) {
+                    return c;
+                }
+            };
+            let (start, goal) = (free(&mut rng), free(&mut rng));
+            let fetches = rng.random_range(0..3);
+            let fetch: Vec<Cell> = (0..fetches).map(|_| free(&mut rng)).collect();
+            let sg = SearchGrid::new(&g);
+            let agent = Agent::new(1, start, goal).with_fetch(fetch);
+            let Ok(task) = AgentTask::new(&sg, &agent) else {
+                continue;
+            };
+            let cells = sg.cell_count() as u32;
+            let mut constraints = Vec::new();
+            for _ in 0..rng.random_range(0..12) {
+                let cell = rng.random_range(0..cells);
+                let t = rng.random_range(0..25);
+                let to = sg.neighbours[cell as usize][rng.random_range(0..4)];
+                constraints.push(match rng.random_range(0..6) {
+                    0 => Constraint::Vertex { cell, t },
+                    1 if to != NONE => Constraint::Edge { from: cell, to, t },
+                    2 => Constraint::From { cell, t: t + 10 },
+                    3 => Constraint::Unfinished {
+                        goal: task.goal(),
+                        t,
+                    },
+                    4 if to != NONE => Constraint::Barrier { from: cell, to, t },
+                    _ => Constraint::Before { cell, t: t / 4 },
+                });
+            }
+            let others: Vec<Vec<u32>> = (0..rng.random_range(0..5))
+                .map(|_| {
+                    let mut at = rng.random_range(0..cells);
+                    (0..rng.random_range(1..30))
+                        .map(|_| {
+                            let next = sg.neighbours[at as usize][rng.random_range(0..4)];
+                            if next != NONE && rng.random_bool(0.8) {
+                                at = next;
+                            }
+                            at
+                        })
+                        .collect()
+                })
+                .collect();
+            let w = if rng.random_bool(0.5) { 1.0 } else { 1.5 };
+            let run = |sparse: bool| {
+                let mut s = SpaceTimeSearch::default();
+                s.constraints.bans.never_dense = sparse;
+                s.avoid.steps.never_dense = sparse;
+                let found = s
+                    .plan_bounded(
+                        &sg,
+                        &task,
+                        &constraints,
+                        others.iter().map(|p| p.as_slice()),
+                        w,
+                    )
+                    .unwrap();
+                (found, s.expanded())
+            };
+            let (dense, sparse) = (run(false), run(true));
+            assert_eq!(dense, sparse, "{constraints:?}");
+            checked += usize::from(dense.0.is_some());
+        }
+        assert!(checked > 100, "only {checked} instances had a path");
     }
 }
