@@ -92,16 +92,16 @@ pub fn opposite(d: usize) -> usize {
     (d + 2) % 4
 }
 
-/// Values by (cell, time) below a horizon, for one search. Small tables (cells × horizon up
-/// to [`DENSE_CELL_TIMES`]) are a flat array by (time, cell), the fastest lookup; bigger ones
-/// are sparse: per cell, its entries sorted by time (compressed rows, built by a counting
+/// Values by (cell, time) below a horizon, for one search, stored as `V` (u8 or u16). Small
+/// tables (cells × horizon up to [`DENSE_CELL_TIMES`]) are a flat array by (time, cell), the
+/// fastest lookup and rebuild; bigger ones are sparse: per cell, its entries sorted by time (compressed rows, built by a counting
 /// sort), so memory grows with the entries, not with cells × time. Both answer the same.
 #[derive(Debug, Default)]
-pub struct CellTimes {
+pub struct CellTimes<V> {
     cells: usize,
-    dense: bool,
+    pub(crate) dense: bool,
     /// Dense: the value per `t * cells + cell`.
-    flat: Vec<u16>,
+    flat: Vec<V>,
     /// Sparse: `starts[cell]..starts[cell + 1]` index `entries`.
     starts: Vec<u32>,
     /// Sparse: (time, value), by cell then time, one per (cell, time).
@@ -109,31 +109,82 @@ pub struct CellTimes {
     /// Sparse, while recording: (cell, time, value), before sorting.
     pending: Vec<(u32, u32, u32)>,
     /// How the values recorded at one (cell, time) combine.
-    combine: Option<fn(u32, u32) -> u32>,
-    /// Tests: sparse whatever the size.
+    combine: Combine,
+    /// Tests: dense (`Some(true)`) or sparse whatever the size and fill.
     #[cfg(test)]
-    pub(crate) never_dense: bool,
+    pub(crate) force_dense: Option<bool>,
 }
 
-/// The most (cell, time) slots a [`CellTimes`] table holds densely (2 bytes each: 8 MB).
+/// The most (cell, time) slots a [`CellTimes`] table holds densely (1 or 2 bytes each). A
+/// sparse table for a robot's few constraints was tried too and was slower on the 32 × 32
+/// benchmark: clearing a small flat array is cheaper than the per-cell rebuild.
 const DENSE_CELL_TIMES: u64 = 4 << 20;
 
-impl CellTimes {
+/// A value type of a [`CellTimes`] table.
+pub trait CellValue: Copy + Default {
+    fn widen(self) -> u32;
+    /// `v`, which fits.
+    fn narrow(v: u32) -> Self;
+}
+
+impl CellValue for u8 {
+    fn widen(self) -> u32 {
+        u32::from(self)
+    }
+
+    fn narrow(v: u32) -> Self {
+        debug_assert!(v <= u32::from(u8::MAX));
+        v as u8
+    }
+}
+
+impl CellValue for u16 {
+    fn widen(self) -> u32 {
+        u32::from(self)
+    }
+
+    fn narrow(v: u32) -> Self {
+        debug_assert!(v <= u32::from(u16::MAX));
+        v as u16
+    }
+}
+
+/// How values recorded at one (cell, time) combine (commutative and associative, so the
+/// order they come in does not matter).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Combine {
+    /// Bit flags.
+    #[default]
+    Or,
+    /// [`ConflictTable`] entries: occupant counts (bits 8 up) add, saturating at 255, as the
+    /// table's bytes always did; move bits or.
+    Occupants,
+}
+
+impl Combine {
+    fn apply(self, a: u32, b: u32) -> u32 {
+        match self {
+            Combine::Or => a | b,
+            Combine::Occupants => ((a >> 8) + (b >> 8)).min(255) << 8 | (a | b) & 0xff,
+        }
+    }
+}
+
+impl<V: CellValue> CellTimes<V> {
     /// Empties the table for `cells` cells and times below `horizon`; values recorded at one
-    /// (cell, time) combine with `combine` (commutative and associative, so the order they
-    /// come in does not matter).
-    fn begin(&mut self, cells: usize, horizon: u32, combine: fn(u32, u32) -> u32) {
+    /// (cell, time) combine by `combine`.
+    fn begin(&mut self, cells: usize, horizon: u32, combine: Combine) {
         self.cells = cells;
-        self.combine = Some(combine);
+        self.combine = combine;
         self.dense = cells as u64 * u64::from(horizon) <= DENSE_CELL_TIMES;
         #[cfg(test)]
-        {
-            self.dense &= !self.never_dense;
+        if let Some(dense) = self.force_dense {
+            self.dense = dense;
         }
         self.pending.clear();
         if self.dense {
             self.flat.clear();
-            self.flat.resize(cells * horizon as usize, 0);
+            self.flat.resize(cells * horizon as usize, V::default());
             self.starts = Vec::new();
             self.entries = Vec::new();
             self.pending = Vec::new();
@@ -142,13 +193,11 @@ impl CellTimes {
         }
     }
 
-    /// Records `value` (below 2^16) at (cell, t), t below the horizon.
+    /// Records `value` (which fits `V`) at (cell, t), t below the horizon.
     fn record(&mut self, cell: u32, t: u32, value: u32) {
-        debug_assert!(value <= u32::from(u16::MAX));
         if self.dense {
-            let combine = self.combine.expect("begun");
             let slot = &mut self.flat[t as usize * self.cells + cell as usize];
-            *slot = combine(u32::from(*slot), value) as u16;
+            *slot = V::narrow(self.combine.apply(slot.widen(), value));
         } else {
             self.pending.push((cell, t, value));
         }
@@ -159,7 +208,7 @@ impl CellTimes {
         if self.dense {
             return;
         }
-        let (cells, combine) = (self.cells, self.combine.expect("begun"));
+        let (cells, combine) = (self.cells, self.combine);
         self.starts.clear();
         self.starts.resize(cells + 1, 0);
         for &(cell, _, _) in &self.pending {
@@ -190,7 +239,7 @@ impl CellTimes {
                 let (t, v) = self.entries[i];
                 if out > self.starts[c] as usize && self.entries[out - 1].0 == t {
                     let prev = &mut self.entries[out - 1].1;
-                    *prev = combine(*prev, v);
+                    *prev = combine.apply(*prev, v);
                 } else {
                     self.entries[out] = (t, v);
                     out += 1;
@@ -205,7 +254,7 @@ impl CellTimes {
     /// The value at (cell, t), t below the horizon; 0 if none.
     fn get(&self, cell: u32, t: u32) -> u32 {
         if self.dense {
-            return u32::from(self.flat[t as usize * self.cells + cell as usize]);
+            return self.flat[t as usize * self.cells + cell as usize].widen();
         }
         let c = cell as usize;
         let run = &self.entries[self.starts[c] as usize..self.starts[c + 1] as usize];
@@ -233,7 +282,7 @@ impl CellTimes {
 
     /// Bytes held (by capacity).
     fn bytes(&self) -> u64 {
-        (self.flat.capacity() * 2
+        (self.flat.capacity() * std::mem::size_of::<V>()
             + self.starts.capacity() * 4
             + self.entries.capacity() * 8
             + self.pending.capacity() * 12) as u64
@@ -251,7 +300,7 @@ pub struct ConstraintTable {
     horizon: u32,
     /// Per cell and time: [`VERTEX_BAN`] if the robot may not be there, bit `d` if it may
     /// not arrive there by a move in direction `d`.
-    pub(crate) bans: CellTimes,
+    pub(crate) bans: CellTimes<u8>,
     /// The latest time the robot's goal is banned, if ever: it may only finish after that.
     goal_banned_until: Option<u32>,
     /// Per cell, the time from which it is banned for good ([`NONE`] if never).
@@ -267,7 +316,7 @@ impl ConstraintTable {
     ) {
         let cells = grid.cell_count();
         self.horizon = constraints.clone().map(|c| c.time() + 1).max().unwrap_or(0);
-        self.bans.begin(cells, self.horizon, |a, b| a | b);
+        self.bans.begin(cells, self.horizon, Combine::Or);
         self.goal_banned_until = None;
         self.banned_from.clear();
         self.banned_from.resize(cells, NONE);
@@ -356,7 +405,7 @@ pub struct ConflictTable {
     horizon: u32,
     /// Per cell and time: occupants (before they are parked) and moves out, see
     /// [`OCCUPANT`].
-    pub(crate) steps: CellTimes,
+    pub(crate) steps: CellTimes<u16>,
     /// The time another robot parks on a cell for good (its goal), or [`NONE`].
     parked_from: Vec<u32>,
 }
@@ -370,11 +419,7 @@ impl ConflictTable {
     ) {
         let cells = grid.cell_count();
         self.horizon = paths.clone().map(|p| p.len() as u32).max().unwrap_or(0);
-        // Occupants add up (saturating at 255, as the table's bytes always did); moves or.
-        self.steps.begin(cells, self.horizon, |a, b| {
-            let occupants = ((a >> 8) + (b >> 8)).min(255);
-            occupants << 8 | (a | b) & 0xff
-        });
+        self.steps.begin(cells, self.horizon, Combine::Occupants);
         self.parked_from.clear();
         self.parked_from.resize(cells, NONE);
         for path in paths {
@@ -437,21 +482,21 @@ mod tests {
     #[test]
     fn dense_and_sparse_cell_times_agree() {
         let records = [
-            (2, 5, 1),
+            (2, 5, 1 << 8),
             (0, 3, 4),
             (2, 1, 2),
-            (2, 5, 8),
-            (0, 3, 1),
+            (2, 5, 1 << 8 | 8),
+            (0, 3, 1 << 8 | 1),
             (1, 7, 3),
         ];
-        let mut dense = CellTimes::default();
-        dense.begin(3, 8, |a, b| a + b);
+        let mut dense = CellTimes::<u16>::default();
+        dense.begin(3, 8, Combine::Occupants);
         assert!(dense.dense);
-        let mut sparse = CellTimes {
-            never_dense: true,
+        let mut sparse = CellTimes::<u16> {
+            force_dense: Some(false),
             ..Default::default()
         };
-        sparse.begin(3, 8, |a, b| a + b);
+        sparse.begin(3, 8, Combine::Occupants);
         assert!(!sparse.dense);
         for &(cell, t, v) in &records {
             dense.record(cell, t, v);
@@ -472,8 +517,8 @@ mod tests {
                 assert_eq!(a, b);
             }
         }
-        assert_eq!(sparse.get(2, 5), 9);
-        assert_eq!(sparse.get(0, 3), 5);
+        assert_eq!(sparse.get(2, 5), 2 << 8 | 8);
+        assert_eq!(sparse.get(0, 3), 1 << 8 | 5);
         assert_eq!(sparse.get(1, 0), 0);
     }
 }

@@ -18,9 +18,10 @@
 //! lower f (past the time cap) or as low an f with fewer conflicts is reopened, which keeps
 //! the bound sound.
 //!
-//! What the search remembers per state lives in a [`StateTable`], a hash map holding only
-//! the states reached, so memory grows with what the search visits, not with cells ×
-//! horizon; the constraint and conflict tables are sparse on big maps too. The search counts
+//! What the search remembers per state lives in a [`StateTable`]: a slot per (cell, capped
+//! time, stage) when that is small, else a hash map holding only the states reached, so
+//! memory grows with what the search visits, not with cells × horizon; the constraint and
+//! conflict tables are sparse on big maps too. The search counts
 //! what it stores (nodes, states, tables) as it goes and ends with [`OverBudget`] when that
 //! would pass [`SEARCH_MEMORY_LIMIT`], instead of exhausting memory. The hash map is only
 //! ever looked up, never iterated, and its hasher has no seed, so no order depends on
@@ -91,7 +92,7 @@ impl Slot {
     }
 }
 
-/// Bytes per state stored at worst: key, slot and control byte at a load of 7/8, with room
+/// Bytes per hashed state at worst: key, slot and control byte at a load of 7/8, with room
 /// for the table's doubling.
 const STATE_BYTES: u64 = 2 * (std::mem::size_of::<(u64, Slot)>() as u64 + 1) * 8 / 7;
 
@@ -117,38 +118,100 @@ impl Hasher for KeyHasher {
     }
 }
 
+/// A dense slot: the search (generation) that last wrote it, and the slot.
+type DenseSlot = (u32, Slot);
+
+/// Bytes per dense slot, all allocated up front.
+const DENSE_SLOT_BYTES: u64 = std::mem::size_of::<DenseSlot>() as u64;
+
+/// The most a dense state table may take; a search whose dense table would be bigger hashes
+/// its states. Dense was about 5 % faster on the 32 × 32 benchmark (a few hundred kB there);
+/// hashing keeps memory to what is visited on big maps.
+const DENSE_TABLE_LIMIT: u64 = 16 << 20;
+
 /// The per-state memory of a search, keyed by (stage, capped time, cell) as one number:
-/// only the states reached are stored. (A dense slot per key, tried too, was no faster on
-/// the 32 × 32 benchmark, where its table is a few hundred kB, and is hundreds of MB on big
-/// maps.)
+/// a slot per key when that is small, else only the states reached, hashed. Both answer the
+/// same.
 #[derive(Debug, Default)]
 struct StateTable {
-    slots: HashMap<u64, Slot, BuildHasherDefault<KeyHasher>>,
+    /// Whether this search hashes its states (else `dense` holds them).
+    hashing: bool,
+    /// A slot per key, valid where its generation is the current one (clearing is O(1)).
+    dense: Vec<DenseSlot>,
+    generation: u32,
+    hashed: HashMap<u64, Slot, BuildHasherDefault<KeyHasher>>,
+    /// Tests: hash whatever the size.
+    #[cfg(test)]
+    never_dense: bool,
 }
 
 impl StateTable {
-    fn clear(&mut self) {
-        self.slots.clear();
+    /// Empties the table for a search over `keys` keys; says how many bytes it took up front
+    /// (a dense table's, 0 if hashing).
+    fn reset(&mut self, keys: u64) -> u64 {
+        let dense_bytes = keys * DENSE_SLOT_BYTES;
+        self.hashing = dense_bytes > DENSE_TABLE_LIMIT;
+        #[cfg(test)]
+        {
+            self.hashing |= self.never_dense;
+        }
+        if self.hashing {
+            self.dense = Vec::new();
+            self.hashed.clear();
+            return 0;
+        }
+        self.hashed = HashMap::default();
+        if self.dense.len() < keys as usize {
+            self.dense.resize(keys as usize, (0, Slot::default()));
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.dense.iter_mut().for_each(|s| s.0 = 0);
+            self.generation = 1;
+        }
+        dense_bytes
     }
 
     fn get(&self, k: u64) -> Option<Slot> {
-        self.slots.get(&k).copied()
+        if self.hashing {
+            self.hashed.get(&k).copied()
+        } else {
+            let (g, slot) = self.dense[k as usize];
+            (g == self.generation).then_some(slot)
+        }
     }
 
     fn set(&mut self, k: u64, slot: Slot) {
-        self.slots.insert(k, slot);
+        if self.hashing {
+            self.hashed.insert(k, slot);
+        } else {
+            self.dense[k as usize] = (self.generation, slot);
+        }
     }
 
     /// Marks a stored state expanded.
     fn close(&mut self, k: u64) {
-        if let Some(s) = self.slots.get_mut(&k) {
-            s.close();
+        if self.hashing {
+            if let Some(s) = self.hashed.get_mut(&k) {
+                s.close();
+            }
+        } else {
+            self.dense[k as usize].1.close();
         }
     }
 
-    /// States stored.
-    fn len(&self) -> usize {
-        self.slots.len()
+    /// Bytes per newly stored state (0 when dense: counted up front).
+    fn state_bytes(&self) -> u64 {
+        if self.hashing {
+            STATE_BYTES
+        } else {
+            0
+        }
+    }
+
+    /// Bytes of the states stored so far beyond those counted up front.
+    fn bytes(&self) -> u64 {
+        self.hashed.len() as u64 * self.state_bytes()
     }
 }
 
@@ -192,8 +255,8 @@ pub struct SpaceTimeSearch {
     /// The least f of an open node: a lower bound on the path's cost.
     f_min: u32,
     time_cap: u32,
-    /// Bytes this search holds besides its nodes and states: the constraint and conflict
-    /// tables.
+    /// Bytes this search holds besides its nodes and hashed states: the constraint and
+    /// conflict tables and a dense state table.
     fixed_bytes: u64,
     /// Set when this search ran out of memory budget; it then ends with that.
     over_budget: Option<OverBudget>,
@@ -228,8 +291,10 @@ impl SpaceTimeSearch {
         self.constraints
             .rebuild(grid, task.goal(), constraints.iter());
         self.avoid.rebuild(grid, others);
-        self.states.clear();
-        self.fixed_bytes = self.constraints.bytes() + self.avoid.bytes();
+        let keys = grid.cell_count() as u64
+            * (u64::from(self.time_cap) + 1)
+            * u64::from(task.stage_count());
+        self.fixed_bytes = self.states.reset(keys) + self.constraints.bytes() + self.avoid.bytes();
         if let Err(e) = budget::check(
             || "the space-time search".into(),
             self.fixed_bytes,
@@ -323,9 +388,7 @@ impl SpaceTimeSearch {
 
     /// Bytes this search holds at worst: its tables, nodes and hashed states.
     fn bytes(&self) -> u64 {
-        self.fixed_bytes
-            + self.nodes.len() as u64 * self.node_bytes()
-            + self.states.len() as u64 * STATE_BYTES
+        self.fixed_bytes + self.nodes.len() as u64 * self.node_bytes() + self.states.bytes()
     }
 
     /// Bytes per generated node at worst.
@@ -359,7 +422,11 @@ impl SpaceTimeSearch {
         } else if seen.is_some_and(|s| s.closed() || s.conflicts() <= conflicts) {
             return false;
         }
-        let state_bytes = if seen.is_none() { STATE_BYTES } else { 0 };
+        let state_bytes = if seen.is_none() {
+            self.states.state_bytes()
+        } else {
+            0
+        };
         let need = self.bytes() + self.node_bytes() + state_bytes;
         if need > SEARCH_MEMORY_LIMIT {
             self.over_budget = Some(OverBudget {
@@ -689,8 +756,8 @@ mod tests {
 
     /// Random instances: a 10 × 10 map with walls, a robot with up to two fetch points, a mix
     /// of every kind of constraint, other robots' random walks, plain and focal. The dense
-    /// and the sparse constraint and conflict tables must give the same search: the same
-    /// path (so the same cost), bound and expansions.
+    /// tables and the sparse ones (hashed states, constraint and conflict tables by cell)
+    /// must give the same search: the same path (so the same cost), bound and expansions.
     #[test]
     fn dense_and_sparse_tables_give_the_same_search_on_random_instances() {
         use rand::{Rng, SeedableRng};
@@ -753,8 +820,9 @@ mod tests {
             let w = if rng.random_bool(0.5) { 1.0 } else { 1.5 };
             let run = |sparse: bool| {
                 let mut s = SpaceTimeSearch::default();
-                s.constraints.bans.never_dense = sparse;
-                s.avoid.steps.never_dense = sparse;
+                s.constraints.bans.force_dense = Some(!sparse);
+                s.avoid.steps.force_dense = Some(!sparse);
+                s.states.never_dense = sparse;
                 let found = s
                     .plan_bounded(
                         &sg,
@@ -764,6 +832,9 @@ mod tests {
                         w,
                     )
                     .unwrap();
+                assert_eq!(s.states.hashing, sparse);
+                assert_eq!(s.avoid.steps.dense, !sparse);
+                assert_eq!(s.constraints.bans.dense, !sparse);
                 (found, s.expanded())
             };
             let (dense, sparse) = (run(false), run(true));
