@@ -1,7 +1,8 @@
-//! Memory budgets for the grid searches. Space-time tables grow with cells × time steps ×
-//! stages, so a 512 × 512 map with long paths could ask for gigabytes, which kills a browser
-//! tab; every table that scales with the input is sized against a limit first, and a search
-//! that would need more stops with a message saying how much and why.
+//! Memory budgets for the grid searches. A space-time search on a 512 × 512 map can visit
+//! hundreds of millions of states and the distance maps grow with robots × cells, which
+//! would kill a browser tab; every table that scales with the input is counted against a
+//! limit (before it is built, or as a search stores its states), and a search that would
+//! need more stops with a message saying how much and why.
 
 use super::distance::SearchGrid;
 use std::fmt;

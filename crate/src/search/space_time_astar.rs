@@ -266,7 +266,9 @@ pub struct SpaceTimeSearch {
 impl SpaceTimeSearch {
     /// Starts a search for `task` under `constraints`, avoiding `others` where it is free to,
     /// for a path within `w` (≥ 1) of the shortest. Refuses (and the search then ends at once
-    /// with the same reason) if its tables would not fit in the memory limit.
+    /// with the same reason) if its constraint and conflict tables and a dense state table
+    /// already pass the memory limit; past that, [`SpaceTimeSearch::expand`] counts the
+    /// nodes and states it stores and ends with [`Expansion::OverBudget`] at the limit.
     pub fn begin<'a>(
         &mut self,
         grid: &SearchGrid,
