@@ -251,11 +251,18 @@ impl<V: CellValue> CellTimes<V> {
         self.pending.clear();
     }
 
-    /// The value at (cell, t), t below the horizon; 0 if none.
+    /// The value at (cell, t), t below the horizon; 0 if none. (Inlined: the dense lookup is
+    /// the hot loop's; the sparse one is a call.)
+    #[inline]
     fn get(&self, cell: u32, t: u32) -> u32 {
         if self.dense {
             return self.flat[t as usize * self.cells + cell as usize].widen();
         }
+        self.get_sparse(cell, t)
+    }
+
+    #[inline(never)]
+    fn get_sparse(&self, cell: u32, t: u32) -> u32 {
         let c = cell as usize;
         let run = &self.entries[self.starts[c] as usize..self.starts[c + 1] as usize];
         if run.is_empty() {
@@ -376,6 +383,7 @@ impl ConstraintTable {
 
     /// Is arriving at `to` at `t` banned, by a move in direction `d` (or by waiting if `d` is
     /// `None`)? One lookup for the vertex and the edge bans.
+    #[inline]
     pub fn move_banned(&self, to: u32, d: Option<usize>, t: u32) -> bool {
         if t >= self.banned_from[to as usize] {
             return true;
@@ -453,6 +461,7 @@ impl ConflictTable {
 
     /// Conflicts made by arriving at `to` at time `t` (by a move in direction `d`, or by
     /// waiting if `d` is `None`).
+    #[inline]
     pub fn conflicts(&self, to: u32, d: Option<usize>, t: u32) -> u32 {
         let mut n = u32::from(self.parked_from[to as usize] <= t);
         if t < self.horizon {
