@@ -21,11 +21,11 @@
 //! What the search remembers per state lives in a [`StateTable`]: a slot per (cell, capped
 //! time, stage) when that is small, else a hash map holding only the states reached, so
 //! memory grows with what the search visits, not with cells × horizon; the constraint and
-//! conflict tables are sparse on big maps too. The search counts
-//! what it stores (nodes, states, tables) as it goes and ends with [`OverBudget`] when that
-//! would pass [`SEARCH_MEMORY_LIMIT`], instead of exhausting memory. The hash map is only
-//! ever looked up, never iterated, and its hasher has no seed, so no order depends on
-//! hashing: same input, same plan.
+//! conflict tables are sparse on big maps too. The search counts what it stores (nodes,
+//! states, tables) as it goes and ends with [`OverBudget`] when that would pass
+//! [`SEARCH_MEMORY_LIMIT`], instead of exhausting memory. The hash map is only ever looked
+//! up, never iterated, and its hasher has no seed, so no order depends on hashing: same
+//! input, same plan.
 
 use super::budget::{self, OverBudget, SEARCH_MEMORY_LIMIT};
 use super::constraints::{ConflictTable, Constraint, ConstraintTable};
