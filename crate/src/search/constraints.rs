@@ -2,7 +2,7 @@
 //! times, moves it must not make, and (as a soft preference) where the other robots are, so
 //! that among equally short paths it picks one that gets in their way least.
 //!
-//! Both tables are [`CellTimes`], rebuilt in place for every search and looked up once per
+//! Both tables are `CellTimes`, rebuilt in place for every search and looked up once per
 //! move at (arrival cell, arrival time): flat arrays by (time, cell) when cells × horizon is
 //! small (the hot loop then does a shift and a mask), sparse by cell above that, so that
 //! their memory grows with the constraints and the other robots' path steps, not with
@@ -97,7 +97,7 @@ pub fn opposite(d: usize) -> usize {
 /// fastest lookup and rebuild; bigger ones are sparse: per cell, its entries sorted by time (compressed rows, built by a counting
 /// sort), so memory grows with the entries, not with cells × time. Both answer the same.
 #[derive(Debug, Default)]
-pub struct CellTimes<V> {
+pub(crate) struct CellTimes<V> {
     cells: usize,
     pub(crate) dense: bool,
     /// Dense: the value per `t * cells + cell`.
@@ -121,7 +121,7 @@ pub struct CellTimes<V> {
 const DENSE_CELL_TIMES: u64 = 4 << 20;
 
 /// A value type of a [`CellTimes`] table.
-pub trait CellValue: Copy + Default {
+pub(crate) trait CellValue: Copy + Default {
     fn widen(self) -> u32;
     /// `v`, which fits.
     fn narrow(v: u32) -> Self;
@@ -152,7 +152,7 @@ impl CellValue for u16 {
 /// How values recorded at one (cell, time) combine (commutative and associative, so the
 /// order they come in does not matter).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Combine {
+pub(crate) enum Combine {
     /// Bit flags.
     #[default]
     Or,

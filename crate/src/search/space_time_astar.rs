@@ -18,7 +18,7 @@
 //! lower f (past the time cap) or as low an f with fewer conflicts is reopened, which keeps
 //! the bound sound.
 //!
-//! What the search remembers per state lives in a [`StateTable`]: a slot per (cell, capped
+//! What the search remembers per state lives in a `StateTable`: a slot per (cell, capped
 //! time, stage) when that is small, else a hash map holding only the states reached, so
 //! memory grows with what the search visits, not with cells × horizon; the constraint and
 //! conflict tables are sparse on big maps too. The search counts what it stores (nodes,
