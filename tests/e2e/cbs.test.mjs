@@ -8,6 +8,7 @@ import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import {
   sharedPlayground, scratchDir, openPlayground, screenshot, showMode, clickCell, dragCells, walls, eventually,
+  startFrames, stopFrames,
 } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
@@ -135,21 +136,8 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   await page.fill('.cbs-options input[name=max-nodes]', '1000000');
   await page.locator('.cbs-options input[name=max-nodes]').dispatchEvent('change');
   // Record, in the page, the gaps between animation frames while CBS runs, and the main
-  // thread's long tasks (over 50 ms). The first frame after the loop starts is left out (its
-  // gap runs from an arbitrary moment, not from a frame); recording stops at Pause.
-  await page.evaluate(() => {
-    window.longTasks = [];
-    new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration)))
-      .observe({ type: 'longtask' });
-    window.gaps = [];
-    let last = null;
-    const tick = (now) => {
-      if (last !== null) window.gaps.push(now - last);
-      last = now;
-      if (!window.stopFrames) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
+  // thread's long tasks; recording stops before Pause.
+  await startFrames(page);
   await page.click('[data-cmd=plan-run]');
   await new Promise((r) => setTimeout(r, 150));
   // Clicks are answered while it runs: switch to the edit mode and select robot 2 (the
@@ -163,8 +151,7 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   // Let it run a while longer, so the measurement covers many frames of planning.
   await new Promise((r) => setTimeout(r, 600));
   const running = await page.locator('[data-outcome]').count() === 0;
-  const gaps = await page.evaluate(() => { window.stopFrames = true; return window.gaps; });
-  const longTasks = await page.evaluate(() => window.longTasks);
+  const { gaps, longTasks } = await stopFrames(page);
   if (running) {
     await page.click('[data-cmd=plan-pause]');
     const paused = Number(await page.locator('[data-stat=expansions]').innerText());

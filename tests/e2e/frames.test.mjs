@@ -7,32 +7,22 @@
 // drawing (several frames while it works), which is what a frozen page would fail.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { sharedPlayground, openPlayground, showMode, fixture, dragCells } from './harness.mjs';
+import { sharedPlayground, openPlayground, showMode, fixture, dragCells, startFrames, stopFrames } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
-/** Starts recording frame gaps in the page. */
-async function startFrames(page) {
-  await page.evaluate(() => {
-    window.frameGaps = [];
-    window.stopFrames = false;
-    let last = null;
-    const tick = (now) => {
-      if (last !== null) window.frameGaps.push(now - last);
-      last = now;
-      if (!window.stopFrames) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
+/** The frames seen, the longest gap and the 99th percentile gap (ms) of a recording. */
+function frameFigures({ gaps }) {
+  const sorted = gaps.slice().sort((x, y) => x - y);
+  return { frames: gaps.length, longest: Math.max(0, ...gaps), p99: sorted[Math.floor(gaps.length * 0.99)] ?? 0 };
 }
 
-/** Stops recording; the frames seen and the longest gap (ms). */
-async function stopFrames(page) {
-  return page.evaluate(() => {
-    window.stopFrames = true;
-    const gaps = window.frameGaps;
-    return { frames: gaps.length, longest: Math.max(0, ...gaps), p99: gaps.slice().sort((a, b) => a - b)[Math.floor(gaps.length * 0.99)] ?? 0 };
-  });
+/** Plans the scenario on screen with the grid planners (CBS) and shows `mode`. */
+async function planThenShow(page, mode) {
+  await showMode(page, 'grid');
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('.timeline').waitFor({ timeout: 30000 });
+  await showMode(page, mode);
 }
 
 /** Waits until `done` holds in the page or `ms` pass, whichever is first. */
@@ -43,12 +33,7 @@ async function runFor(page, done, ms) {
 const WORKLOADS = [
   {
     name: 'edit: drawing walls (live replanning)',
-    setup: async (page) => {
-      await showMode(page, 'grid');
-      await page.click('[data-cmd=plan-run]');
-      await page.locator('.timeline').waitFor({ timeout: 30000 });
-      await showMode(page, 'edit');
-    },
+    setup: (page) => planThenShow(page, 'edit'),
     work: async (page) => {
       await page.keyboard.press('w');
       await dragCells(page, [[0, 5], [1, 5], [2, 5], [3, 5], [4, 5], [5, 5]]);
@@ -106,12 +91,7 @@ const WORKLOADS = [
   },
   {
     name: 'motion: rollouts of the playground plan',
-    setup: async (page) => {
-      await showMode(page, 'grid');
-      await page.click('[data-cmd=plan-run]');
-      await page.locator('.timeline').waitFor({ timeout: 30000 });
-      await showMode(page, 'motion');
-    },
+    setup: (page) => planThenShow(page, 'motion'),
     work: async (page) => {
       await page.click('[data-cmd=use-playground-plan]');
       await runFor(page, () => document.querySelectorAll('.score-table tbody tr').length === 3 && !document.querySelector('.motion-panel .progress'), 30000);
@@ -154,7 +134,7 @@ test('the longest frame gap in every mode, measured while its heaviest work runs
     const started = Date.now();
     await work(page);
     const seconds = (Date.now() - started) / 1000;
-    const { frames, longest, p99 } = await stopFrames(page);
+    const { frames, longest, p99 } = frameFigures(await stopFrames(page));
     rows.push({ name, seconds, frames, longest, p99 });
     assert.ok(frames >= 3, `${name}: only ${frames} frames in ${seconds.toFixed(1)} s (the page froze)`);
     assert.deepEqual(page.pageErrors, [], name);

@@ -203,3 +203,33 @@ export async function showMode(page, mode) {
   await page.click(`.mode-tab[data-mode=${mode}]`);
   await page.waitForSelector(`.app[data-mode=${mode}]`);
 }
+
+/** Starts recording, in the page, the gaps between its animation frames and its long tasks
+ * (main-thread tasks over 50 ms). The first frame is left out (its gap runs from an arbitrary
+ * moment, not from a frame). */
+export async function startFrames(page) {
+  await page.evaluate(() => {
+    window.longTasks = [];
+    window.frameObserver?.disconnect();
+    window.frameObserver = new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration)));
+    window.frameObserver.observe({ type: 'longtask' });
+    window.frameGaps = [];
+    window.stopFrames = false;
+    let last = null;
+    const tick = (now) => {
+      if (last !== null) window.frameGaps.push(now - last);
+      last = now;
+      if (!window.stopFrames) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+}
+
+/** Stops the recording of `startFrames`: the gaps (ms) and the long tasks' durations (ms). */
+export async function stopFrames(page) {
+  return page.evaluate(() => {
+    window.stopFrames = true;
+    window.frameObserver.disconnect();
+    return { gaps: window.frameGaps, longTasks: window.longTasks };
+  });
+}
