@@ -1,6 +1,6 @@
 //! The playground's keys outside text fields: editing tools and undo, play-back, modes and
-//! presentation, the help list. One window listener, installed once, turns a key into an action for the reducer
-//! it belongs to.
+//! presentation, the help list. One window listener, installed once, turns a key into an
+//! action for the reducer it belongs to.
 
 use crate::components::help_overlay::{HelpAction, HelpVisible};
 use crate::editor::{Action, Editor, Tool};
