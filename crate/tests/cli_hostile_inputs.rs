@@ -563,3 +563,35 @@ fn every_subcommand_help_has_a_working_example() {
         }
     }
 }
+
+/// `-o` naming a pipe (or a device such as /dev/null) writes into it: renaming the plan over
+/// it, as ordinary outputs are written, replaced /dev/null itself with a regular file when
+/// run as root.
+#[cfg(unix)]
+#[test]
+fn an_output_that_is_a_pipe_is_written_into_not_replaced() {
+    use std::io::Read;
+    use std::os::unix::fs::FileTypeExt;
+    let dir = temp_dir("fifo-output");
+    let fifo = dir.join("plan.fifo");
+    let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || {
+            let mut text = String::new();
+            std::fs::File::open(&fifo)
+                .and_then(|mut f| f.read_to_string(&mut text))
+                .expect("read the pipe");
+            text
+        })
+    };
+    let o = planlab(&["plan", F, "-o", fifo.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // Checked before waiting for the reader, which a replaced pipe would leave waiting.
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the pipe was replaced by a {kind:?}");
+    let text = reader.join().unwrap();
+    assert!(text.starts_with("cost: "), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -44,7 +44,10 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
 /// Writes every file or none: each text goes to a temporary file in its target's folder,
 /// and only when all are written are they renamed into place. A refused run (a folder in
 /// the way, a full disk, a read-only folder) leaves every target as it was, never created,
-/// truncated or half-written.
+/// truncated or half-written. A target that is a device, a pipe or a socket (`-o
+/// /dev/null`, a FIFO) is written in place: renaming a file over it would replace the device
+/// itself (as root, `/dev/null` became a regular file, and every program reading it then
+/// read what others had thrown away).
 pub fn write_files(files: &[(PathBuf, String)]) -> Result<(), String> {
     let cannot =
         |path: &Path, e: &dyn std::fmt::Display| format!("{}: cannot write: {e}", path.display());
@@ -56,6 +59,17 @@ pub fn write_files(files: &[(PathBuf, String)]) -> Result<(), String> {
     let mut written: Vec<(PathBuf, &Path)> = Vec::new();
     let mut outcome = Ok(());
     for (path, text) in files {
+        if is_special(path) {
+            let result = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .and_then(|mut f| f.write_all(text.as_bytes()));
+            if let Err(e) = result {
+                outcome = Err(cannot(path, &e));
+                break;
+            }
+            continue;
+        }
         let temp = temporary_beside(path);
         let result = std::fs::File::create_new(&temp)
             .and_then(|mut f| f.write_all(text.as_bytes()).and_then(|()| f.sync_all()));
@@ -79,6 +93,12 @@ pub fn write_files(files: &[(PathBuf, String)]) -> Result<(), String> {
         let _ = std::fs::remove_file(temp);
     }
     outcome
+}
+
+/// Whether `path` is there and is neither a regular file nor a folder (a device, a pipe, a
+/// socket), following symbolic links.
+fn is_special(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// A name in `path`'s folder that no other run uses: `.NAME.planlab-PID-N.tmp`.
