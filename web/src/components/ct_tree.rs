@@ -383,7 +383,7 @@ fn fold_button(
     (x, y): (f64, f64),
     fold: &Callback<u32>,
 ) -> Html {
-    let cy = y + BOX_HEIGHT / 2.0 + 0.13;
+    let cy = y + BOX_HEIGHT / 2.0 + 0.17;
     let onclick = fold.reform(move |e: MouseEvent| {
         e.stop_propagation();
         id
@@ -408,11 +408,11 @@ fn fold_button(
            data-hidden={hidden.to_string()} role="button" tabindex="0" aria-label={label.clone()}
            {onclick} {onkeydown} style="cursor: pointer">
             <title>{ label }</title>
-            <circle cx={fmt(x)} cy={fmt(cy)} r="0.13" fill="#ffffff" stroke={ACCENT} stroke-width="0.03" />
-            <text x={fmt(x)} y={fmt(cy)} dy="0.33em" font-size="0.2" text-anchor="middle" fill={ACCENT}
+            <circle cx={fmt(x)} cy={fmt(cy)} r="0.16" fill="#ffffff" stroke={ACCENT} stroke-width="0.03" />
+            <text x={fmt(x)} y={fmt(cy)} dy="0.33em" font-size={fmt(LABEL_SIZE)} text-anchor="middle" fill={ACCENT}
                   font-family={SVG_FONT} pointer-events="none">{ if folded { "+" } else { "−" } }</text>
             if folded {
-                <text x={fmt(x + 0.2)} y={fmt(cy)} dy="0.33em" font-size="0.2" fill={ACCENT}
+                <text x={fmt(x + 0.22)} y={fmt(cy)} dy="0.33em" font-size={fmt(LABEL_SIZE)} fill={ACCENT}
                       font-family={SVG_FONT} pointer-events="none">{ format!("{hidden}") }</text>
             }
         </g>
