@@ -100,12 +100,15 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
     let stages = stage_planners(&stage_choice, &props.scenario);
 
     // While planners are pending, each frame steps the comparison for the frame's budget
-    // (handing the frame back early when a planner finishes, so its row shows at once).
+    // (handing the frame back early when a planner finishes, so its row shows at once). The
+    // table is set again only then (its plots are drawn anew), not every frame.
     let running = run.as_ref().is_some_and(|r| !r.pending.is_empty());
     {
         let (run, comparison) = (run.clone(), comparison.clone());
         use_effect_with(running, move |&running| {
-            let frames = running.then(|| {
+            let scenario = run.as_ref().map(|r| r.scenario.clone());
+            let frames = running.then_some(scenario).flatten().map(|scenario| {
+                let mut finished = 0;
                 FrameLoop::start(move |_| {
                     let mut stepped = comparison.borrow_mut();
                     let Some(c) = stepped.as_mut() else { return };
@@ -113,11 +116,9 @@ pub fn ComparatorPanel(props: &ComparatorPanelProps) -> Html {
                         Step::Working(None) => Flow::More,
                         Step::Working(Some(_)) | Step::Finished(_) => Flow::Stop,
                     });
-                    if let Some(shown) = run.as_ref() {
-                        if shown.entries.len() != c.entries().len() || c.pending().next().is_none()
-                        {
-                            run.set(Some(Run::of(shown.scenario.clone(), c)));
-                        }
+                    if c.entries().len() != finished || c.pending().next().is_none() {
+                        finished = c.entries().len();
+                        run.set(Some(Run::of(scenario.clone(), c)));
                     }
                 })
             });

@@ -239,7 +239,7 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
         });
     }
     let layout = &drawing.layout;
-    let centre = |k: usize| (layout.x[k], layout.depth[k] as f64 * ROW_PITCH + 0.7);
+    let centre = |k: usize| node_centre(layout, k);
     // Follow the node being expanded: scroll it into the middle of the box when it is not
     // in view (a picked node is left where the user put it).
     {
@@ -253,12 +253,8 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                 .unwrap_or(0)
         });
         use_effect_with((at, layout_now.width, layout_now.rows, *zoom), move |_| {
-            if let (Some(i), Some(el)) = (at, scroller.cast::<web_sys::Element>()) {
-                let centre = (
-                    layout_now.x[i],
-                    layout_now.depth[i] as f64 * ROW_PITCH + 0.7,
-                );
-                follow(&el, centre, layout_now.width);
+            if let (Some(k), Some(el)) = (at, scroller.cast::<web_sys::Element>()) {
+                follow(&el, node_centre(&layout_now, k), layout_now.width);
             }
         });
     }
@@ -275,14 +271,25 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
             zoom.set((*zoom * factor).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1))
         })
     };
+    // Fit scales by what the drawing measures on screen, so a zoom the page adds (presentation
+    // mode) is allowed for.
     let fit = {
         let (zoom, scroller) = (zoom.clone(), scroller.clone());
-        let (width, height) = (layout.width, height);
         Callback::from(move |_: MouseEvent| {
-            if let Some(el) = scroller.cast::<web_sys::Element>() {
-                let across = el.client_width() as f64 / (width * PX_PER_UNIT);
-                let down = el.client_height() as f64 / (height * PX_PER_UNIT);
-                zoom.set(across.min(down).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1));
+            let Some(el) = scroller.cast::<web_sys::Element>() else {
+                return;
+            };
+            let Some(drawn) = el
+                .first_element_child()
+                .map(|svg| svg.get_bounding_client_rect())
+            else {
+                return;
+            };
+            let across = el.client_width() as f64 / drawn.width();
+            let down = el.client_height() as f64 / drawn.height();
+            let scale = across.min(down);
+            if scale.is_finite() && scale > 0.0 {
+                zoom.set((*zoom * scale).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1));
             }
         })
     };
@@ -347,6 +354,11 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
             }
         </div>
     }
+}
+
+/// Where the box of the drawn node at position `k` is centred, in layout units.
+fn node_centre(layout: &TreeLayout, k: usize) -> (f64, f64) {
+    (layout.x[k], layout.depth[k] as f64 * ROW_PITCH + 0.7)
 }
 
 /// Scrolls `el` so that the point (`x`, `y`) of its tree (in layout units; the tree is

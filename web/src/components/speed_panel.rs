@@ -26,7 +26,7 @@ const INSTANCE_NAME: &str = "32x32_obst204 / agents40_ex15";
 enum Timing {
     /// Steps taken (CBS nodes, the root included) and planning time so far.
     Running {
-        nodes: u64,
+        steps: u64,
         ms: f64,
     },
     Done {
@@ -71,7 +71,7 @@ pub fn SpeedPanel() -> Html {
                     j.ms += slice.elapsed_ms;
                     let (steps, ms) = (j.steps, j.ms);
                     timing.set(Some(match finished {
-                        None => Timing::Running { nodes: steps, ms },
+                        None => Timing::Running { steps, ms },
                         Some(Outcome::Solved(solution)) => Timing::Done {
                             nodes: solution.statistics.high_level_expanded,
                             ms,
@@ -98,7 +98,7 @@ pub fn SpeedPanel() -> Html {
                         steps: 0,
                         ms: 0.0,
                     });
-                    timing.set(Some(Timing::Running { nodes: 0, ms: 0.0 }));
+                    timing.set(Some(Timing::Running { steps: 0, ms: 0.0 }));
                 }
                 Err(problems) => {
                     let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
@@ -118,8 +118,8 @@ pub fn SpeedPanel() -> Html {
                                       compare with planlab bench natively (docs/planners.md).") }</p>
             { match &*timing {
                 None => html! {},
-                Some(Timing::Running { nodes, ms }) => html! {
-                    <p class="progress" role="status">{ format!("running: {nodes} steps, {ms:.0} ms so far") }</p>
+                Some(Timing::Running { steps, ms }) => html! {
+                    <p class="progress" role="status">{ format!("running: {steps} steps, {ms:.0} ms so far") }</p>
                 },
                 Some(Timing::Done { nodes, ms, sum_of_costs }) => html! {
                     <p class="speed-result" data-ms={format!("{ms:.1}")} data-nodes={nodes.to_string()}
