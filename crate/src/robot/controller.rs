@@ -10,6 +10,7 @@
 //! (as from the ArUco camera) and a latency between deciding a command and the wheels doing it.
 
 use crate::robot::model::{wrap_angle, Pose, Twist};
+use crate::robot::{out_of_range, AtLeast};
 use crate::scenario::Problem;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -171,70 +172,57 @@ impl ControllerConfig {
     /// (`max_linear`, `disturbance.latency_s`, `law.k1`, …; a rollout puts them under
     /// `controller.`), in field order. Empty when the follower is usable.
     pub fn problems(&self) -> Vec<Problem> {
-        let mut out = Vec::new();
-        let mut positive = |at: &str, name: &str, v: f64| {
-            if !(v.is_finite() && v > 0.0) {
-                out.push(Problem::new(
-                    at,
-                    format!("{name} must be a positive number, got {v}"),
-                ));
-            }
-        };
-        positive("max_linear", "linear cap", self.max_linear);
-        positive("max_angular", "angular cap", self.max_angular);
-        positive("tolerance_m", "waypoint tolerance", self.tolerance_m);
         let d = &self.disturbance;
-        for (at, name, v) in [
-            (
-                "disturbance.position_sigma_m",
-                "position noise",
-                d.position_sigma_m,
-            ),
-            (
-                "disturbance.heading_sigma_rad",
-                "heading noise",
-                d.heading_sigma_rad,
-            ),
-            ("disturbance.latency_s", "latency", d.latency_s),
-            (
-                "command_timeout_s",
-                "command timeout",
-                self.command_timeout_s,
-            ),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                out.push(Problem::new(
-                    at,
-                    format!("{name} must be zero or more, got {v}"),
-                ));
-            }
-        }
+        let mut out = out_of_range(
+            [
+                ("max_linear", "linear cap", self.max_linear),
+                ("max_angular", "angular cap", self.max_angular),
+                ("tolerance_m", "waypoint tolerance", self.tolerance_m),
+            ],
+            AtLeast::AboveZero,
+        );
+        out.extend(out_of_range(
+            [
+                (
+                    "disturbance.position_sigma_m",
+                    "position noise",
+                    d.position_sigma_m,
+                ),
+                (
+                    "disturbance.heading_sigma_rad",
+                    "heading noise",
+                    d.heading_sigma_rad,
+                ),
+                ("disturbance.latency_s", "latency", d.latency_s),
+                (
+                    "command_timeout_s",
+                    "command timeout",
+                    self.command_timeout_s,
+                ),
+            ],
+            AtLeast::Zero,
+        ));
         let gains: Vec<(&str, &str, f64)> = match self.law {
-            FollowerLaw::Sim { k1, k2 } => vec![("law.k1", "K1", k1), ("law.k2", "K2", k2)],
+            FollowerLaw::Sim { k1, k2 } => {
+                vec![("law.k1", "gain K1", k1), ("law.k2", "gain K2", k2)]
+            }
             FollowerLaw::Real {
                 k_linear,
                 k_angular,
             } => vec![
-                ("law.k_linear", "k_linear", k_linear),
-                ("law.k_angular", "k_angular", k_angular),
+                ("law.k_linear", "gain k_linear", k_linear),
+                ("law.k_angular", "gain k_angular", k_angular),
             ],
             FollowerLaw::Pid { linear, angular } => vec![
-                ("law.linear.kp", "linear kp", linear.kp),
-                ("law.linear.ki", "linear ki", linear.ki),
-                ("law.linear.kd", "linear kd", linear.kd),
-                ("law.angular.kp", "angular kp", angular.kp),
-                ("law.angular.ki", "angular ki", angular.ki),
-                ("law.angular.kd", "angular kd", angular.kd),
+                ("law.linear.kp", "gain linear kp", linear.kp),
+                ("law.linear.ki", "gain linear ki", linear.ki),
+                ("law.linear.kd", "gain linear kd", linear.kd),
+                ("law.angular.kp", "gain angular kp", angular.kp),
+                ("law.angular.ki", "gain angular ki", angular.ki),
+                ("law.angular.kd", "gain angular kd", angular.kd),
             ],
         };
-        for (at, name, g) in gains {
-            if !(g.is_finite() && g >= 0.0) {
-                out.push(Problem::new(
-                    at,
-                    format!("gain {name} must be zero or more, got {g}"),
-                ));
-            }
-        }
+        out.extend(out_of_range(gains, AtLeast::Zero));
         out
     }
 }

@@ -24,6 +24,7 @@ use crate::robot::controller::{ControllerConfig, Follower, FollowerLaw};
 use crate::robot::fleet::{Bodies, Fleet, FleetConfig};
 use crate::robot::model::{Pose, RobotModel, Twist};
 use crate::robot::score::Score;
+use crate::robot::{out_of_range, AtLeast};
 use crate::scenario::{AgentName, Problem};
 use crate::stepper::{Step, Stepper};
 use serde::{Deserialize, Serialize};
@@ -170,21 +171,17 @@ impl RolloutConfig {
                  (turtlebot3-lab)",
             ));
         }
-        for (at, name, v) in [
-            ("wall_friction", "wall friction", self.wall_friction),
-            (
-                "detection_margin_m",
-                "detection margin",
-                self.detection_margin_m,
-            ),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                out.push(Problem::new(
-                    at,
-                    format!("{name} must be zero or more, got {v}"),
-                ));
-            }
-        }
+        out.extend(out_of_range(
+            [
+                ("wall_friction", "wall friction", self.wall_friction),
+                (
+                    "detection_margin_m",
+                    "detection margin",
+                    self.detection_margin_m,
+                ),
+            ],
+            AtLeast::Zero,
+        ));
         let r = self.robot;
         let grip = r.grip.into_iter().flat_map(|g| {
             [
@@ -209,7 +206,7 @@ impl RolloutConfig {
             Mode::Async | Mode::Dependency => None,
         };
         let limit = self.time_limit_s.map(|t| ("time_limit_s", "time limit", t));
-        for (at, name, v) in [
+        let figures = [
             ("robot.radius_m", "robot radius", r.radius_m),
             ("robot.max_linear", "robot top speed", r.max_linear),
             ("robot.max_angular", "robot top turn rate", r.max_angular),
@@ -218,19 +215,9 @@ impl RolloutConfig {
                 "wheel separation",
                 r.wheel_separation_m,
             ),
-        ]
-        .into_iter()
-        .chain(grip)
-        .chain(pace)
-        .chain(limit)
-        {
-            if !(v.is_finite() && v > 0.0) {
-                out.push(Problem::new(
-                    at,
-                    format!("{name} must be a positive number, got {v}"),
-                ));
-            }
-        }
+        ];
+        let figures = figures.into_iter().chain(grip).chain(pace).chain(limit);
+        out.extend(out_of_range(figures, AtLeast::AboveZero));
         out
     }
 
