@@ -12,13 +12,21 @@
 //! searching, robots count as touching `margin_m` before their disks meet, so the fix keeps
 //! a gap a real robot's wobble will not close; the final check uses the true footprint.
 //! Wall contacts are not the fix's business (holds cannot move a path off a wall).
+//!
+//! [`FixSearch`] runs the same search as a [`Stepper`], one new rollout per step, so the
+//! page can spread it over frames and stop it. The search is deterministic, so a step
+//! replays it from the start answering every rollout it ran before from its log, and stops
+//! after the first rollout the log does not have: the greedy loops stay plain loops.
 
 use crate::plan::Plan;
 use crate::robot::collision::{CollisionKind, World};
-use crate::robot::rollout::{Hold, Mode, Rollout, RolloutConfig, RolloutError, RolloutReport};
-use crate::stepper::Stepper;
+use crate::robot::rollout::{
+    Hold, Mode, Rollout, RolloutConfig, RolloutError, RolloutReport, Sample,
+};
+use crate::stepper::{Step, Stepper};
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::rc::Rc;
 
 /// What "smallest" means when several holds would do.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -126,34 +134,85 @@ impl Contacts {
     }
 }
 
+/// One rollout the search ran, as it asked for it.
+#[derive(Debug)]
+struct Trial {
+    holds: Vec<Hold>,
+    report: RolloutReport,
+    /// Per robot, one sample per tick; only when the search asked for it.
+    trace: Option<Vec<Vec<Sample>>>,
+}
+
+/// Why a pass of the search ended without an answer.
+enum Halt {
+    Failed(FixError),
+    /// The pass ran the one new rollout it was allowed (see [`FixSearch`]).
+    Paused,
+}
+
+impl From<FixError> for Halt {
+    fn from(e: FixError) -> Self {
+        Halt::Failed(e)
+    }
+}
+
+impl From<RolloutError> for Halt {
+    fn from(e: RolloutError) -> Self {
+        Halt::Failed(e.into())
+    }
+}
+
 struct Search<'a> {
     world: &'a World,
     plan: &'a Plan,
     /// Async, inflated footprint, no trace.
     config: RolloutConfig,
-    rollouts: usize,
     max_rollouts: usize,
+    /// Every rollout run so far, in the order the search asked for them.
+    log: &'a mut Vec<Rc<Trial>>,
+    /// Rollouts asked for in this pass; the first `log.len()` are answered from the log.
+    asked: usize,
+    /// New rollouts this pass may still run before it pauses.
+    new_allowed: usize,
 }
 
 impl Search<'_> {
-    fn run(&mut self, holds: &[Hold], trace: bool) -> Result<(RolloutReport, Rollout), FixError> {
-        if self.rollouts >= self.max_rollouts {
+    fn run(&mut self, holds: &[Hold], trace: bool) -> Result<Rc<Trial>, Halt> {
+        if let Some(trial) = self.log.get(self.asked) {
+            // A replay asks for exactly what the first pass asked for: the search reads
+            // nothing but the rollouts' answers.
+            debug_assert_eq!(trial.holds, holds);
+            self.asked += 1;
+            return Ok(trial.clone());
+        }
+        if self.log.len() >= self.max_rollouts {
             return Err(FixError::NotFound(format!(
                 "gave up after {} rollouts without a collision-free set of holds",
-                self.rollouts
-            )));
+                self.log.len()
+            ))
+            .into());
         }
-        self.rollouts += 1;
+        if self.new_allowed == 0 {
+            return Err(Halt::Paused);
+        }
+        self.new_allowed -= 1;
         let mut config = self.config.clone();
         config.holds = holds.to_vec();
         config.record_trace = trace;
         let mut rollout = Rollout::new(self.world.clone(), self.plan, config)?;
         let report = rollout.run_to_end();
-        Ok((report, rollout))
+        let trial = Rc::new(Trial {
+            holds: holds.to_vec(),
+            report,
+            trace: trace.then(|| rollout.trace().to_vec()),
+        });
+        self.log.push(trial.clone());
+        self.asked += 1;
+        Ok(trial)
     }
 
-    fn contacts(&mut self, holds: &[Hold]) -> Result<Contacts, FixError> {
-        Ok(Contacts::of(&self.run(holds, false)?.0))
+    fn contacts(&mut self, holds: &[Hold]) -> Result<Contacts, Halt> {
+        Ok(Contacts::of(&self.run(holds, false)?.report))
     }
 }
 
@@ -178,6 +237,73 @@ pub fn find_holds(
     config: &RolloutConfig,
     options: &FixOptions,
 ) -> Result<Fix, FixError> {
+    match search_holds(world, plan, config, options, &mut Vec::new(), usize::MAX) {
+        Ok(fix) => Ok(fix),
+        Err(Halt::Failed(e)) => Err(e),
+        Err(Halt::Paused) => unreachable!("a search allowed every rollout never pauses"),
+    }
+}
+
+/// [`find_holds`] one rollout per step; the event is the number of rollouts run so far.
+pub struct FixSearch {
+    world: World,
+    plan: Plan,
+    config: RolloutConfig,
+    options: FixOptions,
+    log: Vec<Rc<Trial>>,
+    outcome: Option<Result<Fix, FixError>>,
+}
+
+impl FixSearch {
+    /// The search [`find_holds`] runs, not started yet.
+    pub fn new(world: World, plan: Plan, config: RolloutConfig, options: FixOptions) -> Self {
+        FixSearch {
+            world,
+            plan,
+            config,
+            options,
+            log: Vec::new(),
+            outcome: None,
+        }
+    }
+}
+
+impl Stepper for FixSearch {
+    type Event = usize;
+    type Outcome = Result<Fix, FixError>;
+
+    fn step(&mut self) -> Step<usize, Self::Outcome> {
+        if let Some(outcome) = &self.outcome {
+            return Step::Finished(outcome.clone());
+        }
+        let pass = search_holds(
+            &self.world,
+            &self.plan,
+            &self.config,
+            &self.options,
+            &mut self.log,
+            1,
+        );
+        let outcome = match pass {
+            Err(Halt::Paused) => return Step::Working(self.log.len()),
+            Err(Halt::Failed(e)) => Err(e),
+            Ok(fix) => Ok(fix),
+        };
+        self.outcome = Some(outcome.clone());
+        Step::Finished(outcome)
+    }
+}
+
+/// The search, answering from `log` what it ran before and running at most `new_allowed`
+/// rollouts more (the final verifying rollout not counted).
+fn search_holds(
+    world: &World,
+    plan: &Plan,
+    config: &RolloutConfig,
+    options: &FixOptions,
+    log: &mut Vec<Rc<Trial>>,
+    new_allowed: usize,
+) -> Result<Fix, Halt> {
     let mut search_config = config.clone();
     search_config.mode = Mode::Async;
     search_config.detection_margin_m += options.margin_m / 2.0;
@@ -185,15 +311,19 @@ pub fn find_holds(
         world,
         plan,
         config: search_config,
-        rollouts: 0,
         max_rollouts: options.max_rollouts,
+        log,
+        asked: 0,
+        new_allowed,
     };
     let given = config.holds.clone();
     let mut holds = given.clone();
     loop {
-        let (report, traced) = search.run(&holds, true)?;
-        let now = Contacts::of(&report);
-        let Some(first) = report
+        let run = search.run(&holds, true)?;
+        let now = Contacts::of(&run.report);
+        let trace = run.trace.as_deref().unwrap_or_default();
+        let Some(first) = run
+            .report
             .collisions
             .iter()
             .find(|c| c.kind == CollisionKind::Robot)
@@ -204,7 +334,7 @@ pub fn find_holds(
         // reached before the contact.
         let mut candidates: Vec<Hold> = Vec::new();
         for &r in &first.robots {
-            let heading_for = traced.trace()[r]
+            let heading_for = trace[r]
                 .iter()
                 .take_while(|s| s.time_s <= first.time_s)
                 .last()
@@ -233,7 +363,8 @@ pub fn find_holds(
             return Err(FixError::NotFound(format!(
                 "no hold of up to {} s for robot {} or {} removes their collision at {:.1} s",
                 options.max_hold_s, first.who[0], first.who[1], first.time_s
-            )));
+            ))
+            .into());
         };
         holds = with_hold(&holds, &hold);
     }
@@ -259,15 +390,15 @@ pub fn find_holds(
     check.holds = holds.clone();
     let verified = Rollout::new(world.clone(), plan, check)?.run_to_end();
     if Contacts::of(&verified).count > 0 {
-        return Err(FixError::NotFound(
-            "the holds found do not survive the final check".into(),
-        ));
+        return Err(
+            FixError::NotFound("the holds found do not survive the final check".into()).into(),
+        );
     }
     let added = holds.into_iter().filter(|h| !given.contains(h)).collect();
     Ok(Fix {
         holds: added,
         verified,
-        rollouts: search.rollouts,
+        rollouts: search.log.len(),
     })
 }
 
@@ -279,7 +410,7 @@ fn shortest_hold(
     candidates: &[Hold],
     now: Contacts,
     options: &FixOptions,
-) -> Result<Option<Hold>, FixError> {
+) -> Result<Option<Hold>, Halt> {
     let mut seconds = options.coarse_step_s;
     while seconds <= options.max_hold_s + 1e-9 {
         for c in candidates {
@@ -304,7 +435,7 @@ fn earliest_finish(
     candidates: &[Hold],
     now: Contacts,
     options: &FixOptions,
-) -> Result<Option<Hold>, FixError> {
+) -> Result<Option<Hold>, Halt> {
     let mut best: Option<(f64, Hold)> = None;
     for c in candidates {
         let mut seconds = options.coarse_step_s;
@@ -315,8 +446,8 @@ fn earliest_finish(
             };
             if search.contacts(&with_hold(holds, &trial))?.better_than(now) {
                 let hold = refine(search, holds, trial, now, options)?;
-                let (report, _) = search.run(&with_hold(holds, &hold), false)?;
-                let finish = report.score.finish_time_s.unwrap_or(f64::INFINITY);
+                let run = search.run(&with_hold(holds, &hold), false)?;
+                let finish = run.report.score.finish_time_s.unwrap_or(f64::INFINITY);
                 let better = best.as_ref().is_none_or(|(f, b)| {
                     finish < f - 1e-9 || (finish <= f + 1e-9 && hold.seconds < b.seconds)
                 });
@@ -338,7 +469,7 @@ fn refine(
     mut hold: Hold,
     now: Contacts,
     options: &FixOptions,
-) -> Result<Hold, FixError> {
+) -> Result<Hold, Halt> {
     let (mut lo, mut hi) = (
         (hold.seconds - options.coarse_step_s).max(0.0),
         hold.seconds,
@@ -466,6 +597,51 @@ mod tests {
         assert_eq!(again.score.robot_collisions, 0, "{again:?}");
         assert_eq!(again, fix.verified);
         assert!(again.robots.iter().all(|r| r.finished));
+    }
+
+    #[test]
+    fn stepped_search_runs_one_rollout_per_step_and_finds_the_same_fix() {
+        let (world, plan) = crossing();
+        let (config, options) = (RolloutConfig::default(), FixOptions::default());
+        let whole = find_holds(&world, &plan, &config, &options).unwrap();
+        let mut stepped = FixSearch::new(world, plan, config, options);
+        let mut steps = 0;
+        let outcome = loop {
+            match stepped.step() {
+                Step::Working(rollouts) => {
+                    steps += 1;
+                    assert_eq!(rollouts, steps, "one new rollout per step");
+                }
+                Step::Finished(outcome) => break outcome,
+            }
+        };
+        assert_eq!(outcome, Ok(whole.clone()));
+        assert_eq!(
+            whole.rollouts,
+            steps + 1,
+            "the last step runs the last rollout"
+        );
+        assert_eq!(stepped.step(), Step::Finished(Ok(whole)));
+    }
+
+    #[test]
+    fn stepped_search_reports_the_same_failure() {
+        let world = World::new(Grid::new(4, 1).unwrap(), 1.0).unwrap();
+        let plan = Plan::from_cell_paths(
+            &[AgentName::Int(1), AgentName::Int(2)],
+            &[
+                vec![Cell::new(0, 0), Cell::new(3, 0)],
+                vec![Cell::new(3, 0), Cell::new(0, 0)],
+            ],
+        );
+        let options = FixOptions {
+            max_rollouts: 40,
+            ..FixOptions::default()
+        };
+        let whole = find_holds(&world, &plan, &RolloutConfig::default(), &options);
+        let mut stepped = FixSearch::new(world, plan, RolloutConfig::default(), options);
+        assert!(whole.is_err());
+        assert_eq!(stepped.run_to_end(), whole);
     }
 
     #[test]
