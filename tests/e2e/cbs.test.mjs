@@ -290,16 +290,38 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   const fitted = await zoomOf();
   await page.click('[data-cmd=ct-zoom-in]');
   await eventually(async () => assert.ok(Math.abs(await zoomOf() - fitted * 1.25) < 0.002));
+  // Dragging the box pans it (towards whichever side has more to show), and the drag is
+  // not taken for a click on the node under it.
+  await page.click('[data-cmd=ct-zoom-in]');
+  await page.click('[data-cmd=ct-zoom-in]');
+  const scrollOf = () => page.evaluate(() => {
+    const b = document.querySelector('.ct-tree');
+    return { left: b.scrollLeft, room: b.scrollWidth - b.clientWidth };
+  });
+  const box = await page.locator('.ct-tree').boundingBox();
+  const before = await scrollOf();
+  assert.ok(before.room >= 200, `zoomed in, the tree is ${before.room} px wider than its box`);
+  const details = await page.locator('.node-details').innerText();
+  const dx = before.left > before.room / 2 ? 150 : -150;
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + dx, box.y + box.height / 2, { steps: 6 });
+  await page.mouse.up();
+  const after = await scrollOf();
+  assert.ok(Math.abs(after.left - (before.left - dx)) <= 2, `a ${dx} px drag scrolled from ${before.left} to ${after.left}`);
+  assert.equal(await page.locator('.node-details').innerText(), details, 'a pan picks no node');
+  await page.click('[data-cmd=ct-zoom-out]');
+  await page.click('[data-cmd=ct-zoom-out]');
   // Folding a subtree hides its nodes (the button says how many) and unfolding shows them.
-  const before = await page.locator('.ct-node').count();
+  const drawn = await page.locator('.ct-node').count();
   const fold = page.locator('.ct-fold[data-node="1"]');
   const hidden = Number(await fold.getAttribute('data-hidden'));
   assert.ok(hidden >= 1, 'node 1 has a subtree');
   await fold.click();
-  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), before - hidden));
+  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), drawn - hidden));
   assert.equal(await page.locator('.ct-fold.folded[data-node="1"]').count(), 1);
   await page.locator('.ct-fold[data-node="1"]').press('Enter');
-  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), before));
+  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), drawn));
   await page.click('[data-cmd=ct-zoom-out]');
 
   // Keyboard: Tab reaches the nodes (role button, a visible focus ring); Enter and Space

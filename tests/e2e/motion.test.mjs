@@ -163,6 +163,12 @@ test('NMPC: every robot reaches its goal through its fetch point; solve time at 
   console.log(`browser NMPC run (N = 20): ${await page.locator('.nmpc-collisions').innerText()}; ${await page.locator('.solve-stats').innerText()}`);
   await page.locator('.nmpc-panel').screenshot({ path: path.join(repoRoot, 'tests/e2e/screenshots/motion-07-nmpc-done.png') });
 
+  // The measurement runs for seconds: it shows progress and Stop ends it.
+  await page.click('[data-cmd=nmpc-bench]');
+  await page.click('[data-cmd=nmpc-bench-stop]', { timeout: 10000 });
+  await page.waitForFunction(() => !document.querySelector('.nmpc-bench .progress') && !document.querySelector('[data-cmd=nmpc-bench]').disabled);
+  await page.waitForTimeout(300);
+  assert.equal(await page.locator('.nmpc-bench .progress, .bench-table').count(), 0, 'nothing runs after Stop');
   await page.click('[data-cmd=nmpc-bench]');
   await page.waitForSelector('.bench-table tr[data-horizon="50"]', { timeout: 240000 });
   for (const n of ['20', '50']) {
@@ -216,6 +222,38 @@ test('the plan made in the playground (CBS) rolls out in every mode', async () =
   assert.equal(await page.locator('.motion-calibration [data-download]').count(), 3);
   const report = ['async', 'timed', 'dependency'].map(async (m) => `${m} ${await cell(page, m, 'score')} (${await cell(page, m, 'robot-collisions')} robot collisions)`);
   console.log(`browser: playground CBS plan, sim follower: ${(await Promise.all(report)).join(', ')}`);
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+// Issue 11: anything that runs longer than a second shows progress and can be stopped. Thirty
+// robots on 32 × 32 (prioritised planning) take seconds to roll out in three modes, and the
+// fix search on them many rollouts.
+test('long rollouts and the fix search show progress and stop, and start again', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.setInputFiles('#file-input', fixture('benchmark/32x32_obst204/map_32by32_obst204_agents30_ex0.yaml'));
+  await page.waitForFunction(() => document.querySelector('svg.grid-view')?.dataset.width === '32');
+  await showMode(page, 'grid');
+  await page.selectOption('select[data-cmd=choose-planner]', 'prioritised');
+  await page.click('[data-cmd=plan-run]');
+  await page.locator('.timeline').waitFor({ timeout: 60000 });
+  await showMode(page, 'motion');
+  await page.click('[data-cmd=use-playground-plan]');
+  await page.click('[data-cmd=stop-rollouts]', { timeout: 10000 });
+  assert.match(await page.locator('.motion-panel .motion-error').innerText(), /Rollouts stopped before they finished/);
+  assert.equal(await page.locator('.motion-panel .progress').count(), 0, 'nothing runs after Stop');
+  assert.equal(await page.locator('.score-table').count(), 0, 'no stale scores after Stop');
+  await page.click('[data-cmd=roll-out-again]');
+  await page.waitForFunction(() => document.querySelectorAll('.score-table tbody tr').length === 3 &&
+    !document.querySelector('.motion-panel .progress'), null, { timeout: 120000 });
+  // The fix search counts its rollouts as it goes and stops on Stop.
+  await page.click('[data-cmd=find-fix]');
+  await page.waitForFunction(() => /([1-9]\d*) rollouts so far/.test(document.querySelector('.motion-fix .progress')?.innerText ?? ''),
+    null, { timeout: 30000 });
+  await screenshot(page, 'motion-04-fix-searching');
+  await page.click('[data-cmd=stop-fix]');
+  await page.locator('[data-cmd=find-fix]').waitFor({ timeout: 5000 });
+  assert.equal(await page.locator('.motion-fix .progress').count(), 0);
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

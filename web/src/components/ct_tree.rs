@@ -4,8 +4,8 @@
 //! scroll box), the picked node filled, the solution green. Nodes are buttons: Tab to one,
 //! Enter or Space to pick it.
 //! Clicking a node shows its paths on the grid with its conflict marked, and lists its
-//! conflict and constraints here. Big trees zoom (−, +, Fit: the whole drawn tree in the box)
-//! and fold: the small button under a split node hides its subtree ("+k" nodes) and shows it
+//! conflict and constraints here. Big trees zoom (−, +, Fit: the whole drawn tree in the box),
+//! pan (drag the box, or scroll it) and fold: the small button under a split node hides its subtree ("+k" nodes) and shows it
 //! again. The tree takes plain [`CtNode`]s, so grid CBS and continuous CBS (CBS-RRT /
 //! CBS-RRT*) draw the same tree.
 
@@ -293,6 +293,7 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
             }
         })
     };
+    let pan = use_pan(&scroller);
     let fold = {
         let folded = folded.clone();
         Callback::from(move |id: u32| {
@@ -317,7 +318,8 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                 }}>{ "Unfold all" }</button>
             }
         </div>
-        <div class="ct-tree" ref={scroller}>
+        <div class="ct-tree" ref={scroller} onpointerdown={pan.down} onpointermove={pan.moved}
+             onpointerup={pan.up.clone()} onpointercancel={pan.up}>
             <svg viewBox={view_box} role="group" aria-label="Constraint tree"
                  width={fmt(layout.width * px)} height={fmt(height * px)}>
                 { for drawing.parents.iter().enumerate().filter_map(|(k, parent)| {
@@ -330,7 +332,16 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                               stroke="#9aa3af" stroke-width="0.04" />
                     })
                 }) }
-                { for drawing.shown.iter().enumerate().map(|(k, &i)| node_box(props, &nodes[i], centre(k), drawing.widths[k], shown)) }
+                { for drawing.shown.iter().enumerate().map(|(k, &i)| {
+                    let n = &nodes[i];
+                    let (x, y) = centre(k);
+                    html! {
+                        <NodeBox key={n.id} node={n.clone()} {x} {y} width={drawing.widths[k]}
+                                 shown={shown == Some(n.id)} expanded={props.expanded == Some(n.id)}
+                                 solution={props.solution == Some(n.id)} focal={props.focal.contains(&n.id)}
+                                 on_pick={props.on_pick.clone()} />
+                    }
+                }) }
                 { for drawing.shown.iter().enumerate().filter(|&(_, &i)| drawing.descendants[i] > 0).map(|(k, &i)| {
                     fold_button(nodes[i].id, drawing.descendants[i], folded.contains(&nodes[i].id), centre(k), &fold)
                 }) }
@@ -354,6 +365,78 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
             }
         </div>
     }
+}
+
+/// The pointer handlers that pan a scroll box by dragging it.
+struct Pan {
+    down: Callback<PointerEvent>,
+    moved: Callback<PointerEvent>,
+    up: Callback<PointerEvent>,
+}
+
+/// Where a drag began: the pointer, its position and the box's scroll offsets then, and
+/// whether it has moved far enough to be a pan (rather than a click on a node).
+struct Drag {
+    pointer: i32,
+    from: (i32, i32),
+    scrolled: (i32, i32),
+    panning: bool,
+}
+
+/// Pointer travel (px) after which a press is a pan, not a click.
+const PAN_SLOP_PX: i32 = 4;
+
+/// Dragging the box pans it. Once a press moves, the box captures the pointer, so the
+/// release is not a click on the node where the drag began.
+#[hook]
+fn use_pan(scroller: &NodeRef) -> Pan {
+    let drag = use_mut_ref(|| None::<Drag>);
+    let down = {
+        let (drag, scroller) = (drag.clone(), scroller.clone());
+        Callback::from(move |e: PointerEvent| {
+            let Some(el) = scroller.cast::<web_sys::Element>() else {
+                return;
+            };
+            if e.button() == 0 {
+                *drag.borrow_mut() = Some(Drag {
+                    pointer: e.pointer_id(),
+                    from: (e.client_x(), e.client_y()),
+                    scrolled: (el.scroll_left(), el.scroll_top()),
+                    panning: false,
+                });
+            }
+        })
+    };
+    let moved = {
+        let (drag, scroller) = (drag.clone(), scroller.clone());
+        Callback::from(move |e: PointerEvent| {
+            let mut drag = drag.borrow_mut();
+            let (Some(d), Some(el)) = (drag.as_mut(), scroller.cast::<web_sys::Element>()) else {
+                return;
+            };
+            let (dx, dy) = (e.client_x() - d.from.0, e.client_y() - d.from.1);
+            if !d.panning && dx.abs().max(dy.abs()) > PAN_SLOP_PX {
+                d.panning = true;
+                let _ = el.set_pointer_capture(d.pointer);
+                let _ = el.class_list().add_1("panning");
+            }
+            if d.panning {
+                el.set_scroll_left(d.scrolled.0 - dx);
+                el.set_scroll_top(d.scrolled.1 - dy);
+            }
+        })
+    };
+    let up = {
+        let scroller = scroller.clone();
+        Callback::from(move |_: PointerEvent| {
+            if drag.borrow_mut().take().is_some_and(|d| d.panning) {
+                if let Some(el) = scroller.cast::<web_sys::Element>() {
+                    let _ = el.class_list().remove_1("panning");
+                }
+            }
+        })
+    };
+    Pan { down, moved, up }
 }
 
 /// Where the box of the drawn node at position `k` is centred, in layout units.
@@ -431,21 +514,41 @@ fn fold_button(
     }
 }
 
+#[derive(Properties)]
+struct NodeBoxProps {
+    node: CtNode,
+    /// The box's centre and width, in layout units.
+    x: f64,
+    y: f64,
+    width: f64,
+    shown: bool,
+    expanded: bool,
+    solution: bool,
+    focal: bool,
+    on_pick: Callback<u32>,
+}
+
+/// `on_pick` is left out: the page hands a new callback down on every render, and every one
+/// of them picks the node. Comparing it would redraw all the boxes whenever one changes.
+impl PartialEq for NodeBoxProps {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.node, self.x, self.y, self.width) == (&other.node, other.x, other.y, other.width)
+            && (self.shown, self.expanded, self.solution, self.focal)
+                == (other.shown, other.expanded, other.solution, other.focal)
+    }
+}
+
 /// One node's box: id and cost, the constraint that made it, and how it stands (expanded
 /// last, shown, the solution, on the focal list). Clicked, or Enter / Space when focused,
-/// it is picked.
-fn node_box(
-    props: &CtTreeProps,
-    n: &CtNode,
-    (x, y): (f64, f64),
-    width: f64,
-    shown: Option<u32>,
-) -> Html {
+/// it is picked. A component, so a step that changes one node's standing redraws that box
+/// and not the whole tree.
+#[function_component]
+fn NodeBox(props: &NodeBoxProps) -> Html {
+    let n = &props.node;
+    let (x, y, width) = (props.x, props.y, props.width);
     let id = n.id;
-    let is_shown = shown == Some(id);
-    let is_expanded = props.expanded == Some(id);
-    let is_solution = props.solution == Some(id);
-    let in_focal = props.focal.contains(&id);
+    let (is_shown, is_expanded, is_solution, in_focal) =
+        (props.shown, props.expanded, props.solution, props.focal);
     let onclick = props.on_pick.reform(move |_: MouseEvent| id);
     let onkeydown = {
         let on_pick = props.on_pick.clone();

@@ -187,20 +187,9 @@ pub fn GridView(props: &GridViewProps) -> Html {
              style={format!("--ratio: {:.4}", (w as f64 + MARGIN + 0.1) / (h as f64 + MARGIN + 0.1))}
              {onpointerdown} {onpointermove} onpointerup={release.clone()}
              onpointercancel={release} {onkeydown} {onblur}>
-            { floor(scenario, &top) }
+            <Floor scenario={scenario.clone()} />
             { axes(w, h) }
-            { for props.searched.iter().map(|SearchedCells { closed, open }| html! {
-                <g class="search" pointer-events="none">
-                    { for closed.iter().map(|c| html! {
-                        <rect class="closed" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
-                              fill={CLOSED} opacity="0.55" />
-                    }) }
-                    { for open.iter().map(|c| html! {
-                        <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
-                              fill={OPEN} opacity="0.7" />
-                    }) }
-                </g>
-            }) }
+            { for props.searched.iter().map(|cells| html! { <Searched cells={cells.clone()} height={h} /> }) }
             // Every robot's lines first, then every robot's markers, so no route or path is
             // drawn over a marker or its label.
             { for robot_layers.iter().map(|(lines, _)| lines.clone()) }
@@ -326,11 +315,47 @@ fn robot_layers(props: &GridViewProps, top: &dyn Fn(i32) -> f64) -> Vec<(Html, H
     }).collect()
 }
 
+#[derive(Properties, PartialEq)]
+struct SearchedProps {
+    cells: SearchedCells,
+    /// The grid's height, to turn y up into the drawing's y down.
+    height: u32,
+}
+
+/// A search's closed and open cells; its own component, so the rest of the arena can be
+/// redrawn without rebuilding thousands of cells (and they without the rest).
+#[function_component]
+fn Searched(props: &SearchedProps) -> Html {
+    let top = |y: i32| f64::from(props.height as i32 - 1 - y);
+    let SearchedCells { closed, open } = &props.cells;
+    html! {
+        <g class="search" pointer-events="none">
+            { for closed.iter().map(|c| html! {
+                <rect class="closed" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                      fill={CLOSED} opacity="0.55" />
+            }) }
+            { for open.iter().map(|c| html! {
+                <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
+                      fill={OPEN} opacity="0.7" />
+            }) }
+        </g>
+    }
+}
+
+#[derive(Properties, PartialEq)]
+struct FloorProps {
+    scenario: Rc<Scenario>,
+}
+
 /// Floor and walls. Small grids get one rect per cell (class `cell`, and `wall` when
-/// blocked), with a faint checkerboard like the lab's PyBullet floor.
-fn floor(scenario: &Scenario, top: &dyn Fn(i32) -> f64) -> Html {
-    let grid = &scenario.grid;
+/// blocked), with a faint checkerboard like the lab's PyBullet floor. A component of its own,
+/// so that a frame that only moves paths or search colours (a planner running, play-back)
+/// does not rebuild and compare thousands of cells.
+#[function_component]
+fn Floor(props: &FloorProps) -> Html {
+    let grid = &props.scenario.grid;
     let (w, h) = (grid.width(), grid.height());
+    let top = |y: i32| f64::from(h as i32 - 1 - y);
     if grid.cell_count() <= MAX_DRAWN_CELLS {
         return html! {
             <g class="cells">

@@ -14,20 +14,22 @@ pub mod settings;
 
 use crate::browser::{now_ms, read_files};
 use crate::components::nmpc_panel::NmpcPanel;
-use crate::frame_budget::FRAME_BUDGET_MS;
+use crate::frame_budget::{run_frame, Flow, FRAME_BUDGET_MS};
 use crate::frame_loop::FrameLoop;
 use arena_view::ArenaView;
 use calibration::Calibration;
 use plan_source::LoadedPlan;
 use planlab::plan::Plan;
 use planlab::robot::collision::CollisionKind;
-use planlab::robot::fix::{find_holds, FixOptions};
+use planlab::robot::fix::{FixOptions, FixSearch};
 use planlab::robot::rollout::Hold;
 use planlab::scenario::Scenario;
+use planlab::stepper::{Step, Stepper};
 use plots::RobotPlots;
 use runs::{RolloutBatch, RunSet};
 use score_table::ScoreTable;
 use settings::{ModeChoice, RolloutSettings, SettingsForm};
+use std::cell::RefCell;
 use std::rc::Rc;
 use web_sys::HtmlInputElement;
 use yew::platform::spawn_local;
@@ -96,7 +98,10 @@ impl Reducible for Playback {
 #[derive(Clone, Debug, PartialEq)]
 enum FixState {
     Idle,
-    Searching,
+    /// Stepped a slice per frame ([`FixSearch`]); the rollouts it has run so far.
+    Searching {
+        rollouts: usize,
+    },
     Found {
         holds: Vec<Hold>,
         /// Robot–robot collisions left in the verifying rollout (0 when it worked).
@@ -129,15 +134,20 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
     let fix = use_state(|| FixState::Idle);
     let playback = use_reducer(Playback::default);
     let batches = use_mut_ref(|| 0u64);
+    // The rollouts' frame loop while they run: Stop drops it.
+    let rolling: Rc<RefCell<Option<FrameLoop>>> = use_mut_ref(|| None);
+    // Bumped by "Roll out again" after a Stop.
+    let restarts = use_state(|| 0u32);
 
     // Every change of scenario, plan, settings or holds re-runs the rollouts, a slice per
     // frame; a newer run drops the older one's loop.
     {
-        let (runs, progress, run_error, batches) = (
+        let (runs, progress, run_error, batches, rolling) = (
             runs.clone(),
             progress.clone(),
             run_error.clone(),
             batches.clone(),
+            rolling.clone(),
         );
         use_effect_with(
             (
@@ -145,8 +155,9 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                 (*loaded).clone(),
                 (*settings).clone(),
                 (*holds).clone(),
+                *restarts,
             ),
-            move |(scenario, loaded, settings, holds)| {
+            move |(scenario, loaded, settings, holds, _)| {
                 let mut frames = None;
                 if let Some(loaded) = loaded {
                     let id = {
@@ -180,20 +191,53 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                         }
                     }
                 }
-                move || drop(frames)
+                *rolling.borrow_mut() = frames;
+                move || drop(rolling.borrow_mut().take())
             },
         );
     }
-    // A fix found for other settings or another plan no longer applies.
+    let stop_rollouts = {
+        let (rolling, progress, runs, run_error) = (
+            rolling.clone(),
+            progress.clone(),
+            runs.clone(),
+            run_error.clone(),
+        );
+        Callback::from(move |_: MouseEvent| {
+            drop(rolling.borrow_mut().take());
+            progress.set(None);
+            // What is on screen would be the previous settings' rollouts.
+            runs.set(None);
+            run_error.set(Some(
+                "Rollouts stopped before they finished: press Roll out again, or change a setting."
+                    .into(),
+            ));
+        })
+    };
+    let roll_out_again = {
+        let restarts = restarts.clone();
+        Callback::from(move |_: MouseEvent| restarts.set(*restarts + 1))
+    };
+    // The fix search's frame loop while it runs. Stopping drops it at once: a frame that
+    // came before the re-render would otherwise report "searching" again and restart it.
+    let fixing: Rc<RefCell<Option<FrameLoop>>> = use_mut_ref(|| None);
+    let stop_fix = {
+        let (fix, fixing) = (fix.clone(), fixing.clone());
+        Callback::from(move |()| {
+            drop(fixing.borrow_mut().take());
+            fix.set(FixState::Idle);
+        })
+    };
+    // A fix found (or being searched) for other settings or another plan no longer applies.
     {
-        let fix = fix.clone();
+        let stop_fix = stop_fix.clone();
         use_effect_with(
             (
                 props.scenario.clone(),
                 (*loaded).clone(),
                 (*settings).clone(),
             ),
-            move |_| fix.set(FixState::Idle),
+            move |_| stop_fix.emit(()),
         );
     }
     // The slider spans the shown mode's rollout.
@@ -222,40 +266,52 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
             move || drop(frames)
         });
     }
-    // The fix search blocks, so it starts two frames after the click: the "searching" note
-    // is on screen while it runs.
+    // The fix search runs a slice of rollouts per frame (one rollout per step) until it
+    // finishes or Stop sets the state back to idle, which drops the loop.
     {
-        let (fix_state, scenario, loaded, settings, holds) = (
+        let (fix_state, scenario, loaded, settings, holds, fixing) = (
             fix.clone(),
             props.scenario.clone(),
             loaded.clone(),
             settings.clone(),
             holds.clone(),
+            fixing.clone(),
         );
-        use_effect_with(*fix == FixState::Searching, move |&searching| {
-            let frames = searching.then(|| {
-                let mut frame = 0;
+        let searching = matches!(*fix, FixState::Searching { .. });
+        use_effect_with(searching, move |&searching| {
+            let search = searching
+                .then(|| loaded.as_ref().map(|loaded| loaded.joined.clone()))
+                .flatten()
+                .map(|plan| {
+                    runs::world(&scenario, &settings).map(|world| {
+                        let config = settings.config(ModeChoice::Async, &holds);
+                        FixSearch::new(world, (*plan).clone(), config, FixOptions::default())
+                    })
+                });
+            let frames = search.map(|search| {
+                let mut spent_ms = 0.0;
+                let mut search = search;
                 FrameLoop::start(move |_| {
-                    frame += 1;
-                    if frame != 2 {
-                        return;
-                    }
-                    let Some(loaded) = loaded.as_ref() else {
-                        return;
+                    let search = match &mut search {
+                        Ok(search) => search,
+                        Err(e) => return fix_state.set(FixState::Failed(e.clone())),
                     };
-                    let started = now_ms();
-                    let result = runs::world(&scenario, &settings).and_then(|world| {
-                        find_holds(
-                            &world,
-                            &loaded.joined,
-                            &settings.config(ModeChoice::Async, &holds),
-                            &FixOptions::default(),
-                        )
-                        .map_err(|e| e.to_string())
+                    let mut rollouts = 0;
+                    let mut outcome = None;
+                    let slice = run_frame(u64::MAX, || match search.step() {
+                        Step::Working(n) => {
+                            rollouts = n;
+                            Flow::More
+                        }
+                        Step::Finished(found) => {
+                            outcome = Some(found);
+                            Flow::Stop
+                        }
                     });
-                    let ms = now_ms() - started;
-                    fix_state.set(match result {
-                        Ok(found) => FixState::Found {
+                    spent_ms += slice.elapsed_ms;
+                    fix_state.set(match outcome {
+                        None => FixState::Searching { rollouts },
+                        Some(Ok(found)) => FixState::Found {
                             robot_collisions_left: found
                                 .verified
                                 .collisions
@@ -264,13 +320,14 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                                 .count(),
                             holds: found.holds,
                             rollouts: found.rollouts,
-                            ms,
+                            ms: spent_ms,
                         },
-                        Err(e) => FixState::Failed(e),
+                        Some(Err(e)) => FixState::Failed(e.to_string()),
                     });
                 })
             });
-            move || drop(frames)
+            *fixing.borrow_mut() = frames;
+            move || drop(fixing.borrow_mut().take())
         });
     }
 
@@ -395,7 +452,10 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                     <div class="motion-body">
                         <div class="motion-stage">
                             <p class="plan-source">{ format!("plan: {}", plan.source) }
-                                if let Some(p) = &*progress { <span class="progress" role="status">{ format!(" · {p}") }</span> }
+                                if let Some(p) = &*progress {
+                                    <span class="progress" role="status">{ format!(" · {p}") }</span>
+                                    <button class="small" data-cmd="stop-rollouts" onclick={stop_rollouts}>{ "Stop" }</button>
+                                }
                                 if let Some(set) = &*runs {
                                     <span class="compute-time" data-ms={format!("{:.1}", set.runs.iter().map(|r| r.compute_ms).sum::<f64>())}
                                           data-async-ms={set.run(ModeChoice::Async).map(|r| format!("{:.1}", r.compute_ms))}>
@@ -407,7 +467,11 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                                 <p class="motion-error plan-mismatch" role="alert">{ format!("{e}: the rollout drives the plan's robots on this map anyway") }</p>
                             }
                             if let Some(e) = &*run_error {
-                                <p class="motion-error" role="alert">{ e }</p>
+                                <p class="motion-error" role="alert">{ e }
+                                    if runs.is_none() && progress.is_none() {
+                                        { " " }<button class="small" data-cmd="roll-out-again" onclick={roll_out_again}>{ "Roll out again" }</button>
+                                    }
+                                </p>
                             }
                             <ArenaView scenario={props.scenario.clone()} plan={plan.joined.clone()}
                                        runs={(*runs).clone()} mode={*mode} time={pb.time} />
@@ -434,7 +498,7 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
                             if let Some(set) = &*runs {
                                 <ScoreTable runs={set.clone()} mode={*mode} on_seek={on_seek.clone()} />
                             }
-                            { fix_box(&fix, &holds) }
+                            { fix_box(&fix, &holds, &stop_fix) }
                             <Calibration scenario={props.scenario.clone()} loaded={(*loaded).clone()}
                                          holds={(*holds).clone()} on_arena={on_arena} />
                         </div>
@@ -454,11 +518,16 @@ pub fn MotionPanel(props: &MotionPanelProps) -> Html {
 }
 
 /// The holds in force, the fix search's button and its advice with the button to apply it.
-fn fix_box(fix: &UseStateHandle<FixState>, holds: &UseStateHandle<Vec<Hold>>) -> Html {
+fn fix_box(
+    fix: &UseStateHandle<FixState>,
+    holds: &UseStateHandle<Vec<Hold>>,
+    stop: &Callback<()>,
+) -> Html {
     let search = {
         let fix = fix.clone();
-        Callback::from(move |_: MouseEvent| fix.set(FixState::Searching))
+        Callback::from(move |_: MouseEvent| fix.set(FixState::Searching { rollouts: 0 }))
     };
+    let stop = stop.reform(|_: MouseEvent| ());
     let clear = {
         let holds = holds.clone();
         Callback::from(move |_: MouseEvent| holds.set(Vec::new()))
@@ -477,7 +546,11 @@ fn fix_box(fix: &UseStateHandle<FixState>, holds: &UseStateHandle<Vec<Hold>>) ->
                 FixState::Idle => html! {
                     <button data-cmd="find-fix" onclick={search}>{ "Find the fix" }</button>
                 },
-                FixState::Searching => html! { <p class="progress" role="status">{ "Searching for holds…" }</p> },
+                FixState::Searching { rollouts } => html! {
+                    <p class="progress" role="status">{ format!("Searching for holds… {rollouts} rollouts so far ") }
+                        <button class="small" data-cmd="stop-fix" onclick={stop}>{ "Stop" }</button>
+                    </p>
+                },
                 FixState::Failed(e) => html! { <p class="motion-error" role="alert">{ format!("No fix: {e}") }</p> },
                 FixState::Found { holds: found, robot_collisions_left, rollouts, ms } => {
                     let new: Vec<&Hold> = found.iter().filter(|h| !holds.contains(h)).collect();

@@ -20,7 +20,7 @@ use planlab::plan::Plan;
 use planlab::robot::preset::RobotPreset;
 use planlab::scenario::Scenario;
 use sparkline::{Sparkline, BROWSER_FLOOR_MS};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 use yew::prelude::*;
 
@@ -72,6 +72,8 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
     let ticks_per_frame = use_mut_ref(|| Cell::new(2usize));
     let bench_id = use_state(|| 0u64);
     let bench = use_state(|| Bench::Idle);
+    // The benchmark's frame loop while it runs.
+    let bench_loop: Rc<RefCell<Option<FrameLoop>>> = use_mut_ref(|| None);
     let plan = match *choice {
         PlanChoice::Loaded => props.plan.clone(),
         PlanChoice::Cbs => None,
@@ -113,6 +115,7 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
             *settings,
             *preset,
         );
+        let bench_loop = bench_loop.clone();
         use_effect_with(*bench_id, move |&id| {
             let frames = (id > 0).then(|| {
                 let mut rows: Vec<BenchRow> = Vec::new();
@@ -161,7 +164,8 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                     }
                 })
             });
-            move || drop(frames)
+            *bench_loop.borrow_mut() = frames;
+            move || drop(bench_loop.borrow_mut().take())
         });
     }
 
@@ -227,6 +231,14 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
         Callback::from(move |_: MouseEvent| {
             bench.set(Bench::Running("starting".into()));
             bench_id.set(*bench_id + 1);
+        })
+    };
+    // Stop drops the loop at once: a frame before the re-render would report progress again.
+    let stop_bench = {
+        let (bench, bench_loop) = (bench.clone(), bench_loop.clone());
+        Callback::from(move |_: MouseEvent| {
+            drop(bench_loop.borrow_mut().take());
+            bench.set(Bench::Idle);
         })
     };
 
@@ -340,7 +352,11 @@ pub fn NmpcPanel(props: &NmpcPanelProps) -> Html {
                         <button data-cmd="nmpc-bench" disabled={matches!(*bench, Bench::Running(_))} onclick={start_bench}>{ "Measure N = 20 and N = 50" }</button>
                         { match &*bench {
                             Bench::Idle => html! {},
-                            Bench::Running(m) => html! { <p class="progress" role="status">{ m }</p> },
+                            Bench::Running(m) => html! {
+                                <p class="progress" role="status">{ m }{ " " }
+                                    <button class="small" data-cmd="nmpc-bench-stop" onclick={stop_bench}>{ "Stop" }</button>
+                                </p>
+                            },
                             Bench::Failed(e) => html! { <p class="motion-error" role="alert">{ e }</p> },
                             Bench::Done(rows) => html! {
                                 <table class="score-table bench-table">
