@@ -69,7 +69,7 @@ impl fmt::Display for GridSizeError {
 impl std::error::Error for GridSizeError {}
 
 /// The map: `width × height` unit cells, each free or blocked, with wall all round.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Grid {
     width: u32,
     height: u32,

@@ -81,7 +81,7 @@ impl Agent {
 }
 
 /// A map and the robots to plan for; [`Scenario::validate`] lists what is wrong with one.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Scenario {
     /// The map: its size and blocked cells.
     pub grid: Grid,

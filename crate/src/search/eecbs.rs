@@ -31,7 +31,7 @@ use std::ops::Deref;
 use std::rc::Rc;
 
 /// A suboptimality factor w: finite and at least 1.
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd, serde::Serialize, serde::Deserialize)]
 pub struct Suboptimality(f64);
 
 impl Suboptimality {

@@ -11,7 +11,9 @@
 //! falls back to a weight-sum over a greedy matching, still a lower bound.
 
 /// Which high-level heuristic CBS uses (`--heuristic none|cg|wdg`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Heuristic {
     /// h = 0: plain (I)CBS.

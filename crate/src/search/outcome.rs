@@ -6,7 +6,7 @@ use crate::plan::Plan;
 use serde::Serialize;
 
 /// Counts that say how hard the search worked and how good the plan is.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub struct Statistics {
     /// Σ over robots of the time it last arrives at its goal.
     pub sum_of_costs: u64,

@@ -50,7 +50,7 @@ use crate::stepper::{Step, Stepper};
 use std::rc::Rc;
 
 /// The grid planners.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Algorithm {
     /// Each robot alone by grid A*; robots ignore each other.
     Astar,
@@ -108,7 +108,7 @@ impl Algorithm {
 }
 
 /// The settings of every grid planner; each algorithm reads its own.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlannerOptions {
     /// For `cbs`, `eecbs` and `cbs-staged`.
     pub cbs: CbsOptions,

@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 use std::rc::Rc;
 
 /// How prioritised planning retries when a robot finds no path.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct PrioritisedOptions {
     /// How many other orders to try after the first fails.
     pub max_restarts: u32,

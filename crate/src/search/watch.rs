@@ -10,7 +10,7 @@ use std::collections::HashSet;
 
 /// Cells a space-time A* has expanded (at any time step), and cells on its open list that it
 /// has not expanded at any time: what the grid colours closed and open.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct SearchedCells {
     closed: HashSet<Cell>,
     open: HashSet<Cell>,
@@ -50,7 +50,7 @@ fn sorted(cells: &HashSet<Cell>) -> Vec<Cell> {
 
 /// One constraint-tree node as drawn: the core's view of it plus the conflict it was split
 /// on (or bypassed), once it has been expanded.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct TreeNode {
     /// The node as the views show it.
     pub view: NodeView,
@@ -59,7 +59,7 @@ pub struct TreeNode {
 }
 
 /// A constraint-tree node's low-level search, run again to its end to show its cells.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct NodeSearch {
     /// The node whose making is shown.
     pub node: u32,

@@ -93,7 +93,9 @@ impl Conflict {
 }
 
 /// How a conflict's resolution would change costs (from the two robots' MDDs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum ConflictClass {
     /// Both children cost more.
     Cardinal,

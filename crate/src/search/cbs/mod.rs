@@ -51,7 +51,7 @@ use std::rc::Rc;
 pub const DEFAULT_MAX_NODES: u64 = 1_000_000;
 
 /// The improvements CBS (and EECBS) may use, each switchable.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct CbsOptions {
     /// Choose cardinal conflicts first, then semi-cardinal (needs MDDs).
     pub prioritize_conflicts: bool,

@@ -8,7 +8,7 @@ use crate::search::constraints::Constraint;
 use crate::search::distance::SearchGrid;
 
 /// A ban as the views show it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum BanView {
     /// The robot may not be on `cell` at time step `t`.
     Vertex {
@@ -60,7 +60,7 @@ pub enum BanView {
 }
 
 /// A conflict as the views show it (robots by scenario index).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ConflictView {
     /// The first robot of the conflict, as an index into the scenario's robot list (0-based).
     pub a: usize,
@@ -85,7 +85,7 @@ pub struct ChildView {
 }
 
 /// A constraint-tree node as the views show it.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct NodeView {
     /// The node's number in the tree: the root is 0, the rest count up in creation order.
     pub id: u32,
