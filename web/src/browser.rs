@@ -143,9 +143,13 @@ pub fn bring_into_view(element: &web_sys::Element) {
     element.scroll_into_view_with_scroll_into_view_options(&options);
 }
 
-/// Milliseconds since page load, for the planner's time budget per frame.
+/// Milliseconds since the page (or the planner's worker) started, for time budgets and
+/// timings.
 pub fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
+    // `performance` is read off the global object, so the clock also runs in the planner's
+    // worker, which has no `window`.
+    js_sys::Reflect::get(&js_sys::global(), &"performance".into())
+        .ok()
+        .and_then(|p| p.dyn_into::<web_sys::Performance>().ok())
         .map_or(0.0, |p| p.now())
 }

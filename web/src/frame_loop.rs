@@ -1,6 +1,7 @@
-//! A callback run once per animation frame until dropped: the one clock the playground has.
-//! Playback advances by it, and planners will run a slice of steps per frame on it, so the
-//! page keeps drawing and answering between slices.
+//! A callback run once per animation frame until dropped: the page's clock. Playback
+//! advances by it, and the modes that work on the page's thread (continuous CBS, the
+//! rollouts, NMPC, the comparator) run a slice per frame on it, so the page keeps drawing
+//! and answering between slices.
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;

@@ -1,26 +1,23 @@
-//! Planning in the page: the core's front door (`planlab::search::planner`) driven a slice
-//! per animation frame by the one frame-budget driver, so the page keeps answering while it
-//! works. Run goes as fast as a frame's budget allows, Watch takes a few steps per frame to
-//! follow the search, Step takes one. What the views draw of the search (the tree, a node's
-//! paths, the searched cells) is asked of the core after each slice; nothing is copied.
-//!
-//! The planner never reads a clock; the driver does (`performance.now()`), to stop each
-//! slice within its budget and to report the elapsed planning time.
+//! Planning in the page: the page's side of the grid planners, which run in a Web Worker
+//! (`crate::planner_worker`, a [`crate::session::PlannerSession`] over the core's front
+//! door). This reducer keeps what the views draw: a click becomes a [`Request`] to the
+//! worker, and the worker's [`Update`]s replace the counts, the tree, the shown node and, at
+//! the end, the plan. Nothing of the search runs on the page's thread, so a CBS node that
+//! takes long to replan never holds up a frame.
 
-use crate::browser::now_ms;
-use crate::frame_budget::{run_frame, run_slice, Flow, Slice};
-use planlab::check::check_grid_plan;
+use crate::session::{Finished, Pace, Request, ShownNode, Update};
 use planlab::grid::Cell;
 use planlab::plan::Plan;
 use planlab::scenario::Scenario;
-use planlab::search::cbs::{BanView, CbsEvent};
-use planlab::search::outcome::{Outcome, Statistics};
-use planlab::search::planner::{self as front, Algorithm, PlanEvent, PlannerOptions};
+use planlab::search::cbs::BanView;
+use planlab::search::outcome::Statistics;
+use planlab::search::planner::{Algorithm, PlannerOptions};
 use planlab::search::watch::{NodeSearch, TreeNode};
-use planlab::stepper::{Step, Stepper};
-use std::cell::RefCell;
+use std::fmt;
 use std::rc::Rc;
 use yew::{AttrValue, Reducible};
+
+pub use crate::session::DRAWN_NODES;
 
 /// Steps per frame offered for Play (watching the search).
 pub const WATCH_SPEEDS: [u32; 6] = [1, 2, 5, 20, 100, 1000];
@@ -33,10 +30,6 @@ pub const CHOICES: [(Algorithm, &str); 5] = [
     (Algorithm::Prioritised, "prioritised"),
     (Algorithm::SpaceTimeAstar, "astar"),
 ];
-
-/// Constraint-tree nodes drawn at most: the top of the tree, where the teaching happens. A
-/// long search goes on below without redrawing the tree every frame.
-pub const DRAWN_NODES: usize = 160;
 
 /// Largest scenario that replans on every edit while a plan is live (the 10 × 10 lab arena
 /// with a few robots plans in milliseconds).
@@ -51,23 +44,46 @@ pub fn replans_live(planner: &Planner, scenario: &Scenario) -> bool {
         && scenario.agents.len() <= LIVE_ROBOTS
 }
 
-/// What the planner does with the frames it gets.
+/// What the planner does with its time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
     Paused,
     /// A few steps per frame, to watch.
     Watching,
-    /// As many steps per frame as the budget allows.
+    /// As fast as it goes.
     Running,
 }
 
-/// The planner's state for the views: the core's planner (the front door, asked for the
-/// tree, node paths and searched cells) and what this page shows of it. The planner sits
-/// behind a `RefCell`: it is not `Clone`, and yew's reducer hands out shared state;
-/// `version` tells a changed run apart.
+/// Where the page's requests go: the worker's bridge in the app, a session in the tests.
+/// Clones share it.
+#[derive(Clone)]
+pub struct Link(Rc<dyn Fn(Request)>);
+
+impl Link {
+    pub fn new(send: impl Fn(Request) + 'static) -> Link {
+        Link(Rc::new(send))
+    }
+}
+
+impl PartialEq for Link {
+    fn eq(&self, other: &Self) -> bool {
+        Rc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl fmt::Debug for Link {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("Link")
+    }
+}
+
+/// The planner's state for the views, as the worker last told it, and what the next start
+/// will ask for. `version` tells a changed state apart.
 #[derive(Clone)]
 pub struct Planner {
-    search: Option<Rc<RefCell<front::Planner>>>,
+    link: Option<Link>,
+    /// The search the updates are taken from; older searches' updates are dropped.
+    run: u64,
     pub algorithm: Algorithm,
     /// The settings of the next start (CBS's switches, EECBS's w).
     pub options: PlannerOptions,
@@ -81,14 +97,16 @@ pub struct Planner {
     /// (see `node_search`).
     pub closed: Rc<Vec<Cell>>,
     pub open: Rc<Vec<Cell>>,
-    /// The first [`DRAWN_NODES`] nodes of the core's tree, fetched again only when one of
-    /// them changes, so the tree view is not redrawn for work deeper down.
+    /// The first [`DRAWN_NODES`] nodes of the core's tree, sent again only when one of them
+    /// changes, so the tree view is not redrawn for work deeper down.
     pub drawn_tree: Rc<Vec<TreeNode>>,
+    tree_len: usize,
     /// The CBS node expanded last; the node picked.
     pub expanded: Option<u32>,
-    /// The last CBS step in plain words (the core's [`CbsEvent::narrate`]).
+    /// The last CBS step in plain words (the core's `CbsEvent::narrate`).
     pub narration: Option<AttrValue>,
     pub picked: Option<u32>,
+    shown: Option<Rc<ShownNode>>,
     /// The CBS node whose paths are the plan, once found.
     pub solution: Option<u32>,
     /// EECBS's focal list after the last step, best first (empty for CBS).
@@ -120,29 +138,32 @@ impl PartialEq for Planner {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlannerAction {
+    /// Send requests through this link from now on (the app's worker).
+    Connect(Link),
     /// Begin planning this scenario in the given mode.
     Start(Rc<Scenario>, Mode),
     /// Pick the planner and its settings for the next start.
     Choose(Algorithm, PlannerOptions),
-    /// Show this constraint-tree node's paths and conflict.
+    /// Show this constraint-tree node's paths and conflict (again: let go of it).
     Pick(u32),
     /// Re-run the low-level search that made this constraint-tree node and colour its cells.
     ShowSearch(u32),
     SetMode(Mode),
     /// One step (pauses first).
     Step,
-    /// One animation frame.
-    Frame,
     Faster,
     Slower,
     /// Forget the search.
     Reset,
+    /// What the worker says of the search.
+    Update(Rc<Update>),
 }
 
 impl Default for Planner {
     fn default() -> Self {
         Planner {
-            search: None,
+            link: None,
+            run: 0,
             algorithm: Algorithm::Cbs,
             options: PlannerOptions::default(),
             scenario: None,
@@ -153,9 +174,11 @@ impl Default for Planner {
             closed: Rc::default(),
             open: Rc::default(),
             drawn_tree: Rc::default(),
+            tree_len: 0,
             expanded: None,
             narration: None,
             picked: None,
+            shown: None,
             solution: None,
             focal: Rc::default(),
             node_paths: None,
@@ -170,129 +193,91 @@ impl Default for Planner {
 }
 
 impl Planner {
-    pub fn is_active(&self) -> bool {
-        self.mode != Mode::Paused && self.result.is_none()
-    }
-
     pub fn watch_speed(&self) -> u32 {
         WATCH_SPEEDS[self.watch_speed]
     }
 
-    fn bumped(mut self) -> Planner {
-        self.version += 1;
-        self
+    /// The worker's pace for `mode`.
+    fn pace(&self, mode: Mode) -> Pace {
+        match mode {
+            Mode::Paused => Pace::Paused,
+            Mode::Watching => Pace::Watch(self.watch_speed()),
+            Mode::Running => Pace::Run,
+        }
     }
 
-    fn start(&self, scenario: Rc<Scenario>, mode: Mode) -> Planner {
-        let mut next = Planner {
-            watch_speed: self.watch_speed,
+    /// No search, the choices kept (and the link), under a new run so that what the old
+    /// search still sends is dropped.
+    fn cleared(&self) -> Planner {
+        Planner {
+            link: self.link.clone(),
+            run: self.run + 1,
             algorithm: self.algorithm,
             options: self.options,
+            watch_speed: self.watch_speed,
+            version: self.version,
+            ..Planner::default()
+        }
+    }
+
+    /// The request `start` sends, and the state until the worker answers.
+    fn start(&self, scenario: Rc<Scenario>, mode: Mode) -> (Planner, Vec<Request>) {
+        let next = Planner {
             scenario: Some(scenario.clone()),
             mode,
             live: self.live,
-            version: self.version,
-            ..Planner::default()
+            ..self.cleared()
         };
-        if let Some(why) = front::cannot_plan(&scenario, self.algorithm) {
-            next.result = Some(Err(why));
-            return next;
+        let start = Request::Start {
+            run: next.run,
+            scenario: (*scenario).clone(),
+            algorithm: self.algorithm,
+            options: self.options,
+            pace: self.pace(mode),
+        };
+        (next, vec![start])
+    }
+
+    /// Takes what the worker says of the current search.
+    fn take(&self, update: &Update) -> Planner {
+        let mut next = Planner {
+            expansions: update.expansions,
+            elapsed_ms: update.elapsed_ms,
+            tree_len: update.tree_len,
+            expanded: update.expanded,
+            narration: update.narration.clone().map(AttrValue::from),
+            picked: update.picked,
+            shown: update.shown.clone().map(Rc::new),
+            node_paths: update.node_paths.clone().map(Rc::new),
+            closed: Rc::new(update.closed.clone()),
+            open: Rc::new(update.open.clone()),
+            node_search: update.node_search.clone().map(Rc::new),
+            focal: Rc::new(update.focal.clone()),
+            solution: update.solution,
+            ..self.clone()
+        };
+        if let Some(tree) = &update.tree {
+            next.drawn_tree = Rc::new(tree.clone());
         }
-        match front::planner(&scenario, self.algorithm, self.options) {
-            Ok(planner) => next.search = Some(Rc::new(RefCell::new(planner))),
-            Err(problems) => {
-                next.result = Some(Err(problems.first().map_or_else(
-                    || "the scenario cannot be planned".into(),
-                    |p| p.to_string(),
-                )))
+        match &update.finished {
+            Some(Finished::Solved {
+                plan,
+                statistics,
+                violations,
+            }) => {
+                next.live = true;
+                next.statistics = Some(statistics.clone());
+                next.violations = Rc::new(violations.clone());
+                next.result = Some(Ok(Rc::new(plan.clone())));
+                next.mode = Mode::Paused;
             }
+            Some(Finished::Failed(why)) => {
+                next.result = Some(Err(why.clone()));
+                next.mode = Mode::Paused;
+            }
+            None => {}
         }
         next
-    }
-
-    /// Takes steps in one slice: `frame` gives it a frame's budget, else it takes one step.
-    fn advance(&self, max_steps: u64, frame: bool) -> Planner {
-        let mut next = self.clone();
-        let Some(search) = &self.search else {
-            return next;
-        };
-        let mut planner = search.borrow_mut();
-        let mut top_changed = false;
-        // Only the slice's last CBS step is told: a frame may take thousands.
-        let mut last_step = None;
-        let mut unit = || match planner.step() {
-            Step::Working(event) => {
-                next.record(&event, &mut top_changed);
-                if let PlanEvent::Cbs(step) = event {
-                    last_step = Some(step);
-                }
-                Flow::More
-            }
-            Step::Finished(outcome) => {
-                next.finish(outcome);
-                Flow::Stop
-            }
-        };
-        let slice: Slice = if frame {
-            run_frame(max_steps, &mut unit)
-        } else {
-            run_slice(max_steps, f64::INFINITY, &mut now_ms, &mut unit)
-        };
-        next.elapsed_ms += slice.elapsed_ms;
-        if let (Some(step), Some(scenario)) = (last_step, &next.scenario) {
-            let names: Vec<_> = scenario.agents.iter().map(|a| a.name.clone()).collect();
-            next.narration = Some(step.narrate(&names).into());
-        }
-        if top_changed {
-            next.drawn_tree = Rc::new(planner.tree_top(DRAWN_NODES));
-        }
-        if let Some(cells) = planner.searched_cells() {
-            next.closed = Rc::new(cells.closed());
-            next.open = Rc::new(cells.open());
-        }
-        let shown = next.picked.or(next.expanded);
-        next.node_paths = shown.and_then(|id| planner.node_paths(id)).map(Rc::new);
-        next.focal = Rc::new(planner.focal_nodes());
-        next.solution = planner.solution_node();
-        next
-    }
-
-    /// Counts one step's work, and notes the constraint-tree node it expanded and whether
-    /// it touched a node that is drawn.
-    fn record(&mut self, event: &PlanEvent, top_changed: &mut bool) {
-        let PlanEvent::Cbs(event) = event else {
-            self.expansions += 1;
-            return;
-        };
-        let node = match event {
-            CbsEvent::Root(root) => root,
-            CbsEvent::Split { node, .. } | CbsEvent::Bypass { node, .. } => {
-                self.expansions += 1;
-                node
-            }
-        };
-        self.expanded = Some(node.id);
-        *top_changed |= event.nodes().any(|id| (id as usize) < DRAWN_NODES);
-    }
-
-    fn finish(&mut self, outcome: Outcome) {
-        self.result = Some(match outcome {
-            Outcome::Solved(solution) => {
-                self.live = true;
-                self.statistics = Some(solution.statistics);
-                if let Some(scenario) = &self.scenario {
-                    self.violations = Rc::new(
-                        check_grid_plan(scenario, &solution.plan)
-                            .iter()
-                            .map(ToString::to_string)
-                            .collect(),
-                    );
-                }
-                Ok(Rc::new(solution.plan))
-            }
-            other => Err(other.describe()),
-        });
-        self.mode = Mode::Paused;
     }
 
     /// The planner's statistics, under `planlab plan`'s name for it, if `plan` is the one
@@ -306,111 +291,83 @@ impl Planner {
 
     /// The node whose paths are shown: the one picked, else the one expanded last.
     pub fn shown_node(&self) -> Option<TreeNode> {
-        let id = self.picked.or(self.expanded)?;
-        self.search.as_ref()?.borrow().tree_node(id)
+        self.shown.as_ref().map(|s| s.node.clone())
     }
 
     /// How many nodes the constraint tree has so far.
     pub fn tree_len(&self) -> usize {
-        self.search.as_ref().map_or(0, |s| s.borrow().tree_len())
+        self.tree_len
     }
 
-    /// The constraints that hold at node `id`: those on the edges from the root down to it.
+    /// The constraints that hold at node `id` (the shown node: the only one the worker
+    /// sends them for): those on the edges from the root down to it.
     pub fn constraints_at(&self, id: u32) -> Vec<(usize, BanView)> {
-        self.search
+        self.shown
             .as_ref()
-            .map_or_else(Vec::new, |s| s.borrow().constraints_at(id))
+            .filter(|s| s.node.view.id == id)
+            .map_or_else(Vec::new, |s| s.constraints.clone())
     }
 
-    /// Picking the picked node again lets go of it, so the finished plan is seen on its own.
-    fn pick(&self, id: u32) -> Planner {
-        if self.picked != Some(id) {
-            return self.select(id);
-        }
-        Planner {
-            picked: None,
-            node_paths: None,
-            node_search: None,
-            closed: Rc::default(),
-            open: Rc::default(),
-            ..self.clone()
-        }
-    }
-
-    /// Shows node `id`'s paths over the grid.
-    fn select(&self, id: u32) -> Planner {
-        let mut next = self.clone();
-        if let Some(search) = &self.search {
-            let planner = search.borrow();
-            if planner.tree_len() > 0 {
-                next.picked = Some(id);
-                next.node_paths = planner.node_paths(id).map(Rc::new);
-                next.node_search = None;
-                next.closed = Rc::default();
-                next.open = Rc::default();
-            }
-        }
-        next
-    }
-
-    /// Picks node `id` and colours the cells of the low-level search that made it.
-    fn show_search(&self, id: u32) -> Planner {
-        let mut next = self.select(id);
-        let found = self
-            .search
-            .as_ref()
-            .and_then(|s| s.borrow().node_search(id));
-        if let Some(search) = found {
-            next.closed = Rc::new(search.cells.closed());
-            next.open = Rc::new(search.cells.open());
-            next.node_search = Some(Rc::new(search));
-        }
-        next
-    }
-
-    pub fn apply(&self, action: PlannerAction) -> Planner {
-        let next = match action {
+    /// The next state, and what to ask of the worker for it.
+    pub fn apply(&self, action: PlannerAction) -> (Planner, Vec<Request>) {
+        let (next, requests) = match action {
+            PlannerAction::Connect(link) => (
+                Planner {
+                    link: Some(link),
+                    ..self.clone()
+                },
+                vec![],
+            ),
             PlannerAction::Start(scenario, mode) => self.start(scenario, mode),
-            PlannerAction::Choose(algorithm, options) => Planner {
-                algorithm,
-                options,
-                watch_speed: self.watch_speed,
-                version: self.version,
-                ..Planner::default()
-            },
-            PlannerAction::Pick(id) => self.pick(id),
-            PlannerAction::ShowSearch(id) => self.show_search(id),
-            PlannerAction::SetMode(mode) => Planner {
-                mode,
-                ..self.clone()
-            },
-            PlannerAction::Step => Planner {
-                mode: Mode::Paused,
-                ..self.clone()
+            PlannerAction::Choose(algorithm, options) => (
+                Planner {
+                    algorithm,
+                    options,
+                    ..self.cleared()
+                },
+                vec![Request::Reset],
+            ),
+            PlannerAction::Pick(id) => (self.clone(), vec![Request::Pick(id)]),
+            PlannerAction::ShowSearch(id) => (self.clone(), vec![Request::ShowSearch(id)]),
+            PlannerAction::SetMode(mode) => (
+                Planner {
+                    mode,
+                    ..self.clone()
+                },
+                vec![Request::SetPace(self.pace(mode))],
+            ),
+            PlannerAction::Step => (
+                Planner {
+                    mode: Mode::Paused,
+                    ..self.clone()
+                },
+                vec![Request::Step],
+            ),
+            PlannerAction::Faster | PlannerAction::Slower => {
+                let next = Planner {
+                    watch_speed: match action {
+                        PlannerAction::Faster => (self.watch_speed + 1).min(WATCH_SPEEDS.len() - 1),
+                        _ => self.watch_speed.saturating_sub(1),
+                    },
+                    ..self.clone()
+                };
+                // A search being watched goes on at the new speed.
+                let retune = (next.mode == Mode::Watching && next.result.is_none())
+                    .then(|| Request::SetPace(next.pace(Mode::Watching)));
+                (next, retune.into_iter().collect())
             }
-            .advance(1, false),
-            PlannerAction::Frame => match self.mode {
-                Mode::Paused => return self.clone(),
-                Mode::Watching => self.advance(self.watch_speed().into(), true),
-                Mode::Running => self.advance(u64::MAX, true),
-            },
-            PlannerAction::Faster => Planner {
-                watch_speed: (self.watch_speed + 1).min(WATCH_SPEEDS.len() - 1),
-                ..self.clone()
-            },
-            PlannerAction::Slower => Planner {
-                watch_speed: self.watch_speed.saturating_sub(1),
-                ..self.clone()
-            },
-            PlannerAction::Reset => Planner {
-                watch_speed: self.watch_speed,
-                algorithm: self.algorithm,
-                options: self.options,
-                version: self.version,
-                ..Planner::default()
-            },
+            PlannerAction::Reset => (self.cleared(), vec![Request::Reset]),
+            PlannerAction::Update(update) if update.run == self.run => (self.take(&update), vec![]),
+            // An older search's last words.
+            PlannerAction::Update(_) => return (self.clone(), vec![]),
         };
-        next.bumped()
+        (
+            Planner {
+                version: next.version + 1,
+                ..next
+            },
+            requests,
+        )
     }
 }
 
@@ -418,9 +375,17 @@ impl Reducible for Planner {
     type Action = PlannerAction;
 
     fn reduce(self: Rc<Self>, action: PlannerAction) -> Rc<Self> {
-        if action == PlannerAction::Frame && !self.is_active() {
-            return self;
+        if let PlannerAction::Update(update) = &action {
+            if update.run != self.run {
+                return self;
+            }
         }
-        Rc::new(self.apply(action))
+        let (next, requests) = self.apply(action);
+        if let Some(link) = &next.link {
+            for request in requests {
+                (link.0)(request);
+            }
+        }
+        Rc::new(next)
     }
 }

@@ -1,14 +1,20 @@
-//! The page's planner state in headless Chromium: it plans through the core's front door
-//! and shows what the core answers — the same plan, tree and node paths as the front door
-//! run natively, a picked node's paths and low-level search, A*'s searched cells — and it
-//! refuses what the core refuses, in the core's words.
+//! The page's planner state and the worker's session in headless Chromium, side by side
+//! with no worker between them (every message still goes through the worker's codec): the
+//! page shows what the core answers — the same plan, tree and node paths as the front door
+//! run natively, a picked node's paths and low-level search, A*'s searched cells — refuses
+//! what the core refuses, in the core's words, and takes nothing from an older search.
 
+use gloo_worker::Codec;
 use planlab::grid::{Cell, Grid};
 use planlab::scenario::{Agent, Scenario};
 use planlab::search::cbs::CbsOptions;
 use planlab::search::planner::{cannot_plan, planner, Algorithm, PlannerOptions};
 use planlab::stepper::Stepper;
+use planlab_web::browser::now_ms;
 use planlab_web::planner::{Mode, Planner, PlannerAction, DRAWN_NODES};
+use planlab_web::planner_worker::Json;
+use planlab_web::session::{Pace, PlannerSession, Request, Update};
+use serde::{de::DeserializeOwned, Serialize};
 use std::rc::Rc;
 use wasm_bindgen_test::*;
 
@@ -48,19 +54,57 @@ fn plain() -> PlannerOptions {
     }
 }
 
-/// Runs the page's planner to its end, a frame at a time.
-fn run(algorithm: Algorithm, options: PlannerOptions, scenario: &Scenario) -> Planner {
-    let mut p = Planner::default()
-        .apply(PlannerAction::Choose(algorithm, options))
-        .apply(PlannerAction::Start(
-            Rc::new(scenario.clone()),
-            Mode::Running,
-        ));
-    for _ in 0..10_000 {
-        if p.result.is_some() {
-            return p;
+/// What crosses the worker boundary, crossed: encoded and decoded by the worker's codec.
+fn crossed<T: Serialize + DeserializeOwned>(message: &T) -> T {
+    Json::decode(Json::encode(message))
+}
+
+/// The page's planner and the worker's session, wired as the worker wires them.
+#[derive(Default)]
+struct Bench {
+    page: Planner,
+    session: PlannerSession,
+}
+
+impl Bench {
+    /// The page takes `action`; the session answers its requests.
+    fn act(&mut self, action: PlannerAction) -> &Planner {
+        let (page, requests) = self.page.apply(action);
+        self.page = page;
+        for request in requests {
+            if let Some(update) = self.session.handle(crossed(&request), &mut now_ms) {
+                self.deliver(update);
+            }
         }
-        p = p.apply(PlannerAction::Frame);
+        &self.page
+    }
+
+    fn deliver(&mut self, update: Update) {
+        let update = Rc::new(crossed(&update));
+        self.page = self.page.apply(PlannerAction::Update(update)).0;
+    }
+
+    /// One tick of the worker's loop: a slice of work, then what it did.
+    fn tick(&mut self) {
+        self.session.work(&mut now_ms);
+        let update = self.session.update();
+        self.deliver(update);
+    }
+}
+
+/// Runs the page's planner to its end, a tick at a time.
+fn run(algorithm: Algorithm, options: PlannerOptions, scenario: &Scenario) -> Bench {
+    let mut bench = Bench::default();
+    bench.act(PlannerAction::Choose(algorithm, options));
+    bench.act(PlannerAction::Start(
+        Rc::new(scenario.clone()),
+        Mode::Running,
+    ));
+    for _ in 0..10_000 {
+        if bench.page.result.is_some() {
+            return bench;
+        }
+        bench.tick();
     }
     panic!("the planner did not finish");
 }
@@ -68,7 +112,8 @@ fn run(algorithm: Algorithm, options: PlannerOptions, scenario: &Scenario) -> Pl
 #[wasm_bindgen_test]
 fn cbs_in_the_page_is_the_front_door_s_cbs() {
     let s = corridor();
-    let page = run(Algorithm::Cbs, plain(), &s);
+    let mut bench = run(Algorithm::Cbs, plain(), &s);
+    let page = bench.page.clone();
     let mut core = planner(&s, Algorithm::Cbs, plain()).unwrap();
     let solution = core.run_to_end().solution().cloned().unwrap();
     let plan = page.result.clone().unwrap().unwrap();
@@ -80,19 +125,27 @@ fn cbs_in_the_page_is_the_front_door_s_cbs() {
     assert_eq!(*page.drawn_tree, core.tree_top(DRAWN_NODES));
     assert!(page.solution.is_some(), "the solution node is known");
     assert_eq!(page.solution, core.solution_node());
+    assert_eq!(page.mode, Mode::Paused, "a finished search pauses");
     let root = page.drawn_tree[0].clone();
     assert!(root.conflict.is_some(), "the root was split on a conflict");
 
     // Picking a node shows the core's paths for it; its search colours cells.
     let child = page.drawn_tree[1].view.id;
-    let picked = page.apply(PlannerAction::Pick(child));
+    let picked = bench.act(PlannerAction::Pick(child)).clone();
+    assert_eq!(picked.picked, Some(child));
     assert_eq!(
         picked.node_paths.as_deref(),
         core.node_paths(child).as_ref()
     );
     assert_eq!(picked.shown_node(), core.tree_node(child));
     assert_eq!(picked.constraints_at(child), core.constraints_at(child));
-    let searched = picked.apply(PlannerAction::ShowSearch(child));
+    assert!(!picked.constraints_at(child).is_empty());
+    // The plan is the one found: picking does not send it again (play-back keeps its copy).
+    assert!(Rc::ptr_eq(
+        picked.result.as_ref().unwrap().as_ref().unwrap(),
+        &plan
+    ));
+    let searched = bench.act(PlannerAction::ShowSearch(child)).clone();
     let shown = searched
         .node_search
         .clone()
@@ -101,7 +154,7 @@ fn cbs_in_the_page_is_the_front_door_s_cbs() {
     assert!(!searched.closed.is_empty());
     assert_eq!(*searched.closed, shown.cells.closed());
     // Picking it again lets go: nothing of the node is drawn over the plan any more.
-    let let_go = searched.apply(PlannerAction::Pick(child));
+    let let_go = bench.act(PlannerAction::Pick(child)).clone();
     assert_eq!(let_go.picked, None);
     assert!(let_go.node_paths.is_none() && let_go.node_search.is_none());
     assert!(let_go.closed.is_empty() && let_go.open.is_empty());
@@ -110,21 +163,94 @@ fn cbs_in_the_page_is_the_front_door_s_cbs() {
 #[wasm_bindgen_test]
 fn stepping_takes_one_node_at_a_time() {
     let s = Rc::new(corridor());
-    let mut p = Planner::default()
-        .apply(PlannerAction::Choose(Algorithm::Cbs, plain()))
-        .apply(PlannerAction::Start(s, Mode::Paused))
-        .apply(PlannerAction::Step);
+    let mut bench = Bench::default();
+    bench.act(PlannerAction::Choose(Algorithm::Cbs, plain()));
+    bench.act(PlannerAction::Start(s, Mode::Paused));
+    let p = bench.act(PlannerAction::Step);
     assert_eq!((p.tree_len(), p.expansions, p.expanded), (1, 0, Some(0)));
-    p = p.apply(PlannerAction::Step);
+    assert!(p
+        .narration
+        .as_deref()
+        .is_some_and(|told| told.starts_with("Node 0, the root")));
+    let p = bench.act(PlannerAction::Step);
     assert_eq!(p.expansions, 1);
     assert!(p.tree_len() >= 2 && p.node_paths.is_some());
     assert_eq!(p.mode, Mode::Paused);
+    assert!(
+        !bench.session.is_working(),
+        "a step leaves the session paused"
+    );
+}
+
+#[wasm_bindgen_test]
+fn watching_takes_the_watch_speed_s_steps_per_tick_and_pause_stops_the_session() {
+    let mut bench = Bench::default();
+    bench.act(PlannerAction::Choose(
+        Algorithm::SpaceTimeAstar,
+        PlannerOptions::default(),
+    ));
+    let (page, requests) = bench.page.apply(PlannerAction::Slower);
+    assert!(requests.is_empty(), "nothing is being watched yet");
+    bench.page = page;
+    bench.act(PlannerAction::Start(Rc::new(room()), Mode::Watching));
+    assert_eq!(bench.session.pace(), Pace::Watch(2));
+    // A clock that stands still: only the step count ends a tick.
+    bench.session.work(&mut || 0.0);
+    assert_eq!(bench.session.update().expansions, 2);
+    // Faster while watching tells the session the new speed.
+    let (_, requests) = bench.page.apply(PlannerAction::Faster);
+    assert_eq!(requests, vec![Request::SetPace(Pace::Watch(5))]);
+
+    let paused = bench.act(PlannerAction::SetMode(Mode::Paused)).expansions;
+    assert!(!bench.session.is_working());
+    bench.session.work(&mut || 0.0);
+    assert_eq!(bench.session.update().expansions, paused, "paused: no work");
+}
+
+#[wasm_bindgen_test]
+fn the_page_takes_nothing_from_an_older_search_and_the_tree_and_plan_come_once() {
+    let s = Rc::new(corridor());
+    let mut old = Bench::default();
+    old.act(PlannerAction::Choose(Algorithm::Cbs, plain()));
+    old.act(PlannerAction::Start(s.clone(), Mode::Running));
+    old.session.work(&mut now_ms);
+    let late = old.session.update();
+    assert!(late.expansions > 0 || late.finished.is_some());
+    // The page has started again (an edit replans live) before the old search's update came.
+    let restarted = old.act(PlannerAction::Start(s, Mode::Paused)).clone();
+    let (after, requests) = restarted.apply(PlannerAction::Update(Rc::new(late)));
+    assert!(requests.is_empty());
+    assert!(
+        after == restarted,
+        "an older search's update changes nothing"
+    );
+    assert_eq!(after.expansions, 0);
+
+    let mut bench = run(Algorithm::Cbs, plain(), &corridor());
+    let again = bench.session.update();
+    assert_eq!(again.tree, None, "no drawn node changed since");
+    assert_eq!(again.finished, None, "the end is sent once");
+    assert_eq!(again.solution, bench.page.solution);
+}
+
+#[wasm_bindgen_test]
+fn requests_cross_the_worker_boundary_with_every_kind_of_robot_name() {
+    let mut s = corridor();
+    s.agents[1].name = "agent1".into();
+    let start = Request::Start {
+        run: 3,
+        scenario: s,
+        algorithm: Algorithm::Eecbs,
+        options: plain(),
+        pace: Pace::Watch(20),
+    };
+    assert_eq!(crossed(&start), start);
 }
 
 #[wasm_bindgen_test]
 fn a_star_plans_one_robot_and_shows_its_cells_and_refuses_more_in_the_core_s_words() {
     let two = corridor();
-    let refused = run(Algorithm::SpaceTimeAstar, PlannerOptions::default(), &two);
+    let refused = run(Algorithm::SpaceTimeAstar, PlannerOptions::default(), &two).page;
     let why = cannot_plan(&two, Algorithm::SpaceTimeAstar).unwrap();
     assert_eq!(refused.result, Some(Err(why)));
 
@@ -132,7 +258,8 @@ fn a_star_plans_one_robot_and_shows_its_cells_and_refuses_more_in_the_core_s_wor
         Algorithm::SpaceTimeAstar,
         PlannerOptions::default(),
         &room(),
-    );
+    )
+    .page;
     let plan = page.result.clone().unwrap().unwrap();
     assert_eq!(plan.makespan(), 6, "round the pillar");
     assert!(page.closed.contains(&Cell::new(0, 2)) && !page.open.is_empty());

@@ -1,9 +1,10 @@
-//! What runs by itself once the app is up: the planner's slice per animation frame, live
-//! replanning of small scenarios while a plan is live, a found plan handed to play-back,
-//! and play-back's own frames. Each frame loop lives only while it has work.
+//! What runs by itself once the app is up: the grid planners' worker, live replanning of
+//! small scenarios while a plan is live, a found plan handed to play-back, and play-back's
+//! own frames, whose loop lives only while it plays.
 
 use crate::frame_loop::FrameLoop;
 use crate::planner::{replans_live, Mode, Planner, PlannerAction};
+use crate::planner_worker::connect;
 use crate::playback::{Playback, PlaybackAction};
 use planlab::scenario::Scenario;
 use std::rc::Rc;
@@ -16,13 +17,16 @@ pub fn use_driving(
     scenario: &Rc<Scenario>,
     playback: &UseReducerHandle<Playback>,
 ) {
-    // While the planner works, one frame loop gives it a slice per frame.
+    // The grid planners run in a worker, spawned once for the page's life; its updates
+    // come back as actions.
     {
         let plan = planner.dispatcher();
-        use_effect_with(planner.is_active(), move |&active| {
-            let frames =
-                active.then(|| FrameLoop::start(move |_| plan.dispatch(PlannerAction::Frame)));
-            move || drop(frames)
+        use_effect_with((), move |_| {
+            let updates = plan.clone();
+            let link = connect(move |update| {
+                updates.dispatch(PlannerAction::Update(Rc::new(update)));
+            });
+            plan.dispatch(PlannerAction::Connect(link));
         });
     }
     // While a plan is live, each edit of a small scenario replans at once, so dragging a
