@@ -145,8 +145,17 @@ export function fixture(relative) {
 export async function cellCentre(page, x, y) {
   const cell = page.locator(`rect.cell[data-x="${x}"][data-y="${y}"]`);
   // The mouse works in viewport coordinates: a click elsewhere on the page may have scrolled
-  // the grid out of view.
-  await cell.scrollIntoViewIfNeeded();
+  // the grid out of view. While a plan replans live (its updates come from the planners'
+  // worker whenever it is done), the cell's element may be redrawn under the scroll: find
+  // it again.
+  for (let tries = 1; ; tries++) {
+    try {
+      await cell.scrollIntoViewIfNeeded();
+      break;
+    } catch (e) {
+      if (tries === 5 || !/not attached/.test(e.message)) throw e;
+    }
+  }
   const box = await cell.boundingBox();
   if (!box) throw new Error(`cell (${x}, ${y}) is not drawn`);
   return { x: box.x + box.width / 2, y: box.y + box.height / 2 };

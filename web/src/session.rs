@@ -119,6 +119,21 @@ pub struct Update {
     pub finished: Option<Finished>,
 }
 
+impl Update {
+    /// This update with what `older` brought that this one leaves out (the drawn tree, the
+    /// end), so a page that renders only the newest of several updates misses nothing.
+    pub fn after(self, older: Update) -> Update {
+        if older.run != self.run {
+            return self;
+        }
+        Update {
+            tree: self.tree.or(older.tree),
+            finished: self.finished.or(older.finished),
+            ..self
+        }
+    }
+}
+
 /// One search and what is shown of it.
 #[derive(Default)]
 pub struct PlannerSession {

@@ -234,6 +234,29 @@ fn the_page_takes_nothing_from_an_older_search_and_the_tree_and_plan_come_once()
 }
 
 #[wasm_bindgen_test]
+fn an_update_rendered_in_place_of_older_ones_keeps_their_tree_and_end() {
+    let mut bench = Bench::default();
+    bench.act(PlannerAction::Choose(Algorithm::Cbs, plain()));
+    bench.act(PlannerAction::Start(Rc::new(corridor()), Mode::Running));
+    // A clock that stands still: the slice runs to the end.
+    bench.session.work(&mut || 0.0);
+    let last_slice = bench.session.update();
+    assert!(last_slice.tree.is_some() && last_slice.finished.is_some());
+    let newest = bench.session.handle(Request::Pick(0), &mut now_ms).unwrap();
+    assert!(newest.tree.is_none() && newest.finished.is_none());
+    let merged = newest.clone().after(last_slice.clone());
+    assert_eq!(merged.tree, last_slice.tree);
+    assert_eq!(merged.finished, last_slice.finished);
+    assert_eq!(merged.picked, Some(0));
+    // An older search's update brings nothing to a newer one's.
+    let other = Update {
+        run: newest.run + 1,
+        ..Update::default()
+    };
+    assert_eq!(other.clone().after(newest), other);
+}
+
+#[wasm_bindgen_test]
 fn requests_cross_the_worker_boundary_with_every_kind_of_robot_name() {
     let mut s = corridor();
     s.agents[1].name = "agent1".into();

@@ -6,7 +6,10 @@ use crate::frame_loop::FrameLoop;
 use crate::planner::{replans_live, Mode, Planner, PlannerAction};
 use crate::planner_worker::connect;
 use crate::playback::{Playback, PlaybackAction};
+use crate::session::Update;
+use gloo_render::request_animation_frame;
 use planlab::scenario::Scenario;
+use std::cell::RefCell;
 use std::rc::Rc;
 use yew::prelude::*;
 
@@ -17,14 +20,34 @@ pub fn use_driving(
     scenario: &Rc<Scenario>,
     playback: &UseReducerHandle<Playback>,
 ) {
-    // The grid planners run in a worker, spawned once for the page's life; its updates
-    // come back as actions.
+    // The grid planners run in a worker, spawned once for the page's life. Its updates are
+    // rendered at most once per animation frame, the newest (with what the ones it replaces
+    // brought): renders that take longer than the worker's updates then never queue up
+    // behind each other and hold the frames back.
     {
         let plan = planner.dispatcher();
         use_effect_with((), move |_| {
-            let updates = plan.clone();
-            let link = connect(move |update| {
-                updates.dispatch(PlannerAction::Update(Rc::new(update)));
+            let (updates, pending, frame) = (
+                plan.clone(),
+                Rc::new(RefCell::new(None)),
+                Rc::new(RefCell::new(None)),
+            );
+            let link = connect(move |update: Update| {
+                let older = pending.borrow_mut().take();
+                // The first update since the last frame asks for a frame; the handle it
+                // replaces has fired already.
+                if older.is_none() {
+                    let (updates, pending) = (updates.clone(), pending.clone());
+                    *frame.borrow_mut() = Some(request_animation_frame(move |_| {
+                        if let Some(update) = pending.borrow_mut().take() {
+                            updates.dispatch(PlannerAction::Update(Rc::new(update)));
+                        }
+                    }));
+                }
+                *pending.borrow_mut() = Some(match older {
+                    Some(older) => update.after(older),
+                    None => update,
+                });
             });
             plan.dispatch(PlannerAction::Connect(link));
         });
