@@ -213,9 +213,10 @@ fn the_page_takes_nothing_from_an_older_search_and_the_tree_and_plan_come_once()
     let mut old = Bench::default();
     old.act(PlannerAction::Choose(Algorithm::Cbs, plain()));
     old.act(PlannerAction::Start(s.clone(), Mode::Running));
-    old.session.work(&mut now_ms);
+    // A clock that stands still: the slice runs to the end.
+    old.session.work(&mut || 0.0);
     let late = old.session.update();
-    assert!(late.expansions > 0 || late.finished.is_some());
+    assert!(late.finished.is_some());
     // The page has started again (an edit replans live) before the old search's update came.
     let restarted = old.act(PlannerAction::Start(s, Mode::Paused)).clone();
     let (after, requests) = restarted.apply(PlannerAction::Update(Rc::new(late)));
@@ -224,7 +225,8 @@ fn the_page_takes_nothing_from_an_older_search_and_the_tree_and_plan_come_once()
         after == restarted,
         "an older search's update changes nothing"
     );
-    assert_eq!(after.expansions, 0);
+    assert_eq!((after.expansions, after.tree_len()), (0, 0));
+    assert!(after.result.is_none());
 
     let mut bench = run(Algorithm::Cbs, plain(), &corridor());
     let again = bench.session.update();
