@@ -154,9 +154,14 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
   const { gaps, longTasks } = await stopFrames(page);
   if (running) {
     await page.click('[data-cmd=plan-pause]');
-    const paused = Number(await page.locator('[data-stat=expansions]').innerText());
-    await new Promise((r) => setTimeout(r, 300));
-    assert.equal(Number(await page.locator('[data-stat=expansions]').innerText()), paused, 'pause stops the search');
+    // The search runs in the planners' worker: the count it had reached when Pause got there
+    // may still be on its way to the page. Once it has come, the count stays put.
+    const expansions = async () => Number(await page.locator('[data-stat=expansions]').innerText());
+    await eventually(async () => {
+      const paused = await expansions();
+      await new Promise((r) => setTimeout(r, 300));
+      assert.equal(await expansions(), paused, 'pause stops the search');
+    });
   }
   const longest = Math.max(...gaps);
   const longestTask = Math.max(0, ...longTasks);
