@@ -21,9 +21,11 @@ use web_sys::MessageChannel;
 /// The worker's script beside the page, under the name trunk gives it (the binary's).
 const SCRIPT: &str = "planlab-worker.js";
 
-/// Least time between two updates while running, in ms: about two animation frames, so
-/// the page renders what changed and nothing more.
-pub const UPDATE_EVERY_MS: f64 = 30.0;
+/// Least time between two updates while running, in ms. Every update redraws the tree's
+/// expanded node, its details and its paths, which on a loaded machine takes tens of ms;
+/// ten a second keep the counts moving and leave most of the page's thread to its frames
+/// and clicks.
+pub const UPDATE_EVERY_MS: f64 = 100.0;
 
 /// A tick of Watch, in ms: about an animation frame, as the page used to step.
 const WATCH_TICK_MS: u32 = 16;
