@@ -1,11 +1,15 @@
-//! What runs by itself once the app is up: the planner's slice per animation frame, live
-//! replanning of small scenarios while a plan is live, a found plan handed to play-back,
-//! and play-back's own frames. Each frame loop lives only while it has work.
+//! What runs by itself once the app is up: the grid planners' worker, live replanning of
+//! small scenarios while a plan is live, a found plan handed to play-back, and play-back's
+//! own frames, whose loop lives only while it plays.
 
 use crate::frame_loop::FrameLoop;
 use crate::planner::{replans_live, Mode, Planner, PlannerAction};
+use crate::planner_worker::connect;
 use crate::playback::{Playback, PlaybackAction};
+use crate::session::Update;
+use gloo_render::request_animation_frame;
 use planlab::scenario::Scenario;
+use std::cell::RefCell;
 use std::rc::Rc;
 use yew::prelude::*;
 
@@ -16,13 +20,36 @@ pub fn use_driving(
     scenario: &Rc<Scenario>,
     playback: &UseReducerHandle<Playback>,
 ) {
-    // While the planner works, one frame loop gives it a slice per frame.
+    // The grid planners run in a worker, spawned once for the page's life. Its updates are
+    // rendered at most once per animation frame, the newest (with what the ones it replaces
+    // brought): renders that take longer than the worker's updates then never queue up
+    // behind each other and hold the frames back.
     {
         let plan = planner.dispatcher();
-        use_effect_with(planner.is_active(), move |&active| {
-            let frames =
-                active.then(|| FrameLoop::start(move |_| plan.dispatch(PlannerAction::Frame)));
-            move || drop(frames)
+        use_effect_with((), move |_| {
+            let (updates, pending, frame) = (
+                plan.clone(),
+                Rc::new(RefCell::new(None)),
+                Rc::new(RefCell::new(None)),
+            );
+            let link = connect(move |update: Update| {
+                let older = pending.borrow_mut().take();
+                // The first update since the last frame asks for a frame; the handle it
+                // replaces has fired already.
+                if older.is_none() {
+                    let (updates, pending) = (updates.clone(), pending.clone());
+                    *frame.borrow_mut() = Some(request_animation_frame(move |_| {
+                        if let Some(update) = pending.borrow_mut().take() {
+                            updates.dispatch(PlannerAction::Update(Rc::new(update)));
+                        }
+                    }));
+                }
+                *pending.borrow_mut() = Some(match older {
+                    Some(older) => update.after(older),
+                    None => update,
+                });
+            });
+            plan.dispatch(PlannerAction::Connect(link));
         });
     }
     // While a plan is live, each edit of a small scenario replans at once, so dragging a
