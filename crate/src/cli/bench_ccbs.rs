@@ -2,6 +2,7 @@
 
 use super::continuous_args::ContinuousArgs;
 use super::files::{load_scenario, report_problems};
+use super::numbers::WALL_SECONDS;
 use planlab::continuous::bench_ccbs::{measure, ALGOS};
 use planlab::continuous::lab_scenarios::lab_scenario;
 use std::path::PathBuf;
@@ -26,6 +27,10 @@ pub struct Args {
     /// The planners' seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Seconds after which a planner still searching is stopped (counted as not solved),
+    /// 0 < S ≤ 86400.
+    #[arg(long, value_name = "S", default_value_t = 30.0, value_parser = WALL_SECONDS.parser())]
+    pub time_limit: f64,
     #[command(flatten)]
     pub settings: ContinuousArgs,
 }
@@ -49,13 +54,14 @@ pub fn run(args: Args) -> ExitCode {
     let mut clock = || started.elapsed().as_secs_f64() * 1000.0;
     print!("{:<40} {:>6} {:>5}", "scenario", "robots", "grid");
     for a in ALGOS {
-        print!(" {a:>22}");
+        print!(" {a:>26}");
     }
     println!();
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); ALGOS.len()];
     let (mut missed, mut unsafe_plans) = (0, 0);
     for (name, scenario) in &scenarios {
-        let row = measure(name, scenario, &params, args.seed, &mut clock);
+        let limit_ms = args.time_limit * 1000.0;
+        let row = measure(name, scenario, &params, args.seed, limit_ms, &mut clock);
         print!(
             "{:<40} {:>6} {:>5}",
             row.name,
@@ -66,9 +72,15 @@ pub fn run(args: Args) -> ExitCode {
             let cell = match (&r.failure, &r.violation) {
                 (Some(_), _) => format!("FAIL {:.0} ms", r.ms),
                 (None, Some(_)) => format!("UNSAFE {:.0} ms", r.ms),
-                (None, None) => format!("{:.0} ms {} n {}", r.ms, r.ct_nodes, r.sum_of_costs),
+                (None, None) => format!(
+                    "{:.0} ms {} n {} {}k",
+                    r.ms,
+                    r.ct_nodes,
+                    r.sum_of_costs,
+                    (r.samples + 500) / 1000
+                ),
             };
-            print!(" {cell:>22}");
+            print!(" {cell:>26}");
             if row.grid_cbs_solves {
                 times[k].push(r.ms);
                 missed += usize::from(r.failure.is_some());

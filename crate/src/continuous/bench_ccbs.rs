@@ -3,7 +3,7 @@
 //! time of each plan and whether it passes the independent continuous checker. The clock is
 //! passed in, since library code never reads one itself.
 
-use super::{plan, ContinuousAlgo, Params};
+use super::{plan_within, ContinuousAlgo, Params};
 use crate::check::check_continuous_plan;
 use crate::scenario::Scenario;
 use crate::search::cbs::{Cbs, CbsOptions};
@@ -27,6 +27,8 @@ pub struct AlgoRun {
     pub ms: f64,
     /// Constraint-tree nodes the high level generated.
     pub ct_nodes: u32,
+    /// Tree samples drawn for the roadmaps, summed over robots and stages.
+    pub samples: u64,
     /// Sum over robots of the arrival step.
     pub sum_of_costs: u64,
     /// The first violation the independent checker found at the planning radius.
@@ -63,12 +65,14 @@ pub fn grid_cbs_solves(scenario: &Scenario) -> bool {
 }
 
 /// Plans `scenario` with every planner of [`ALGOS`] (seed `seed`), timing each with
-/// `now_ms`, and checks each plan at `params.radius`.
+/// `now_ms` and stopping one that is still searching after `limit_ms` (it counts as not
+/// solved), and checks each plan at `params.radius`.
 pub fn measure(
     name: &str,
     scenario: &Scenario,
     params: &Params,
     seed: u64,
+    limit_ms: f64,
     now_ms: &mut dyn FnMut() -> f64,
 ) -> ScenarioRow {
     let runs = ALGOS
@@ -76,7 +80,8 @@ pub fn measure(
         .map(|&algo| {
             let chosen = ContinuousAlgo::parse(algo).unwrap_or(ContinuousAlgo::CbsRrtStar);
             let t0 = now_ms();
-            let result = plan(scenario, &chosen, params, seed);
+            let mut keep_going = || now_ms() - t0 < limit_ms;
+            let result = plan_within(scenario, &chosen, params, seed, &mut keep_going);
             let ms = now_ms() - t0;
             match result {
                 Ok((p, stats)) => AlgoRun {
@@ -84,6 +89,7 @@ pub fn measure(
                     failure: None,
                     ms,
                     ct_nodes: stats.cbs_nodes,
+                    samples: stats.samples,
                     sum_of_costs: p.agents.iter().map(|a| a.waypoints.len() as u64 - 1).sum(),
                     violation: check_continuous_plan(scenario, &p, params.radius)
                         .first()
@@ -94,6 +100,7 @@ pub fn measure(
                     failure: Some(e.to_string()),
                     ms,
                     ct_nodes: 0,
+                    samples: 0,
                     sum_of_costs: 0,
                     violation: None,
                 },

@@ -4,9 +4,10 @@
 
 use super::ccbs::{CcbsSetup, LowLevelTotals};
 use super::hybrid::StagePlanner;
-use super::roadmap::{grid_block, tree_block, Block, Roadmap};
+use super::roadmap::{grid_block, tree_block, Block, Roadmap, CONNECT_RADIUS};
+use super::spatial::BucketGrid;
 use super::task::StageFailure;
-use super::tree::{derive_seed, StageSearch, TreeAlgo};
+use super::tree::{derive_seed, Extension, StageSearch, TreeAlgo, TreeEvent};
 use super::TreeSnapshot;
 use crate::grid::Cell;
 
@@ -16,8 +17,58 @@ pub(super) struct RoadmapBuild {
     /// One per stage done so far.
     blocks: Vec<Block>,
     pub(super) trees: Vec<TreeSnapshot>,
-    /// The tree of the next stage, while it grows.
-    growing: Option<Box<StageSearch>>,
+    /// The tree of the next stage, while it grows, and when it last changed the roadmap.
+    growing: Option<(Box<StageSearch>, Settling)>,
+}
+
+/// When a growing stage tree last changed what its roadmap block would be: a node at least
+/// [`COVERAGE`] from every node noted so far (new room to give way in), or a best path
+/// [`SETTLED_GAIN`] shorter than the last one noted. A tree that has done neither for
+/// [`PATIENCE`] samples and has reached its goal stops (the sample budget still caps it):
+/// growing every tree to the whole budget took most of a small scenario's planning time.
+struct Settling {
+    /// The nodes noted, each farther than [`COVERAGE`] from the others.
+    kept: BucketGrid,
+    best: f64,
+    changed_at: u32,
+}
+
+/// Samples without a change (see [`Settling`]) after which a roadmap's tree stops.
+pub const PATIENCE: u32 = 1000;
+/// A node this far from every node noted so far is new room.
+pub const COVERAGE: f64 = 1.0;
+/// A best path counts as shorter when it is shorter by this fraction.
+pub const SETTLED_GAIN: f64 = 0.01;
+
+impl Settling {
+    fn new(stage: &StageSearch, ws: &super::workspace::Workspace) -> Self {
+        let mut kept = BucketGrid::new(ws.bounds(), CONNECT_RADIUS);
+        kept.insert(stage.start());
+        Settling {
+            kept,
+            best: f64::INFINITY,
+            changed_at: 0,
+        }
+    }
+
+    /// Notes what sample `event` did; whether the tree has settled.
+    fn note(&mut self, stage: &StageSearch, event: &TreeEvent, near: &mut Vec<u32>) -> bool {
+        let at = stage.samples_done();
+        if let Extension::Added { point, .. } = event.extension {
+            self.kept.within(point, COVERAGE, near);
+            if near.is_empty() {
+                self.kept.insert(point);
+                self.changed_at = at;
+            }
+        }
+        if let Some(c) = stage.best_cost() {
+            if c < self.best * (1.0 - SETTLED_GAIN) {
+                self.best = c;
+                self.changed_at = at;
+            }
+        }
+        stage.goal_node().is_some() && at - self.changed_at >= PATIENCE
+    }
 }
 
 impl RoadmapBuild {
@@ -61,28 +112,29 @@ impl RoadmapBuild {
             StagePlanner::Rrt => TreeAlgo::Rrt,
             StagePlanner::RrtStar => TreeAlgo::RrtStar,
         };
-        let stage = self.growing.get_or_insert_with(|| {
+        let (stage, settling) = self.growing.get_or_insert_with(|| {
             // The seeds of planning each robot alone (`rrt`, `rrt-star`).
             let seed = derive_seed(derive_seed(s.seed, &[agent as u64, 0]), &[k as u64]);
-            Box::new(StageSearch::new(
-                s.ws.clone(),
-                algo,
-                s.tree_params,
-                from,
-                to,
-                seed,
-            ))
+            let stage = StageSearch::new(s.ws.clone(), algo, s.tree_params, from, to, seed);
+            let settling = Settling::new(&stage, &s.ws);
+            (Box::new(stage), settling)
         });
-        // The whole budget even for RRT: the roadmap needs room to give way, not just the
-        // first path.
+        // Beyond the first path even for RRT: the roadmap needs room to give way. The tree
+        // grows until it settles (see `Settling`) or the sample budget is spent.
         let budget = s.tree_params.samples;
+        let mut settled = false;
+        let mut near = Vec::new();
         for _ in 0..SAMPLES_PER_PIECE {
             if stage.samples_done() >= budget {
                 break;
             }
-            stage.step();
+            let event = stage.step();
+            if settling.note(stage, &event, &mut near) {
+                settled = true;
+                break;
+            }
         }
-        if stage.samples_done() < budget {
+        if !settled && stage.samples_done() < budget {
             return Ok(None);
         }
         totals.samples += stage.samples_done() as u64;
