@@ -152,13 +152,17 @@ fn random_instance(rng: &mut ChaCha8Rng) -> Scenario {
     Scenario::new(g, agents)
 }
 
-/// Every combination of disjoint splitting, prioritisation and the high-level heuristic.
+/// Every combination of disjoint splitting, prioritisation and the high-level heuristic,
+/// each with bypass and keep-clear splits both on and both off (all 32 combinations took
+/// over ten minutes unoptimised; each of the two was also checked alone with the rest on).
 fn every_option_set() -> Vec<CcbsOptions> {
-    (0..8)
+    (0..16)
         .map(|bits| CcbsOptions {
             disjoint_splitting: bits & 1 != 0,
             prioritise: bits & 2 != 0,
             heuristic: bits & 4 != 0,
+            bypass: bits & 8 != 0,
+            keep_clear: bits & 8 != 0,
         })
         .collect()
 }
@@ -169,8 +173,8 @@ fn ccbs_matches_a_brute_force_joint_search_on_tiny_roadmaps() {
     let mut compared = 0;
     let mut attempts = 0;
     let mut gave_up = 0;
-    // Every instance is solved with each of the eight option sets: 24 instances × 8 runs.
-    while compared < 24 * 8 && attempts < 400 {
+    // Every instance is solved with each of the 16 option sets: 24 instances × 16 runs.
+    while compared < 24 * 16 && attempts < 400 {
         attempts += 1;
         let scenario = random_instance(&mut rng);
         if scenario.agents.len() < 2 || !scenario.validate().is_empty() {
@@ -218,7 +222,7 @@ fn ccbs_matches_a_brute_force_joint_search_on_tiny_roadmaps() {
             }
         }
     }
-    assert!(compared >= 16 * 8, "only {compared} runs compared");
+    assert!(compared >= 16 * 16, "only {compared} runs compared");
     assert!(
         gave_up * 10 <= compared,
         "{gave_up} node-limit stops, {compared} compared"

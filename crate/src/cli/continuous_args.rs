@@ -41,9 +41,11 @@ pub struct ContinuousArgs {
     pub grid_moves: String,
     /// Continuous CBS improvements to switch off, comma-separated: `disjoint` (disjoint
     /// splitting), `prioritise` (cardinal conflicts first), `heuristic` (high-level
-    /// heuristic); all are on by default.
+    /// heuristic), `bypass` (adopt an equally cheap replan with fewer conflicts instead of
+    /// splitting), `keep-clear` (split a conflict that is not cardinal by making one robot
+    /// keep clear of the other's move); all are on by default.
     #[arg(long, value_name = "LIST", value_delimiter = ',',
-          value_parser = ["disjoint", "prioritise", "heuristic"])]
+          value_parser = ["disjoint", "prioritise", "heuristic", "bypass", "keep-clear"])]
     pub ccbs_without: Vec<String>,
 }
 
@@ -66,6 +68,8 @@ impl ContinuousArgs {
                 disjoint_splitting: !self.without("disjoint"),
                 prioritise: !self.without("prioritise"),
                 heuristic: !self.without("heuristic"),
+                bypass: !self.without("bypass"),
+                keep_clear: !self.without("keep-clear"),
             },
         }
     }

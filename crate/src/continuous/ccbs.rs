@@ -18,8 +18,11 @@
 //! prioritised — classified, earliest first, by replanning both robots with their new
 //! constraint, cardinal (both get dearer) before semi-cardinal before the rest, the replans
 //! becoming the children so none is done twice; disjoint splitting (positive constraints,
-//! [`super::split`]); and the greedy high-level heuristic over the cardinal conflicts,
-//! evaluated lazily when a node comes up.
+//! [`super::split`]); and the greedy high-level heuristic over the conflicting pairs,
+//! evaluated lazily when a node comes up. Besides: bypass (Boyarski et al. 2015), pairwise
+//! bounds in the heuristic from a small two-robot CCBS (Li et al. 2019), and keep-clear
+//! splits for conflicts that are not cardinal ([`super::split::keep_clear_split`]: one
+//! robot must keep clear of the other's move as a whole).
 //!
 //! ## The environment contract
 //!
@@ -44,7 +47,7 @@ use super::ccbs_roadmaps::RoadmapBuild;
 use super::hybrid::StagePlanner;
 use super::roadmap::{GridMoves, Roadmap};
 use super::sipp::{plan as sipp_plan, Avoid, Constraint, TimedPath};
-use super::split::{constraint_set_key, split, ConstraintKey, Split};
+use super::split::{constraint_set_key, keep_clear_split, split, ConstraintKey, Split};
 use super::task::StageFailure;
 use super::tree::TreeParams;
 use super::workspace::Workspace;
@@ -67,10 +70,23 @@ pub struct CcbsOptions {
     /// a semi-cardinal one before the rest, found by replanning both robots; off: the
     /// earliest conflict.
     pub prioritise: bool,
-    /// The high-level heuristic: every conflict of a node is classified and the greedy sum
-    /// of the cardinal conflicts' least cost increases over robot-disjoint pairs (the
-    /// reference's `hlh_type` 2) is added to the node's cost before it is expanded.
+    /// The high-level heuristic: every conflict of a node is classified, each conflicting
+    /// pair bounded by the larger of its cardinal conflict's least cost increase (the
+    /// reference's `hlh_type` 2) and a two-robot CCBS's bound on the pair's joint cost (a
+    /// weighted dependency graph, Li et al. 2019), and the greedy sum over robot-disjoint
+    /// pairs is added to the node's cost before it is expanded.
     pub heuristic: bool,
+    /// Bypass (Boyarski et al., IJCAI 2015): a replan made while classifying a node's
+    /// conflicts that costs no more than the robot's path there and leaves the node with
+    /// fewer conflicting pairs replaces that path in the node instead of splitting (it obeys
+    /// the node's constraints and the child's, so the node's cost and solutions are
+    /// unchanged).
+    pub bypass: bool,
+    /// Keep-clear splits ([`super::split::keep_clear_split`]) for conflicts that are not
+    /// cardinal: the robot whose replan got no dearer must keep clear of the other robot's
+    /// move as a whole (every way of meeting it forbidden at once), the other child delays
+    /// that move by one step.
+    pub keep_clear: bool,
 }
 
 impl Default for CcbsOptions {
@@ -79,6 +95,8 @@ impl Default for CcbsOptions {
             disjoint_splitting: true,
             prioritise: true,
             heuristic: true,
+            bypass: true,
+            keep_clear: true,
         }
     }
 }
@@ -194,6 +212,9 @@ pub enum Progress {
 
 /// Most states one low-level search may expand.
 const LOW_LEVEL_EXPANSIONS: usize = 100_000;
+/// Most high-level expansions of the two-robot CCBS behind a pairwise bound of the
+/// heuristic.
+const PAIR_NODES: u32 = 32;
 /// Most conflicts of a node classified before it is split, when prioritising without the
 /// heuristic (which classifies every conflict).
 const CONFLICTS_CLASSIFIED: usize = 4;
@@ -279,6 +300,13 @@ pub struct Ccbs {
     evaluated: HashMap<u32, Expansion>,
     totals: LowLevelTotals,
     expanded: u32,
+    /// Paths replaced by bypass so far.
+    bypasses: u32,
+    /// The f of the node chosen last (the least on the open list when it was chosen).
+    last_f: u64,
+    /// Pairwise lower bounds already found: (robot a, robot b, their constraints) → least
+    /// sum of the two robots' costs.
+    pair_bounds: HashMap<(usize, usize, Vec<ConstraintKey>), u64>,
     phase: Phase,
 }
 
@@ -296,6 +324,9 @@ impl Ccbs {
             evaluated: HashMap::new(),
             totals: LowLevelTotals::default(),
             expanded: 0,
+            bypasses: 0,
+            last_f: 0,
+            pair_bounds: HashMap::new(),
             phase: Phase::Roadmaps(RoadmapBuild::new(0)),
         }
     }
@@ -303,6 +334,11 @@ impl Ccbs {
     /// Every constraint-tree node made so far, by id.
     pub fn nodes(&self) -> &[CbsNode] {
         &self.nodes
+    }
+
+    /// How many times a node's path was replaced by bypass instead of splitting.
+    pub fn bypasses(&self) -> u32 {
+        self.bypasses
     }
 
     /// The low-level totals so far (samples, tree nodes, SIPP searches).
@@ -435,10 +471,11 @@ impl Ccbs {
     /// Takes the cheapest open node: the solution if it has no conflict, else starts
     /// expanding it (or splits it at once if its conflicts were classified before).
     fn choose(&mut self) -> Progress {
-        let Some(Reverse((_, _, Reverse(id)))) = self.open.pop() else {
+        let Some(Reverse((f, _, Reverse(id)))) = self.open.pop() else {
             let nodes = self.expanded;
             return self.finish(Err(CbsFailure::Exhausted { nodes }));
         };
+        self.last_f = f;
         let node = &self.nodes[id as usize];
         if node.conflicts.is_empty() {
             let solution = CbsSolution {
@@ -457,14 +494,8 @@ impl Ccbs {
         if let Some(x) = self.evaluated.remove(&id) {
             return self.expand(x);
         }
-        let o = self.setup.options;
-        let count = if o.heuristic {
-            node.conflicts.len()
-        } else if o.prioritise {
-            CONFLICTS_CLASSIFIED
-        } else {
-            1
-        };
+        let count = self.classified_count(node.conflicts.len());
+        let node = &self.nodes[id as usize];
         let candidates = node.conflicts.iter().take(count).copied().collect();
         self.phase = Phase::Expanding(Expansion {
             node: id,
@@ -495,11 +526,17 @@ impl Ccbs {
             let disjoint = self.setup.options.disjoint_splitting;
             let sides = split(maps, &conflict, self.min_dist, &constraints, disjoint);
             let pa = self.low_level(conflict.a, &with(&sides.negative[0]), &others);
+            if self.bypass(&x, conflict.a, &pa) {
+                return Progress::Partial;
+            }
             x.half = Some((sides, pa));
             self.phase = Phase::Expanding(x);
             return Progress::Partial;
         };
         let pb = self.low_level(conflict.b, &with(&sides.negative[1]), &others);
+        if self.bypass(&x, conflict.b, &pb) {
+            return Progress::Partial;
+        }
         let replans = [pa, pb];
         let class = self.cardinality(x.node, &conflict, &replans);
         x.classified.push(Classified {
@@ -530,12 +567,69 @@ impl Ccbs {
         self.expand(x)
     }
 
-    /// The greedy high-level heuristic over the classified conflicts (`None`: some
-    /// conflict has no replan on either side, so the node has no solution).
-    fn heuristic(&self, x: &Expansion) -> Option<u64> {
-        let paths = &self.nodes[x.node as usize].paths;
-        let mut cardinal = Vec::new();
+    /// Bypass: if `replan` (robot `agent`'s path under the node's constraints and one
+    /// child's) costs no more than its path in node `x.node` and leaves fewer conflicting
+    /// pairs, it becomes the node's path and the node's classification starts again with
+    /// its new conflicts (`true`). Each bypass lowers the node's conflict count, so it ends.
+    fn bypass(&mut self, x: &Expansion, agent: usize, replan: &Option<Arc<TimedPath>>) -> bool {
+        if !self.setup.options.bypass {
+            return false;
+        }
+        let Some(p) = replan else { return false };
+        let node = &self.nodes[x.node as usize];
+        if p.cost > node.paths[agent].cost {
+            return false;
+        }
+        let mut paths = node.paths.clone();
+        paths[agent] = p.clone();
+        let conflicts = all_conflicts(&paths, self.min_dist);
+        if conflicts.len() >= node.conflicts.len() {
+            return false;
+        }
+        self.bypasses += 1;
+        let id = x.node;
+        let count = self.classified_count(conflicts.len());
+        let candidates = conflicts.iter().take(count).copied().collect();
+        let node = &mut self.nodes[id as usize];
+        node.paths = paths;
+        node.conflicts = conflicts;
+        self.phase = if node.conflicts.is_empty() {
+            // The node is now a solution: back on the open list at its cost.
+            self.open.push(Reverse((node.cost, 0, Reverse(id))));
+            Phase::Search
+        } else {
+            Phase::Expanding(Expansion {
+                node: id,
+                candidates,
+                classified: Vec::new(),
+                half: None,
+            })
+        };
+        true
+    }
+
+    /// How many of a node's `conflicts` conflicts are classified before it is split.
+    fn classified_count(&self, conflicts: usize) -> usize {
+        let o = self.setup.options;
+        if o.heuristic {
+            conflicts
+        } else if o.prioritise {
+            CONFLICTS_CLASSIFIED
+        } else {
+            1
+        }
+    }
+
+    /// The greedy high-level heuristic over the node's conflicting pairs (`None`: some
+    /// conflict has no replan on either side, so the node has no solution). A pair's bound
+    /// is the larger of its cardinal conflict's least cost rise and what a small CCBS over
+    /// the two robots alone ([`Ccbs::pair_bound`]) proves their joint cost exceeds their
+    /// paths' (the weighted dependency graph of Li et al., IJCAI 2019); robot-disjoint pairs
+    /// add up, largest first.
+    fn heuristic(&mut self, x: &Expansion) -> Option<u64> {
+        let mut bounds = Vec::new();
         for (c, k) in x.candidates.iter().zip(&x.classified) {
+            let paths = &self.nodes[x.node as usize].paths;
             let rise = |agent: usize, p: &Option<Arc<TimedPath>>| {
                 p.as_ref().map(|p| u64::from(p.cost - paths[agent].cost))
             };
@@ -545,21 +639,88 @@ impl Ccbs {
                 [Some(d), None] | [None, Some(d)] => d,
                 [Some(d), Some(e)] => d.min(e),
             };
-            if k.class == Cardinality::Cardinal {
-                cardinal.push((least, c.a, c.b));
-            }
+            let cardinal = if k.class == Cardinality::Cardinal {
+                least
+            } else {
+                0
+            };
+            let base = u64::from(paths[c.a].cost) + u64::from(paths[c.b].cost);
+            let pair = self.pair_bound(x.node, c.a, c.b).saturating_sub(base);
+            bounds.push((cardinal.max(pair), c.a, c.b));
         }
         // Largest first, each robot counted once: the increases of disjoint pairs add up.
-        cardinal.sort_by(|x, y| y.cmp(x));
+        bounds.sort_by(|x, y| y.cmp(x));
         let mut used = HashSet::new();
         let mut h = 0;
-        for (least, a, b) in cardinal {
-            if !used.contains(&a) && !used.contains(&b) {
+        for (least, a, b) in bounds {
+            if least > 0 && !used.contains(&a) && !used.contains(&b) {
                 used.extend([a, b]);
                 h += least;
             }
         }
         Some(h)
+    }
+
+    /// A lower bound on the least sum of costs of robots `a` and `b` obeying node `node`'s
+    /// constraints on them, ignoring the other robots: a CCBS over the two alone from their
+    /// paths in the node, without the heuristic, stopped after [`PAIR_NODES`] expansions
+    /// (then the least f on its open list, still a lower bound). Remembered per constraint
+    /// set, as the pair's cost depends on nothing else.
+    fn pair_bound(&mut self, node: u32, a: usize, b: usize) -> u64 {
+        let n = &self.nodes[node as usize];
+        let mine: Vec<Constraint> = n
+            .constraints
+            .iter()
+            .filter(|c| c.agent == a || c.agent == b)
+            .map(|c| Constraint {
+                agent: usize::from(c.agent == b),
+                ..*c
+            })
+            .collect();
+        let key = (a, b, constraint_set_key(&mine));
+        if let Some(&bound) = self.pair_bounds.get(&key) {
+            return bound;
+        }
+        let base = u64::from(n.paths[a].cost) + u64::from(n.paths[b].cost);
+        let st = &self.setup;
+        let setup = CcbsSetup {
+            ws: st.ws.clone(),
+            stops: vec![st.stops[a].clone(), st.stops[b].clone()],
+            planners: vec![st.planners[a].clone(), st.planners[b].clone()],
+            node_limit: PAIR_NODES,
+            options: CcbsOptions {
+                heuristic: false,
+                ..st.options
+            },
+            ..st.clone()
+        };
+        let mut sub = Ccbs::new(setup);
+        sub.maps = vec![self.maps[a].clone(), self.maps[b].clone()];
+        sub.push_node(CbsNode {
+            id: 0,
+            parent: None,
+            added: Vec::new(),
+            constraints: mine,
+            paths: vec![n.paths[a].clone(), n.paths[b].clone()],
+            cost: 0,
+            h: 0,
+            conflicts: Vec::new(),
+            split: None,
+        });
+        sub.phase = Phase::Search;
+        let outcome = loop {
+            if let Progress::Step(Step::Finished(o)) = sub.advance() {
+                break o;
+            }
+        };
+        self.totals.searches += sub.totals.searches;
+        let bound = match outcome {
+            Ok(sol) => sol.paths.iter().map(|p| u64::from(p.cost)).sum(),
+            Err(CbsFailure::NodeLimit { .. }) => sub.last_f.max(base),
+            Err(_) => base,
+        };
+        self.pair_bounds.insert(key, bound);
+        bound
     }
 
     /// Splits the node on its best classified conflict: cardinal before semi-cardinal
@@ -580,10 +741,14 @@ impl Ccbs {
         };
         let conflict = x.candidates[pick];
         let Classified {
-            split: sides,
-            replans,
+            split: mut sides,
+            mut replans,
             class,
         } = x.classified.swap_remove(pick);
+        if let Some((keep, r)) = self.keep_clear(x.node, &conflict, class, &replans) {
+            sides = keep;
+            replans = r;
+        }
         self.nodes[x.node as usize].split = Some((conflict, class));
         let mut children = Vec::new();
         let [na, nb] = sides.negative;
@@ -622,6 +787,44 @@ impl Ccbs {
             cardinality: class,
             children,
         }))
+    }
+
+    /// The keep-clear split of a conflict that is not cardinal, with both sides replanned
+    /// (`None`: switched off, cardinal, or the other robot's action is not a move). The
+    /// robot that keeps clear is one whose replan got no dearer.
+    fn keep_clear(
+        &mut self,
+        node: u32,
+        c: &Conflict,
+        class: Cardinality,
+        replans: &[Option<Arc<TimedPath>>; 2],
+    ) -> Option<(Split, [Option<Arc<TimedPath>>; 2])> {
+        if !self.setup.options.keep_clear || class == Cardinality::Cardinal {
+            return None;
+        }
+        let paths = &self.nodes[node as usize].paths;
+        let cheap = |agent: usize, p: &Option<Arc<TimedPath>>| {
+            p.as_ref().is_some_and(|p| p.cost <= paths[agent].cost)
+        };
+        let order = if cheap(c.a, &replans[0]) {
+            [0, 1]
+        } else {
+            [1, 0]
+        };
+        let sides = order
+            .into_iter()
+            .filter(|&s| cheap([c.a, c.b][s], &replans[s]))
+            .find_map(|s| keep_clear_split(c, s))?;
+        let node = &self.nodes[node as usize];
+        let (constraints, others) = (node.constraints.clone(), node.paths.clone());
+        let mut replan = |agent: usize, added: &[Constraint]| {
+            let mut all = constraints.clone();
+            all.extend_from_slice(added);
+            self.low_level(agent, &all, &others)
+        };
+        let ra = replan(c.a, &sides.negative[0]);
+        let rb = replan(c.b, &sides.negative[1]);
+        Some((sides, [ra, rb]))
     }
 
     fn cardinality(

@@ -71,6 +71,8 @@ pub struct Roadmap {
     stops: Vec<u32>,
     /// to_goal[k][v]: fewest steps from v to stops[k + 1] inside stage k's block.
     to_goal: Vec<Vec<u32>>,
+    /// after[k]: fewest steps through every stage after k, from stops[k + 1] on.
+    after: Vec<u32>,
 }
 
 impl Roadmap {
@@ -121,10 +123,16 @@ impl Roadmap {
             adj,
             stops,
             to_goal: Vec::new(),
+            after: Vec::new(),
         };
         map.to_goal = (0..blocks.len())
             .map(|k| map.steps_to(map.stops[k + 1], k as u16))
             .collect();
+        map.after = vec![0; blocks.len()];
+        for k in (0..blocks.len().saturating_sub(1)).rev() {
+            let next = map.to_goal[k + 1][map.stops[k + 1] as usize];
+            map.after[k] = next.saturating_add(map.after[k + 1]);
+        }
         map
     }
 
@@ -182,11 +190,7 @@ impl Roadmap {
     /// Fewest steps from `v` to the end of stage `stage` and on through every later stage
     /// (`u32::MAX` when unreachable): the low level's admissible, consistent heuristic.
     pub fn steps_to_finish(&self, stage: usize, v: u32) -> u32 {
-        let mut total = self.to_goal[stage][v as usize];
-        for k in stage + 1..self.stages() {
-            total = total.saturating_add(self.to_goal[k][self.stops[k] as usize]);
-        }
-        total
+        self.to_goal[stage][v as usize].saturating_add(self.after[stage])
     }
 
     /// Every edge once, as points with its stage, for the views.

@@ -24,12 +24,13 @@
 //! for tie-breaking): on a dense roadmap many paths cost the same, and picking one that
 //! already misses the others saves the high level most of its splits.
 
+use super::fast_hash::FxHashMap;
 use super::geometry::Point;
 use super::roadmap::Roadmap;
-use super::timed::{collide, Action};
+use super::timed::{collide, unsafe_at_vertex, Action, CONFLICT_SLACK};
 use serde::Serialize;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 /// One CCBS constraint on robot `agent`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -51,12 +52,29 @@ pub struct Constraint {
     pub hi: Option<f64>,
     /// Turned round (moves only): the move *must* start at some whole step of [lo, hi).
     pub positive: bool,
+    /// A keep-clear constraint: the robot must never come within 2r of another robot doing
+    /// the move `from` → `to` from step `lo` to step `hi` (whole steps; `u`, `v` are that
+    /// robot's vertices, not this one's). It rules out every action of the robot that would
+    /// meet that move, waits and moves alike.
+    pub keep_clear: bool,
 }
 
 impl Constraint {
     /// Whether the constraint is about being on a vertex rather than a move.
     pub fn is_vertex(&self) -> bool {
-        self.u == self.v
+        !self.keep_clear && self.u == self.v
+    }
+
+    /// The other robot's move a keep-clear constraint keeps the robot clear of.
+    fn kept_clear_of(&self) -> Action {
+        Action {
+            u: self.u,
+            v: self.v,
+            from: self.from,
+            to: self.to,
+            t0: self.lo as u32,
+            t1: self.hi.map(|t| t as u32),
+        }
     }
 
     /// The whole steps [lo, hi) a move constraint is about (`None`: no end).
@@ -171,8 +189,73 @@ impl Avoid<'_> {
     }
 }
 
+/// Other robots' moves the robot must keep clear of (keep-clear constraints), each with its
+/// bounding box grown by the separation, to skip the moves that are far away.
+struct KeepClear {
+    moves: Vec<(Action, Point, Point)>,
+    min_dist: f64,
+}
+
+impl KeepClear {
+    fn new(constraints: &[Constraint], min_dist: f64) -> Self {
+        let r = min_dist + 2.0 * CONFLICT_SLACK;
+        let moves = constraints
+            .iter()
+            // Only moves are kept clear of: they end, so a departure past them is free.
+            .filter(|c| c.keep_clear && c.hi.is_some())
+            .map(|c| {
+                let m = c.kept_clear_of();
+                let lo = Point::new(m.from.x.min(m.to.x) - r, m.from.y.min(m.to.y) - r);
+                let hi = Point::new(m.from.x.max(m.to.x) + r, m.from.y.max(m.to.y) + r);
+                (m, lo, hi)
+            })
+            .collect();
+        KeepClear { moves, min_dist }
+    }
+
+    /// The moves whose grown box meets the segment a–b's box.
+    fn near(&self, a: Point, b: Point) -> impl Iterator<Item = &Action> + '_ {
+        let (lo, hi) = (
+            Point::new(a.x.min(b.x), a.y.min(b.y)),
+            Point::new(a.x.max(b.x), a.y.max(b.y)),
+        );
+        self.moves
+            .iter()
+            .filter(move |(_, l, h)| l.x <= hi.x && h.x >= lo.x && l.y <= hi.y && h.y >= lo.y)
+            .map(|(m, _, _)| m)
+    }
+
+    /// The unsafe spans they put on a robot standing on `p`.
+    fn spans_at(&self, p: Point, out: &mut Vec<(f64, f64)>) {
+        for m in self.near(p, p) {
+            if let Some((lo, hi)) = unsafe_at_vertex(p, m, self.min_dist) {
+                out.push((lo, hi.unwrap_or(f64::INFINITY)));
+            }
+        }
+    }
+
+    /// The first departure at or after `t` of the move `x` (started at `x.t0`) that no
+    /// forbidden range covers and that meets none of the moves kept clear of.
+    fn earliest_departure(
+        &self,
+        mut t: u32,
+        x: &Action,
+        forbidden: &[(u32, Option<u32>)],
+    ) -> Option<u32> {
+        let near: Vec<&Action> = self.near(x.from, x.to).collect();
+        loop {
+            t = earliest_departure(t, forbidden)?;
+            let moved = x.shifted_to(t);
+            if !near.iter().any(|m| collide(&moved, m, self.min_dist)) {
+                return Some(t);
+            }
+            t += 1;
+        }
+    }
+}
+
 /// Whole steps a robot may not start each constrained move at, as [lo, hi) ranges.
-type Forbidden = HashMap<(u32, u32), Vec<(u32, Option<u32>)>>;
+type Forbidden = FxHashMap<(u32, u32), Vec<(u32, Option<u32>)>>;
 
 /// The earliest-arriving path over `map` that obeys `constraints` (the robot's own), with
 /// few collisions with `avoid` among those, or `None` if there is none within
@@ -183,12 +266,25 @@ pub fn plan(
     avoid: Avoid,
     max_expansions: usize,
 ) -> Option<TimedPath> {
-    let mut spans: HashMap<u32, Vec<(f64, f64)>> = HashMap::new();
-    let mut forbidden: Forbidden = HashMap::new();
+    let mut spans: FxHashMap<u32, Vec<(f64, f64)>> = FxHashMap::default();
+    let mut forbidden: Forbidden = FxHashMap::default();
     let mut landmarks: Vec<Landmark> = Vec::new();
+    let keep_clear = KeepClear::new(constraints, avoid.min_dist);
+    if !keep_clear.moves.is_empty() {
+        let mut out = Vec::new();
+        for v in 0..map.len() as u32 {
+            out.clear();
+            keep_clear.spans_at(map.point(v), &mut out);
+            if !out.is_empty() {
+                spans.entry(v).or_default().extend_from_slice(&out);
+            }
+        }
+    }
     for c in constraints {
         let hi = c.hi.unwrap_or(f64::INFINITY);
-        if c.is_vertex() {
+        if c.keep_clear {
+            continue;
+        } else if c.is_vertex() {
             spans.entry(c.u).or_default().push((c.lo, hi));
         } else if c.positive {
             let (lo, hi) = c.steps();
@@ -217,7 +313,7 @@ pub fn plan(
             .get(done as usize)
             .is_some_and(|l| l.hi.is_some_and(|hi| land >= hi))
     };
-    let intervals: HashMap<u32, Vec<(u32, u32)>> = spans
+    let intervals: FxHashMap<u32, Vec<(u32, u32)>> = spans
         .into_iter()
         .map(|(v, mut s)| (v, safe_intervals(&mut s)))
         .collect();
@@ -250,7 +346,7 @@ pub fn plan(
         parent: u32::MAX,
     }];
     type Key = (u32, u32, u16, u16);
-    let mut best: HashMap<Key, (u32, u32)> = HashMap::new();
+    let mut best: FxHashMap<Key, (u32, u32)> = FxHashMap::default();
     best.insert((start, 0, stage0 as u16, 0), (0, 0));
     // (f, fewer collisions, larger arrival first, index): deterministic order.
     let mut open = BinaryHeap::new();
@@ -289,10 +385,25 @@ pub fn plan(
                 .filter(|l| l.u == s.v && l.v == e.to)
                 .map(|l| (l.lo, l.hi, s.done + 1));
             let ways = [Some((0, None, s.done)), as_landmark];
+            let edge = Action {
+                u: s.v,
+                v: e.to,
+                from: map.point(s.v),
+                to: map.point(e.to),
+                t0: 0,
+                t1: Some(e.steps),
+            };
             for (lo, hi, done) in ways.into_iter().flatten() {
                 for (j, &(open_at, close_at)) in safe(e.to).iter().enumerate() {
                     let earliest = arrive.max(lo).max(open_at.saturating_sub(e.steps));
-                    let Some(depart) = earliest_departure(earliest, moves) else {
+                    let depart = if keep_clear.moves.is_empty() {
+                        earliest_departure(earliest, moves)
+                    } else if earliest > stay_until {
+                        None
+                    } else {
+                        keep_clear.earliest_departure(earliest, &edge, moves)
+                    };
+                    let Some(depart) = depart else {
                         continue;
                     };
                     let land = depart.saturating_add(e.steps);
@@ -450,6 +561,7 @@ mod tests {
             lo: 0.0,
             hi: Some(5.0),
             positive: false,
+            keep_clear: false,
         };
         let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, 13);
@@ -479,6 +591,7 @@ mod tests {
             lo: 5.0,
             hi: Some(7.0),
             positive: true,
+            keep_clear: false,
         };
         let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, free.cost + 3);
@@ -502,6 +615,44 @@ mod tests {
     }
 
     #[test]
+    fn a_keep_clear_constraint_is_obeyed_by_every_action() {
+        let (map, _) = corridor();
+        let free = plan(&map, &[], Avoid::NONE, 1000).unwrap();
+        assert_eq!(free.cost, 8);
+        // Another robot comes head-on from (2, 0) to (1, 0) over steps 2 to 4.
+        let other = Action {
+            u: 0,
+            v: 0,
+            from: Point::new(2.0, 0.0),
+            to: Point::new(1.0, 0.0),
+            t0: 2,
+            t1: Some(4),
+        };
+        let c = Constraint {
+            agent: 0,
+            u: 7,
+            v: 8,
+            from: other.from,
+            to: other.to,
+            lo: 2.0,
+            hi: Some(4.0),
+            positive: false,
+            keep_clear: true,
+        };
+        let avoid = Avoid {
+            paths: &[],
+            min_dist: 0.4,
+        };
+        let p = plan(&map, &[c], avoid, 1000).unwrap();
+        for a in &p.actions {
+            assert!(!collide(a, &other, 0.4), "{a:?} meets the move");
+        }
+        // It waits on its start until step 3 (leaving at 2 would meet the move at 4).
+        assert_eq!(p.cost, 11);
+        assert!(p.actions[0].is_wait() && p.actions[0].t1 == Some(3));
+    }
+
+    #[test]
     fn a_vertex_constraint_on_the_goal_delays_the_park() {
         let (map, _) = corridor();
         let goal = map.stops()[1];
@@ -514,6 +665,7 @@ mod tests {
             lo: 6.5,
             hi: Some(20.2),
             positive: false,
+            keep_clear: false,
         };
         let p = plan(&map, &[c], Avoid::NONE, 1000).unwrap();
         assert_eq!(p.cost, 21);

@@ -116,13 +116,15 @@ fn forbid(agent: usize, mine: &[Action], other: &[Action], d: f64) -> Vec<Constr
                 lo: f64::from(m.t0),
                 hi: (hi != u32::MAX).then_some(f64::from(hi)),
                 positive: false,
+                keep_clear: false,
             }
         })
         .collect()
 }
 
-/// A constraint as exact bits, for telling constraint sets apart.
-pub type ConstraintKey = (usize, u32, u32, u64, Option<u64>, bool);
+/// A constraint as exact bits, for telling constraint sets apart (a keep-clear constraint's
+/// vertices are the other robot's, so its points count too).
+pub type ConstraintKey = (usize, u32, u32, u64, Option<u64>, bool, Option<[u64; 4]>);
 
 /// The constraint set in a canonical order.
 pub fn constraint_set_key(constraints: &[Constraint]) -> Vec<ConstraintKey> {
@@ -130,7 +132,10 @@ pub fn constraint_set_key(constraints: &[Constraint]) -> Vec<ConstraintKey> {
         .iter()
         .map(|c| {
             let hi = c.hi.map(f64::to_bits);
-            (c.agent, c.u, c.v, c.lo.to_bits(), hi, c.positive)
+            let clear = c
+                .keep_clear
+                .then(|| [c.from.x, c.from.y, c.to.x, c.to.y].map(f64::to_bits));
+            (c.agent, c.u, c.v, c.lo.to_bits(), hi, c.positive, clear)
         })
         .collect();
     key.sort_unstable();
@@ -210,5 +215,49 @@ pub fn constraint_against(
         lo,
         hi,
         positive: false,
+        keep_clear: false,
     }
+}
+
+/// The keep-clear split of conflict `c`, side `s` (0: robot a, 1: robot b) keeping clear:
+/// side s's child makes robot s keep clear of the other robot's move m_o as it is done in
+/// the conflict (started at t_o), and the other child forbids the other robot to start m_o
+/// at t_o. A solution either starts m_o at t_o, and then robot s must not meet it, or does
+/// not: every solution obeys one of the two children. Against the ordinary split this
+/// forbids robot s every way of meeting m_o at once, not only its own conflicting action
+/// (on a dense roadmap the robot has many equally cheap ways that all meet m_o, and the
+/// ordinary split takes them one by one), while the other child only delays m_o by one
+/// step. `None` when the other robot's action is not a move (a wait or park has no such
+/// one-step opposite).
+pub fn keep_clear_split(c: &Conflict, s: usize) -> Option<Split> {
+    let (agents, actions) = ([c.a, c.b], [c.action_a, c.action_b]);
+    let m = actions[1 - s];
+    let t1 = m.t1?;
+    if m.is_wait() {
+        return None;
+    }
+    let base = Constraint {
+        agent: agents[s],
+        u: m.u,
+        v: m.v,
+        from: m.from,
+        to: m.to,
+        lo: f64::from(m.t0),
+        hi: Some(f64::from(t1)),
+        positive: false,
+        keep_clear: true,
+    };
+    let not_then = Constraint {
+        agent: agents[1 - s],
+        hi: Some(f64::from(m.t0 + 1)),
+        keep_clear: false,
+        ..base
+    };
+    let mut negative = [Vec::new(), Vec::new()];
+    negative[s].push(base);
+    negative[1 - s].push(not_then);
+    Some(Split {
+        negative,
+        positive: [None, None],
+    })
 }

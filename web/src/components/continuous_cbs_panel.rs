@@ -191,6 +191,18 @@ fn interval(c: &Constraint) -> String {
 /// constraint (disjoint splitting) "R1 → (2.0, 3.0)→(2.5, 3.0) @[5, 9)", for an edge label.
 fn constraint_label(scenario: &Scenario, c: &Constraint) -> String {
     let robot = robot_name(scenario, c.agent);
+    if c.keep_clear {
+        // A keep-clear constraint: clear of another robot's move over [lo, hi].
+        return format!(
+            "R{robot} ⊥ ({:.1}, {:.1})→({:.1}, {:.1}) @[{:.0}, {}]",
+            c.from.x,
+            c.from.y,
+            c.to.x,
+            c.to.y,
+            c.lo,
+            c.hi.map_or("…".to_string(), |h| format!("{h:.0}"))
+        );
+    }
     if c.is_vertex() {
         format!(
             "R{robot} ∉ ({:.1}, {:.1}) @{}",
@@ -216,6 +228,17 @@ fn constraint_text(scenario: &Scenario, c: &Constraint) -> String {
     let until = |h: Option<f64>, unit: &str| {
         h.map_or(" on, for ever".to_string(), |h| format!(" to {unit}{h:.2}"))
     };
+    if c.keep_clear {
+        return format!(
+            "robot {robot} must keep clear of the other robot's move ({:.2}, {:.2}) → ({:.2}, {:.2}) from step {:.0}{}",
+            c.from.x,
+            c.from.y,
+            c.to.x,
+            c.to.y,
+            c.lo,
+            until(c.hi, "step ")
+        );
+    }
     if c.is_vertex() {
         format!(
             "robot {robot} may not be on ({:.2}, {:.2}) from t = {:.2}{}",
