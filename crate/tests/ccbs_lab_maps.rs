@@ -3,11 +3,10 @@
 //! hybrid with default settings, each plan passing the independent continuous checker at
 //! radius 0.2 and at the radius it was planned for (0.3 here besides the default).
 //!
-//! Not met yet (a few generated scenarios with a corridor that two robots must cross in
-//! opposite directions and a third robot's goal inside it still hit the node limit;
-//! `planlab bench-ccbs` lists them), so it is ignored: `cargo test --release -p planlab
-//! --test ccbs_lab_maps -- --ignored`. Slow in debug, and minutes in release while those
-//! scenarios run to the node limit.
+//! Not met yet (lab 22 and 39 still hit the node limit; a few others take more than the
+//! issue's second; `planlab bench-ccbs` lists them), so it is ignored: `cargo test
+//! --release -p planlab --test ccbs_lab_maps -- --ignored`. Slow in debug, and minutes in
+//! release while those scenarios run to the node limit.
 
 use planlab::check::check_continuous_plan;
 use planlab::continuous::bench_ccbs::{grid_cbs_solves, ALGOS};
@@ -35,7 +34,7 @@ fn scenarios() -> Vec<(String, Scenario)> {
 }
 
 #[test]
-#[ignore = "issue 12 not met yet: corridor scenarios (lab 21, 22, …) hit the node limit (bench-ccbs)"]
+#[ignore = "issue 12 not met yet: lab 22 and 39 hit the node limit (bench-ccbs)"]
 fn continuous_cbs_solves_what_grid_cbs_solves() {
     let mut failures = Vec::new();
     for (name, scenario) in scenarios() {
