@@ -154,7 +154,7 @@ fn random_instance(rng: &mut ChaCha8Rng) -> Scenario {
 
 /// Every combination of disjoint splitting, prioritisation and the high-level heuristic,
 /// each with bypass and keep-clear splits both on and both off (all 32 combinations took
-/// over ten minutes unoptimised; each of the two was also checked alone with the rest on).
+/// over a quarter of an hour unoptimised).
 fn every_option_set() -> Vec<CcbsOptions> {
     (0..16)
         .map(|bits| CcbsOptions {
