@@ -168,6 +168,13 @@ fn every_option_set() -> Vec<CcbsOptions> {
 }
 
 #[test]
+// 310 s in release on the loaded 2-core machine since bypass, keep-clear splits and the
+// pairwise bounds (16 option sets x 24 instances); unoptimised it would take CI past its
+// budget: `cargo test --release -p planlab --test ccbs_brute_force`.
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes even optimised: run with --release"
+)]
 fn ccbs_matches_a_brute_force_joint_search_on_tiny_roadmaps() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let mut compared = 0;
