@@ -117,8 +117,11 @@ pub fn opposite(d: usize) -> usize {
 pub(crate) struct CellTimes<V> {
     cells: usize,
     pub(crate) dense: bool,
-    /// Dense: the value per `t * cells + cell`.
+    /// Dense: the value per `t * cells + cell`, zero everywhere but at `touched` (so a
+    /// search clears what the last one wrote, not the whole table).
     flat: Vec<V>,
+    /// Dense: the slots of `flat` written since the last `begin`.
+    touched: Vec<u32>,
     /// Sparse: `starts[cell]..starts[cell + 1]` index `entries`.
     starts: Vec<u32>,
     /// Sparse: (time, value), by cell then time, one per (cell, time).
@@ -201,20 +204,33 @@ impl<V: CellValue> CellTimes<V> {
         }
         self.pending.clear();
         if self.dense {
-            self.flat.clear();
-            self.flat.resize(cells * horizon as usize, V::default());
+            // Slot t * cells + cell does not depend on the horizon: clearing what was written
+            // leaves a zero table of any horizon up to its length.
+            for &i in &self.touched {
+                self.flat[i as usize] = V::default();
+            }
+            self.touched.clear();
+            let len = cells * horizon as usize;
+            if self.flat.len() < len {
+                self.flat.resize(len, V::default());
+            }
             self.starts = Vec::new();
             self.entries = Vec::new();
             self.pending = Vec::new();
         } else {
             self.flat = Vec::new();
+            self.touched = Vec::new();
         }
     }
 
     /// Records `value` (which fits `V`) at (cell, t), t below the horizon.
     fn record(&mut self, cell: u32, t: u32, value: u32) {
         if self.dense {
-            let slot = &mut self.flat[t as usize * self.cells + cell as usize];
+            let i = t as usize * self.cells + cell as usize;
+            let slot = &mut self.flat[i];
+            if slot.widen() == 0 {
+                self.touched.push(i as u32);
+            }
             *slot = V::narrow(self.combine.apply(slot.widen(), value));
         } else {
             self.pending.push((cell, t, value));
@@ -308,6 +324,7 @@ impl<V: CellValue> CellTimes<V> {
     /// Bytes held (by capacity).
     fn bytes(&self) -> u64 {
         (self.flat.capacity() * std::mem::size_of::<V>()
+            + self.touched.capacity() * 4
             + self.starts.capacity() * 4
             + self.entries.capacity() * 8
             + self.pending.capacity() * 12) as u64

@@ -127,6 +127,28 @@ impl CbsCore {
         }
     }
 
+    /// Conflict `c`'s split at node `id` with its class: what [`Self::split_for`] makes of
+    /// it, memoised per conflict and pair of paths (it depends only on the two paths and the
+    /// constraints they were planned under).
+    pub(super) fn classified_split(&mut self, id: u32, c: Conflict) -> Split {
+        let key = (
+            c,
+            self.tree.path(id, c.a).serial,
+            self.tree.path(id, c.b).serial,
+        );
+        if let Some(&split) = self.splits.get(&key) {
+            return split;
+        }
+        let class = if self.on_shortest_paths(id, &c) {
+            self.classify(id, &c)
+        } else {
+            ConflictClass::NonCardinal
+        };
+        let split = self.split_for(id, c, class);
+        self.splits.insert(key, split);
+        split
+    }
+
     /// The split to make at node `id`. With prioritisation: the most cardinal, then by
     /// reasoning, then the earliest; without: the earliest conflict (as a rectangle if it is
     /// one and rectangle reasoning is on).
@@ -146,12 +168,7 @@ impl CbsCore {
         }
         let mut best: Option<Split> = None;
         for c in conflicts {
-            let class = if self.on_shortest_paths(id, &c) {
-                self.classify(id, &c)
-            } else {
-                ConflictClass::NonCardinal
-            };
-            let split = self.split_for(id, c, class);
+            let split = self.classified_split(id, c);
             let key = (split.class, split.reasoning);
             if key == (Some(ConflictClass::Cardinal), Reasoning::Target) {
                 return split;

@@ -11,16 +11,21 @@ use super::CbsOptions;
 use crate::search::budget::{self, OverBudget};
 use crate::search::constraints::Constraint;
 use crate::search::distance::SearchInstance;
+use crate::search::fast_hash::FastMap;
 use crate::search::heuristic::{min_weighted_cover, Heuristic};
 use crate::search::mdd::{Mdd, MddBuilder};
 use crate::search::outcome::Statistics;
 use crate::search::space_time_astar::SpaceTimeSearch;
-use std::collections::HashMap;
+use std::cell::RefCell;
 use std::rc::Rc;
 
 /// Nodes a two-robot search for one WDG edge weight may expand before settling for its
 /// lower bound.
 const PAIR_SEARCH_NODES: u64 = 16;
+
+/// The most the memoised distance maps (corridor reasoning's) may take: 4 MB, every cell's
+/// map on a 32 × 32 grid.
+const DISTANCE_MEMO_BYTES: u64 = 4 << 20;
 
 /// The WDG weight of a pair that has no joint plan: larger than any real extra cost, small
 /// enough that sums over a thousand robots cannot overflow.
@@ -103,13 +108,23 @@ pub(crate) struct CbsCore {
     pub frontier: Box<dyn Frontier>,
     pub low: SpaceTimeSearch,
     mdd_builder: MddBuilder,
-    mdds: HashMap<(usize, u32), Rc<Mdd>>,
-    pair_weights: HashMap<(usize, usize, u32, u32), u64>,
+    mdds: FastMap<(usize, u32), Rc<Mdd>>,
+    pair_weights: FastMap<(usize, usize, u32, u32), u64>,
     /// Whether a pair's MDDs conflict on every joint path, by (robots, path origins).
-    dependencies: HashMap<(usize, usize, u32, u32), bool>,
+    dependencies: FastMap<(usize, usize, u32, u32), bool>,
     /// Shortest cost of a robot under the constraints of the node its path came from (learnt
     /// by EECBS's pair searches, whose own paths may be longer).
-    shortest: HashMap<(usize, u32), u64>,
+    shortest: FastMap<(usize, u32), u64>,
+    /// The split (with its class) found for a conflict between two paths, by (conflict,
+    /// path serials): a conflict between two paths no split replanned is classified and
+    /// reasoned about once, not at every node below (as CBSH2-RTC copies the parent's
+    /// classified conflicts).
+    pub(super) splits: FastMap<(Conflict, u32, u32), Split>,
+    /// The serial the next path gets.
+    next_serial: u32,
+    /// Steps from every cell to a cell, by that cell (corridor reasoning's travel times ask
+    /// for the same corridor ends again and again); shared with the pair searches.
+    distances: Rc<RefCell<FastMap<u32, Rc<[u32]>>>>,
     pub statistics: Statistics,
 }
 
@@ -132,10 +147,13 @@ impl CbsCore {
             frontier,
             low: SpaceTimeSearch::default(),
             mdd_builder: MddBuilder::default(),
-            mdds: HashMap::new(),
-            pair_weights: HashMap::new(),
-            dependencies: HashMap::new(),
-            shortest: HashMap::new(),
+            mdds: FastMap::default(),
+            pair_weights: FastMap::default(),
+            dependencies: FastMap::default(),
+            shortest: FastMap::default(),
+            splits: FastMap::default(),
+            next_serial: 0,
+            distances: Rc::default(),
             statistics: Statistics::default(),
         }
     }
@@ -163,7 +181,33 @@ impl CbsCore {
             cells,
             origin,
             lower_bound: u64::from(lower_bound),
+            serial: self.new_serial(),
         }))
+    }
+
+    /// Bytes the split memo's buckets hold (entries and control bytes, 7/8 full at most).
+    fn memo_bytes(&self) -> u64 {
+        let entry = std::mem::size_of::<((Conflict, u32, u32), Split)>() + 1;
+        (self.splits.capacity() * entry * 8 / 7) as u64
+    }
+
+    /// Steps from every cell to `target`, memoised up to [`DISTANCE_MEMO_BYTES`].
+    pub(super) fn distances_to(&self, target: u32) -> Rc<[u32]> {
+        let mut memo = self.distances.borrow_mut();
+        if let Some(d) = memo.get(&target) {
+            return Rc::clone(d);
+        }
+        let grid = &self.instance.grid;
+        let d: Rc<[u32]> = grid.distances_to(target).into();
+        if (memo.len() + 1) as u64 * grid.cell_count() as u64 * 4 <= DISTANCE_MEMO_BYTES {
+            memo.insert(target, Rc::clone(&d));
+        }
+        d
+    }
+
+    fn new_serial(&mut self) -> u32 {
+        self.next_serial += 1;
+        self.next_serial - 1
     }
 
     /// Plans the root: each robot alone (avoiding those planned before it where free to),
@@ -186,6 +230,7 @@ impl CbsCore {
                 paths
             }
         };
+        self.next_serial = self.next_serial.max(paths.len() as u32);
         let cells: Vec<&[u32]> = paths.iter().map(|p| p.cells.as_slice()).collect();
         let conflicts = all_conflicts(&cells, self.options.target_reasoning);
         let root = CtNode {
@@ -248,10 +293,13 @@ impl CbsCore {
         let mut raised = 0;
         for (a, b) in pairs {
             if self.optimal() {
+                // The splits are memoised: the node is usually expanded right after its h
+                // is computed, on one of these. A cardinal rectangle counts too (both its
+                // barriers cost more).
                 let cardinal = conflicts
                     .iter()
                     .filter(|c| c.a == a && c.b == b)
-                    .any(|c| self.classify(id, c) == ConflictClass::Cardinal);
+                    .any(|&c| self.classified_split(id, c).class == Some(ConflictClass::Cardinal));
                 // Only pairs known to cost at least one more are worth a two-robot search;
                 // leaving the others out keeps the bound admissible.
                 if cardinal {
@@ -342,14 +390,23 @@ impl CbsCore {
             1.0,
             Box::new(super::BestFirst::default()),
         );
+        sub.distances = Rc::clone(&self.distances);
         sub.low = std::mem::take(&mut self.low);
         sub.mdd_builder = std::mem::take(&mut self.mdd_builder);
         // Optimal CBS's paths are shortest already; EECBS's may not be, so the pair search
         // plans its own.
+        if self.optimal() {
+            // The pair search's root has these paths under these constraints: their MDDs
+            // are the ones this search built already.
+            sub.mdds.insert((0, 0), self.mdd(id, a));
+            sub.mdds.insert((1, 0), self.mdd(id, b));
+        }
         let given = self.optimal().then(|| {
             [&pa, &pb]
-                .map(|p| Rc::new(AgentPath::optimal(p.cells.clone(), 0)))
-                .to_vec()
+                .into_iter()
+                .enumerate()
+                .map(|(i, p)| Rc::new(AgentPath::optimal(p.cells.clone(), 0, i as u32)))
+                .collect::<Vec<_>>()
         });
         let together = match sub.root(given) {
             Err(_) => None,
@@ -424,7 +481,7 @@ impl CbsCore {
         let n = self.tree.len();
         if let Err(too_big) = budget::check(
             || format!("the constraint tree ({n} nodes so far)"),
-            self.tree.bytes,
+            self.tree.bytes + self.memo_bytes(),
             &self.instance.grid,
             None,
         ) {
@@ -491,6 +548,7 @@ impl CbsCore {
                         cells: path.cells.clone(),
                         origin: old.origin,
                         lower_bound: old.lower_bound,
+                        serial: path.serial,
                     });
                     self.tree.adopt(id, *agent, adopted, conflicts.clone());
                     self.frontier.push(&self.tree, id);
@@ -528,15 +586,12 @@ impl CbsCore {
                 conflicts,
             };
             let child_id = self.tree.add(child);
-            if self.optimal() {
-                self.compute_h(child_id);
-            } else {
-                // EECBS computes h only for nodes chosen to raise the bound; until then the
-                // parent's bound is the child's (path-max).
-                let parent_bound = self.tree.node(id).lower_bound();
-                let node = &mut self.tree.nodes[child_id as usize];
-                node.h = parent_bound.saturating_sub(node.path_bound);
-            }
+            // h is computed when the node is first chosen (CBSH2-RTC's "computed when
+            // popped"; EECBS: when chosen to raise the bound), so the children never chosen
+            // never pay for it; until then the parent's bound is the child's (path-max).
+            let parent_bound = self.tree.node(id).lower_bound();
+            let node = &mut self.tree.nodes[child_id as usize];
+            node.h = parent_bound.saturating_sub(node.path_bound);
             self.statistics.high_level_generated += 1;
             self.frontier.push(&self.tree, child_id);
             made.push(child_id);

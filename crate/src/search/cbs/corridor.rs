@@ -17,7 +17,7 @@ use super::conflict::{Conflict, ConflictKind};
 use super::core::CbsCore;
 use crate::search::constraints::Constraint;
 use crate::search::distance::{SearchGrid, NONE};
-use std::collections::{HashMap, HashSet};
+use crate::search::fast_hash::FastMap;
 use std::rc::Rc;
 
 fn degree(grid: &SearchGrid, cell: u32) -> usize {
@@ -71,33 +71,37 @@ fn corridor_length(path: &[u32], start: usize, end: u32) -> (u32, (u32, u32)) {
 /// A robot's bans, kept sparse: the arrival-time searches run on maps of any size, and a
 /// robot has few constraints.
 struct Bans {
-    vertex: HashSet<(u32, u32)>,
-    edge: HashSet<(u32, u32, u32)>,
+    vertex: FastMap<(u32, u32), ()>,
+    edge: FastMap<(u32, u32, u32), ()>,
     /// Cell → the time from which it is banned for good.
-    from: HashMap<u32, u32>,
+    from: FastMap<u32, u32>,
 }
 
 impl Bans {
     fn new(width: u32, constraints: &[Constraint]) -> Bans {
         let mut bans = Bans {
-            vertex: HashSet::new(),
-            edge: HashSet::new(),
-            from: HashMap::new(),
+            vertex: FastMap::default(),
+            edge: FastMap::default(),
+            from: FastMap::default(),
         };
         for c in constraints {
             match *c {
                 Constraint::Vertex { cell, t } => {
-                    bans.vertex.insert((cell, t));
+                    bans.vertex.insert((cell, t), ());
                 }
                 Constraint::Edge { from, to, t } => {
-                    bans.edge.insert((from, to, t));
+                    bans.edge.insert((from, to, t), ());
                 }
                 Constraint::From { cell, t } => {
                     let slot = bans.from.entry(cell).or_insert(t);
                     *slot = (*slot).min(t);
                 }
-                Constraint::Barrier { .. } => bans.vertex.extend(c.barrier_cells(width)),
-                Constraint::Before { cell, t } => bans.vertex.extend((0..=t).map(|t| (cell, t))),
+                Constraint::Barrier { .. } => {
+                    bans.vertex.extend(c.barrier_cells(width).map(|v| (v, ())))
+                }
+                Constraint::Before { cell, t } => {
+                    bans.vertex.extend((0..=t).map(|t| ((cell, t), ())))
+                }
                 // Only where the robot may finish: no bearing on when it can arrive.
                 Constraint::Unfinished { .. } => {}
             }
@@ -106,17 +110,19 @@ impl Bans {
     }
 
     fn allows(&self, from: u32, to: u32, t: u32) -> bool {
-        !self.vertex.contains(&(to, t))
-            && !self.edge.contains(&(from, to, t))
+        !self.vertex.contains_key(&(to, t))
+            && !self.edge.contains_key(&(from, to, t))
             && self.from.get(&to).is_none_or(|&f| t < f)
     }
 }
 
 /// The earliest time before `bound` at which a robot at `start` at time 0 can be in
 /// `target` under `bans`, never using the move `blocked` (either way); `u32::MAX` if none.
-/// States that cannot reach `target` before `bound` even on an empty map are not expanded.
+/// States that cannot reach `target` before `bound` even on an empty map (`distance`, the
+/// steps from every cell to `target`) are not expanded.
 fn travel_time(
     grid: &SearchGrid,
+    distance: &[u32],
     bans: &Bans,
     (start, target): (u32, u32),
     blocked: Option<(u32, u32)>,
@@ -125,7 +131,6 @@ fn travel_time(
     if start == target {
         return 0;
     }
-    let distance = grid.distances_to(target);
     let mut level = vec![start];
     for t in 1..bound {
         let mut next = Vec::with_capacity(level.len() * 2);
@@ -168,7 +173,8 @@ impl CbsCore {
         let constraints = self.tree.constraints_of(id, r, &self.base[r]);
         let bans = Bans::new(grid.width, &constraints);
         let start = self.instance.tasks[self.agents[r]].start;
-        travel_time(grid, &bans, (start, target), blocked, bound)
+        let distance = self.distances_to(target);
+        travel_time(grid, &distance, &bans, (start, target), blocked, bound)
     }
 
     /// The corridor split behind conflict `c` at node `id`, if it is a corridor conflict:

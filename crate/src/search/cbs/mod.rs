@@ -103,7 +103,8 @@ impl CbsOptions {
     }
 }
 
-/// Optimal CBS's open list: least lower bound f, then fewest conflicts, then oldest.
+/// Optimal CBS's open list: least lower bound f, then fewest conflicts, then oldest. A node
+/// whose h is not computed yet gets it when first taken, and is put back (as CBSH2-RTC does).
 #[derive(Default)]
 pub(crate) struct BestFirst {
     open: BinaryHeap<Reverse<(u64, usize, u32)>>,
@@ -116,11 +117,11 @@ impl Frontier for BestFirst {
             .push(Reverse((n.lower_bound(), n.conflicts.len(), id)));
     }
 
-    fn pop(&mut self, _tree: &ConstraintTree) -> Option<Chosen> {
+    fn pop(&mut self, tree: &ConstraintTree) -> Option<Chosen> {
         let Reverse((_, _, id)) = self.open.pop()?;
         Some(Chosen {
             id,
-            needs_h: false,
+            needs_h: !tree.node(id).h_computed,
             may_bypass: true,
         })
     }

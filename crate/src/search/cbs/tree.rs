@@ -16,16 +16,20 @@ pub(crate) struct AgentPath {
     /// A proven lower bound on this robot's cost under those constraints: the path's own cost
     /// when planned optimally, the focal search's least f when planned bounded-suboptimally.
     pub lower_bound: u64,
+    /// Unique among the paths of one search (a bypass's path has its node's origin but a
+    /// serial of its own): the key of what is memoised about a path's cells.
+    pub serial: u32,
 }
 
 impl AgentPath {
     /// A path known to be a shortest one under its constraints.
-    pub fn optimal(cells: Vec<u32>, origin: u32) -> AgentPath {
+    pub fn optimal(cells: Vec<u32>, origin: u32, serial: u32) -> AgentPath {
         let lower_bound = cells.len() as u64 - 1;
         AgentPath {
             cells,
             origin,
             lower_bound,
+            serial,
         }
     }
 
@@ -52,8 +56,9 @@ pub(crate) struct CtNode {
     pub path_bound: u64,
     /// Admissible estimate of what solving the conflicts adds to `path_bound`.
     pub h: u64,
-    /// Whether `h` is computed yet (EECBS computes it only for nodes it needs a bound from;
-    /// until then `h` is the parent's bound carried over).
+    /// Whether `h` is computed yet (CBS computes it when the node is first chosen, EECBS
+    /// only for nodes it needs a bound from; until then `h` is the parent's bound carried
+    /// over).
     pub h_computed: bool,
     /// Sorted by time, then robots.
     pub conflicts: Vec<Conflict>,
