@@ -159,12 +159,14 @@ fn strongest() -> CbsOptions {
         target_reasoning: true,
         rectangle_reasoning: true,
         corridor_reasoning: true,
+        pseudo_corridor_reasoning: true,
         max_nodes: 5_000,
     }
 }
 
-/// Every combination of the other improvements with rectangle and corridor reasoning on;
-/// and with both off, each improvement alone, none at all, and all the others together.
+/// Every combination of the other improvements with rectangle, corridor and pseudo-corridor
+/// reasoning on; and with those off, each improvement alone, none at all, and all the others
+/// together.
 fn all_options() -> Vec<CbsOptions> {
     let mut v = Vec::new();
     for pc in [false, true] {
@@ -178,6 +180,7 @@ fn all_options() -> Vec<CbsOptions> {
                         target_reasoning,
                         rectangle_reasoning: true,
                         corridor_reasoning: true,
+                        pseudo_corridor_reasoning: true,
                         max_nodes: 5_000,
                     });
                 }
@@ -219,8 +222,13 @@ fn all_options() -> Vec<CbsOptions> {
             ..plain
         },
         CbsOptions {
+            pseudo_corridor_reasoning: true,
+            ..plain
+        },
+        CbsOptions {
             rectangle_reasoning: false,
             corridor_reasoning: false,
+            pseudo_corridor_reasoning: false,
             ..strongest()
         },
     ]);
@@ -436,4 +444,79 @@ fn corridor_reasoning_keeps_cbs_optimal_in_corridors() {
     }
     assert!(corridor_splits > 0, "no corridor was split on");
     eprintln!("{corridor_splits} splits with range constraints");
+}
+
+/// Two robots swapping the ends of a row of an open grid (a few seeded walls elsewhere), a
+/// third one on some, seeded: CBS with pseudo-corridor reasoning alone and with every
+/// improvement gets the joint optimum, and head-on meetings in the open are really split
+/// with range constraints.
+#[test]
+fn pseudo_corridor_reasoning_keeps_cbs_optimal_head_on() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+    let alone = CbsOptions {
+        pseudo_corridor_reasoning: true,
+        max_nodes: 5_000,
+        ..CbsOptions::classic()
+    };
+    let mut range_splits = 0;
+    for _ in 0..120 {
+        let (w, h) = (rng.random_range(4..=6), rng.random_range(2..=5));
+        let mut grid = Grid::new(w, h).unwrap();
+        let row = rng.random_range(0..h as i32);
+        for y in (0..h as i32).filter(|&y| y != row) {
+            for x in 0..w as i32 {
+                if rng.random_bool(0.15) {
+                    grid.set_blocked(Cell::new(x, y), true);
+                }
+            }
+        }
+        let (left, right) = (Cell::new(0, row), Cell::new(w as i32 - 1, row));
+        let mut agents = vec![Agent::new(0, left, right), Agent::new(1, right, left)];
+        if w * h <= 20 && rng.random_bool(0.5) {
+            let free: Vec<Cell> = (0..h as i32)
+                .filter(|&y| y != row)
+                .flat_map(|y| (0..w as i32).map(move |x| Cell::new(x, y)))
+                .filter(|&c| !grid.is_blocked(c))
+                .collect();
+            if free.len() >= 2 {
+                let start = free[rng.random_range(0..free.len())];
+                let goal = free[rng.random_range(0..free.len())];
+                agents.push(Agent::new(2, start, goal));
+            }
+        }
+        let s = Scenario::new(grid, agents);
+        if !s.validate().is_empty() {
+            continue;
+        }
+        let Some(optimum) = joint_optimum(&s) else {
+            continue;
+        };
+        let instance = Rc::new(SearchInstance::new(&s).unwrap());
+        for options in [alone, strongest()] {
+            let mut cbs = Cbs::new(Rc::clone(&instance), options);
+            let outcome = loop {
+                match cbs.step() {
+                    Step::Working(CbsEvent::Split { children, .. }) => {
+                        let range = children
+                            .iter()
+                            .any(|c| matches!(c.constraint, BanView::Before { .. }));
+                        range_splits += usize::from(range);
+                    }
+                    Step::Working(_) => {}
+                    Step::Finished(outcome) => break outcome,
+                }
+            };
+            let Outcome::Solved(sol) = &outcome else {
+                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
+            };
+            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
+            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
+        }
+    }
+    assert!(
+        range_splits > 0,
+        "no head-on meeting was split with range constraints"
+    );
+    eprintln!("{range_splits} splits with range constraints");
 }

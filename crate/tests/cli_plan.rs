@@ -48,6 +48,12 @@ fn the_reasoning_switches_keep_the_optimum() {
         &["--no-rectangle-reasoning"][..],
         &["--no-corridor-reasoning"],
         &["--no-rectangle-reasoning", "--no-corridor-reasoning"],
+        &["--no-pseudo-corridor-reasoning"],
+        &[
+            "--no-rectangle-reasoning",
+            "--no-corridor-reasoning",
+            "--no-pseudo-corridor-reasoning",
+        ],
     ] {
         let mut args = vec!["plan", env.as_str(), "-o", "-"];
         args.extend(switches);

@@ -49,6 +49,10 @@ pub struct PlanningArgs {
     /// CBS: split corridor conflicts step by step instead of with range constraints.
     #[arg(long)]
     pub no_corridor_reasoning: bool,
+    /// CBS: split head-on cardinal conflicts in the open step by step instead of as a
+    /// corridor of length 1 (pseudo-corridor reasoning).
+    #[arg(long)]
+    pub no_pseudo_corridor_reasoning: bool,
     /// EECBS: the plan costs at most W times the optimum (W ≥ 1).
     #[arg(long, default_value = "1.2", value_name = "W", value_parser = parse_suboptimality)]
     pub suboptimality: Suboptimality,
@@ -89,6 +93,7 @@ impl PlanningArgs {
                 target_reasoning: !self.no_target_reasoning,
                 rectangle_reasoning: !self.no_rectangle_reasoning,
                 corridor_reasoning: !self.no_corridor_reasoning,
+                pseudo_corridor_reasoning: !self.no_pseudo_corridor_reasoning,
                 heuristic: self.heuristic,
                 max_nodes: self.max_nodes,
             },

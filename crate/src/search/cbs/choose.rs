@@ -1,8 +1,9 @@
 //! Which conflict a node is split on, and with which constraints: conflicts are classified by
 //! the robots' MDDs (cardinal, semi-cardinal, non-cardinal), and the symmetry reasoning that
-//! is switched on turns a conflict into a stronger split (target, corridor, rectangle). As
-//! CBSH2-RTC's `classifyConflicts` and `chooseConflict`: the most cardinal split first, then
-//! by reasoning (target, corridor, rectangle, plain), then the earliest.
+//! is switched on turns a conflict into a stronger split (target, corridor or
+//! pseudo-corridor, rectangle). As CBSH2-RTC's `classifyConflicts` and `chooseConflict`: the
+//! most cardinal split first, then by reasoning (target, corridor, rectangle, plain), then
+//! the earliest.
 
 use super::conflict::{Conflict, ConflictClass, ConflictKind};
 use super::core::CbsCore;
@@ -95,6 +96,16 @@ impl CbsCore {
                 };
             }
         }
+        if self.options.pseudo_corridor_reasoning && class == ConflictClass::Cardinal {
+            let (ma, mb) = (self.mdd(id, c.a), self.mdd(id, c.b));
+            if let Some(resolutions) = self.pseudo_corridor_split(id, &c, (&ma, &mb)) {
+                return Split {
+                    reasoning: Reasoning::Corridor,
+                    resolutions,
+                    ..plain
+                };
+            }
+        }
         let ConflictKind::Vertex { t, .. } = c.kind else {
             return plain;
         };
@@ -156,7 +167,9 @@ impl CbsCore {
         let conflicts = self.tree.node(id).conflicts.clone();
         if !self.options.prioritize_conflicts {
             let c = conflicts[0];
-            let class = if self.options.rectangle_reasoning && self.on_shortest_paths(id, &c) {
+            let classified =
+                self.options.rectangle_reasoning || self.options.pseudo_corridor_reasoning;
+            let class = if classified && self.on_shortest_paths(id, &c) {
                 self.classify(id, &c)
             } else {
                 ConflictClass::NonCardinal

@@ -18,6 +18,7 @@ use super::core::CbsCore;
 use crate::search::constraints::Constraint;
 use crate::search::distance::{SearchGrid, NONE};
 use crate::search::fast_hash::FastMap;
+use crate::search::mdd::Mdd;
 use std::rc::Rc;
 
 fn degree(grid: &SearchGrid, cell: u32) -> usize {
@@ -256,5 +257,94 @@ impl CbsCore {
         } else {
             [split[1], split[0]]
         })
+    }
+}
+
+impl CbsCore {
+    /// The pseudo-corridor split behind cardinal conflict `c` at node `id` (CBSH2-RTC's
+    /// `findPseudoCorridorConflict`): the two robots meet head-on in the open, each on the
+    /// only cells its shortest paths allow around the conflict, so a plain split moves the
+    /// meeting one step and meets it again. Robot 1 goes `from1 → end1` through the meeting
+    /// (end1 its cell after it), robot 2 `end1 → end2` (end2 = the conflict's cell for a
+    /// vertex conflict, robot 1's cell before a swap). As a corridor of length 1: robot 1
+    /// is kept off end1 up to `min(t1' - 1, t2 + 1)`, robot 2 off end2 up to
+    /// `min(t2' - 1, t1 + 1)`, t the earliest arrivals, t' the earliest not using the edge
+    /// between end1 and end2. Sound for any paths: a robot that is at its end by then got
+    /// there over that edge first (t' is later), at most one step apart from the other's
+    /// crossing (t ≤ its arrival), so they meet on the edge or at one of its ends.
+    pub(super) fn pseudo_corridor_split(
+        &self,
+        id: u32,
+        c: &Conflict,
+        mdds: (&Mdd, &Mdd),
+    ) -> Option<[(usize, Constraint); 2]> {
+        let (pa, pb) = (
+            &self.tree.path(id, c.a).cells,
+            &self.tree.path(id, c.b).cells,
+        );
+        let single =
+            |mdd: &Mdd, path: &[u32], t: usize| mdd.single_cell(t as u32) == Some(at(path, t));
+        let (end_a, end_b, lower_a, lower_b) = match c.kind {
+            ConflictKind::Vertex { cell, t } => {
+                let t = t as usize;
+                if t == 0 || pa.len() <= t + 1 || pb.len() <= t + 1 {
+                    return None;
+                }
+                if pa[t - 1] != pb[t + 1] || pb[t - 1] != pa[t + 1] || pa[t + 1] == cell {
+                    return None;
+                }
+                (pa[t + 1], cell, t as u32 + 1, t as u32)
+            }
+            ConflictKind::Edge { from, to, t } => (to, from, t, t),
+            ConflictKind::Target { .. } => return None,
+        };
+        let t = match c.kind {
+            ConflictKind::Vertex { t, .. } | ConflictKind::Edge { t, .. } => t as usize,
+            ConflictKind::Target { .. } => return None,
+        };
+        let steps = if matches!(c.kind, ConflictKind::Vertex { .. }) {
+            t - 1..=t + 1
+        } else {
+            t - 1..=t
+        };
+        for s in steps {
+            if !single(mdds.0, pa, s) || !single(mdds.1, pb, s) {
+                return None;
+            }
+        }
+        let edge = Some((end_a, end_b));
+        // The paths are at their ends by `lower`: the earliest arrivals are found by then.
+        let t_a = self.robot_travel_time(id, c.a, end_a, None, lower_a + 1);
+        if t_a == u32::MAX || t_a + 1 < lower_b {
+            return None;
+        }
+        let t_b = self.robot_travel_time(id, c.b, end_b, None, lower_b + 1);
+        if t_b == u32::MAX || t_b + 1 < lower_a {
+            return None;
+        }
+        let round_a = self.robot_travel_time(id, c.a, end_a, edge, t_b + 2);
+        let round_b = self.robot_travel_time(id, c.b, end_b, edge, t_a + 2);
+        let until_a = round_a.checked_sub(1)?.min(t_b + 1);
+        let until_b = round_b.checked_sub(1)?.min(t_a + 1);
+        // Each range must take the robot's current path away.
+        if until_a < lower_a || until_b < lower_b {
+            return None;
+        }
+        Some([
+            (
+                c.a,
+                Constraint::Before {
+                    cell: end_a,
+                    t: until_a,
+                },
+            ),
+            (
+                c.b,
+                Constraint::Before {
+                    cell: end_b,
+                    t: until_b,
+                },
+            ),
+        ])
     }
 }

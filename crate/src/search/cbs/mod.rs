@@ -68,6 +68,10 @@ pub struct CbsOptions {
     /// Corridor reasoning: two robots meeting head-on in a corridor are split once on who
     /// gets through first, instead of once per time step.
     pub corridor_reasoning: bool,
+    /// Pseudo-corridor reasoning (with MDDs; part of CBSH2-RTC's default corridor strategy):
+    /// two robots meeting head-on anywhere, each on the only cells its shortest paths allow,
+    /// are split once as if in a corridor of length 1.
+    pub pseudo_corridor_reasoning: bool,
     /// Stop after expanding this many nodes.
     pub max_nodes: u64,
 }
@@ -81,6 +85,7 @@ impl Default for CbsOptions {
             target_reasoning: true,
             rectangle_reasoning: true,
             corridor_reasoning: true,
+            pseudo_corridor_reasoning: true,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
@@ -88,7 +93,7 @@ impl Default for CbsOptions {
 
 impl CbsOptions {
     /// CBS as Sharon et al. published it (2015): the first conflict found is split on, no
-    /// bypass, no heuristic, no target, rectangle or corridor reasoning. Its constraint tree
+    /// bypass, no heuristic, no target, rectangle, corridor or pseudo-corridor reasoning. Its constraint tree
     /// is the one lectures draw; the node limit stays the default.
     pub fn classic() -> Self {
         CbsOptions {
@@ -98,6 +103,7 @@ impl CbsOptions {
             target_reasoning: false,
             rectangle_reasoning: false,
             corridor_reasoning: false,
+            pseudo_corridor_reasoning: false,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
