@@ -85,7 +85,11 @@ impl Default for CbsOptions {
             target_reasoning: true,
             rectangle_reasoning: true,
             corridor_reasoning: true,
-            pseudo_corridor_reasoning: true,
+            // Off in the library's default (the playground's, the examples' plans), on in
+            // the command line's: with it, two_rooms_one_door gets another optimal plan, a
+            // train one cell apart that the pybullet-student follower does not keep clear
+            // (presets_contact_free); the plans stay as they were until that is looked at.
+            pseudo_corridor_reasoning: false,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
