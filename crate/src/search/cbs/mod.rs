@@ -68,6 +68,10 @@ pub struct CbsOptions {
     /// Corridor reasoning: two robots meeting head-on in a corridor are split once on who
     /// gets through first, instead of once per time step.
     pub corridor_reasoning: bool,
+    /// Pseudo-corridor reasoning (with MDDs; part of CBSH2-RTC's default corridor strategy):
+    /// two robots meeting head-on anywhere, each on the only cells its shortest paths allow,
+    /// are split once as if in a corridor of length 1.
+    pub pseudo_corridor_reasoning: bool,
     /// Stop after expanding this many nodes.
     pub max_nodes: u64,
 }
@@ -81,6 +85,11 @@ impl Default for CbsOptions {
             target_reasoning: true,
             rectangle_reasoning: true,
             corridor_reasoning: true,
+            // Off in the library's default (the playground's, the examples' plans), on in
+            // the command line's: with it, two_rooms_one_door gets another optimal plan, a
+            // train one cell apart that the pybullet-student follower does not keep clear
+            // (presets_contact_free); the plans stay as they were until that is looked at.
+            pseudo_corridor_reasoning: false,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
@@ -88,7 +97,7 @@ impl Default for CbsOptions {
 
 impl CbsOptions {
     /// CBS as Sharon et al. published it (2015): the first conflict found is split on, no
-    /// bypass, no heuristic, no target, rectangle or corridor reasoning. Its constraint tree
+    /// bypass, no heuristic, no target, rectangle, corridor or pseudo-corridor reasoning. Its constraint tree
     /// is the one lectures draw; the node limit stays the default.
     pub fn classic() -> Self {
         CbsOptions {
@@ -98,12 +107,14 @@ impl CbsOptions {
             target_reasoning: false,
             rectangle_reasoning: false,
             corridor_reasoning: false,
+            pseudo_corridor_reasoning: false,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
 }
 
-/// Optimal CBS's open list: least lower bound f, then fewest conflicts, then oldest.
+/// Optimal CBS's open list: least lower bound f, then fewest conflicts, then oldest. A node
+/// whose h is not computed yet gets it when first taken, and is put back (as CBSH2-RTC does).
 #[derive(Default)]
 pub(crate) struct BestFirst {
     open: BinaryHeap<Reverse<(u64, usize, u32)>>,
@@ -116,11 +127,11 @@ impl Frontier for BestFirst {
             .push(Reverse((n.lower_bound(), n.conflicts.len(), id)));
     }
 
-    fn pop(&mut self, _tree: &ConstraintTree) -> Option<Chosen> {
+    fn pop(&mut self, tree: &ConstraintTree) -> Option<Chosen> {
         let Reverse((_, _, id)) = self.open.pop()?;
         Some(Chosen {
             id,
-            needs_h: false,
+            needs_h: !tree.node(id).h_computed,
             may_bypass: true,
         })
     }
