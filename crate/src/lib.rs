@@ -48,6 +48,7 @@
 
 pub mod check;
 pub mod continuous;
+mod fast_hash;
 pub mod grid;
 pub mod io;
 pub mod nmpc;

@@ -12,7 +12,6 @@ pub mod ccbs;
 mod ccbs_conflict;
 mod ccbs_roadmaps;
 pub mod compare;
-mod fast_hash;
 pub mod geometry;
 pub mod hybrid;
 pub mod lab_scenarios;

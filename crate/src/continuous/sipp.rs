@@ -24,7 +24,7 @@
 //! for tie-breaking): on a dense roadmap many paths cost the same, and picking one that
 //! already misses the others saves the high level most of its splits.
 
-use super::fast_hash::FxHashMap;
+use crate::fast_hash::FastMap;
 use super::geometry::Point;
 use super::roadmap::Roadmap;
 use super::timed::{collide, unsafe_at_vertex, Action, CONFLICT_SLACK};
@@ -255,7 +255,7 @@ impl KeepClear {
 }
 
 /// Whole steps a robot may not start each constrained move at, as [lo, hi) ranges.
-type Forbidden = FxHashMap<(u32, u32), Vec<(u32, Option<u32>)>>;
+type Forbidden = FastMap<(u32, u32), Vec<(u32, Option<u32>)>>;
 
 /// The earliest-arriving path over `map` that obeys `constraints` (the robot's own), with
 /// few collisions with `avoid` among those, or `None` if there is none within
@@ -266,8 +266,8 @@ pub fn plan(
     avoid: Avoid,
     max_expansions: usize,
 ) -> Option<TimedPath> {
-    let mut spans: FxHashMap<u32, Vec<(f64, f64)>> = FxHashMap::default();
-    let mut forbidden: Forbidden = FxHashMap::default();
+    let mut spans: FastMap<u32, Vec<(f64, f64)>> = FastMap::default();
+    let mut forbidden: Forbidden = FastMap::default();
     let mut landmarks: Vec<Landmark> = Vec::new();
     let keep_clear = KeepClear::new(constraints, avoid.min_dist);
     if !keep_clear.moves.is_empty() {
@@ -313,7 +313,7 @@ pub fn plan(
             .get(done as usize)
             .is_some_and(|l| l.hi.is_some_and(|hi| land >= hi))
     };
-    let intervals: FxHashMap<u32, Vec<(u32, u32)>> = spans
+    let intervals: FastMap<u32, Vec<(u32, u32)>> = spans
         .into_iter()
         .map(|(v, mut s)| (v, safe_intervals(&mut s)))
         .collect();
@@ -346,7 +346,7 @@ pub fn plan(
         parent: u32::MAX,
     }];
     type Key = (u32, u32, u16, u16);
-    let mut best: FxHashMap<Key, (u32, u32)> = FxHashMap::default();
+    let mut best: FastMap<Key, (u32, u32)> = FastMap::default();
     best.insert((start, 0, stage0 as u16, 0), (0, 0));
     // (f, fewer collisions, larger arrival first, index): deterministic order.
     let mut open = BinaryHeap::new();

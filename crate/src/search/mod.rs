@@ -6,7 +6,6 @@ pub mod cbs;
 pub mod constraints;
 pub mod distance;
 pub mod eecbs;
-pub(crate) mod fast_hash;
 pub mod heuristic;
 pub mod mdd;
 pub mod outcome;

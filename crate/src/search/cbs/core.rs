@@ -11,7 +11,7 @@ use super::CbsOptions;
 use crate::search::budget::{self, OverBudget};
 use crate::search::constraints::Constraint;
 use crate::search::distance::SearchInstance;
-use crate::search::fast_hash::FastMap;
+use crate::fast_hash::FastMap;
 use crate::search::heuristic::{min_weighted_cover, Heuristic};
 use crate::search::mdd::{Mdd, MddBuilder};
 use crate::search::outcome::Statistics;

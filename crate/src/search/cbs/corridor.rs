@@ -17,7 +17,7 @@ use super::conflict::{Conflict, ConflictKind};
 use super::core::CbsCore;
 use crate::search::constraints::Constraint;
 use crate::search::distance::{SearchGrid, NONE};
-use crate::search::fast_hash::FastMap;
+use crate::fast_hash::FastMap;
 use crate::search::mdd::Mdd;
 use std::rc::Rc;
 

@@ -1,7 +1,8 @@
-//! A fixed, seedless hash for the searches' memo tables (keys of a few integers): a rotate,
-//! xor and multiply per word, as rustc's FxHash. SipHash, the standard maps' default, was
-//! 5 % of CBS's instructions on the 32 × 32 benchmark. Maps hashed with it are only looked
-//! up, never iterated, so no result depends on the hash.
+//! A fixed, seedless hash for the searches' tables keyed by a few integers (grid CBS's memo
+//! tables, CCBS's SIPP maps): a rotate, xor and multiply per word, as rustc's FxHash.
+//! SipHash, the standard maps' default, was 5 % of CBS's instructions on the 32 × 32
+//! benchmark and a sixth of CCBS's time. No result may depend on the hash: the maps are only
+//! looked up, or drained into other maps, never iterated into an output.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
