@@ -60,5 +60,21 @@ for (const t of long.slice(0, 12)) {
   const top = Object.entries(by).sort((a, b) => b[1] - a[1]).slice(0, 8).map(([n, d]) => `${n} ${d.toFixed(1)}`).join(', ');
   console.log(`${t.name} ${(t.dur / 1000).toFixed(1)} ms: ${top}`);
 }
+// Self time by function inside the longest piece of work (the profile and the trace share
+// a clock).
+const longest = long.slice().sort((a, b) => b.dur - a.dur)[0];
+if (longest) {
+  let t = profile.startTime;
+  const within = {};
+  profile.samples.forEach((id, k) => {
+    t += profile.timeDeltas[k] ?? 0;
+    if (t < longest.ts || t > longest.ts + longest.dur) return;
+    const f = byId.get(id).callFrame;
+    const name = `${f.functionName || '(anon)'}`.slice(0, 140);
+    within[name] = (within[name] ?? 0) + (profile.timeDeltas[k + 1] ?? 0) / 1000;
+  });
+  console.log(`inside the longest (${longest.name} ${(longest.dur / 1000).toFixed(1)} ms), self time:`);
+  for (const [n, ms] of Object.entries(within).sort((a, b) => b[1] - a[1]).slice(0, 25)) console.log(`  ${ms.toFixed(1).padStart(8)}  ${n}`);
+}
 await browser.context.close();
 await server.close();

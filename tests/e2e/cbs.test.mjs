@@ -36,7 +36,7 @@ async function corridorWithPlainCbs(page, width, pocket, moves) {
   await page.click('[data-cmd=import-paste]');
   await page.waitForFunction((cells) => document.querySelectorAll('rect.cell').length === cells, 3 * width);
   await showMode(page, 'grid');
-  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning']) {
+  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning', 'pseudo-corridor-reasoning']) {
     await page.uncheck(`.cbs-options input[name=${option}]`);
   }
   await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
@@ -217,31 +217,39 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   }
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
-  const count = await page.locator('.ct-node').count();
-  assert.ok(count >= 100, `only ${count} nodes drawn`);
-  const seen = await expandedInView();
-  assert.ok(seen.inside, `the last expanded node is out of view ${JSON.stringify(seen)}`);
-  assert.equal(await page.locator('.ct-node.solution').count(), 1, 'the solution node is marked');
+  // The boxes are drawn a batch per frame.
+  await eventually(async () => {
+    const count = await page.locator('.ct-node').count();
+    assert.ok(count >= 100, `only ${count} nodes drawn`);
+    const seen = await expandedInView();
+    assert.ok(seen.inside, `the last expanded node is out of view ${JSON.stringify(seen)}`);
+    assert.equal(await page.locator('.ct-node.solution').count(), 1, 'the solution node is marked');
+  });
   assert.match(await page.locator('.ct-node.solution').getAttribute('aria-label'), /0 conflicts \(the solution\)/);
 
-  // Geometry, in SVG units: every box, every edge, every label's box.
-  const geo = await page.evaluate(() => ({
-    boxes: [...document.querySelectorAll('.ct-node')].map((g) => {
-      const r = g.querySelector('rect');
-      const [x, y, w, h] = ['x', 'y', 'width', 'height'].map((a) => Number(r.getAttribute(a)));
-      return { id: g.dataset.node, x, y, w, h, head: g.querySelector('text').textContent };
-    }),
-    edges: [...document.querySelectorAll('.ct-edge')].map((l) => ({
-      from: l.dataset.from, to: l.dataset.to, ...Object.fromEntries(['x1', 'y1', 'x2', 'y2'].map((a) => [a, Number(l.getAttribute(a))])),
-    })),
-    labels: [...document.querySelectorAll('.ct-node')].map((g) => {
-      const t = g.querySelector('.ct-constraint');
-      if (!t) return null;
-      const b = t.getBBox();
-      const r = g.querySelector('rect');
-      return { id: g.dataset.node, l: b.x, r: b.x + b.width, bl: Number(r.getAttribute('x')), br: Number(r.getAttribute('x')) + Number(r.getAttribute('width')) };
-    }).filter(Boolean),
-  }));
+  // Geometry, in SVG units: every box, every edge, every label's box. A node's group is
+  // placed by its transform (a translation), its box and labels drawn around (0, 0).
+  const geo = await page.evaluate(() => {
+    const placed = (g) => { const m = g.transform.baseVal.consolidate()?.matrix; return [m?.e ?? 0, m?.f ?? 0]; };
+    return {
+      boxes: [...document.querySelectorAll('.ct-node')].map((g) => {
+        const r = g.querySelector('rect');
+        const [x, y, w, h] = ['x', 'y', 'width', 'height'].map((a) => Number(r.getAttribute(a)));
+        const [dx, dy] = placed(g);
+        return { id: g.dataset.node, x: x + dx, y: y + dy, w, h, head: g.querySelector('text').textContent };
+      }),
+      edges: [...document.querySelectorAll('.ct-edge')].map((l) => ({
+        from: l.dataset.from, to: l.dataset.to, ...Object.fromEntries(['x1', 'y1', 'x2', 'y2'].map((a) => [a, Number(l.getAttribute(a))])),
+      })),
+      labels: [...document.querySelectorAll('.ct-node')].map((g) => {
+        const t = g.querySelector('.ct-constraint');
+        if (!t) return null;
+        const b = t.getBBox();
+        const r = g.querySelector('rect');
+        return { id: g.dataset.node, l: b.x, r: b.x + b.width, bl: Number(r.getAttribute('x')), br: Number(r.getAttribute('x')) + Number(r.getAttribute('width')) };
+      }).filter(Boolean),
+    };
+  });
   assert.equal(geo.edges.length, geo.boxes.length - 1, 'one edge per child');
   geo.boxes.forEach((b) => assert.match(b.head, new RegExp(`^#${b.id} · \\d+`), 'each box names its node id and cost'));
   for (let i = 0; i < geo.boxes.length; i++) {
@@ -355,7 +363,7 @@ test('two rooms, one door: classic CBS and every improvement, one click each, an
   await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 45);
   // Classic CBS as published: every option off, no heuristic.
   await page.click('[data-cmd=cbs-classic]');
-  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning']) {
+  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning', 'pseudo-corridor-reasoning']) {
     assert.equal(await page.isChecked(`.cbs-options input[name=${option}]`), false, option);
   }
   assert.equal(await page.locator('select[aria-label="CBS heuristic"]').inputValue(), 'none');
@@ -365,14 +373,18 @@ test('two rooms, one door: classic CBS and every improvement, one click each, an
   // As planlab plan with the same switches off: 255 expansions, cost 48.
   assert.equal(await page.locator('[data-stat=expansions]').innerText(), '255');
   assert.match(await page.locator('[data-outcome=solved]').innerText(), /lab cost 48/);
-  assert.ok((await page.locator('.ct-node').count()) >= 100, 'a tree worth showing');
+  // The boxes are drawn a batch per frame.
+  await eventually(async () => assert.ok((await page.locator('.ct-node').count()) >= 100, 'a tree worth showing'));
   await screenshot(page, '34-two-rooms-classic-cbs');
   // Every improvement on: the same cost from far fewer nodes.
   await page.click('[data-cmd=cbs-improved]');
   assert.equal(await page.isChecked('.cbs-options input[name=corridor-reasoning]'), true);
+  assert.equal(await page.isChecked('.cbs-options input[name=pseudo-corridor-reasoning]'), true);
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
-  assert.equal(await page.locator('[data-stat=expansions]').innerText(), '8');
+  // As `planlab plan static/scenarios/two_rooms_one_door.yaml --algo cbs`: 13 expansions (8
+  // without pseudo-corridor reasoning, the playground's default).
+  assert.equal(await page.locator('[data-stat=expansions]').innerText(), '13');
   assert.match(await page.locator('[data-outcome=solved]').innerText(), /lab cost 48/);
   assert.deepEqual(page.pageErrors, []);
   await page.close();

@@ -9,7 +9,7 @@
 //! again. The tree takes plain [`CtNode`]s, so grid CBS and continuous CBS (CBS-RRT /
 //! CBS-RRT*) draw the same tree.
 
-use crate::components::marker::{fmt, SVG_FONT};
+use crate::components::marker::fmt;
 use crate::tree_layout::{tidy_layout, TreeLayout};
 use planlab::scenario::Scenario;
 use planlab::search::cbs::{BanView, ConflictView};
@@ -18,7 +18,6 @@ use std::collections::BTreeSet;
 use std::rc::Rc;
 use yew::prelude::*;
 
-const ACCENT: &str = "#1d5f86";
 /// Drawing scale: 40 px per unit keeps a box's text readable on a projector; wide trees
 /// scroll (the box follows the node being expanded) instead of shrinking.
 const PX_PER_UNIT: f64 = 40.0;
@@ -77,6 +76,11 @@ pub struct CtTreeProps {
     #[prop_or_default]
     pub focal: Rc<Vec<u32>>,
 }
+
+/// Node boxes drawn per animation frame while a tree is being drawn: creating a box's SVG
+/// elements costs the page about a tenth of a millisecond, so a batch stays well inside a
+/// frame.
+const REVEAL_PER_FRAME: usize = 32;
 
 /// Focal-list entries named below the tree.
 const FOCAL_LISTED: usize = 12;
@@ -201,11 +205,12 @@ const BOX_HEIGHT: f64 = 1.0;
 const ROW_PITCH: f64 = 1.7;
 /// The least room between two boxes of a row.
 const BOX_GAP: f64 = 0.35;
+/// The font sizes of a box's two lines, as the stylesheet sets them (`.ct-constraint`,
+/// `.ct-head`): a box is made wide enough for its text at these sizes.
 const LABEL_SIZE: f64 = 0.26;
 const HEAD_SIZE: f64 = 0.32;
 /// A character's width as a share of the font size (a generous average for Inter).
 const CHAR_WIDTH: f64 = 0.6;
-const SOLUTION: &str = "#15803d";
 
 /// The first line of a node's box: its id and its cost.
 fn head_text(n: &CtNode) -> String {
@@ -228,14 +233,32 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
         let (tree, folded) = (props.tree.clone(), (*folded).clone());
         use_memo((tree, folded), |(tree, folded)| Drawing::new(tree, folded))
     };
-    // A new search (the tree shrinks back to its root) starts with nothing folded.
+    // The boxes are drawn REVEAL_PER_FRAME at a time, one batch per animation frame, so a
+    // tree that arrives whole (the worker's first 160 nodes) is never drawn in one frame; a
+    // small tree is drawn at once.
+    let revealed = use_state(|| REVEAL_PER_FRAME);
+    // A new search (the tree shrinks back to its root) starts with nothing folded, and is
+    // drawn batch by batch again.
     {
-        let (folded, previous) = (folded.clone(), use_mut_ref(|| 0usize));
+        let (folded, revealed, previous) =
+            (folded.clone(), revealed.clone(), use_mut_ref(|| 0usize));
         use_effect_with(props.total, move |&total| {
             if total < *previous.borrow() {
                 folded.set(BTreeSet::new());
+                revealed.set(REVEAL_PER_FRAME);
             }
             *previous.borrow_mut() = total;
+        });
+    }
+    let drawn = drawing.shown.len().min(*revealed);
+    {
+        let (revealed, next_frame) = (revealed.clone(), use_mut_ref(|| None));
+        use_effect_with((drawn, drawing.shown.len()), move |&(drawn, total)| {
+            *next_frame.borrow_mut() = (drawn < total).then(|| {
+                gloo_render::request_animation_frame(move |_| {
+                    revealed.set(drawn + REVEAL_PER_FRAME)
+                })
+            });
         });
     }
     let layout = &drawing.layout;
@@ -322,29 +345,42 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
              onpointerup={pan.up.clone()} onpointercancel={pan.up}>
             <svg viewBox={view_box} role="group" aria-label="Constraint tree"
                  width={fmt(layout.width * px)} height={fmt(height * px)}>
-                { for drawing.parents.iter().enumerate().filter_map(|(k, parent)| {
+                // Edges, boxes and fold buttons each in a group of their own: a group's
+                // children are one keyed list, so a tree that grows adds elements and moves
+                // none (in one list, the growing edges shifted every box to a new place,
+                // and yew made each box again).
+                <g class="ct-edges">
+                { for drawing.parents[..drawn].iter().enumerate().filter_map(|(k, parent)| {
                     let parent = (*parent)?;
                     let ((x1, y1), (x2, y2)) = (centre(parent), centre(k));
                     Some(html! {
-                        <line class="ct-edge" data-from={nodes[drawing.shown[parent]].id.to_string()}
+                        <line key={nodes[drawing.shown[k]].id} class="ct-edge" data-from={nodes[drawing.shown[parent]].id.to_string()}
                               data-to={nodes[drawing.shown[k]].id.to_string()}
-                              x1={fmt(x1)} y1={fmt(y1 + BOX_HEIGHT / 2.0)} x2={fmt(x2)} y2={fmt(y2 - BOX_HEIGHT / 2.0)}
-                              stroke="#9aa3af" stroke-width="0.04" />
+                              x1={fmt(x1)} y1={fmt(y1 + BOX_HEIGHT / 2.0)} x2={fmt(x2)} y2={fmt(y2 - BOX_HEIGHT / 2.0)} />
                     })
                 }) }
-                { for drawing.shown.iter().enumerate().map(|(k, &i)| {
+                </g>
+                <g class="ct-nodes">
+                { for drawing.shown[..drawn].iter().enumerate().map(|(k, &i)| {
                     let n = &nodes[i];
                     let (x, y) = centre(k);
                     html! {
                         <NodeBox key={n.id} node={n.clone()} {x} {y} width={drawing.widths[k]}
-                                 shown={shown == Some(n.id)} expanded={props.expanded == Some(n.id)}
-                                 solution={props.solution == Some(n.id)} focal={props.focal.contains(&n.id)}
+                                 standing={Standing {
+                                     shown: shown == Some(n.id),
+                                     expanded: props.expanded == Some(n.id),
+                                     solution: props.solution == Some(n.id),
+                                     focal: props.focal.contains(&n.id),
+                                 }}
                                  on_pick={props.on_pick.clone()} />
                     }
                 }) }
-                { for drawing.shown.iter().enumerate().filter(|&(_, &i)| drawing.descendants[i] > 0).map(|(k, &i)| {
+                </g>
+                <g class="ct-folds">
+                { for drawing.shown[..drawn].iter().enumerate().filter(|&(_, &i)| drawing.descendants[i] > 0).map(|(k, &i)| {
                     fold_button(nodes[i].id, drawing.descendants[i], folded.contains(&nodes[i].id), centre(k), &fold)
                 }) }
+                </g>
             </svg>
         </div>
             <p class="note ct-legend">
@@ -499,19 +535,26 @@ fn fold_button(
         format!("hide the {hidden} nodes below node {id}")
     };
     html! {
-        <g class={classes!("ct-fold", folded.then_some("folded"))} data-node={id.to_string()}
+        <g key={id} class={classes!("ct-fold", folded.then_some("folded"))} data-node={id.to_string()}
            data-hidden={hidden.to_string()} role="button" tabindex="0" aria-label={label.clone()}
-           {onclick} {onkeydown} style="cursor: pointer">
+           {onclick} {onkeydown} transform={format!("translate({} {})", fmt(x), fmt(cy))}>
             <title>{ label }</title>
-            <circle cx={fmt(x)} cy={fmt(cy)} r="0.16" fill="#ffffff" stroke={ACCENT} stroke-width="0.03" />
-            <text x={fmt(x)} y={fmt(cy)} dy="0.33em" font-size={fmt(LABEL_SIZE)} text-anchor="middle" fill={ACCENT}
-                  font-family={SVG_FONT} pointer-events="none">{ if folded { "+" } else { "−" } }</text>
+            <circle r="0.16" />
+            <text dy="0.33em">{ if folded { "+" } else { "−" } }</text>
             if folded {
-                <text x={fmt(x + 0.22)} y={fmt(cy)} dy="0.33em" font-size={fmt(LABEL_SIZE)} fill={ACCENT}
-                      font-family={SVG_FONT} pointer-events="none">{ format!("{hidden}") }</text>
+                <text class="ct-hidden-count" x="0.22" dy="0.33em">{ format!("{hidden}") }</text>
             }
         </g>
     }
+}
+
+/// How a node box stands: what its face shows besides the node itself.
+#[derive(Clone, Copy, PartialEq)]
+struct Standing {
+    shown: bool,
+    expanded: bool,
+    solution: bool,
+    focal: bool,
 }
 
 #[derive(Properties)]
@@ -521,10 +564,7 @@ struct NodeBoxProps {
     x: f64,
     y: f64,
     width: f64,
-    shown: bool,
-    expanded: bool,
-    solution: bool,
-    focal: bool,
+    standing: Standing,
     on_pick: Callback<u32>,
 }
 
@@ -532,23 +572,26 @@ struct NodeBoxProps {
 /// of them picks the node. Comparing it would redraw all the boxes whenever one changes.
 impl PartialEq for NodeBoxProps {
     fn eq(&self, other: &Self) -> bool {
-        (&self.node, self.x, self.y, self.width) == (&other.node, other.x, other.y, other.width)
-            && (self.shown, self.expanded, self.solution, self.focal)
-                == (other.shown, other.expanded, other.solution, other.focal)
+        (&self.node, self.x, self.y, self.width, self.standing)
+            == (&other.node, other.x, other.y, other.width, other.standing)
     }
 }
 
 /// One node's box: id and cost, the constraint that made it, and how it stands (expanded
-/// last, shown, the solution, on the focal list). Clicked, or Enter / Space when focused,
-/// it is picked. A component, so a step that changes one node's standing redraws that box
-/// and not the whole tree.
+/// last, shown, the solution, on the focal list; the colours are the stylesheet's, by
+/// class). Clicked, or Enter / Space when focused, it is picked. A component placed by one
+/// `transform`, its face another: when the tidy layout moves boxes as the tree grows, a moved
+/// box changes one attribute and its face is not redrawn.
 #[function_component]
 fn NodeBox(props: &NodeBoxProps) -> Html {
     let n = &props.node;
-    let (x, y, width) = (props.x, props.y, props.width);
     let id = n.id;
-    let (is_shown, is_expanded, is_solution, in_focal) =
-        (props.shown, props.expanded, props.solution, props.focal);
+    let Standing {
+        shown,
+        expanded,
+        solution,
+        focal,
+    } = props.standing;
     let onclick = props.on_pick.reform(move |_: MouseEvent| id);
     let onkeydown = {
         let on_pick = props.on_pick.clone();
@@ -560,32 +603,42 @@ fn NodeBox(props: &NodeBoxProps) -> Html {
             }
         })
     };
-    let ink = if is_shown { "#ffffff" } else { "#1f2630" };
     let label = format!(
         "{}{}",
         n.title,
-        if is_solution { " (the solution)" } else { "" }
+        if solution { " (the solution)" } else { "" }
     );
     html! {
-        <g class={classes!("ct-node", is_expanded.then_some("expanded"), is_shown.then_some("shown"),
-                           n.split.then_some("split"), in_focal.then_some("focal"), is_solution.then_some("solution"))}
+        <g class={classes!("ct-node", expanded.then_some("expanded"), shown.then_some("shown"),
+                           n.split.then_some("split"), focal.then_some("focal"), solution.then_some("solution"))}
            data-node={id.to_string()} data-cost={n.cost.to_string()} {onclick} {onkeydown}
-           tabindex="0" role="button" aria-label={label} style="cursor: pointer">
-            <title>{ n.title.clone() }</title>
-            <rect x={fmt(x - width / 2.0)} y={fmt(y - BOX_HEIGHT / 2.0)} width={fmt(width)} height={fmt(BOX_HEIGHT)} rx="0.15"
-                  fill={if is_shown { ACCENT } else if is_solution { "#dcfce7" } else { "#ffffff" }}
-                  stroke={if is_expanded { "#c2410c" } else if is_solution { SOLUTION } else { ACCENT }}
-                  stroke-width={if is_expanded || is_solution { "0.1" } else { "0.04" }}
-                  stroke-dasharray={in_focal.then_some("0.12 0.06")} />
-            <text x={fmt(x)} y={fmt(y - 0.08)} font-size={fmt(HEAD_SIZE)} font-weight="700"
-                  text-anchor="middle" fill={ink} font-family={SVG_FONT}>
-                { head_text(n) }{ if is_solution { " ✓" } else { "" } }</text>
-            if n.parent.is_some() {
-                <text x={fmt(x)} y={fmt(y + 0.3)} font-size={fmt(LABEL_SIZE)} text-anchor="middle"
-                      fill={if is_shown { "#ffffff" } else { "#4b5563" }} class="ct-constraint"
-                      font-family={SVG_FONT}>{ n.constraint.clone() }</text>
-            }
+           tabindex="0" role="button" aria-label={label}
+           transform={format!("translate({} {})", fmt(props.x), fmt(props.y))}>
+            <NodeFace node={n.clone()} width={props.width} {solution} />
         </g>
+    }
+}
+
+#[derive(Properties, PartialEq)]
+struct NodeFaceProps {
+    node: CtNode,
+    width: f64,
+    solution: bool,
+}
+
+/// A node box's face, centred on (0, 0): the box, the id and cost, the constraint.
+#[function_component]
+fn NodeFace(props: &NodeFaceProps) -> Html {
+    let (n, width) = (&props.node, props.width);
+    html! {
+        <>
+            <title>{ n.title.clone() }</title>
+            <rect x={fmt(-width / 2.0)} y={fmt(-BOX_HEIGHT / 2.0)} width={fmt(width)} height={fmt(BOX_HEIGHT)} rx="0.15" />
+            <text class="ct-head" y="-0.08">{ head_text(n) }{ if props.solution { " ✓" } else { "" } }</text>
+            if n.parent.is_some() {
+                <text class="ct-constraint" y="0.3">{ n.constraint.clone() }</text>
+            }
+        </>
     }
 }
 

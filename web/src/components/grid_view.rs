@@ -329,15 +329,19 @@ fn Searched(props: &SearchedProps) -> Html {
     let top = |y: i32| f64::from(props.height as i32 - 1 - y);
     let SearchedCells { closed, open } = &props.cells;
     html! {
+        // Closed and open cells in groups of their own, so a closed set that grows does not
+        // shift every open cell onto another element.
         <g class="search" pointer-events="none">
+            <g class="closed-cells" fill={CLOSED} opacity="0.55">
             { for closed.iter().map(|c| html! {
-                <rect class="closed" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
-                      fill={CLOSED} opacity="0.55" />
+                <rect class="closed" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1" />
             }) }
+            </g>
+            <g class="open-cells" fill={OPEN} opacity="0.7">
             { for open.iter().map(|c| html! {
-                <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1"
-                      fill={OPEN} opacity="0.7" />
+                <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1" />
             }) }
+            </g>
         </g>
     }
 }
