@@ -226,9 +226,9 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
                 <button class={classes!("small", is(CbsOptions::classic()).then_some("chosen"))} data-cmd="cbs-classic"
                         title="CBS as Sharon et al. published it (2015): first conflict, no bypass, no heuristic, no reasoning — the tree lectures draw"
                         onclick={preset(CbsOptions::classic())}>{ "Classic CBS" }</button>
-                <button class={classes!("small", is(CbsOptions::default()).then_some("chosen"))} data-cmd="cbs-improved"
-                        title="Every improvement on: cardinal conflicts first, bypass, WDG heuristic, target, rectangle and corridor reasoning (CBSH2-RTC)"
-                        onclick={preset(CbsOptions::default())}>{ "All improvements" }</button>
+                <button class={classes!("small", is(CbsOptions::all_improvements()).then_some("chosen"))} data-cmd="cbs-improved"
+                        title="Every improvement on: cardinal conflicts first, bypass, WDG heuristic, target, rectangle, corridor and pseudo-corridor reasoning (CBSH2-RTC), as the command line runs it"
+                        onclick={preset(CbsOptions::all_improvements())}>{ "All improvements" }</button>
             </p>
             <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
                 onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
@@ -240,6 +240,9 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
                 onchange={set(|o, i| o.rectangle_reasoning = i.checked())} />{ " rectangle reasoning" }</label>
             <label><input type="checkbox" checked={o.corridor_reasoning} name="corridor-reasoning"
                 onchange={set(|o, i| o.corridor_reasoning = i.checked())} />{ " corridor reasoning" }</label>
+            <label title="two robots meeting head-on where each has only one shortest way are split once, as in a corridor of length 1 (off by default in the playground: see the README)">
+                <input type="checkbox" checked={o.pseudo_corridor_reasoning} name="pseudo-corridor-reasoning"
+                onchange={set(|o, i| o.pseudo_corridor_reasoning = i.checked())} />{ " pseudo-corridor reasoning" }</label>
             if let Some(w) = w {
                 <label>{ format!("w = {:.2} ", w.get()) }
                     <input type="range" min="1" max="3" step="0.05" value={w.to_string()} name="suboptimality"

@@ -10,6 +10,7 @@ use crate::browser::now_ms;
 use crate::frame_budget::{run_slice, Flow, FRAME_BUDGET_MS};
 use crate::frame_loop::FrameLoop;
 use planlab::io::read_scenario;
+use planlab::search::cbs::CbsOptions;
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
 use planlab::stepper::{Step, Stepper};
@@ -91,7 +92,12 @@ pub fn SpeedPanel() -> Html {
                 Ok(s) => s,
                 Err(e) => return timing.set(Some(Timing::Failed(e.to_string()))),
             };
-            match planner(&scenario, Algorithm::Cbs, PlannerOptions::default()) {
+            // As `planlab bench --algo cbs` runs it, so the node counts can be compared.
+            let options = PlannerOptions {
+                cbs: CbsOptions::all_improvements(),
+                ..PlannerOptions::default()
+            };
+            match planner(&scenario, Algorithm::Cbs, options) {
                 Ok(search) => {
                     *job.borrow_mut() = Some(Job {
                         search,

@@ -77,7 +77,24 @@ pub struct CbsOptions {
 }
 
 impl Default for CbsOptions {
+    /// [`CbsOptions::all_improvements`] but for pseudo-corridor reasoning: the library's
+    /// and the playground's default, which the examples' plans come from. With
+    /// pseudo-corridors, two_rooms_one_door gets another optimal plan, a train one cell
+    /// apart that the pybullet-student follower does not keep clear (presets_contact_free),
+    /// so the plans stay as they were until the follower's clearance is looked at.
     fn default() -> Self {
+        CbsOptions {
+            pseudo_corridor_reasoning: false,
+            ..CbsOptions::all_improvements()
+        }
+    }
+}
+
+impl CbsOptions {
+    /// Every improvement on (CBSH2-RTC's default strategy): what the command line runs
+    /// unless a `--no-…` switch turns one off, the playground's "All improvements" and its
+    /// in-page benchmark.
+    pub fn all_improvements() -> Self {
         CbsOptions {
             prioritize_conflicts: true,
             bypass: true,
@@ -85,20 +102,14 @@ impl Default for CbsOptions {
             target_reasoning: true,
             rectangle_reasoning: true,
             corridor_reasoning: true,
-            // Off in the library's default (the playground's, the examples' plans), on in
-            // the command line's: with it, two_rooms_one_door gets another optimal plan, a
-            // train one cell apart that the pybullet-student follower does not keep clear
-            // (presets_contact_free); the plans stay as they were until that is looked at.
-            pseudo_corridor_reasoning: false,
+            pseudo_corridor_reasoning: true,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
-}
 
-impl CbsOptions {
     /// CBS as Sharon et al. published it (2015): the first conflict found is split on, no
-    /// bypass, no heuristic, no target, rectangle, corridor or pseudo-corridor reasoning. Its constraint tree
-    /// is the one lectures draw; the node limit stays the default.
+    /// bypass, no heuristic, no target, rectangle, corridor or pseudo-corridor reasoning. Its
+    /// constraint tree is the one lectures draw; the node limit stays the default.
     pub fn classic() -> Self {
         CbsOptions {
             prioritize_conflicts: false,
