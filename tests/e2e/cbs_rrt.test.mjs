@@ -31,12 +31,17 @@ test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish
   // low-level search at a time.
   await page.click('#ccbs-step');
   await eventually(async () => assert.equal(await nodesShown(page), 1), 20000);
-  let before = 1;
-  for (let i = 0; i < 2; i++) {
+  // Step until the root is split (the final challenge needs one split since the pairwise
+  // bounds and keep-clear splits; the next node is the plan). A step that takes a bypass
+  // keeps the tree as it is (the node stays, one robot's path is replaced) and counts the
+  // bypass instead.
+  const bypasses = async () => Number(await page.locator(`${panel} .ccbs-bypasses`).getAttribute('data-bypasses'));
+  while (await nodesShown(page) === 1) {
+    const before = await bypasses();
     await page.click('#ccbs-step');
-    await eventually(async () => assert.ok(await nodesShown(page) > before), 20000);
-    before = await nodesShown(page);
+    await eventually(async () => assert.ok(await nodesShown(page) > 1 || await bypasses() > before), 20000);
   }
+  assert.ok(!(await page.locator('#ccbs-step').isDisabled()), 'the split is not yet the plan');
   const shown = await nodesShown(page);
   assert.equal(await page.locator(`${panel} .ct-node`).count(), shown);
   assert.equal(await page.locator(`${panel} .ct-node.expanded`).count(), 1, 'the node expanded last is ringed');

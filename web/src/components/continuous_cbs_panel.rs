@@ -168,6 +168,12 @@ impl Session {
     fn nodes(&self) -> &[CbsNode] {
         self.search.as_ref().map_or(&[], |s| s.nodes())
     }
+
+    /// Steps that took a bypass (a node kept, its robot's path replaced) instead of growing
+    /// the tree.
+    fn bypasses(&self) -> u32 {
+        self.search.as_ref().map_or(0, Ccbs::bypasses)
+    }
 }
 
 fn robot_name(scenario: &Scenario, i: usize) -> String {
@@ -489,6 +495,9 @@ pub fn ContinuousCbsPanel(props: &ContinuousCbsPanelProps) -> Html {
             </div>
             <p class="ccbs-status" aria-live="polite">
                 <span class="ccbs-nodes" data-nodes={nodes.len().to_string()}>{ format!("{} nodes", nodes.len()) }</span>
+                <span class="ccbs-bypasses" data-bypasses={session.bypasses().to_string()}
+                      title="a bypass keeps the node and replaces one robot's path with an equally short one that conflicts less">
+                    { format!(" · {} bypass{}", session.bypasses(), if session.bypasses() == 1 { "" } else { "es" }) }</span>
                 { format!(" · {:.0} ms · {status}", session.elapsed_ms) }
             </p>
             if !nodes.is_empty() {
