@@ -24,8 +24,9 @@ export CHROMEDRIVER=/usr/bin/chromedriver
 export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-900}"
 
 stage "native tests" cargo test --workspace --exclude planlab-web
-stage "reference costs, big maps and README commands (release)" \
-  cargo test --release -p planlab --test reference_costs --test big_maps --test readme_commands
+stage "reference costs, continuous CBS against brute force, big maps and README commands (release)" \
+  cargo test --release -p planlab --test reference_costs --test ccbs_brute_force --test big_maps \
+    --test readme_commands
 stage "nmpc on the course maps (release)" cargo test --release -p planlab --test nmpc
 # Every core test file that runs in the browser declares it (wasm_bindgen_test_configure!).
 wasm_tests=()
