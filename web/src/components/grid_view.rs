@@ -187,14 +187,21 @@ pub fn GridView(props: &GridViewProps) -> Html {
              style={format!("--ratio: {:.4}", (w as f64 + MARGIN + 0.1) / (h as f64 + MARGIN + 0.1))}
              {onpointerdown} {onpointermove} onpointerup={release.clone()}
              onpointercancel={release} {onkeydown} {onblur}>
+            // The svg's children are one list that yew matches from its end, so each layer
+            // is one child whatever it holds (a group, or an `if`): a layer that grew or
+            // appeared would otherwise shift every layer before it onto other elements, and
+            // yew would make them again (the whole floor when a run began or the cursor
+            // came onto the grid).
             <Floor scenario={scenario.clone()} />
             { axes(w, h) }
-            { for props.searched.iter().map(|cells| html! { <Searched cells={cells.clone()} height={h} /> }) }
+            if let Some(cells) = &props.searched {
+                <Searched cells={cells.clone()} height={h} />
+            }
             // Every robot's lines first, then every robot's markers, so no route or path is
             // drawn over a marker or its label.
-            { for robot_layers.iter().map(|(lines, _)| lines.clone()) }
-            { for robot_layers.iter().map(|(_, markers)| markers.clone()) }
-            { for props.node_paths.iter().map(|paths| html! {
+            <g class="route-layer">{ for robot_layers.iter().map(|(lines, _)| lines.clone()) }</g>
+            <g class="marker-layer">{ for robot_layers.iter().map(|(_, markers)| markers.clone()) }</g>
+            if let Some(paths) = &props.node_paths {
                 <g class="node-paths" pointer-events="none">
                     { for paths.iter().enumerate().map(|(i, path)| {
                         let style = robot_style(i);
@@ -209,41 +216,22 @@ pub fn GridView(props: &GridViewProps) -> Html {
                         }
                     }) }
                 </g>
-            }) }
-            { for props.conflict.iter().map(|c| {
-                let (label, shape) = match c.at {
-                    BanView::Vertex { cell, t } | BanView::From { cell, t } | BanView::Unfinished { cell, t } | BanView::Before { cell, t } => (format!("t={t}"), html! {
-                        <circle cx={fmt(cell.x as f64 + 0.5)} cy={fmt(top(cell.y) + 0.5)} r="0.45"
-                                fill="none" stroke={PROBLEM} stroke-width="0.1" />
-                    }),
-                    BanView::Edge { from, to, t } | BanView::Barrier { from, to, t } => (format!("t={t}"), html! {
-                        <line x1={fmt(from.x as f64 + 0.5)} y1={fmt(top(from.y) + 0.5)}
-                              x2={fmt(to.x as f64 + 0.5)} y2={fmt(top(to.y) + 0.5)}
-                              stroke={PROBLEM} stroke-width="0.16" stroke-linecap="round" opacity="0.8" />
-                    }),
-                };
-                let anchor = match c.at {
-                    BanView::Vertex { cell, .. } | BanView::From { cell, .. } | BanView::Unfinished { cell, .. } | BanView::Before { cell, .. } | BanView::Edge { to: cell, .. } | BanView::Barrier { to: cell, .. } => cell,
-                };
-                html! {
-                    <g class="conflict-mark" pointer-events="none">
-                        { shape }
-                        <text x={fmt(anchor.x as f64 + 0.5)} y={fmt(top(anchor.y) - 0.05)} text-anchor="middle"
-                              font-size="0.32" font-weight="700" fill={PROBLEM}
-                              font-family={SVG_FONT}>{ label }</text>
-                    </g>
-                }
-            }) }
+            }
+            if let Some(c) = &props.conflict {
+                { conflict_mark(c, &top) }
+            }
+            <g class="problem-rings">
             { for props.problem_cells.iter().filter(|c| scenario.grid.in_bounds(**c)).map(|c| html! {
                 <rect class="problem-ring" x={fmt(c.x as f64 + 0.04)} y={fmt(top(c.y) + 0.04)}
                       width="0.92" height="0.92" rx="0.12" fill="none" stroke={PROBLEM}
                       stroke-width="0.08" stroke-dasharray="0.14 0.08" pointer-events="none" />
             }) }
-            { for cursor.iter().map(|c| html! {
+            </g>
+            if let Some(c) = *cursor {
                 <rect class="cursor" x={fmt(c.x as f64 + 0.03)} y={fmt(top(c.y) + 0.03)}
                       width="0.94" height="0.94" rx="0.1" fill="none" stroke="#1a73e8"
                       stroke-width="0.07" pointer-events="none" />
-            }) }
+            }
         </svg>
     }
 }
@@ -342,6 +330,47 @@ fn Searched(props: &SearchedProps) -> Html {
                 <rect class="open" x={c.x.to_string()} y={fmt(top(c.y))} width="1" height="1" />
             }) }
             </g>
+        </g>
+    }
+}
+
+/// The conflict of the node shown: a red ring on the cell (or a bar on the swapped edge)
+/// with its time.
+fn conflict_mark(c: &ConflictView, top: &dyn Fn(i32) -> f64) -> Html {
+    let (label, shape) = match c.at {
+        BanView::Vertex { cell, t }
+        | BanView::From { cell, t }
+        | BanView::Unfinished { cell, t }
+        | BanView::Before { cell, t } => (
+            format!("t={t}"),
+            html! {
+                <circle cx={fmt(cell.x as f64 + 0.5)} cy={fmt(top(cell.y) + 0.5)} r="0.45"
+                        fill="none" stroke={PROBLEM} stroke-width="0.1" />
+            },
+        ),
+        BanView::Edge { from, to, t } | BanView::Barrier { from, to, t } => (
+            format!("t={t}"),
+            html! {
+                <line x1={fmt(from.x as f64 + 0.5)} y1={fmt(top(from.y) + 0.5)}
+                      x2={fmt(to.x as f64 + 0.5)} y2={fmt(top(to.y) + 0.5)}
+                      stroke={PROBLEM} stroke-width="0.16" stroke-linecap="round" opacity="0.8" />
+            },
+        ),
+    };
+    let anchor = match c.at {
+        BanView::Vertex { cell, .. }
+        | BanView::From { cell, .. }
+        | BanView::Unfinished { cell, .. }
+        | BanView::Before { cell, .. }
+        | BanView::Edge { to: cell, .. }
+        | BanView::Barrier { to: cell, .. } => cell,
+    };
+    html! {
+        <g class="conflict-mark" pointer-events="none">
+            { shape }
+            <text x={fmt(anchor.x as f64 + 0.5)} y={fmt(top(anchor.y) - 0.05)} text-anchor="middle"
+                  font-size="0.32" font-weight="700" fill={PROBLEM}
+                  font-family={SVG_FONT}>{ label }</text>
         </g>
     }
 }

@@ -97,6 +97,9 @@ pub fn ArenaView(props: &ArenaViewProps) -> Html {
                         </g>
                     }
                 }) }
+                // A group of their own: a new mark must not shift the robots before it onto
+                // other elements (yew matches a list from its end).
+                <g class="collision-marks">
                 { for run.report.collisions.iter().filter(|c| c.time_s <= t).map(|c| {
                     let (x, y) = at(c.x, c.y);
                     let fresh = t - c.time_s <= FLASH_S;
@@ -112,6 +115,7 @@ pub fn ArenaView(props: &ArenaViewProps) -> Html {
                         </g>
                     }
                 }) }
+                </g>
             }
         </svg>
     }

@@ -91,11 +91,15 @@ pub fn NmpcView(props: &NmpcViewProps) -> Html {
                     </g>
                 }
             }) }
+            // A group of their own: a new mark must not shift the robots before it onto other
+            // elements (yew matches a list from its end).
+            <g class="collision-marks">
             { for f.collisions.iter().map(|c| {
                 let (x, y) = at(c.x, c.y);
                 html! { <path class="collision" d={format!("M{} {}l0.3 0.3m0 -0.3l-0.3 0.3", fmt(x - 0.15), fmt(y - 0.15))}
                               stroke={FLASH} stroke-width="0.08" stroke-linecap="round" /> }
             }) }
+            </g>
         </svg>
     }
 }
