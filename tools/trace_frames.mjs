@@ -1,7 +1,7 @@
 // Not a test: records a Chrome performance trace while one frames workload runs and prints
 // the longest frames with what the main thread did in them (top-level task durations by
 // event name). Usage: node tools/trace_frames.mjs grid-corridor|grid-32
-import { serveDist, launchBrowser, openPlayground, showMode, fixture } from '../tests/e2e/harness.mjs';
+import { serveDist, launchBrowser, openPlayground, showMode, fixture, corridorWithPlainCbs } from '../tests/e2e/harness.mjs';
 
 const which = process.argv[2] ?? 'grid-corridor';
 const server = await serveDist();
@@ -9,16 +9,7 @@ const browser = await launchBrowser();
 const page = await openPlayground(browser.context, server.url);
 await page.setViewportSize({ width: 1400, height: 900 });
 if (which === 'grid-corridor') {
-  await showMode(page, 'edit');
-  const robots = [[0, 8], [8, 0], [1, 7], [7, 1]].map(([a, b], k) => `- name: ${k + 1}\n  start: [${a}, 1]\n  goal: [${b}, 1]`);
-  const walls = [];
-  for (let x = 0; x < 9; x++) { walls.push(`[${x}, 0]`); if (x !== 4) walls.push(`[${x}, 2]`); }
-  await page.click('text=Paste YAML');
-  await page.fill('.paste textarea', `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [9, 3]\n  obstacles: [${walls.join(', ')}]\n`);
-  await page.click('[data-cmd=import-paste]');
-  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 27);
-  await showMode(page, 'grid');
-  await page.click('[data-cmd=cbs-classic]');
+  await corridorWithPlainCbs(page, 9, 4, [[0, 8], [8, 0], [1, 7], [7, 1]]);
 } else {
   await page.setInputFiles('#file-input', fixture('benchmark/32x32_obst204/map_32by32_obst204_agents30_ex0.yaml'));
   await page.waitForFunction(() => document.querySelector('svg.grid-view')?.dataset.width === '32');

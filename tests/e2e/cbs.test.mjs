@@ -8,7 +8,7 @@ import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import {
   sharedPlayground, scratchDir, openPlayground, screenshot, showMode, clickCell, dragCells, walls, eventually,
-  startFrames, stopFrames,
+  startFrames, stopFrames, corridorWithPlainCbs,
 } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
@@ -19,27 +19,6 @@ async function download(page, selector, name) {
   const file = path.join(dir, name);
   await d.saveAs(file);
   return file;
-}
-
-/** Pastes a corridor `width` cells long (row 1, walls above and below) with one passing
- * pocket above column `pocket`, robots going from x to x' along it, and picks plain CBS (no
- * heuristic, no prioritisation, no bypass, no target, rectangle or corridor reasoning), so
- * the constraint tree grows. */
-async function corridorWithPlainCbs(page, width, pocket, moves) {
-  const robots = moves.map(([from, to], k) => `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
-  const walls = [];
-  for (let x = 0; x < width; x++) { walls.push(`[${x}, 0]`); if (x !== pocket) walls.push(`[${x}, 2]`); }
-  const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [${width}, 3]\n  obstacles: [${walls.join(', ')}]\n`;
-  await showMode(page, 'edit');
-  await page.click('text=Paste YAML');
-  await page.fill('.paste textarea', yaml);
-  await page.click('[data-cmd=import-paste]');
-  await page.waitForFunction((cells) => document.querySelectorAll('rect.cell').length === cells, 3 * width);
-  await showMode(page, 'grid');
-  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning', 'pseudo-corridor-reasoning']) {
-    await page.uncheck(`.cbs-options input[name=${option}]`);
-  }
-  await page.selectOption('select[aria-label="CBS heuristic"]', 'none');
 }
 
 test('draw, place two robots with fetch points, step CBS nodes, run, play back, check', async () => {

@@ -7,7 +7,7 @@
 // drawing (several frames while it works), which is what a frozen page would fail.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { sharedPlayground, openPlayground, showMode, fixture, dragCells, startFrames, stopFrames } from './harness.mjs';
+import { sharedPlayground, openPlayground, showMode, fixture, dragCells, startFrames, stopFrames, corridorWithPlainCbs } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -43,18 +43,7 @@ const WORKLOADS = [
   },
   {
     name: 'grid: plain CBS, 4 robots in a corridor',
-    setup: async (page) => {
-      await showMode(page, 'edit');
-      const robots = [[0, 8], [8, 0], [1, 7], [7, 1]].map(([a, b], k) => `- name: ${k + 1}\n  start: [${a}, 1]\n  goal: [${b}, 1]`);
-      const walls = [];
-      for (let x = 0; x < 9; x++) { walls.push(`[${x}, 0]`); if (x !== 4) walls.push(`[${x}, 2]`); }
-      await page.click('text=Paste YAML');
-      await page.fill('.paste textarea', `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [9, 3]\n  obstacles: [${walls.join(', ')}]\n`);
-      await page.click('[data-cmd=import-paste]');
-      await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 27);
-      await showMode(page, 'grid');
-      await page.click('[data-cmd=cbs-classic]');
-    },
+    setup: (page) => corridorWithPlainCbs(page, 9, 4, [[0, 8], [8, 0], [1, 7], [7, 1]]),
     work: async (page) => {
       await page.click('[data-cmd=plan-run]');
       await runFor(page, () => document.querySelector('[data-outcome]'), 2500);

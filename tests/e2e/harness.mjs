@@ -213,6 +213,23 @@ export async function showMode(page, mode) {
   await page.waitForSelector(`.app[data-mode=${mode}]`);
 }
 
+/** Pastes a corridor `width` cells long (row 1, walls above and below) with one passing
+ * pocket above column `pocket`, robots going from x to x' along it, and picks Classic CBS
+ * (no heuristic, no prioritisation, no bypass, no reasoning), so the constraint tree grows. */
+export async function corridorWithPlainCbs(page, width, pocket, moves) {
+  const robots = moves.map(([from, to], k) => `- name: ${k + 1}\n  start: [${from}, 1]\n  goal: [${to}, 1]`);
+  const walls = [];
+  for (let x = 0; x < width; x++) { walls.push(`[${x}, 0]`); if (x !== pocket) walls.push(`[${x}, 2]`); }
+  const yaml = `agents:\n${robots.join('\n')}\nmap:\n  dimensions: [${width}, 3]\n  obstacles: [${walls.join(', ')}]\n`;
+  await showMode(page, 'edit');
+  await page.click('text=Paste YAML');
+  await page.fill('.paste textarea', yaml);
+  await page.click('[data-cmd=import-paste]');
+  await page.waitForFunction((cells) => document.querySelectorAll('rect.cell').length === cells, 3 * width);
+  await showMode(page, 'grid');
+  await page.click('[data-cmd=cbs-classic]');
+}
+
 /** Starts recording, in the page, the gaps between its animation frames and its long tasks
  * (main-thread tasks over 50 ms). The first frame is left out (its gap runs from an arbitrary
  * moment, not from a frame). */

@@ -624,8 +624,8 @@ mod tests {
         assert_eq!(stepped.step(), Step::Finished(Ok(whole)));
     }
 
-    #[test]
-    fn stepped_search_reports_the_same_failure() {
+    /// Two robots swapping ends of a one-cell-wide corridor: no wait helps.
+    fn swap_in_a_corridor() -> (World, Plan) {
         let world = World::new(Grid::new(4, 1).unwrap(), 1.0).unwrap();
         let plan = Plan::from_cell_paths(
             &[AgentName::Int(1), AgentName::Int(2)],
@@ -634,6 +634,12 @@ mod tests {
                 vec![Cell::new(3, 0), Cell::new(0, 0)],
             ],
         );
+        (world, plan)
+    }
+
+    #[test]
+    fn stepped_search_reports_the_same_failure() {
+        let (world, plan) = swap_in_a_corridor();
         let options = FixOptions {
             max_rollouts: 40,
             ..FixOptions::default()
@@ -664,15 +670,7 @@ mod tests {
 
     #[test]
     fn an_unavoidable_collision_is_reported_not_hidden() {
-        // Two robots swapping ends of a one-cell-wide corridor: no wait helps.
-        let world = World::new(Grid::new(4, 1).unwrap(), 1.0).unwrap();
-        let plan = Plan::from_cell_paths(
-            &[AgentName::Int(1), AgentName::Int(2)],
-            &[
-                vec![Cell::new(0, 0), Cell::new(3, 0)],
-                vec![Cell::new(3, 0), Cell::new(0, 0)],
-            ],
-        );
+        let (world, plan) = swap_in_a_corridor();
         let options = FixOptions {
             max_hold_s: 3.0,
             ..FixOptions::default()
