@@ -24,10 +24,10 @@
 //! for tie-breaking): on a dense roadmap many paths cost the same, and picking one that
 //! already misses the others saves the high level most of its splits.
 
-use crate::fast_hash::FastMap;
 use super::geometry::Point;
 use super::roadmap::Roadmap;
 use super::timed::{collide, unsafe_at_vertex, Action, CONFLICT_SLACK};
+use crate::fast_hash::FastMap;
 use serde::Serialize;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;

@@ -8,15 +8,16 @@ use super::choose::Split;
 use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass};
 use super::tree::{AgentPath, ConstraintTree, CtNode};
 use super::CbsOptions;
+use crate::fast_hash::{FastHasher, FastMap};
 use crate::search::budget::{self, OverBudget};
 use crate::search::constraints::Constraint;
 use crate::search::distance::SearchInstance;
-use crate::fast_hash::FastMap;
 use crate::search::heuristic::{min_weighted_cover, Heuristic};
 use crate::search::mdd::{Mdd, MddBuilder};
 use crate::search::outcome::Statistics;
 use crate::search::space_time_astar::SpaceTimeSearch;
 use std::cell::RefCell;
+use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
 /// Nodes a two-robot search for one WDG edge weight may expand before settling for its
@@ -109,10 +110,21 @@ pub(crate) struct CbsCore {
     pub low: SpaceTimeSearch,
     mdd_builder: MddBuilder,
     mdds: FastMap<(usize, u32), Rc<Mdd>>,
+    /// WDG edge weights, by (robots, constraint sets): the same pair under the same
+    /// constraints recurs in many branches (CBS resolves the same conflicts in different
+    /// orders), and there its two-robot search has the same answer (CBSH2-RTC's lookup
+    /// table, keyed by the pair's constraints).
     pair_weights: FastMap<(usize, usize, u32, u32), u64>,
-    /// Whether a pair's MDDs conflict on every joint path, by (robots, path origins).
+    /// Whether a pair's MDDs conflict on every joint path, by (robots, constraint sets).
     dependencies: FastMap<(usize, usize, u32, u32), bool>,
-    /// Shortest cost of a robot under the constraints of the node its path came from (learnt
+    /// The constraint set of each robot's path, by (robot, path origin): an id shared by
+    /// every path planned under the same constraints, in whatever order they were added.
+    constraint_sets: FastMap<(usize, u32), u32>,
+    /// The ids given out so far, by (robot, hash of its sorted constraints): each with a
+    /// path origin that has those constraints, against which a new set is compared (so
+    /// equal hashes of different sets get different ids).
+    set_ids: FastMap<(usize, u64), Vec<(u32, u32)>>,
+    /// Shortest cost of a robot under a constraint set, by (robot, constraint set) (learnt
     /// by EECBS's pair searches, whose own paths may be longer).
     shortest: FastMap<(usize, u32), u64>,
     /// The split (with its class) found for a conflict between two paths, by (conflict,
@@ -150,6 +162,8 @@ impl CbsCore {
             mdds: FastMap::default(),
             pair_weights: FastMap::default(),
             dependencies: FastMap::default(),
+            constraint_sets: FastMap::default(),
+            set_ids: FastMap::default(),
             shortest: FastMap::default(),
             splits: FastMap::default(),
             next_serial: 0,
@@ -329,15 +343,49 @@ impl CbsCore {
         min_weighted_cover(self.agents.len(), &edges) as u64 + raised
     }
 
+    /// The id of robot `agent`'s constraint set at node `id` (see `constraint_sets`).
+    fn constraint_set(&mut self, id: u32, agent: usize) -> u32 {
+        let origin = self.tree.path(id, agent).origin;
+        if let Some(&set) = self.constraint_sets.get(&(agent, origin)) {
+            return set;
+        }
+        let sorted = |tree: &ConstraintTree, node: u32, base: &[Constraint]| {
+            let mut c = tree.constraints_of(node, agent, base);
+            c.sort_unstable();
+            c
+        };
+        let mine = sorted(&self.tree, origin, &self.base[agent]);
+        let hash = {
+            let mut h = FastHasher::default();
+            mine.hash(&mut h);
+            h.finish()
+        };
+        let candidates = self
+            .set_ids
+            .get(&(agent, hash))
+            .map_or(&[][..], Vec::as_slice);
+        let known = candidates
+            .iter()
+            .find(|&&(_, other)| sorted(&self.tree, other, &self.base[agent]) == mine)
+            .map(|&(set, _)| set);
+        let set = known.unwrap_or_else(|| {
+            // The map only grows, so its length was never an id before.
+            let set = self.constraint_sets.len() as u32;
+            self.set_ids
+                .entry((agent, hash))
+                .or_default()
+                .push((set, origin));
+            set
+        });
+        self.constraint_sets.insert((agent, origin), set);
+        set
+    }
+
     /// Do robots a and b at node `id` conflict on every pair of shortest paths (their MDDs
-    /// cannot be merged)? Memoised per pair of paths, as the pair weights are.
+    /// cannot be merged)? Memoised per pair of constraint sets, as the pair weights are (the
+    /// MDDs of shortest paths depend on nothing else).
     fn dependent(&mut self, id: u32, a: usize, b: usize) -> bool {
-        let key = (
-            a,
-            b,
-            self.tree.path(id, a).origin,
-            self.tree.path(id, b).origin,
-        );
+        let key = (a, b, self.constraint_set(id, a), self.constraint_set(id, b));
         if let Some(&d) = self.dependencies.get(&key) {
             return d;
         }
@@ -348,16 +396,16 @@ impl CbsCore {
     }
 
     /// How much the shortest costs learnt by pair searches raise node `id`'s path bounds.
-    fn raised_path_bounds(&self, id: u32) -> u64 {
+    fn raised_path_bounds(&mut self, id: u32) -> u64 {
         let paths = self.tree.paths(id, self.agents.len());
-        paths
-            .iter()
-            .enumerate()
-            .filter_map(|(r, p)| {
-                let s = self.shortest.get(&(r, p.origin))?;
-                Some(s.saturating_sub(p.lower_bound))
-            })
-            .sum()
+        let mut raised = 0;
+        for (r, p) in paths.iter().enumerate() {
+            let set = self.constraint_set(id, r);
+            if let Some(s) = self.shortest.get(&(r, set)) {
+                raised += s.saturating_sub(p.lower_bound);
+            }
+        }
+        raised
     }
 
     /// How much more robots a and b must pay together than alone (on shortest paths) under
@@ -367,7 +415,7 @@ impl CbsCore {
             Rc::clone(self.tree.path(id, a)),
             Rc::clone(self.tree.path(id, b)),
         );
-        let key = (a, b, pa.origin, pb.origin);
+        let key = (a, b, self.constraint_set(id, a), self.constraint_set(id, b));
         if let Some(&w) = self.pair_weights.get(&key) {
             return w;
         }
@@ -423,8 +471,8 @@ impl CbsCore {
         };
         let alone = if sub.tree.len() > 0 {
             let root = sub.tree.paths(0, 2);
-            self.shortest.insert((a, pa.origin), root[0].cost());
-            self.shortest.insert((b, pb.origin), root[1].cost());
+            self.shortest.insert((a, key.2), root[0].cost());
+            self.shortest.insert((b, key.3), root[1].cost());
             root[0].cost() + root[1].cost()
         } else {
             pa.cost() + pb.cost()

@@ -15,9 +15,9 @@
 
 use super::conflict::{Conflict, ConflictKind};
 use super::core::CbsCore;
+use crate::fast_hash::FastMap;
 use crate::search::constraints::Constraint;
 use crate::search::distance::{SearchGrid, NONE};
-use crate::fast_hash::FastMap;
 use crate::search::mdd::Mdd;
 use std::rc::Rc;
 
