@@ -160,12 +160,13 @@ fn strongest() -> CbsOptions {
         rectangle_reasoning: true,
         corridor_reasoning: true,
         pseudo_corridor_reasoning: true,
+        shared_target_reasoning: true,
         max_nodes: 5_000,
     }
 }
 
 /// Every combination of the other improvements with rectangle, corridor and pseudo-corridor
-/// reasoning on; and with those off, each improvement alone, none at all, and all the others
+/// reasoning on (and shared target reasoning with target reasoning); and with those off, each improvement alone, none at all, and all the others
 /// together.
 fn all_options() -> Vec<CbsOptions> {
     let mut v = Vec::new();
@@ -181,6 +182,7 @@ fn all_options() -> Vec<CbsOptions> {
                         rectangle_reasoning: true,
                         corridor_reasoning: true,
                         pseudo_corridor_reasoning: true,
+                        shared_target_reasoning: target_reasoning,
                         max_nodes: 5_000,
                     });
                 }
@@ -223,6 +225,12 @@ fn all_options() -> Vec<CbsOptions> {
         },
         CbsOptions {
             pseudo_corridor_reasoning: true,
+            ..plain
+        },
+        // Shared target reasoning refines target splits, so it needs target reasoning on.
+        CbsOptions {
+            target_reasoning: true,
+            shared_target_reasoning: true,
             ..plain
         },
         CbsOptions {
@@ -519,4 +527,71 @@ fn pseudo_corridor_reasoning_keeps_cbs_optimal_head_on() {
         "no head-on meeting was split with range constraints"
     );
     eprintln!("{range_splits} splits with range constraints");
+}
+
+/// A robot parked on its goal in the middle row of a three-row grid (seeded walls in the
+/// outer rows) and two robots crossing that row after it arrived, one behind the other,
+/// seeded: CBS with shared target reasoning alone (with target reasoning) and with every
+/// improvement gets the joint optimum, and some "keep off the goal" child really replans
+/// both crossing robots.
+#[test]
+fn shared_target_reasoning_keeps_cbs_optimal_past_a_parked_robot() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
+    let alone = CbsOptions {
+        target_reasoning: true,
+        shared_target_reasoning: true,
+        max_nodes: 5_000,
+        ..CbsOptions::classic()
+    };
+    let mut shared_splits = 0;
+    for _ in 0..100 {
+        let w = rng.random_range(5..=7);
+        let mut grid = Grid::new(w, 3).unwrap();
+        for x in 0..w as i32 {
+            for y in [0, 2] {
+                if rng.random_bool(0.3) {
+                    grid.set_blocked(Cell::new(x, y), true);
+                }
+            }
+        }
+        let goal = Cell::new(rng.random_range(2..w as i32 - 2), 1);
+        let parked_start = Cell::new(goal.x, 2 * rng.random_range(0..2));
+        grid.set_blocked(parked_start, false);
+        let end = w as i32 - 1;
+        let agents = vec![
+            Agent::new(0, parked_start, goal),
+            Agent::new(1, Cell::new(0, 1), Cell::new(end - 1, 1)),
+            Agent::new(2, Cell::new(1, 1), Cell::new(end, 1)),
+        ];
+        let s = Scenario::new(grid, agents);
+        let Some(optimum) = joint_optimum(&s) else {
+            continue;
+        };
+        let instance = Rc::new(SearchInstance::new(&s).unwrap());
+        for options in [alone, strongest()] {
+            let mut cbs = Cbs::new(Rc::clone(&instance), options);
+            let outcome = loop {
+                match cbs.step() {
+                    Step::Working(CbsEvent::Split { node, children, .. }) => {
+                        let before = cbs.node_paths(node.id).unwrap();
+                        for (child, _) in children.iter().filter_map(|c| c.node) {
+                            let after = cbs.node_paths(child).unwrap();
+                            let replanned = before.iter().zip(&after).filter(|(b, a)| b != a);
+                            shared_splits += usize::from(replanned.count() > 1);
+                        }
+                    }
+                    Step::Working(_) => {}
+                    Step::Finished(outcome) => break outcome,
+                }
+            };
+            let Outcome::Solved(sol) = &outcome else {
+                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
+            };
+            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
+            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
+        }
+    }
+    assert!(shared_splits > 0, "no target split replanned two robots");
+    eprintln!("{shared_splits} target splits replanned two robots");
 }

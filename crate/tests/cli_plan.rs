@@ -49,10 +49,12 @@ fn the_reasoning_switches_keep_the_optimum() {
         &["--no-corridor-reasoning"],
         &["--no-rectangle-reasoning", "--no-corridor-reasoning"],
         &["--no-pseudo-corridor-reasoning"],
+        &["--no-shared-target-reasoning"],
         &[
             "--no-rectangle-reasoning",
             "--no-corridor-reasoning",
             "--no-pseudo-corridor-reasoning",
+            "--no-shared-target-reasoning",
         ],
     ] {
         let mut args = vec!["plan", env.as_str(), "-o", "-"];

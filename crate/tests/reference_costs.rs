@@ -1,5 +1,6 @@
 //! Every benchmark instance the reference optimal CBS solved must get exactly its
-//! reference sum of costs, with a plan that passes the independent checker; EECBS with
+//! reference sum of costs, with a plan that passes the independent checker, with the
+//! library's default options and with the command line's (every reasoning switch on); EECBS with
 //! w = 1.2 must stay within 1.2 × that optimum, with a proven bound at most the optimum.
 //! Run with `cargo test --release --test reference_costs` (ignored in debug builds).
 
@@ -44,6 +45,16 @@ fn reference_instances() -> impl Iterator<Item = ReferenceInstance> {
     })
 }
 
+/// The command line's CBS: the library's default with pseudo-corridor and shared target
+/// reasoning on too, so every reasoning switch is on.
+fn command_line_options() -> CbsOptions {
+    CbsOptions {
+        pseudo_corridor_reasoning: true,
+        shared_target_reasoning: true,
+        ..CbsOptions::default()
+    }
+}
+
 #[test]
 #[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
 fn every_reference_instance_gets_its_optimal_cost() {
@@ -57,25 +68,27 @@ fn every_reference_instance_gets_its_optimal_cost() {
         instance,
     } in reference_instances()
     {
-        let mut cbs = Cbs::new(instance, CbsOptions::default());
-        // A generous guard so one regression cannot hang the suite.
-        match run_with_time_limit(&mut cbs, Duration::from_secs(60)) {
-            Some(Outcome::Solved(sol)) => {
-                let violations = check_grid_plan(&scenario, &sol.plan);
-                if !violations.is_empty() {
-                    failures.push(format!("{file}: invalid plan: {}", violations[0]));
+        for options in [CbsOptions::default(), command_line_options()] {
+            let mut cbs = Cbs::new(Rc::clone(&instance), options);
+            // A generous guard so one regression cannot hang the suite.
+            match run_with_time_limit(&mut cbs, Duration::from_secs(60)) {
+                Some(Outcome::Solved(sol)) => {
+                    let violations = check_grid_plan(&scenario, &sol.plan);
+                    if !violations.is_empty() {
+                        failures.push(format!("{file}: invalid plan: {}", violations[0]));
+                    }
+                    if sol.statistics.sum_of_costs != reference {
+                        failures.push(format!(
+                            "{file} ({options:?}): cost {} != reference {reference}",
+                            sol.statistics.sum_of_costs
+                        ));
+                    }
                 }
-                if sol.statistics.sum_of_costs != reference {
-                    failures.push(format!(
-                        "{file}: cost {} != reference {reference}",
-                        sol.statistics.sum_of_costs
-                    ));
-                }
+                other => failures.push(format!(
+                    "{file} ({options:?}): not solved: {:?}",
+                    other.map(|o| o.describe())
+                )),
             }
-            other => failures.push(format!(
-                "{file}: not solved: {:?}",
-                other.map(|o| o.describe())
-            )),
         }
         checked += 1;
     }

@@ -53,6 +53,10 @@ pub struct PlanningArgs {
     /// corridor of length 1 (pseudo-corridor reasoning).
     #[arg(long)]
     pub no_pseudo_corridor_reasoning: bool,
+    /// CBS: a target split's "keep off the goal" child bans only the conflict's other robot,
+    /// not every robot crossing that goal (shared target reasoning).
+    #[arg(long)]
+    pub no_shared_target_reasoning: bool,
     /// EECBS: the plan costs at most W times the optimum (W ≥ 1).
     #[arg(long, default_value = "1.2", value_name = "W", value_parser = parse_suboptimality)]
     pub suboptimality: Suboptimality,
@@ -94,6 +98,7 @@ impl PlanningArgs {
                 rectangle_reasoning: !self.no_rectangle_reasoning,
                 corridor_reasoning: !self.no_corridor_reasoning,
                 pseudo_corridor_reasoning: !self.no_pseudo_corridor_reasoning,
+                shared_target_reasoning: !self.no_shared_target_reasoning,
                 heuristic: self.heuristic,
                 max_nodes: self.max_nodes,
             },

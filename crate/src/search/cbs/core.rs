@@ -4,7 +4,7 @@
 //! between the two is which node is expanded next (a [`Frontier`]) and the suboptimality
 //! factor the low level may use (1 for CBS, w for EECBS's focal searches).
 
-use super::choose::Split;
+use super::choose::{Reasoning, Split};
 use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass};
 use super::tree::{AgentPath, ConstraintTree, CtNode};
 use super::CbsOptions;
@@ -250,6 +250,7 @@ impl CbsCore {
         let root = CtNode {
             parent: None,
             constraint: None,
+            shared: Vec::new(),
             cost: paths.iter().map(|p| p.cost()).sum(),
             path_bound: paths.iter().map(|p| p.lower_bound).sum(),
             new_paths: paths.into_iter().enumerate().collect(),
@@ -487,6 +488,37 @@ impl CbsCore {
         w
     }
 
+    /// The robots besides `agent` that a split's `constraint` binds: with shared target
+    /// reasoning, a target split's "keep off the goal from t on" binds every robot but the
+    /// parked one whose path is on that goal at t or later. Any solution in which the parked
+    /// robot finishes by t keeps all of them off it from then on, so the split still loses
+    /// none; each of them is replanned in that child, and binding only those keeps a robot's
+    /// constraints changing only where it is replanned (the MDD and memo caches rely on it).
+    fn sharing(
+        &self,
+        reasoning: Reasoning,
+        agent: usize,
+        constraint: Constraint,
+        paths: &[Rc<AgentPath>],
+        resolutions: &[(usize, Constraint); 2],
+    ) -> Vec<usize> {
+        let Constraint::From { cell, t } = constraint else {
+            return Vec::new();
+        };
+        if !self.options.shared_target_reasoning || reasoning != Reasoning::Target {
+            return Vec::new();
+        }
+        let parked = resolutions
+            .iter()
+            .map(|&(robot, _)| robot)
+            .find(|&robot| robot != agent)
+            .expect("a split binds two robots");
+        (0..paths.len())
+            .filter(|&r| r != agent && r != parked)
+            .filter(|&r| paths[r].cells.iter().skip(t as usize).any(|&c| c == cell))
+            .collect()
+    }
+
     /// May node `id` adopt `path` for `agent` (its conflicts would be `conflicts`) instead of
     /// splitting? Optimal CBS: same cost, fewer conflicts. EECBS: fewer conflicts, and the
     /// node and the path stay within the bound.
@@ -540,53 +572,71 @@ impl CbsCore {
         let Split {
             conflict,
             class,
+            reasoning,
             resolutions,
-            ..
         } = self.choose_conflict(id);
         let paths = self.tree.paths(id, self.agents.len());
+        // Each child: its robot and constraint, the other robots the constraint binds, and
+        // their new paths (`None` when one of them has no path under it).
         let mut planned = Vec::with_capacity(2);
         for (agent, constraint) in resolutions {
-            let mut constraints = self.tree.constraints_of(id, agent, &self.base[agent]);
-            constraints.push(constraint);
-            let others = paths
-                .iter()
-                .enumerate()
-                .filter(|&(i, _)| i != agent)
-                .map(|(_, p)| p.cells.as_slice());
-            // The path's origin is the child made for it, set once the child exists.
-            match self.plan(agent, &constraints, others, u32::MAX) {
-                Ok(mut path) => {
-                    // Constraints only grow down the tree: the parent's bound still holds.
-                    if let Some(p) = &mut path {
-                        p.lower_bound = p.lower_bound.max(paths[agent].lower_bound);
+            let shared = self.sharing(reasoning, agent, constraint, &paths, &resolutions);
+            let mut new_paths = Some(Vec::with_capacity(1 + shared.len()));
+            for &robot in std::iter::once(&agent).chain(&shared) {
+                let mut constraints = self.tree.constraints_of(id, robot, &self.base[robot]);
+                constraints.push(constraint);
+                let others = paths
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != robot)
+                    .map(|(_, p)| p.cells.as_slice());
+                // The path's origin is the child made for it, set once the child exists.
+                match self.plan(robot, &constraints, others, u32::MAX) {
+                    Ok(Some(mut path)) => {
+                        // Constraints only grow down the tree: the parent's bound still holds.
+                        path.lower_bound = path.lower_bound.max(paths[robot].lower_bound);
+                        if let Some(v) = &mut new_paths {
+                            v.push((robot, path));
+                        }
                     }
-                    planned.push((agent, constraint, path));
-                }
-                Err(too_big) => {
-                    self.frontier.push(&self.tree, id);
-                    return CoreStep::OverBudget(too_big);
+                    Ok(None) => {
+                        new_paths = None;
+                        break;
+                    }
+                    Err(too_big) => {
+                        self.frontier.push(&self.tree, id);
+                        return CoreStep::OverBudget(too_big);
+                    }
                 }
             }
+            planned.push((agent, constraint, shared, new_paths));
         }
         let cells: Vec<&[u32]> = paths.iter().map(|p| p.cells.as_slice()).collect();
         let parent_conflicts = &self.tree.node(id).conflicts;
         let child_conflicts: Vec<Option<Vec<Conflict>>> = planned
             .iter()
-            .map(|(agent, _, path)| {
-                let path = path.as_ref()?;
+            .map(|(_, _, _, new_paths)| {
+                let new_paths = new_paths.as_ref()?;
                 let mut cells = cells.clone();
-                cells[*agent] = &path.cells;
-                Some(updated_conflicts(
-                    parent_conflicts,
-                    &cells,
-                    *agent,
-                    self.options.target_reasoning,
-                ))
+                for (robot, path) in new_paths {
+                    cells[*robot] = &path.cells;
+                }
+                let mut conflicts = parent_conflicts.clone();
+                for (robot, _) in new_paths {
+                    conflicts = updated_conflicts(
+                        &conflicts,
+                        &cells,
+                        *robot,
+                        self.options.target_reasoning,
+                    );
+                }
+                Some(conflicts)
             })
             .collect();
         if self.options.bypass && chosen.may_bypass && class != Some(ConflictClass::Cardinal) {
-            for ((agent, _, path), conflicts) in planned.iter().zip(&child_conflicts) {
-                let (Some(path), Some(conflicts)) = (path, conflicts) else {
+            for ((agent, _, _, new_paths), conflicts) in planned.iter().zip(&child_conflicts) {
+                // Only a child that replanned its one robot can stand in for the node.
+                let (Some([(_, path)]), Some(conflicts)) = (new_paths.as_deref(), conflicts) else {
                     continue;
                 };
                 if self.bypass_allowed(id, *agent, path, conflicts.len()) {
@@ -612,8 +662,10 @@ impl CbsCore {
         let node_bound = self.tree.node(id).path_bound;
         let mut children = Vec::with_capacity(2);
         let mut made = Vec::with_capacity(2);
-        for ((agent, constraint, path), conflicts) in planned.into_iter().zip(child_conflicts) {
-            let (Some(mut path), Some(conflicts)) = (path, conflicts) else {
+        for ((agent, constraint, shared, new_paths), conflicts) in
+            planned.into_iter().zip(child_conflicts)
+        {
+            let (Some(new_paths), Some(conflicts)) = (new_paths, conflicts) else {
                 children.push(Child {
                     agent,
                     constraint,
@@ -621,19 +673,30 @@ impl CbsCore {
                 });
                 continue;
             };
-            let old = &paths[agent];
-            path.origin = self.tree.len() as u32;
+            let child_id = self.tree.len() as u32;
+            let (mut cost, mut path_bound) = (node_cost, node_bound);
+            let new_paths = new_paths
+                .into_iter()
+                .map(|(robot, mut path)| {
+                    let old = &paths[robot];
+                    cost = cost - old.cost() + path.cost();
+                    path_bound = path_bound - old.lower_bound + path.lower_bound;
+                    path.origin = child_id;
+                    (robot, Rc::new(path))
+                })
+                .collect();
             let child = CtNode {
                 parent: Some(id),
                 constraint: Some((agent, constraint)),
-                cost: node_cost - old.cost() + path.cost(),
-                path_bound: node_bound - old.lower_bound + path.lower_bound,
-                new_paths: vec![(agent, Rc::new(path))],
+                shared,
+                cost,
+                path_bound,
+                new_paths,
                 h: 0,
                 h_computed: false,
                 conflicts,
             };
-            let child_id = self.tree.add(child);
+            self.tree.add(child);
             // h is computed when the node is first chosen (CBSH2-RTC's "computed when
             // popped"; EECBS: when chosen to raise the bound), so the children never chosen
             // never pay for it; until then the parent's bound is the child's (path-max).

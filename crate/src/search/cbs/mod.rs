@@ -72,6 +72,12 @@ pub struct CbsOptions {
     /// two robots meeting head-on anywhere, each on the only cells its shortest paths allow,
     /// are split once as if in a corridor of length 1.
     pub pseudo_corridor_reasoning: bool,
+    /// Shared target reasoning (as CBSH2-RTC's target split, whose length constraint on the
+    /// parked robot binds every other robot): a target split's "keep off the goal from then
+    /// on" child bans every robot that crosses the goal by then, not only the conflict's.
+    /// Off when absent from saved settings (they predate it).
+    #[serde(default)]
+    pub shared_target_reasoning: bool,
     /// Stop after expanding this many nodes.
     pub max_nodes: u64,
 }
@@ -90,6 +96,9 @@ impl Default for CbsOptions {
             // train one cell apart that the pybullet-student follower does not keep clear
             // (presets_contact_free); the plans stay as they were until that is looked at.
             pseudo_corridor_reasoning: false,
+            // Off in the library's default for the same reason (it changes which optimal
+            // plans are found), on in the command line's.
+            shared_target_reasoning: false,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
@@ -97,8 +106,9 @@ impl Default for CbsOptions {
 
 impl CbsOptions {
     /// CBS as Sharon et al. published it (2015): the first conflict found is split on, no
-    /// bypass, no heuristic, no target, rectangle, corridor or pseudo-corridor reasoning. Its constraint tree
-    /// is the one lectures draw; the node limit stays the default.
+    /// bypass, no heuristic, no target, rectangle, corridor, pseudo-corridor or shared target
+    /// reasoning. Its constraint tree is the one lectures draw; the node limit stays the
+    /// default.
     pub fn classic() -> Self {
         CbsOptions {
             prioritize_conflicts: false,
@@ -108,6 +118,7 @@ impl CbsOptions {
             rectangle_reasoning: false,
             corridor_reasoning: false,
             pseudo_corridor_reasoning: false,
+            shared_target_reasoning: false,
             max_nodes: DEFAULT_MAX_NODES,
         }
     }
@@ -217,7 +228,8 @@ impl Cbs {
         )
     }
 
-    /// The low-level search that made node `id`: the robot it replanned, and a fresh
+    /// The low-level search that made node `id`: the robot its constraint is on (a shared
+    /// target split's child replans others under the same constraint too), and a fresh
     /// space-time A* for that robot under the node's constraints, avoiding the parent's other
     /// paths, as the search ran it (so it finds the path the node was made with; a later
     /// bypass at the node may have swapped that path for another). `None` for the root (it

@@ -48,6 +48,9 @@ impl AgentPath {
 pub(crate) struct CtNode {
     pub parent: Option<u32>,
     pub constraint: Option<(usize, Constraint)>,
+    /// Other robots bound by the same constraint, each replanned here too (a target split's
+    /// "keep off the goal" child, when shared target reasoning bans every robot crossing it).
+    pub shared: Vec<usize>,
     /// The paths this node planned (every robot's at the root), by robot.
     pub new_paths: Vec<(usize, Rc<AgentPath>)>,
     /// Sum of costs of the node's paths.
@@ -91,6 +94,7 @@ impl ConstraintTree {
     fn node_bytes(node: &CtNode) -> u64 {
         (std::mem::size_of::<CtNode>()
             + node.new_paths.capacity() * std::mem::size_of::<(usize, Rc<AgentPath>)>()
+            + node.shared.capacity() * std::mem::size_of::<usize>()
             + node.conflicts.capacity() * std::mem::size_of::<Conflict>()) as u64
     }
 
@@ -145,7 +149,7 @@ impl ConstraintTree {
         while let Some(i) = cur {
             let n = &self.nodes[i as usize];
             if let Some((a, c)) = n.constraint {
-                if a == agent {
+                if a == agent || n.shared.contains(&agent) {
                     out.push(c);
                 }
             }
