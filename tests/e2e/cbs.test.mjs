@@ -342,7 +342,7 @@ test('two rooms, one door: classic CBS and every improvement, one click each, an
   await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 45);
   // Classic CBS as published: every option off, no heuristic.
   await page.click('[data-cmd=cbs-classic]');
-  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning', 'pseudo-corridor-reasoning']) {
+  for (const option of ['prioritize', 'bypass', 'target-reasoning', 'rectangle-reasoning', 'corridor-reasoning', 'pseudo-corridor-reasoning', 'shared-target-reasoning']) {
     assert.equal(await page.isChecked(`.cbs-options input[name=${option}]`), false, option);
   }
   assert.equal(await page.locator('select[aria-label="CBS heuristic"]').inputValue(), 'none');
@@ -359,6 +359,7 @@ test('two rooms, one door: classic CBS and every improvement, one click each, an
   await page.click('[data-cmd=cbs-improved]');
   assert.equal(await page.isChecked('.cbs-options input[name=corridor-reasoning]'), true);
   assert.equal(await page.isChecked('.cbs-options input[name=pseudo-corridor-reasoning]'), true);
+  assert.equal(await page.isChecked('.cbs-options input[name=shared-target-reasoning]'), true);
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
   // As `planlab plan static/scenarios/two_rooms_one_door.yaml --algo cbs`: 13 expansions (8

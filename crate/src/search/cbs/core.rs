@@ -4,11 +4,11 @@
 //! between the two is which node is expanded next (a [`Frontier`]) and the suboptimality
 //! factor the low level may use (1 for CBS, w for EECBS's focal searches).
 
-use super::choose::Split;
+use super::choose::{Reasoning, Split};
 use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass};
 use super::tree::{AgentPath, ConstraintTree, CtNode};
 use super::CbsOptions;
-use crate::fast_hash::FastMap;
+use crate::fast_hash::{FastHasher, FastMap};
 use crate::search::budget::{self, OverBudget};
 use crate::search::constraints::Constraint;
 use crate::search::distance::SearchInstance;
@@ -17,6 +17,7 @@ use crate::search::mdd::{Mdd, MddBuilder};
 use crate::search::outcome::Statistics;
 use crate::search::space_time_astar::SpaceTimeSearch;
 use std::cell::RefCell;
+use std::hash::{Hash, Hasher};
 use std::rc::Rc;
 
 /// Nodes a two-robot search for one WDG edge weight may expand before settling for its
@@ -109,10 +110,21 @@ pub(crate) struct CbsCore {
     pub low: SpaceTimeSearch,
     mdd_builder: MddBuilder,
     mdds: FastMap<(usize, u32), Rc<Mdd>>,
+    /// WDG edge weights, by (robots, constraint sets): the same pair under the same
+    /// constraints recurs in many branches (CBS resolves the same conflicts in different
+    /// orders), and there its two-robot search has the same answer (CBSH2-RTC's lookup
+    /// table, keyed by the pair's constraints).
     pair_weights: FastMap<(usize, usize, u32, u32), u64>,
-    /// Whether a pair's MDDs conflict on every joint path, by (robots, path origins).
+    /// Whether a pair's MDDs conflict on every joint path, by (robots, constraint sets).
     dependencies: FastMap<(usize, usize, u32, u32), bool>,
-    /// Shortest cost of a robot under the constraints of the node its path came from (learnt
+    /// The constraint set of each robot's path, by (robot, path origin): an id shared by
+    /// every path planned under the same constraints, in whatever order they were added.
+    constraint_sets: FastMap<(usize, u32), u32>,
+    /// The ids given out so far, by (robot, hash of its sorted constraints): each with a
+    /// path origin that has those constraints, against which a new set is compared (so
+    /// equal hashes of different sets get different ids).
+    set_ids: FastMap<(usize, u64), Vec<(u32, u32)>>,
+    /// Shortest cost of a robot under a constraint set, by (robot, constraint set) (learnt
     /// by EECBS's pair searches, whose own paths may be longer).
     shortest: FastMap<(usize, u32), u64>,
     /// The split (with its class) found for a conflict between two paths, by (conflict,
@@ -150,6 +162,8 @@ impl CbsCore {
             mdds: FastMap::default(),
             pair_weights: FastMap::default(),
             dependencies: FastMap::default(),
+            constraint_sets: FastMap::default(),
+            set_ids: FastMap::default(),
             shortest: FastMap::default(),
             splits: FastMap::default(),
             next_serial: 0,
@@ -236,6 +250,7 @@ impl CbsCore {
         let root = CtNode {
             parent: None,
             constraint: None,
+            shared: Vec::new(),
             cost: paths.iter().map(|p| p.cost()).sum(),
             path_bound: paths.iter().map(|p| p.lower_bound).sum(),
             new_paths: paths.into_iter().enumerate().collect(),
@@ -329,15 +344,49 @@ impl CbsCore {
         min_weighted_cover(self.agents.len(), &edges) as u64 + raised
     }
 
+    /// The id of robot `agent`'s constraint set at node `id` (see `constraint_sets`).
+    fn constraint_set(&mut self, id: u32, agent: usize) -> u32 {
+        let origin = self.tree.path(id, agent).origin;
+        if let Some(&set) = self.constraint_sets.get(&(agent, origin)) {
+            return set;
+        }
+        let sorted = |tree: &ConstraintTree, node: u32, base: &[Constraint]| {
+            let mut c = tree.constraints_of(node, agent, base);
+            c.sort_unstable();
+            c
+        };
+        let mine = sorted(&self.tree, origin, &self.base[agent]);
+        let hash = {
+            let mut h = FastHasher::default();
+            mine.hash(&mut h);
+            h.finish()
+        };
+        let candidates = self
+            .set_ids
+            .get(&(agent, hash))
+            .map_or(&[][..], Vec::as_slice);
+        let known = candidates
+            .iter()
+            .find(|&&(_, other)| sorted(&self.tree, other, &self.base[agent]) == mine)
+            .map(|&(set, _)| set);
+        let set = known.unwrap_or_else(|| {
+            // The map only grows, so its length was never an id before.
+            let set = self.constraint_sets.len() as u32;
+            self.set_ids
+                .entry((agent, hash))
+                .or_default()
+                .push((set, origin));
+            set
+        });
+        self.constraint_sets.insert((agent, origin), set);
+        set
+    }
+
     /// Do robots a and b at node `id` conflict on every pair of shortest paths (their MDDs
-    /// cannot be merged)? Memoised per pair of paths, as the pair weights are.
+    /// cannot be merged)? Memoised per pair of constraint sets, as the pair weights are (the
+    /// MDDs of shortest paths depend on nothing else).
     fn dependent(&mut self, id: u32, a: usize, b: usize) -> bool {
-        let key = (
-            a,
-            b,
-            self.tree.path(id, a).origin,
-            self.tree.path(id, b).origin,
-        );
+        let key = (a, b, self.constraint_set(id, a), self.constraint_set(id, b));
         if let Some(&d) = self.dependencies.get(&key) {
             return d;
         }
@@ -348,16 +397,16 @@ impl CbsCore {
     }
 
     /// How much the shortest costs learnt by pair searches raise node `id`'s path bounds.
-    fn raised_path_bounds(&self, id: u32) -> u64 {
+    fn raised_path_bounds(&mut self, id: u32) -> u64 {
         let paths = self.tree.paths(id, self.agents.len());
-        paths
-            .iter()
-            .enumerate()
-            .filter_map(|(r, p)| {
-                let s = self.shortest.get(&(r, p.origin))?;
-                Some(s.saturating_sub(p.lower_bound))
-            })
-            .sum()
+        let mut raised = 0;
+        for (r, p) in paths.iter().enumerate() {
+            let set = self.constraint_set(id, r);
+            if let Some(s) = self.shortest.get(&(r, set)) {
+                raised += s.saturating_sub(p.lower_bound);
+            }
+        }
+        raised
     }
 
     /// How much more robots a and b must pay together than alone (on shortest paths) under
@@ -367,7 +416,7 @@ impl CbsCore {
             Rc::clone(self.tree.path(id, a)),
             Rc::clone(self.tree.path(id, b)),
         );
-        let key = (a, b, pa.origin, pb.origin);
+        let key = (a, b, self.constraint_set(id, a), self.constraint_set(id, b));
         if let Some(&w) = self.pair_weights.get(&key) {
             return w;
         }
@@ -423,8 +472,8 @@ impl CbsCore {
         };
         let alone = if sub.tree.len() > 0 {
             let root = sub.tree.paths(0, 2);
-            self.shortest.insert((a, pa.origin), root[0].cost());
-            self.shortest.insert((b, pb.origin), root[1].cost());
+            self.shortest.insert((a, key.2), root[0].cost());
+            self.shortest.insert((b, key.3), root[1].cost());
             root[0].cost() + root[1].cost()
         } else {
             pa.cost() + pb.cost()
@@ -437,6 +486,37 @@ impl CbsCore {
         let w = together.map_or(INFEASIBLE_PAIR, |t| t.saturating_sub(alone));
         self.pair_weights.insert(key, w);
         w
+    }
+
+    /// The robots besides `agent` that a split's `constraint` binds: with shared target
+    /// reasoning, a target split's "keep off the goal from t on" binds every robot but the
+    /// parked one whose path is on that goal at t or later. Any solution in which the parked
+    /// robot finishes by t keeps all of them off it from then on, so the split still loses
+    /// none; each of them is replanned in that child, and binding only those keeps a robot's
+    /// constraints changing only where it is replanned (the MDD and memo caches rely on it).
+    fn sharing(
+        &self,
+        reasoning: Reasoning,
+        agent: usize,
+        constraint: Constraint,
+        paths: &[Rc<AgentPath>],
+        resolutions: &[(usize, Constraint); 2],
+    ) -> Vec<usize> {
+        let Constraint::From { cell, t } = constraint else {
+            return Vec::new();
+        };
+        if !self.options.shared_target_reasoning || reasoning != Reasoning::Target {
+            return Vec::new();
+        }
+        let parked = resolutions
+            .iter()
+            .map(|&(robot, _)| robot)
+            .find(|&robot| robot != agent)
+            .expect("a split binds two robots");
+        (0..paths.len())
+            .filter(|&r| r != agent && r != parked)
+            .filter(|&r| paths[r].cells.iter().skip(t as usize).any(|&c| c == cell))
+            .collect()
     }
 
     /// May node `id` adopt `path` for `agent` (its conflicts would be `conflicts`) instead of
@@ -492,53 +572,71 @@ impl CbsCore {
         let Split {
             conflict,
             class,
+            reasoning,
             resolutions,
-            ..
         } = self.choose_conflict(id);
         let paths = self.tree.paths(id, self.agents.len());
+        // Each child: its robot and constraint, the other robots the constraint binds, and
+        // their new paths (`None` when one of them has no path under it).
         let mut planned = Vec::with_capacity(2);
         for (agent, constraint) in resolutions {
-            let mut constraints = self.tree.constraints_of(id, agent, &self.base[agent]);
-            constraints.push(constraint);
-            let others = paths
-                .iter()
-                .enumerate()
-                .filter(|&(i, _)| i != agent)
-                .map(|(_, p)| p.cells.as_slice());
-            // The path's origin is the child made for it, set once the child exists.
-            match self.plan(agent, &constraints, others, u32::MAX) {
-                Ok(mut path) => {
-                    // Constraints only grow down the tree: the parent's bound still holds.
-                    if let Some(p) = &mut path {
-                        p.lower_bound = p.lower_bound.max(paths[agent].lower_bound);
+            let shared = self.sharing(reasoning, agent, constraint, &paths, &resolutions);
+            let mut new_paths = Some(Vec::with_capacity(1 + shared.len()));
+            for &robot in std::iter::once(&agent).chain(&shared) {
+                let mut constraints = self.tree.constraints_of(id, robot, &self.base[robot]);
+                constraints.push(constraint);
+                let others = paths
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != robot)
+                    .map(|(_, p)| p.cells.as_slice());
+                // The path's origin is the child made for it, set once the child exists.
+                match self.plan(robot, &constraints, others, u32::MAX) {
+                    Ok(Some(mut path)) => {
+                        // Constraints only grow down the tree: the parent's bound still holds.
+                        path.lower_bound = path.lower_bound.max(paths[robot].lower_bound);
+                        if let Some(v) = &mut new_paths {
+                            v.push((robot, path));
+                        }
                     }
-                    planned.push((agent, constraint, path));
-                }
-                Err(too_big) => {
-                    self.frontier.push(&self.tree, id);
-                    return CoreStep::OverBudget(too_big);
+                    Ok(None) => {
+                        new_paths = None;
+                        break;
+                    }
+                    Err(too_big) => {
+                        self.frontier.push(&self.tree, id);
+                        return CoreStep::OverBudget(too_big);
+                    }
                 }
             }
+            planned.push((agent, constraint, shared, new_paths));
         }
         let cells: Vec<&[u32]> = paths.iter().map(|p| p.cells.as_slice()).collect();
         let parent_conflicts = &self.tree.node(id).conflicts;
         let child_conflicts: Vec<Option<Vec<Conflict>>> = planned
             .iter()
-            .map(|(agent, _, path)| {
-                let path = path.as_ref()?;
+            .map(|(_, _, _, new_paths)| {
+                let new_paths = new_paths.as_ref()?;
                 let mut cells = cells.clone();
-                cells[*agent] = &path.cells;
-                Some(updated_conflicts(
-                    parent_conflicts,
-                    &cells,
-                    *agent,
-                    self.options.target_reasoning,
-                ))
+                for (robot, path) in new_paths {
+                    cells[*robot] = &path.cells;
+                }
+                let mut conflicts = parent_conflicts.clone();
+                for (robot, _) in new_paths {
+                    conflicts = updated_conflicts(
+                        &conflicts,
+                        &cells,
+                        *robot,
+                        self.options.target_reasoning,
+                    );
+                }
+                Some(conflicts)
             })
             .collect();
         if self.options.bypass && chosen.may_bypass && class != Some(ConflictClass::Cardinal) {
-            for ((agent, _, path), conflicts) in planned.iter().zip(&child_conflicts) {
-                let (Some(path), Some(conflicts)) = (path, conflicts) else {
+            for ((agent, _, _, new_paths), conflicts) in planned.iter().zip(&child_conflicts) {
+                // Only a child that replanned its one robot can stand in for the node.
+                let (Some([(_, path)]), Some(conflicts)) = (new_paths.as_deref(), conflicts) else {
                     continue;
                 };
                 if self.bypass_allowed(id, *agent, path, conflicts.len()) {
@@ -564,8 +662,10 @@ impl CbsCore {
         let node_bound = self.tree.node(id).path_bound;
         let mut children = Vec::with_capacity(2);
         let mut made = Vec::with_capacity(2);
-        for ((agent, constraint, path), conflicts) in planned.into_iter().zip(child_conflicts) {
-            let (Some(mut path), Some(conflicts)) = (path, conflicts) else {
+        for ((agent, constraint, shared, new_paths), conflicts) in
+            planned.into_iter().zip(child_conflicts)
+        {
+            let (Some(new_paths), Some(conflicts)) = (new_paths, conflicts) else {
                 children.push(Child {
                     agent,
                     constraint,
@@ -573,19 +673,30 @@ impl CbsCore {
                 });
                 continue;
             };
-            let old = &paths[agent];
-            path.origin = self.tree.len() as u32;
+            let child_id = self.tree.len() as u32;
+            let (mut cost, mut path_bound) = (node_cost, node_bound);
+            let new_paths = new_paths
+                .into_iter()
+                .map(|(robot, mut path)| {
+                    let old = &paths[robot];
+                    cost = cost - old.cost() + path.cost();
+                    path_bound = path_bound - old.lower_bound + path.lower_bound;
+                    path.origin = child_id;
+                    (robot, Rc::new(path))
+                })
+                .collect();
             let child = CtNode {
                 parent: Some(id),
                 constraint: Some((agent, constraint)),
-                cost: node_cost - old.cost() + path.cost(),
-                path_bound: node_bound - old.lower_bound + path.lower_bound,
-                new_paths: vec![(agent, Rc::new(path))],
+                shared,
+                cost,
+                path_bound,
+                new_paths,
                 h: 0,
                 h_computed: false,
                 conflicts,
             };
-            let child_id = self.tree.add(child);
+            self.tree.add(child);
             // h is computed when the node is first chosen (CBSH2-RTC's "computed when
             // popped"; EECBS: when chosen to raise the bound), so the children never chosen
             // never pay for it; until then the parent's bound is the child's (path-max).
