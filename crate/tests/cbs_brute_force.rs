@@ -315,20 +315,42 @@ proptest! {
     }
 }
 
-/// Runs CBS to the end; its outcome and how many of its splits were rectangle barriers.
-fn run_counting_barriers(cbs: &mut Cbs) -> (Outcome, usize) {
-    let mut barriers = 0;
-    loop {
-        match cbs.step() {
-            Step::Working(CbsEvent::Split { children, .. }) => {
-                let barrier = children
-                    .iter()
-                    .any(|c| matches!(c.constraint, BanView::Barrier { .. }));
-                barriers += usize::from(barrier);
+/// Runs CBS on `s` with each of `settings`, asserting each gets a checked plan costing the
+/// joint `optimum`; `counts` is told of every split (with the search, to look at its nodes)
+/// and says how many of the splits a seeded family is about it made. Their sum.
+fn optimal_with_each(
+    s: &Scenario,
+    optimum: u64,
+    settings: [CbsOptions; 2],
+    mut counts: impl FnMut(&Cbs, &CbsEvent) -> usize,
+) -> usize {
+    let instance = Rc::new(SearchInstance::new(s).unwrap());
+    let mut counted = 0;
+    for options in settings {
+        let mut cbs = Cbs::new(Rc::clone(&instance), options);
+        let outcome = loop {
+            match cbs.step() {
+                Step::Working(event @ CbsEvent::Split { .. }) => counted += counts(&cbs, &event),
+                Step::Working(_) => {}
+                Step::Finished(outcome) => break outcome,
             }
-            Step::Working(_) => {}
-            Step::Finished(outcome) => return (outcome, barriers),
+        };
+        let Outcome::Solved(sol) = &outcome else {
+            panic!("{options:?} gave {outcome:?}, optimum {optimum}");
+        };
+        assert_eq!(check_grid_plan(s, &sol.plan), vec![]);
+        assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
+    }
+    counted
+}
+
+/// 1 for a split one of whose children has a constraint `is_kind` picks out, else 0.
+fn split_with(event: &CbsEvent, is_kind: impl Fn(&BanView) -> bool) -> usize {
+    match event {
+        CbsEvent::Split { children, .. } => {
+            usize::from(children.iter().any(|c| is_kind(&c.constraint)))
         }
+        _ => 0,
     }
 }
 
@@ -370,17 +392,9 @@ fn rectangle_reasoning_keeps_cbs_optimal_on_open_grids() {
             .collect();
         let s = Scenario::new(grid, agents);
         let optimum = joint_optimum(&s).expect("open grids are solvable");
-        let instance = Rc::new(SearchInstance::new(&s).unwrap());
-        for options in [alone, strongest()] {
-            let (outcome, barriers) =
-                run_counting_barriers(&mut Cbs::new(Rc::clone(&instance), options));
-            barrier_splits += barriers;
-            let Outcome::Solved(sol) = &outcome else {
-                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
-            };
-            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
-            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
-        }
+        barrier_splits += optimal_with_each(&s, optimum, [alone, strongest()], |_, event| {
+            split_with(event, |c| matches!(c, BanView::Barrier { .. }))
+        });
     }
     assert!(barrier_splits > 0, "no rectangle was split on");
     eprintln!("{barrier_splits} splits with barriers");
@@ -421,27 +435,9 @@ fn corridor_reasoning_keeps_cbs_optimal_in_corridors() {
         let Some(optimum) = joint_optimum(&s) else {
             continue;
         };
-        let instance = Rc::new(SearchInstance::new(&s).unwrap());
-        for options in [alone, strongest()] {
-            let mut cbs = Cbs::new(Rc::clone(&instance), options);
-            let outcome = loop {
-                match cbs.step() {
-                    Step::Working(CbsEvent::Split { children, .. }) => {
-                        let range = children
-                            .iter()
-                            .any(|c| matches!(c.constraint, BanView::Before { .. }));
-                        corridor_splits += usize::from(range);
-                    }
-                    Step::Working(_) => {}
-                    Step::Finished(outcome) => break outcome,
-                }
-            };
-            let Outcome::Solved(sol) = &outcome else {
-                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
-            };
-            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
-            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
-        }
+        corridor_splits += optimal_with_each(&s, optimum, [alone, strongest()], |_, event| {
+            split_with(event, |c| matches!(c, BanView::Before { .. }))
+        });
     }
     assert!(corridor_splits > 0, "no corridor was split on");
     eprintln!("{corridor_splits} splits with range constraints");
@@ -493,27 +489,9 @@ fn pseudo_corridor_reasoning_keeps_cbs_optimal_head_on() {
         let Some(optimum) = joint_optimum(&s) else {
             continue;
         };
-        let instance = Rc::new(SearchInstance::new(&s).unwrap());
-        for options in [alone, strongest()] {
-            let mut cbs = Cbs::new(Rc::clone(&instance), options);
-            let outcome = loop {
-                match cbs.step() {
-                    Step::Working(CbsEvent::Split { children, .. }) => {
-                        let range = children
-                            .iter()
-                            .any(|c| matches!(c.constraint, BanView::Before { .. }));
-                        range_splits += usize::from(range);
-                    }
-                    Step::Working(_) => {}
-                    Step::Finished(outcome) => break outcome,
-                }
-            };
-            let Outcome::Solved(sol) = &outcome else {
-                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
-            };
-            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
-            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
-        }
+        range_splits += optimal_with_each(&s, optimum, [alone, strongest()], |_, event| {
+            split_with(event, |c| matches!(c, BanView::Before { .. }))
+        });
     }
     assert!(
         range_splits > 0,
@@ -561,29 +539,21 @@ fn shared_target_reasoning_keeps_cbs_optimal_past_a_parked_robot() {
         let Some(optimum) = joint_optimum(&s) else {
             continue;
         };
-        let instance = Rc::new(SearchInstance::new(&s).unwrap());
-        for options in [alone, strongest()] {
-            let mut cbs = Cbs::new(Rc::clone(&instance), options);
-            let outcome = loop {
-                match cbs.step() {
-                    Step::Working(CbsEvent::Split { node, children, .. }) => {
-                        let before = cbs.node_paths(node.id).unwrap();
-                        for (child, _) in children.iter().filter_map(|c| c.node) {
-                            let after = cbs.node_paths(child).unwrap();
-                            let replanned = before.iter().zip(&after).filter(|(b, a)| b != a);
-                            shared_splits += usize::from(replanned.count() > 1);
-                        }
-                    }
-                    Step::Working(_) => {}
-                    Step::Finished(outcome) => break outcome,
-                }
+        shared_splits += optimal_with_each(&s, optimum, [alone, strongest()], |cbs, event| {
+            let CbsEvent::Split { node, children, .. } = event else {
+                return 0;
             };
-            let Outcome::Solved(sol) = &outcome else {
-                panic!("{options:?} gave {outcome:?}, optimum {optimum}");
+            let before = cbs.node_paths(node.id).unwrap();
+            let replanned = |child| {
+                let after = cbs.node_paths(child).unwrap();
+                before.iter().zip(&after).filter(|(b, a)| b != a).count()
             };
-            assert_eq!(check_grid_plan(&s, &sol.plan), vec![]);
-            assert_eq!(sol.statistics.sum_of_costs, optimum, "{options:?} on {s:?}");
-        }
+            children
+                .iter()
+                .filter_map(|c| c.node)
+                .filter(|&(child, _)| replanned(child) > 1)
+                .count()
+        });
     }
     assert!(shared_splits > 0, "no target split replanned two robots");
     eprintln!("{shared_splits} target splits replanned two robots");

@@ -45,7 +45,6 @@ fn reference_instances() -> impl Iterator<Item = ReferenceInstance> {
     })
 }
 
-
 #[test]
 #[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
 fn every_reference_instance_gets_its_optimal_cost() {

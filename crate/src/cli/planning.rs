@@ -155,7 +155,10 @@ mod tests {
     fn the_command_line_runs_every_improvement_unless_switched_off() {
         assert_eq!(cbs_options(&[]), CbsOptions::all_improvements());
         assert_eq!(
-            cbs_options(&["--no-shared-target-reasoning", "--no-pseudo-corridor-reasoning"]),
+            cbs_options(&[
+                "--no-shared-target-reasoning",
+                "--no-pseudo-corridor-reasoning"
+            ]),
             CbsOptions::default()
         );
     }
