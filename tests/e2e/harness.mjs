@@ -25,8 +25,9 @@ const MIME = {
   '.svg': 'image/svg+xml',
 };
 
-/** Serves dist/; resolves to { url, close }. */
-export function serveDist() {
+/** Serves dist/; resolves to { url, close }. Files whose path matches `missing` (a RegExp)
+ * are answered 404, as a host that lost them would. */
+export function serveDist({ missing } = {}) {
   if (!fs.existsSync(path.join(distDir, 'index.html'))) {
     throw new Error(`no ${distDir}/index.html: run tests/e2e/run.sh (it builds dist/ first)`);
   }
@@ -35,6 +36,10 @@ export function serveDist() {
     let file = path.normalize(path.join(distDir, urlPath));
     if (!file.startsWith(distDir)) {
       res.writeHead(403).end();
+      return;
+    }
+    if (missing?.test(urlPath)) {
+      res.writeHead(404).end('not found');
       return;
     }
     if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');

@@ -31,6 +31,15 @@ pub const CHOICES: [(Algorithm, &str); 5] = [
     (Algorithm::SpaceTimeAstar, "astar"),
 ];
 
+/// What a search says when the worker has not answered in [`WORKER_SILENCE_MS`].
+const WORKER_SILENT: &str = "The planners' worker has not answered: planlab-worker.js, served \
+     beside the page, may have failed to load (the browser's console says why). The grid \
+     planners run in it, so nothing can be planned here until the page is reloaded with it.";
+
+/// How long a started search waits for the worker's first word before saying so, in ms:
+/// far more than the worker takes to start on a loaded machine (under a second).
+pub const WORKER_SILENCE_MS: u32 = 10_000;
+
 /// Largest scenario that replans on every edit while a plan is live (the 10 × 10 lab arena
 /// with a few robots plans in milliseconds).
 const LIVE_CELLS: usize = 400;
@@ -127,6 +136,9 @@ pub struct Planner {
     /// Set once the page has found a plan and until Reset or another planner is chosen:
     /// edits of a small scenario then replan at once.
     pub live: bool,
+    /// Whether the worker has said anything yet (an update of any search). Until it has, a
+    /// started search waits on it: see [`Planner::awaiting_worker`].
+    worker_heard: bool,
     version: u64,
 }
 
@@ -157,6 +169,8 @@ pub enum PlannerAction {
     Reset,
     /// What the worker says of the search.
     Update(Rc<Update>),
+    /// Search `run` was started and the worker has never answered: say so.
+    WorkerSilent(u64),
 }
 
 impl Default for Planner {
@@ -187,6 +201,7 @@ impl Default for Planner {
             statistics: None,
             violations: Rc::default(),
             live: false,
+            worker_heard: false,
             version: 0,
         }
     }
@@ -215,9 +230,17 @@ impl Planner {
             algorithm: self.algorithm,
             options: self.options,
             watch_speed: self.watch_speed,
+            worker_heard: self.worker_heard,
             version: self.version,
             ..Planner::default()
         }
+    }
+
+    /// The search waiting on a worker that has never answered, if one is: the page's only
+    /// sign that the worker's script did not load (gloo-worker keeps the `Worker` and its
+    /// error events to itself).
+    pub fn awaiting_worker(&self) -> Option<u64> {
+        (self.scenario.is_some() && self.result.is_none() && !self.worker_heard).then_some(self.run)
     }
 
     /// The request `start` sends, and the state until the worker answers.
@@ -357,9 +380,32 @@ impl Planner {
                 (next, retune.into_iter().collect())
             }
             PlannerAction::Reset => (self.cleared(), vec![Request::Reset]),
-            PlannerAction::Update(update) if update.run == self.run => (self.take(&update), vec![]),
+            PlannerAction::Update(update) if update.run == self.run => (
+                Planner {
+                    worker_heard: true,
+                    ..self.take(&update)
+                },
+                vec![],
+            ),
             // An older search's last words.
-            PlannerAction::Update(_) => return (self.clone(), vec![]),
+            PlannerAction::Update(_) => {
+                return (
+                    Planner {
+                        worker_heard: true,
+                        ..self.clone()
+                    },
+                    vec![],
+                )
+            }
+            PlannerAction::WorkerSilent(run) if self.awaiting_worker() == Some(run) => (
+                Planner {
+                    mode: Mode::Paused,
+                    result: Some(Err(WORKER_SILENT.into())),
+                    ..self.clone()
+                },
+                vec![],
+            ),
+            PlannerAction::WorkerSilent(_) => return (self.clone(), vec![]),
         };
         (
             Planner {

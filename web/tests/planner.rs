@@ -291,3 +291,29 @@ fn a_star_plans_one_robot_and_shows_its_cells_and_refuses_more_in_the_core_s_wor
     // `planlab plan` has no one-robot space-time A*: no statistics to export under its name.
     assert_eq!(page.statistics_of(&plan), None);
 }
+
+#[wasm_bindgen_test]
+fn a_worker_that_never_answers_is_reported_and_one_that_answers_is_not() {
+    let s = Rc::new(corridor());
+    // No worker: the start goes nowhere.
+    let (silent, _) = Planner::default().apply(PlannerAction::Start(s.clone(), Mode::Running));
+    let run = silent
+        .awaiting_worker()
+        .expect("a started search waits on the worker");
+    let (told, requests) = silent.apply(PlannerAction::WorkerSilent(run));
+    assert!(requests.is_empty());
+    assert!(
+        matches!(&told.result, Some(Err(m)) if m.contains("planlab-worker.js")),
+        "{:?}",
+        told.result
+    );
+    assert_eq!(told.mode, Mode::Paused);
+    assert_eq!(told.awaiting_worker(), None);
+    // A worker that answers: nothing waits on it, and a timer set before it answered
+    // changes nothing.
+    let mut bench = Bench::default();
+    bench.act(PlannerAction::Start(s, Mode::Paused));
+    assert_eq!(bench.page.awaiting_worker(), None);
+    let (after, _) = bench.page.apply(PlannerAction::WorkerSilent(run));
+    assert!(after.result.is_none());
+}

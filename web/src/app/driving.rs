@@ -3,11 +3,12 @@
 //! own frames, whose loop lives only while it plays.
 
 use crate::frame_loop::FrameLoop;
-use crate::planner::{replans_live, Mode, Planner, PlannerAction};
+use crate::planner::{replans_live, Mode, Planner, PlannerAction, WORKER_SILENCE_MS};
 use crate::planner_worker::connect;
 use crate::playback::{Playback, PlaybackAction};
 use crate::session::Update;
 use gloo_render::request_animation_frame;
+use gloo_timers::callback::Timeout;
 use planlab::scenario::Scenario;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -50,6 +51,19 @@ pub fn use_driving(
                 });
             });
             plan.dispatch(PlannerAction::Connect(link));
+        });
+    }
+    // A worker that never answers (its script did not load, say) would leave Run doing
+    // nothing: a started search that hears nothing for WORKER_SILENCE_MS says so.
+    {
+        let plan = planner.dispatcher();
+        use_effect_with(planner.awaiting_worker(), move |&awaiting| {
+            let silence = awaiting.map(|run| {
+                Timeout::new(WORKER_SILENCE_MS, move || {
+                    plan.dispatch(PlannerAction::WorkerSilent(run))
+                })
+            });
+            move || drop(silence)
         });
     }
     // While a plan is live, each edit of a small scenario replans at once, so dragging a
