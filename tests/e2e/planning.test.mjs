@@ -3,7 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { sharedPlayground, openPlayground, screenshot, showMode, eventually, fixture } from './harness.mjs';
+import { sharedPlayground, serveDist, openPlayground, screenshot, showMode, eventually, fixture } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -46,8 +46,12 @@ test('one robot of the final challenge: step, watch, run, then play back', async
     document.querySelector('[data-cmd=plan-watch]').click();
   }));
   assert.ok(paused > 3 && paused < 27, `paused at ${paused} expansions`);
+  // The worker may take a tick's step more before the pause reaches it; then it stays.
   await new Promise((r) => setTimeout(r, 200));
-  assert.equal(await expansions(page), paused, 'pause stops the search');
+  const stopped = await expansions(page);
+  assert.ok(stopped >= paused && stopped < 27, `stopped at ${stopped} expansions, paused at ${paused}`);
+  await new Promise((r) => setTimeout(r, 300));
+  assert.equal(await expansions(page), stopped, 'pause stops the search');
   await screenshot(page, '20-astar-watching');
   await page.click('[data-cmd=plan-run]');
   const outcome = page.locator('[data-outcome=solved]');
@@ -90,6 +94,21 @@ test('a robot walled off from its goal is reported as unsolvable', async () => {
   await failed.waitFor();
   assert.match(await failed.innerText(), /unsolvable: robot 7 cannot reach its goal \(2, 0\)/);
   await page.close();
+});
+
+// A host that lost planlab-worker.js: Run must not just do nothing. The page says, in view,
+// that the planners' worker did not answer.
+test('without its worker script the page says the grid planners cannot run', async () => {
+  const lost = await serveDist({ missing: /planlab-worker/ });
+  const page = await openPlayground(browser.context, lost.url, { mode: 'grid' });
+  await page.click('[data-cmd=plan-run]');
+  const failed = page.locator('[data-outcome=failed]');
+  await failed.waitFor({ timeout: 30000 });
+  assert.match(await failed.innerText(), /worker has not answered: planlab-worker\.js.* may have failed to load/);
+  assert.ok(await failed.isVisible());
+  await screenshot(page, '16-worker-missing');
+  await page.close();
+  await lost.close();
 });
 
 test('the final challenge with the staged lab variant and with prioritised planning', async () => {
@@ -148,26 +167,37 @@ test('the staged plan of the lab pair: its seam conflict marked on the timeline 
 });
 
 // Issue 14: the same CBS in the page as natively. The page times one benchmark instance
-// (32 × 32, 40 robots) in frame-sized slices; the nodes it expands must be the native run's,
-// and both times are printed side by side (a measurement, not an assertion).
+// (32 × 32, 40 robots) three times in frame-sized slices; the nodes it expands must be the
+// native run's, and the fastest of three runs each way is printed side by side (a
+// measurement, not an assertion).
 test('CBS on a benchmark instance in this browser: the native run\'s nodes, and its time next to native', async () => {
   const page = await openPlayground(browser.context, server.url);
   await page.click('[data-cmd=time-benchmark]');
+  await page.locator('.speed .progress').waitFor();
+  assert.match(await page.locator('.speed .progress').innerText(), /^run 1 of 3: /);
   const result = page.locator('.speed-result');
   await result.waitFor({ timeout: 120000 });
-  const wasm = { ms: Number(await result.getAttribute('data-ms')), nodes: Number(await result.getAttribute('data-nodes')), soc: Number(await result.getAttribute('data-sum-of-costs')) };
+  const number = async (name) => Number(await result.getAttribute(name));
+  const wasm = { ms: await number('data-ms'), first: await number('data-first-ms'), nodes: await number('data-nodes'), soc: await number('data-sum-of-costs') };
+  assert.ok(wasm.ms > 0 && wasm.ms <= wasm.first, `the fastest run ${wasm.ms} ms, the first ${wasm.first} ms`);
+  assert.match(await result.innerText(), /3770 nodes expanded, sum of costs 983; \d+, \d+, \d+ ms in this browser/);
+  await result.scrollIntoViewIfNeeded();
+  await screenshot(page, '17-speed-in-this-browser');
   const cli = process.env.PLANLAB_RELEASE_CLI ?? process.env.PLANLAB_CLI;
   if (!cli) {
-    console.log(`benchmark in the browser: ${wasm.nodes} nodes, sum of costs ${wasm.soc}, ${wasm.ms} ms (no CLI to compare with)`);
+    console.log(`benchmark in the browser: ${wasm.nodes} nodes, sum of costs ${wasm.soc}, fastest ${wasm.ms} ms, first ${wasm.first} ms (no CLI to compare with)`);
   } else {
-    const out = execFileSync(cli, ['bench', fixture('benchmark'), '--algo', 'cbs', '--filter', 'agents40_ex15'], { encoding: 'utf8' });
-    const row = out.split('\n').find((l) => l.includes('agents40_ex15'));
-    const [, , soc, , seconds, nodes] = row.trim().split(/\s+/);
-    assert.equal(wasm.nodes, Number(nodes), `the browser expanded ${wasm.nodes} nodes, natively ${nodes}`);
-    assert.equal(wasm.soc, Number(soc));
-    const native = Number(seconds) * 1000;
+    const runs = [0, 1, 2].map(() => {
+      const out = execFileSync(cli, ['bench', fixture('benchmark'), '--algo', 'cbs', '--filter', 'agents40_ex10'], { encoding: 'utf8' });
+      const row = out.split('\n').find((l) => l.includes('agents40_ex10'));
+      const [, , soc, , seconds, nodes] = row.trim().split(/\s+/);
+      assert.equal(wasm.nodes, Number(nodes), `the browser expanded ${wasm.nodes} nodes, natively ${nodes}`);
+      assert.equal(wasm.soc, Number(soc));
+      return Number(seconds) * 1000;
+    });
+    const native = Math.min(...runs);
     const kind = process.env.PLANLAB_RELEASE_CLI ? 'release' : 'debug';
-    console.log(`benchmark agents40_ex15: ${wasm.nodes} nodes, sum of costs ${wasm.soc}; browser (wasm) ${wasm.ms.toFixed(0)} ms, native ${kind} ${native.toFixed(0)} ms, ratio ${(wasm.ms / native).toFixed(2)}`);
+    console.log(`benchmark agents40_ex10: ${wasm.nodes} nodes, sum of costs ${wasm.soc}; fastest of 3: browser (wasm) ${wasm.ms.toFixed(0)} ms, native ${kind} ${native.toFixed(0)} ms, ratio ${(wasm.ms / native).toFixed(2)}; first runs ${wasm.first.toFixed(0)} and ${runs[0].toFixed(0)} ms`);
   }
   assert.deepEqual(page.pageErrors, []);
   await page.close();

@@ -1,15 +1,19 @@
 //! "Speed in this browser": times optimal CBS (every improvement on, as `planlab plan --algo
 //! cbs`) on one instance of the benchmark set — 32 × 32 with 20 % walls and 40 robots,
-//! `map_32by32_obst204_agents40_ex15.yaml`, compiled in — through the same front door the
-//! planner panel uses, in frame-sized slices so the page keeps drawing. The time shown is the
-//! sum of the slices (planning only, not the frames between), so it compares with what
-//! `planlab bench --filter agents40_ex15` prints natively; the nodes expanded must be the
-//! native run's exactly (the e2e test checks both, docs/planners.md has the figures).
+//! `map_32by32_obst204_agents40_ex10.yaml`, compiled in — through the same front door the
+//! planner panel uses, in frame-sized slices so the page keeps drawing. It runs the instance
+//! [`RUNS`] times back to back and shows each run and the fastest: the first also pays for
+//! the browser's warm-up of the code (it is the slowest, by 3–32 % in docs/planners.md's
+//! session 8), as criterion warms up before it times. A run's time is the sum of its slices (planning only, not the
+//! frames between), so it compares with what `planlab bench --filter agents40_ex10` prints
+//! natively; the nodes expanded must be the native run's exactly (the e2e test checks both,
+//! docs/planners.md has the figures).
 
 use crate::browser::now_ms;
 use crate::frame_budget::{run_slice, Flow, FRAME_BUDGET_MS};
 use crate::frame_loop::FrameLoop;
 use planlab::io::read_scenario;
+use planlab::scenario::Scenario;
 use planlab::search::cbs::CbsOptions;
 use planlab::search::outcome::Outcome;
 use planlab::search::planner::{planner, Algorithm, PlannerOptions};
@@ -18,31 +22,71 @@ use yew::prelude::*;
 
 /// The instance timed, as the benchmark set has it.
 const INSTANCE: &str = include_str!(
-    "../../../tests/fixtures/benchmark/32x32_obst204/map_32by32_obst204_agents40_ex15.yaml"
+    "../../../tests/fixtures/benchmark/32x32_obst204/map_32by32_obst204_agents40_ex10.yaml"
 );
-const INSTANCE_NAME: &str = "32x32_obst204 / agents40_ex15";
+const INSTANCE_NAME: &str = "32x32_obst204 / agents40_ex10";
+
+/// Runs of the instance per timing.
+const RUNS: usize = 3;
 
 /// A timing in progress or done.
 #[derive(Clone, PartialEq)]
 enum Timing {
-    /// Steps taken (CBS nodes, the root included) and planning time so far.
+    /// The runs finished so far (ms each), and the steps (CBS nodes, the root included) and
+    /// planning time of the one under way.
     Running {
+        done: Vec<f64>,
         steps: u64,
         ms: f64,
     },
+    /// Every run's planning time in ms, and what each found (the same every run).
     Done {
+        runs: Vec<f64>,
         nodes: u64,
-        ms: f64,
         sum_of_costs: u64,
     },
     Failed(String),
 }
 
-/// The search being timed, with the steps and the planning time so far.
+/// The run under way, with its steps and planning time so far, and the runs done.
 struct Job {
+    scenario: Scenario,
     search: planlab::search::planner::Planner,
     steps: u64,
     ms: f64,
+    done: Vec<f64>,
+}
+
+impl Job {
+    /// A fresh search of the instance, as `planlab bench --algo cbs` runs it (so the node
+    /// counts can be compared); its time so far is what setting it up took (bench times
+    /// that too).
+    fn start(scenario: Scenario, done: Vec<f64>) -> Result<Job, String> {
+        let began = now_ms();
+        let options = PlannerOptions {
+            cbs: CbsOptions::all_improvements(),
+            ..PlannerOptions::default()
+        };
+        let search = planner(&scenario, Algorithm::Cbs, options).map_err(|problems| {
+            let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
+            text.join("; ")
+        })?;
+        Ok(Job {
+            ms: now_ms() - began,
+            scenario,
+            search,
+            steps: 0,
+            done,
+        })
+    }
+
+    fn progress(&self) -> Timing {
+        Timing::Running {
+            done: self.done.clone(),
+            steps: self.steps,
+            ms: self.ms,
+        }
+    }
 }
 
 #[function_component]
@@ -70,16 +114,30 @@ pub fn SpeedPanel() -> Html {
                     });
                     j.steps += slice.units;
                     j.ms += slice.elapsed_ms;
-                    let (steps, ms) = (j.steps, j.ms);
-                    timing.set(Some(match finished {
-                        None => Timing::Running { steps, ms },
-                        Some(Outcome::Solved(solution)) => Timing::Done {
-                            nodes: solution.statistics.high_level_expanded,
-                            ms,
-                            sum_of_costs: solution.statistics.sum_of_costs,
-                        },
+                    let next = match finished {
+                        None => j.progress(),
+                        Some(Outcome::Solved(solution)) => {
+                            j.done.push(j.ms);
+                            if j.done.len() < RUNS {
+                                let done = std::mem::take(&mut j.done);
+                                match Job::start(j.scenario.clone(), done) {
+                                    Ok(again) => {
+                                        *j = again;
+                                        j.progress()
+                                    }
+                                    Err(why) => Timing::Failed(why),
+                                }
+                            } else {
+                                Timing::Done {
+                                    runs: j.done.clone(),
+                                    nodes: solution.statistics.high_level_expanded,
+                                    sum_of_costs: solution.statistics.sum_of_costs,
+                                }
+                            }
+                        }
                         Some(other) => Timing::Failed(other.describe()),
-                    }));
+                    };
+                    timing.set(Some(next));
                 })
             });
             move || drop(frames)
@@ -92,24 +150,12 @@ pub fn SpeedPanel() -> Html {
                 Ok(s) => s,
                 Err(e) => return timing.set(Some(Timing::Failed(e.to_string()))),
             };
-            // As `planlab bench --algo cbs` runs it, so the node counts can be compared.
-            let options = PlannerOptions {
-                cbs: CbsOptions::all_improvements(),
-                ..PlannerOptions::default()
-            };
-            match planner(&scenario, Algorithm::Cbs, options) {
-                Ok(search) => {
-                    *job.borrow_mut() = Some(Job {
-                        search,
-                        steps: 0,
-                        ms: 0.0,
-                    });
-                    timing.set(Some(Timing::Running { steps: 0, ms: 0.0 }));
+            match Job::start(scenario, Vec::new()) {
+                Ok(started) => {
+                    timing.set(Some(started.progress()));
+                    *job.borrow_mut() = Some(started);
                 }
-                Err(problems) => {
-                    let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
-                    timing.set(Some(Timing::Failed(text.join("; "))));
-                }
+                Err(why) => timing.set(Some(Timing::Failed(why))),
             }
         })
     };
@@ -120,19 +166,24 @@ pub fn SpeedPanel() -> Html {
                 <button class="small" data-cmd="time-benchmark" onclick={on_time} disabled={running}>
                     { "Time CBS on a benchmark" }</button>
             </div>
-            <p class="note">{ format!("Optimal CBS (every improvement) on {INSTANCE_NAME}: 32 × 32, 40 robots; \
-                                      compare with planlab bench natively (docs/planners.md).") }</p>
+            <p class="note">{ format!("Optimal CBS (every improvement) on {INSTANCE_NAME}: 32 × 32, 40 robots, \
+                                      {RUNS} runs; compare with planlab bench natively (docs/planners.md).") }</p>
             { match &*timing {
                 None => html! {},
-                Some(Timing::Running { steps, ms }) => html! {
-                    <p class="progress" role="status">{ format!("running: {steps} steps, {ms:.0} ms so far") }</p>
+                Some(Timing::Running { done, steps, ms }) => html! {
+                    <p class="progress" role="status">{ format!("run {} of {RUNS}: {steps} steps, {ms:.0} ms so far", done.len() + 1) }</p>
                 },
-                Some(Timing::Done { nodes, ms, sum_of_costs }) => html! {
-                    <p class="speed-result" data-ms={format!("{ms:.1}")} data-nodes={nodes.to_string()}
-                       data-sum-of-costs={sum_of_costs.to_string()}>
-                        { format!("{nodes} nodes expanded, sum of costs {sum_of_costs}, {ms:.0} ms in this browser") }
-                    </p>
-                },
+                Some(Timing::Done { runs, nodes, sum_of_costs }) => {
+                    let fastest = runs.iter().copied().fold(f64::INFINITY, f64::min);
+                    let each: Vec<String> = runs.iter().map(|ms| format!("{ms:.0}")).collect();
+                    html! {
+                        <p class="speed-result" data-ms={format!("{fastest:.1}")} data-first-ms={format!("{:.1}", runs[0])}
+                           data-nodes={nodes.to_string()} data-sum-of-costs={sum_of_costs.to_string()}>
+                            { format!("{nodes} nodes expanded, sum of costs {sum_of_costs}; {} ms in this browser \
+                                       (fastest {fastest:.0} ms; the first run also warms the browser up)", each.join(", ")) }
+                        </p>
+                    }
+                }
                 Some(Timing::Failed(why)) => html! { <p class="outcome bad">{ why }</p> },
             } }
         </section>
