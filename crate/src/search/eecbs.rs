@@ -189,7 +189,7 @@ impl Ees {
 impl Frontier for Ees {
     fn push(&mut self, tree: &ConstraintTree, id: u32) {
         let node = tree.node(id);
-        let (f, d) = (node.lower_bound(), node.conflicts.len());
+        let (f, d) = (node.lower_bound(), node.conflict_count());
         let f_hat = node.cost + self.cost_to_go(node.cost, f, d);
         if self.keys.len() <= id as usize {
             self.keys.resize(id as usize + 1, None);
@@ -232,7 +232,7 @@ impl Frontier for Ees {
         };
         let p = tree.node(parent);
         let child = tree.node(best.1);
-        self.distance_errors += 1.0 + best.0.d as f64 - p.conflicts.len() as f64;
+        self.distance_errors += 1.0 + best.0.d as f64 - p.conflict_count() as f64;
         self.cost_errors += child.cost as f64 - p.cost as f64;
         self.errors += 1;
     }

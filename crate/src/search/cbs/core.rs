@@ -9,7 +9,7 @@ use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass}
 use super::tree::{AgentPath, ConstraintTree, CtNode};
 use super::CbsOptions;
 use crate::fast_hash::{FastHasher, FastMap};
-use crate::search::budget::{self, OverBudget};
+use crate::search::budget::{self, OverBudget, SEARCH_MEMORY_LIMIT};
 use crate::search::constraints::Constraint;
 use crate::search::distance::SearchInstance;
 use crate::search::heuristic::{min_weighted_cover, Heuristic};
@@ -27,6 +27,11 @@ const PAIR_SEARCH_NODES: u64 = 16;
 /// The most the memoised distance maps (corridor reasoning's) may take: 4 MB, every cell's
 /// map on a 32 × 32 grid.
 const DISTANCE_MEMO_BYTES: u64 = 4 << 20;
+
+/// The most the memo of conflict splits may take (it counts against the search's memory
+/// limit with the tree): a quarter of the limit. On a crowded map it holds millions of
+/// splits, and it doubled past the limit while the tree still had room (8x8, 20 robots).
+const SPLIT_MEMO_BYTES: u64 = SEARCH_MEMORY_LIMIT / 4;
 
 /// The WDG weight of a pair that has no joint plan: larger than any real extra cost, small
 /// enough that sums over a thousand robots cannot overflow.
@@ -132,6 +137,8 @@ pub(crate) struct CbsCore {
     /// reasoned about once, not at every node below (as CBSH2-RTC copies the parent's
     /// classified conflicts).
     pub(super) splits: FastMap<(Conflict, u32, u32), Split>,
+    /// The most `splits` may take: [`SPLIT_MEMO_BYTES`] (tests set less).
+    pub(super) split_memo_limit: u64,
     /// The serial the next path gets.
     next_serial: u32,
     /// Steps from every cell to a cell, by that cell (corridor reasoning's travel times ask
@@ -166,6 +173,7 @@ impl CbsCore {
             set_ids: FastMap::default(),
             shortest: FastMap::default(),
             splits: FastMap::default(),
+            split_memo_limit: SPLIT_MEMO_BYTES,
             next_serial: 0,
             distances: Rc::default(),
             statistics: Statistics::default(),
@@ -200,7 +208,7 @@ impl CbsCore {
     }
 
     /// Bytes the split memo's buckets hold (entries and control bytes, 7/8 full at most).
-    fn memo_bytes(&self) -> u64 {
+    pub(super) fn memo_bytes(&self) -> u64 {
         let entry = std::mem::size_of::<((Conflict, u32, u32), Split)>() + 1;
         (self.splits.capacity() * entry * 8 / 7) as u64
     }
@@ -257,6 +265,7 @@ impl CbsCore {
             h: 0,
             h_computed: false,
             conflicts,
+            released: None,
         };
         self.tree.add(root);
         if self.optimal() {
@@ -695,6 +704,7 @@ impl CbsCore {
                 h: 0,
                 h_computed: false,
                 conflicts,
+                released: None,
             };
             self.tree.add(child);
             // h is computed when the node is first chosen (CBSH2-RTC's "computed when
@@ -715,6 +725,7 @@ impl CbsCore {
         if !made.is_empty() {
             self.frontier.expanded(&self.tree, id, &made);
         }
+        self.tree.release_conflicts(id);
         CoreStep::Split {
             node: id,
             conflict,

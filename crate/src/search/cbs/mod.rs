@@ -147,7 +147,7 @@ impl Frontier for BestFirst {
     fn push(&mut self, tree: &ConstraintTree, id: u32) {
         let n = tree.node(id);
         self.open
-            .push(Reverse((n.lower_bound(), n.conflicts.len(), id)));
+            .push(Reverse((n.lower_bound(), n.conflict_count(), id)));
     }
 
     fn pop(&mut self, tree: &ConstraintTree) -> Option<Chosen> {
@@ -400,5 +400,49 @@ impl Stepper for Cbs {
                 })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::read_scenario;
+    use crate::stepper::Stepper;
+
+    /// 16 robots on 8 × 8: 386 nodes, thousands of conflicts classified.
+    fn crowded() -> Rc<SearchInstance> {
+        let yaml = include_str!(
+            "../../../../tests/fixtures/benchmark/8x8_obst12/map_8by8_obst12_agents16_ex9.yaml"
+        );
+        Rc::new(SearchInstance::new(&read_scenario(yaml).unwrap()).unwrap())
+    }
+
+    /// A split memo that may hold almost nothing is started afresh whenever it fills, and
+    /// the search is the same: the memo only saves time.
+    #[test]
+    fn a_split_memo_started_afresh_when_full_changes_nothing_but_its_size() {
+        let options = CbsOptions::all_improvements();
+        let mut roomy = Cbs::new(crowded(), options);
+        let mut cramped = Cbs::new(crowded(), options);
+        cramped.core.split_memo_limit = 0;
+        let (a, b) = (roomy.run_to_end(), cramped.run_to_end());
+        let (Outcome::Solved(a), Outcome::Solved(b)) = (&a, &b) else {
+            panic!("{a:?} / {b:?}");
+        };
+        assert_eq!(a.plan, b.plan);
+        assert_eq!(
+            a.statistics.high_level_expanded,
+            b.statistics.high_level_expanded
+        );
+        assert!(
+            roomy.core.splits.len() > 1000,
+            "{}",
+            roomy.core.splits.len()
+        );
+        assert!(
+            cramped.core.splits.len() < 8,
+            "{}",
+            cramped.core.splits.len()
+        );
     }
 }

@@ -63,11 +63,20 @@ pub(crate) struct CtNode {
     /// only for nodes it needs a bound from; until then `h` is the parent's bound carried
     /// over).
     pub h_computed: bool,
-    /// Sorted by time, then robots.
+    /// Sorted by time, then robots; emptied once the node is split (see `released`).
     pub conflicts: Vec<Conflict>,
+    /// How many conflicts the node had when it was split, its list then freed: a split
+    /// node's conflicts are never looked at again (its children have their own), and on a
+    /// crowded map they are most of a node's bytes (CBSH2-RTC's `HLNode::clear`).
+    pub released: Option<usize>,
 }
 
 impl CtNode {
+    /// How many conflicts the node's paths have (also once the list is released).
+    pub fn conflict_count(&self) -> usize {
+        self.released.unwrap_or(self.conflicts.len())
+    }
+
     /// Least cost of any solution below this node.
     pub fn lower_bound(&self) -> u64 {
         self.path_bound + self.h
@@ -156,6 +165,14 @@ impl ConstraintTree {
             cur = n.parent;
         }
         out
+    }
+
+    /// Frees the conflict list of node `id`, which has been split, keeping its count.
+    pub fn release_conflicts(&mut self, id: u32) {
+        let node = &mut self.nodes[id as usize];
+        self.bytes -= (node.conflicts.capacity() * std::mem::size_of::<Conflict>()) as u64;
+        node.released = Some(node.conflicts.len());
+        node.conflicts = Vec::new();
     }
 
     /// Node `id` adopts `path` for `agent` in place of its current one (a bypass), with the

@@ -184,7 +184,7 @@ pub(super) fn node_view(g: &SearchGrid, tree: &ConstraintTree, id: u32) -> NodeV
         h: n.h,
         lower_bound: n.lower_bound(),
         constraint: n.constraint.map(|(a, c)| (a, ban(g, c))),
-        conflicts: n.conflicts.len(),
+        conflicts: n.conflict_count(),
     }
 }
 
