@@ -234,24 +234,6 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
                 onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
             <label><input type="checkbox" checked={o.bypass} name="bypass"
                 onchange={set(|o, i| o.bypass = i.checked())} />{ " bypass" }</label>
-            <label><input type="checkbox" checked={o.target_reasoning} name="target-reasoning"
-                onchange={set(|o, i| o.target_reasoning = i.checked())} />{ " target reasoning" }</label>
-            <label><input type="checkbox" checked={o.rectangle_reasoning} name="rectangle-reasoning"
-                onchange={set(|o, i| o.rectangle_reasoning = i.checked())} />{ " rectangle reasoning" }</label>
-            <label><input type="checkbox" checked={o.corridor_reasoning} name="corridor-reasoning"
-                onchange={set(|o, i| o.corridor_reasoning = i.checked())} />{ " corridor reasoning" }</label>
-            <label title="two robots meeting head-on where each has only one shortest way are split once, as in a corridor of length 1 (off by default in the playground: see the README)">
-                <input type="checkbox" checked={o.pseudo_corridor_reasoning} name="pseudo-corridor-reasoning"
-                onchange={set(|o, i| o.pseudo_corridor_reasoning = i.checked())} />{ " pseudo-corridor reasoning" }</label>
-            <label title="a target split's 'keep off the goal' child bans every robot crossing that goal later, not only the conflict's (off by default in the playground: see the README)">
-                <input type="checkbox" checked={o.shared_target_reasoning} name="shared-target-reasoning"
-                onchange={set(|o, i| o.shared_target_reasoning = i.checked())} />{ " shared target reasoning" }</label>
-            if let Some(w) = w {
-                <label>{ format!("w = {:.2} ", w.get()) }
-                    <input type="range" min="1" max="3" step="0.05" value={w.to_string()} name="suboptimality"
-                        aria-label="EECBS suboptimality factor w" onchange={factor} />
-                </label>
-            }
             <label>{ "heuristic " }
                 <select onchange={heuristic} aria-label="CBS heuristic">
                     <option value="wdg" selected={o.heuristic == Heuristic::Wdg}>{ "WDG" }</option>
@@ -263,6 +245,30 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
                 <input type="number" min="1" value={o.max_nodes.to_string()} name="max-nodes" aria-label="CBS node limit"
                     onchange={set(|o, i| if let Ok(n) = i.value().trim().parse::<u64>() { o.max_nodes = n.max(1) })} />
             </label>
+            <span class="cbs-reasoning" role="group" aria-label="Reasoning">
+                <span>{ "reasoning:" }</span>
+                <label title="a robot met on its goal after it arrived: split as 'it finishes later' / 'the other keeps off that goal'">
+                    <input type="checkbox" checked={o.target_reasoning} name="target-reasoning"
+                    onchange={set(|o, i| o.target_reasoning = i.checked())} />{ " target" }</label>
+                <label title="a target split's 'keep off the goal' child bans every robot crossing that goal later, not only the conflict's (off by default in the playground: see the README)">
+                    <input type="checkbox" checked={o.shared_target_reasoning} name="shared-target-reasoning"
+                    onchange={set(|o, i| o.shared_target_reasoning = i.checked())} />{ " shared target" }</label>
+                <label title="two robots crossing an open area on shortest paths: split once with a barrier each">
+                    <input type="checkbox" checked={o.rectangle_reasoning} name="rectangle-reasoning"
+                    onchange={set(|o, i| o.rectangle_reasoning = i.checked())} />{ " rectangle" }</label>
+                <label title="two robots meeting head-on in a corridor: split once on who gets through first">
+                    <input type="checkbox" checked={o.corridor_reasoning} name="corridor-reasoning"
+                    onchange={set(|o, i| o.corridor_reasoning = i.checked())} />{ " corridor" }</label>
+                <label title="two robots meeting head-on where each has only one shortest way are split once, as in a corridor of length 1 (off by default in the playground: see the README)">
+                    <input type="checkbox" checked={o.pseudo_corridor_reasoning} name="pseudo-corridor-reasoning"
+                    onchange={set(|o, i| o.pseudo_corridor_reasoning = i.checked())} />{ " pseudo-corridor" }</label>
+            </span>
+            if let Some(w) = w {
+                <label>{ format!("w = {:.2} ", w.get()) }
+                    <input type="range" min="1" max="3" step="0.05" value={w.to_string()} name="suboptimality"
+                        aria-label="EECBS suboptimality factor w" onchange={factor} />
+                </label>
+            }
         </div>
     }
 }
