@@ -3,11 +3,11 @@
 //! `map_32by32_obst204_agents40_ex10.yaml`, compiled in — through the same front door the
 //! planner panel uses, in frame-sized slices so the page keeps drawing. It runs the instance
 //! [`RUNS`] times back to back and shows each run and the fastest: the first also pays for
-//! the browser's warm-up of the code (it is the slowest, by 3–32 % in docs/planners.md's
-//! session 8), as criterion warms up before it times. A run's time is the sum of its slices (planning only, not the
-//! frames between), so it compares with what `planlab bench --filter agents40_ex10` prints
-//! natively; the nodes expanded must be the native run's exactly (the e2e test checks both,
-//! docs/planners.md has the figures).
+//! the browser's warm-up of the code (it was the slowest by 3–32 % in docs/planners.md's
+//! session 8), as criterion warms up before it times. A run's time is the sum of its slices
+//! (planning only, not the frames between), so it compares with what `planlab bench --filter
+//! agents40_ex10` prints natively; the nodes expanded must be the native run's exactly (the
+//! e2e test checks both, docs/planners.md has the figures).
 
 use crate::browser::now_ms;
 use crate::frame_budget::{run_slice, Flow, FRAME_BUDGET_MS};
