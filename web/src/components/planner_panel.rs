@@ -202,6 +202,24 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
         };
         choose(o, options.suboptimality)
     });
+    // A checkbox for one switch: its input's name, what hovering it says, its label and the
+    // field it turns on and off.
+    let switch = |name: &'static str,
+                  title: &'static str,
+                  label: &'static str,
+                  field: fn(&mut CbsOptions) -> &mut bool| {
+        let onchange = d.reform(move |e: Event| {
+            let mut o = o;
+            if let Some(input) = e.target_dyn_into::<HtmlInputElement>() {
+                *field(&mut o) = input.checked();
+            }
+            choose(o, options.suboptimality)
+        });
+        let checked = *field(&mut { o });
+        html! {
+            <label {title}><input type="checkbox" {checked} {name} {onchange} />{ " " }{ label }</label>
+        }
+    };
     // The two ends of CBS's history, one click each; the node limit is kept.
     let preset = |cbs: CbsOptions| {
         d.reform(move |_: MouseEvent| {
@@ -230,10 +248,8 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
                         title="Every improvement on: cardinal conflicts first, bypass, WDG heuristic, target (shared), rectangle, corridor and pseudo-corridor reasoning (CBSH2-RTC), as the command line runs it"
                         onclick={preset(CbsOptions::all_improvements())}>{ "All improvements" }</button>
             </p>
-            <label><input type="checkbox" checked={o.prioritize_conflicts} name="prioritize"
-                onchange={set(|o, i| o.prioritize_conflicts = i.checked())} />{ " cardinal conflicts first" }</label>
-            <label><input type="checkbox" checked={o.bypass} name="bypass"
-                onchange={set(|o, i| o.bypass = i.checked())} />{ " bypass" }</label>
+            { switch("prioritize", "split first on a conflict whose every resolution raises the cost (cardinal), then semi-cardinal ones", "cardinal conflicts first", |o| &mut o.prioritize_conflicts) }
+            { switch("bypass", "instead of splitting, take a child's path that costs the same and has fewer conflicts", "bypass", |o| &mut o.bypass) }
             <label>{ "heuristic " }
                 <select onchange={heuristic} aria-label="CBS heuristic">
                     <option value="wdg" selected={o.heuristic == Heuristic::Wdg}>{ "WDG" }</option>
@@ -247,21 +263,11 @@ fn cbs_options(d: &Callback<PlannerAction>, algorithm: Algorithm, options: Plann
             </label>
             <span class="cbs-reasoning" role="group" aria-label="Reasoning">
                 <span>{ "reasoning:" }</span>
-                <label title="a robot met on its goal after it arrived: split as 'it finishes later' / 'the other keeps off that goal'">
-                    <input type="checkbox" checked={o.target_reasoning} name="target-reasoning"
-                    onchange={set(|o, i| o.target_reasoning = i.checked())} />{ " target" }</label>
-                <label title="a target split's 'keep off the goal' child bans every robot crossing that goal later, not only the conflict's (off by default in the playground: see the README)">
-                    <input type="checkbox" checked={o.shared_target_reasoning} name="shared-target-reasoning"
-                    onchange={set(|o, i| o.shared_target_reasoning = i.checked())} />{ " shared target" }</label>
-                <label title="two robots crossing an open area on shortest paths: split once with a barrier each">
-                    <input type="checkbox" checked={o.rectangle_reasoning} name="rectangle-reasoning"
-                    onchange={set(|o, i| o.rectangle_reasoning = i.checked())} />{ " rectangle" }</label>
-                <label title="two robots meeting head-on in a corridor: split once on who gets through first">
-                    <input type="checkbox" checked={o.corridor_reasoning} name="corridor-reasoning"
-                    onchange={set(|o, i| o.corridor_reasoning = i.checked())} />{ " corridor" }</label>
-                <label title="two robots meeting head-on where each has only one shortest way are split once, as in a corridor of length 1 (off by default in the playground: see the README)">
-                    <input type="checkbox" checked={o.pseudo_corridor_reasoning} name="pseudo-corridor-reasoning"
-                    onchange={set(|o, i| o.pseudo_corridor_reasoning = i.checked())} />{ " pseudo-corridor" }</label>
+                { switch("target-reasoning", "a robot met on its goal after it arrived: split as 'it finishes later' / 'the other keeps off that goal'", "target", |o| &mut o.target_reasoning) }
+                { switch("shared-target-reasoning", "a target split's 'keep off the goal' child bans every robot crossing that goal later, not only the conflict's (off by default in the playground: see the README)", "shared target", |o| &mut o.shared_target_reasoning) }
+                { switch("rectangle-reasoning", "two robots crossing an open area on shortest paths: split once with a barrier each", "rectangle", |o| &mut o.rectangle_reasoning) }
+                { switch("corridor-reasoning", "two robots meeting head-on in a corridor: split once on who gets through first", "corridor", |o| &mut o.corridor_reasoning) }
+                { switch("pseudo-corridor-reasoning", "two robots meeting head-on where each has only one shortest way are split once, as in a corridor of length 1 (off by default in the playground: see the README)", "pseudo-corridor", |o| &mut o.pseudo_corridor_reasoning) }
             </span>
             if let Some(w) = w {
                 <label>{ format!("w = {:.2} ", w.get()) }
