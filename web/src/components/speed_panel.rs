@@ -32,10 +32,10 @@ const RUNS: usize = 3;
 /// A timing in progress or done.
 #[derive(Clone, PartialEq)]
 enum Timing {
-    /// The runs finished so far (ms each), and the steps (CBS nodes, the root included) and
-    /// planning time of the one under way.
+    /// The run under way (1 to [`RUNS`]), its steps (CBS nodes, the root included) and its
+    /// planning time so far.
     Running {
-        done: Vec<f64>,
+        run: usize,
         steps: u64,
         ms: f64,
     },
@@ -82,7 +82,7 @@ impl Job {
 
     fn progress(&self) -> Timing {
         Timing::Running {
-            done: self.done.clone(),
+            run: self.done.len() + 1,
             steps: self.steps,
             ms: self.ms,
         }
@@ -170,8 +170,8 @@ pub fn SpeedPanel() -> Html {
                                       {RUNS} runs; compare with planlab bench natively (docs/planners.md).") }</p>
             { match &*timing {
                 None => html! {},
-                Some(Timing::Running { done, steps, ms }) => html! {
-                    <p class="progress" role="status">{ format!("run {} of {RUNS}: {steps} steps, {ms:.0} ms so far", done.len() + 1) }</p>
+                Some(Timing::Running { run, steps, ms }) => html! {
+                    <p class="progress" role="status">{ format!("run {run} of {RUNS}: {steps} steps, {ms:.0} ms so far") }</p>
                 },
                 Some(Timing::Done { runs, nodes, sum_of_costs }) => {
                     let fastest = runs.iter().copied().fold(f64::INFINITY, f64::min);
