@@ -167,7 +167,7 @@ test('the staged plan of the lab pair: its seam conflict marked on the timeline 
 });
 
 // Issue 14: the same CBS in the page as natively. The page times one benchmark instance
-// (32 × 32, 40 robots) three times in frame-sized slices; the nodes it expands must be the
+// (32 × 32, 40 robots) three times in a worker of its own; the nodes it expands must be the
 // native run's, and the fastest of three runs each way is printed side by side (a
 // measurement, not an assertion).
 test('CBS on a benchmark instance in this browser: the native run\'s nodes, and its time next to native', async () => {

@@ -72,6 +72,10 @@ impl Link {
     pub fn new(send: impl Fn(Request) + 'static) -> Link {
         Link(Rc::new(send))
     }
+
+    pub fn send(&self, request: Request) {
+        (self.0)(request);
+    }
 }
 
 impl PartialEq for Link {
@@ -429,7 +433,7 @@ impl Reducible for Planner {
         let (next, requests) = self.apply(action);
         if let Some(link) = &next.link {
             for request in requests {
-                (link.0)(request);
+                link.send(request);
             }
         }
         Rc::new(next)

@@ -177,7 +177,7 @@ impl PlannerSession {
                 algorithm,
                 options,
                 pace,
-            } => self.start(run, scenario, algorithm, options, pace),
+            } => self.start(run, scenario, algorithm, options, pace, clock),
             Request::Step if !self.done => {
                 self.pace = Pace::Paused;
                 self.advance(1, f64::INFINITY, clock);
@@ -215,6 +215,8 @@ impl PlannerSession {
         }
     }
 
+    /// Sets the search up; what building the planner takes (its distance tables) counts as
+    /// planning time, as `planlab bench` counts it.
     fn start(
         &mut self,
         run: u64,
@@ -222,7 +224,9 @@ impl PlannerSession {
         algorithm: Algorithm,
         options: PlannerOptions,
         pace: Pace,
+        clock: &mut dyn FnMut() -> f64,
     ) {
+        let began = clock();
         *self = PlannerSession {
             run,
             pace,
@@ -233,7 +237,10 @@ impl PlannerSession {
             return self.fail(why);
         }
         match front::planner(&scenario, algorithm, options) {
-            Ok(planner) => self.search = Some(planner),
+            Ok(planner) => {
+                self.search = Some(planner);
+                self.elapsed_ms = clock() - began;
+            }
             Err(problems) => self.fail(problems.first().map_or_else(
                 || "the scenario cannot be planned".into(),
                 |p| p.to_string(),

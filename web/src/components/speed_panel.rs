@@ -1,23 +1,29 @@
 //! "Speed in this browser": times optimal CBS (every improvement on, as `planlab plan --algo
 //! cbs`) on one instance of the benchmark set — 32 × 32 with 20 % walls and 40 robots,
-//! `map_32by32_obst204_agents40_ex10.yaml`, compiled in — through the same front door the
-//! planner panel uses, in frame-sized slices so the page keeps drawing. It runs the instance
-//! [`RUNS`] times back to back and shows each run and the fastest: the first also pays for
-//! the browser's warm-up of the code (it was the slowest by 3–32 % in docs/planners.md's
-//! session 8), as criterion warms up before it times. A run's time is the sum of its slices
-//! (planning only, not the frames between), so it compares with what `planlab bench --filter
-//! agents40_ex10` prints natively; the nodes expanded must be the native run's exactly (the
-//! e2e test checks both, docs/planners.md has the figures).
+//! `map_32by32_obst204_agents40_ex10.yaml`, compiled in — in a Web Worker of its own, the
+//! planner worker (`planner_worker`) that the planner panel uses, at Run pace. It runs the
+//! instance [`RUNS`] times back to back and shows each run and the fastest: the first also
+//! pays for the browser's warm-up of the code (it was the slowest by 3–32 % in
+//! docs/planners.md's session 8), as criterion warms up before it times. A run's time is the
+//! session's planning time (setting the search up and its slices, not the yields between
+//! them), so it compares with what `planlab bench --filter agents40_ex10` prints natively;
+//! the nodes expanded must be the native run's exactly (the e2e test checks both,
+//! docs/planners.md has the figures).
+//!
+//! Its own worker, not the page's thread (where it ran until session 9) nor the planner
+//! panel's worker: between the page's frame-sized slices the browser drew, and the run came
+//! out 1.3–1.7× native; a worker's slices run back to back, and the planner panel is not
+//! held up meanwhile.
 
-use crate::browser::now_ms;
-use crate::frame_budget::{run_slice, Flow, FRAME_BUDGET_MS};
-use crate::frame_loop::FrameLoop;
+use crate::planner::Link;
+use crate::planner_worker::connect;
+use crate::session::{Finished, Pace, Request, Update};
 use planlab::io::read_scenario;
 use planlab::scenario::Scenario;
 use planlab::search::cbs::CbsOptions;
-use planlab::search::outcome::Outcome;
-use planlab::search::planner::{planner, Algorithm, PlannerOptions};
-use planlab::stepper::{Step, Stepper};
+use planlab::search::planner::{Algorithm, PlannerOptions};
+use std::cell::RefCell;
+use std::rc::{Rc, Weak};
 use yew::prelude::*;
 
 /// The instance timed, as the benchmark set has it.
@@ -32,11 +38,11 @@ const RUNS: usize = 3;
 /// A timing in progress or done.
 #[derive(Clone, PartialEq)]
 enum Timing {
-    /// The run under way (1 to [`RUNS`]), its steps (CBS nodes, the root included) and its
-    /// planning time so far.
+    /// The run under way (1 to [`RUNS`]), its CBS nodes expanded and its planning time so
+    /// far, as the worker last said.
     Running {
-        run: usize,
-        steps: u64,
+        run: u64,
+        nodes: u64,
         ms: f64,
     },
     /// Every run's planning time in ms, and what each found (the same every run).
@@ -48,115 +54,92 @@ enum Timing {
     Failed(String),
 }
 
-/// The run under way, with its steps and planning time so far, and the runs done.
-struct Job {
+/// The worker (spawned at the first timing, kept for the next), the run under way and the
+/// runs done.
+struct Bench {
+    link: Option<Link>,
     scenario: Scenario,
-    search: planlab::search::planner::Planner,
-    steps: u64,
-    ms: f64,
+    run: u64,
     done: Vec<f64>,
 }
 
-impl Job {
-    /// A fresh search of the instance, as `planlab bench --algo cbs` runs it (so the node
-    /// counts can be compared); its time so far is what setting it up took (bench times
-    /// that too).
-    fn start(scenario: Scenario, done: Vec<f64>) -> Result<Job, String> {
-        let began = now_ms();
+impl Bench {
+    /// Asks the worker for run `run`, a fresh search as `planlab bench --algo cbs` runs it
+    /// (so the node counts can be compared).
+    fn start(&mut self, run: u64) -> Timing {
+        self.run = run;
         let options = PlannerOptions {
             cbs: CbsOptions::all_improvements(),
             ..PlannerOptions::default()
         };
-        let search = planner(&scenario, Algorithm::Cbs, options).map_err(|problems| {
-            let text: Vec<String> = problems.iter().map(ToString::to_string).collect();
-            text.join("; ")
-        })?;
-        Ok(Job {
-            ms: now_ms() - began,
-            scenario,
-            search,
-            steps: 0,
-            done,
-        })
+        if let Some(link) = &self.link {
+            link.send(Request::Start {
+                run,
+                scenario: self.scenario.clone(),
+                algorithm: Algorithm::Cbs,
+                options,
+                pace: Pace::Run,
+            });
+        }
+        Timing::Running {
+            run,
+            nodes: 0,
+            ms: 0.0,
+        }
     }
 
-    fn progress(&self) -> Timing {
-        Timing::Running {
-            run: self.done.len() + 1,
-            steps: self.steps,
-            ms: self.ms,
+    /// What the worker's `update` changes: the progress, or the next run, or the end.
+    fn heard(&mut self, update: &Update) -> Option<Timing> {
+        if update.run != self.run {
+            return None;
         }
+        Some(match &update.finished {
+            None => Timing::Running {
+                run: self.run,
+                nodes: update.expansions,
+                ms: update.elapsed_ms,
+            },
+            Some(Finished::Solved { statistics, .. }) => {
+                self.done.push(update.elapsed_ms);
+                if self.done.len() < RUNS {
+                    self.start(self.run + 1)
+                } else {
+                    Timing::Done {
+                        runs: std::mem::take(&mut self.done),
+                        nodes: statistics.high_level_expanded,
+                        sum_of_costs: statistics.sum_of_costs,
+                    }
+                }
+            }
+            Some(Finished::Failed(why)) => Timing::Failed(why.clone()),
+        })
     }
 }
 
 #[function_component]
 pub fn SpeedPanel() -> Html {
     let timing = use_state(|| None::<Timing>);
-    let job = use_mut_ref(|| None::<Job>);
+    let bench = use_mut_ref(|| None::<Bench>);
     let running = matches!(*timing, Some(Timing::Running { .. }));
-    // While timing, each frame gives the search one budget's slice.
-    {
-        let (timing, job) = (timing.clone(), job.clone());
-        use_effect_with(running, move |&running| {
-            let frames = running.then(|| {
-                FrameLoop::start(move |_| {
-                    let mut held = job.borrow_mut();
-                    let Some(j) = held.as_mut() else { return };
-                    let mut finished = None;
-                    let slice = run_slice(u64::MAX, FRAME_BUDGET_MS, &mut now_ms, || {
-                        match j.search.step() {
-                            Step::Working(_) => Flow::More,
-                            Step::Finished(outcome) => {
-                                finished = Some(outcome);
-                                Flow::Stop
-                            }
-                        }
-                    });
-                    j.steps += slice.units;
-                    j.ms += slice.elapsed_ms;
-                    let next = match finished {
-                        None => j.progress(),
-                        Some(Outcome::Solved(solution)) => {
-                            j.done.push(j.ms);
-                            if j.done.len() < RUNS {
-                                let done = std::mem::take(&mut j.done);
-                                match Job::start(j.scenario.clone(), done) {
-                                    Ok(again) => {
-                                        *j = again;
-                                        j.progress()
-                                    }
-                                    Err(why) => Timing::Failed(why),
-                                }
-                            } else {
-                                Timing::Done {
-                                    runs: j.done.clone(),
-                                    nodes: solution.statistics.high_level_expanded,
-                                    sum_of_costs: solution.statistics.sum_of_costs,
-                                }
-                            }
-                        }
-                        Some(other) => Timing::Failed(other.describe()),
-                    };
-                    timing.set(Some(next));
-                })
-            });
-            move || drop(frames)
-        });
-    }
     let on_time = {
-        let (timing, job) = (timing.clone(), job.clone());
+        let (timing, bench) = (timing.clone(), bench.clone());
         Callback::from(move |_: MouseEvent| {
             let scenario = match read_scenario(INSTANCE) {
                 Ok(s) => s,
                 Err(e) => return timing.set(Some(Timing::Failed(e.to_string()))),
             };
-            match Job::start(scenario, Vec::new()) {
-                Ok(started) => {
-                    timing.set(Some(started.progress()));
-                    *job.borrow_mut() = Some(started);
-                }
-                Err(why) => timing.set(Some(Timing::Failed(why))),
-            }
+            let mut held = bench.borrow_mut();
+            let link = held
+                .take()
+                .and_then(|b| b.link)
+                .unwrap_or_else(|| spawn_worker(Rc::downgrade(&bench), timing.clone()));
+            let fresh = held.insert(Bench {
+                link: Some(link),
+                scenario,
+                run: 0,
+                done: Vec::new(),
+            });
+            timing.set(Some(fresh.start(1)));
         })
     };
     html! {
@@ -167,11 +150,11 @@ pub fn SpeedPanel() -> Html {
                     { "Time CBS on a benchmark" }</button>
             </div>
             <p class="note">{ format!("Optimal CBS (every improvement) on {INSTANCE_NAME}: 32 × 32, 40 robots, \
-                                      {RUNS} runs; compare with planlab bench natively (docs/planners.md).") }</p>
+                                      {RUNS} runs in a worker; compare with planlab bench natively (docs/planners.md).") }</p>
             { match &*timing {
                 None => html! {},
-                Some(Timing::Running { run, steps, ms }) => html! {
-                    <p class="progress" role="status">{ format!("run {run} of {RUNS}: {steps} steps, {ms:.0} ms so far") }</p>
+                Some(Timing::Running { run, nodes, ms }) => html! {
+                    <p class="progress" role="status">{ format!("run {run} of {RUNS}: {nodes} nodes expanded, {ms:.0} ms so far") }</p>
                 },
                 Some(Timing::Done { runs, nodes, sum_of_costs }) => {
                     let fastest = runs.iter().copied().fold(f64::INFINITY, f64::min);
@@ -188,4 +171,19 @@ pub fn SpeedPanel() -> Html {
             } }
         </section>
     }
+}
+
+/// The panel's worker: what it says moves `bench` on and is shown through `timing`. The
+/// worker holds `bench` weakly, since `bench` holds the worker.
+fn spawn_worker(
+    bench: Weak<RefCell<Option<Bench>>>,
+    timing: UseStateHandle<Option<Timing>>,
+) -> Link {
+    connect(move |update: Update| {
+        let Some(bench) = bench.upgrade() else { return };
+        let next = bench.borrow_mut().as_mut().and_then(|b| b.heard(&update));
+        if let Some(next) = next {
+            timing.set(Some(next));
+        }
+    })
 }
