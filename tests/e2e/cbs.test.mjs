@@ -5,6 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
 import path from 'node:path';
 import {
   sharedPlayground, scratchDir, openPlayground, screenshot, showMode, clickCell, dragCells, walls, eventually,
@@ -366,6 +367,54 @@ test('two rooms, one door: classic CBS and every improvement, one click each, an
   // without pseudo-corridor reasoning, the playground's default).
   assert.equal(await page.locator('[data-stat=expansions]').innerText(), '13');
   assert.match(await page.locator('[data-outcome=solved]').innerText(), /lab cost 48/);
+  assert.deepEqual(page.pageErrors, []);
+  await page.close();
+});
+
+// Issue 14: EECBS is one more planner with a w slider; its CT view lists the focal list, and
+// its plan says (on the page and in the file it exports) the proven lower bound and the
+// ratio, as `planlab plan --algo eecbs` writes them.
+test('EECBS with w = 1.5: the slider, the focal list, the bound and ratio on the page and in the file', async () => {
+  const page = await openPlayground(browser.context, server.url);
+  await page.selectOption('select[aria-label="Load an example scenario"]', { label: 'Two rooms, one door' });
+  await page.waitForFunction(() => document.querySelectorAll('rect.cell').length === 45);
+  await page.selectOption('select[aria-label="Planner"]', 'eecbs');
+  const slider = page.locator('input[name=suboptimality]');
+  await slider.evaluate((input) => {
+    input.value = '1.5';
+    input.dispatchEvent(new Event('change', { bubbles: true }));
+  });
+  await eventually(async () => assert.match(await page.locator('.cbs-options').innerText(), /w = 1\.50/));
+  // The root's expansion leaves its children on the focal list.
+  await page.click('[data-cmd=plan-step]');
+  await page.click('[data-cmd=plan-step]');
+  const focal = page.locator('.focal-list');
+  await focal.waitFor();
+  assert.ok(Number(await focal.getAttribute('data-focal')) >= 1);
+  assert.match(await focal.innerText(), /^focal list \(\d+ nodes?, dashed; best first\): #\d+/);
+  await screenshot(page, '35-eecbs-focal-list');
+  await page.click('[data-cmd=plan-run]');
+  const solved = page.locator('[data-outcome=solved]');
+  await solved.waitFor({ timeout: 30000 });
+  const [, soc, ratio, bound] = (await solved.innerText())
+    .match(/Sum of costs (\d+), at most (\d+\.\d+) × the optimum \(proven lower bound (\d+)\)\./)
+    .map(Number);
+  assert.ok(ratio <= 1.5 && Math.abs(ratio - soc / bound) < 1e-3, `${soc} / ${bound} = ${ratio}`);
+  // Two rooms' optimal sum of costs is 44 (lab cost 48 in the test above): the plan is
+  // within w of it, and the bound is at most it.
+  assert.ok(soc <= 1.5 * 44 && bound <= 44, `sum of costs ${soc}, bound ${bound}`);
+  const file = await download(page, '[data-cmd=export-plan]', 'eecbs_output.yaml');
+  const written = fs.readFileSync(file, 'utf8');
+  assert.match(written, new RegExp(`lower_bound: ${bound}\\n`));
+  if (process.env.PLANLAB_CLI) {
+    const env = path.join(process.cwd(), 'static/scenarios/two_rooms_one_door.yaml');
+    const cli = path.join(dir, 'eecbs_cli.yaml');
+    execFileSync(process.env.PLANLAB_CLI, ['plan', env, '--algo', 'eecbs', '--suboptimality', '1.5', '-o', cli]);
+    const statistic = (text, name) => text.match(new RegExp(`${name}: (\\S+)`))[1];
+    for (const name of ['sum_of_costs', 'lower_bound', 'suboptimality_ratio', 'high_level_expanded']) {
+      assert.equal(statistic(written, name), statistic(fs.readFileSync(cli, 'utf8'), name), name);
+    }
+  }
   assert.deepEqual(page.pageErrors, []);
   await page.close();
 });

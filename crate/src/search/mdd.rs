@@ -30,6 +30,16 @@ impl Mdd {
             .then_some(first)
     }
 
+    /// Memory the MDD takes: itself, its levels' buffers and its shared-pointer box.
+    pub fn bytes(&self) -> u64 {
+        let levels: usize = self
+            .levels
+            .iter()
+            .map(|level| std::mem::size_of_val(level) + level.capacity() * 4)
+            .sum();
+        (std::mem::size_of::<Mdd>() + 16 + levels) as u64
+    }
+
     /// The path cost C the MDD was built for, in time steps.
     pub fn cost(&self) -> u32 {
         self.levels.len() as u32 - 1

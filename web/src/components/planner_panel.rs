@@ -74,11 +74,23 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
     };
     let disabled = blocked.is_some() || finished;
     let outcome = match (&p.result, current) {
-        (Some(Ok(plan)), true) if p.violations.is_empty() => html! {
-            <p class="outcome ok" data-outcome="solved">
-                { format!("Solved: lab cost {}, makespan {}.", plan.lab_cost(), plan.makespan()) }
-            </p>
-        },
+        (Some(Ok(plan)), true) if p.violations.is_empty() => {
+            // A bounded-suboptimal plan says how far from optimal it can be, as `planlab
+            // plan --algo eecbs` does.
+            let bound = p.statistics.as_ref().and_then(|s| {
+                Some(format!(
+                    " Sum of costs {}, at most {:.3} × the optimum (proven lower bound {}).",
+                    s.sum_of_costs,
+                    s.suboptimality_ratio()?,
+                    s.lower_bound?
+                ))
+            });
+            html! {
+                <p class="outcome ok" data-outcome="solved">
+                    { format!("Solved: lab cost {}, makespan {}.{}", plan.lab_cost(), plan.makespan(), bound.unwrap_or_default()) }
+                </p>
+            }
+        }
         // Planned, but not a plan the robots can drive: said as `planlab plan` says it
         // (which exits 1 for it), never as a green "Solved".
         (Some(Ok(plan)), true) => html! {

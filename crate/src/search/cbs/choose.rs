@@ -156,14 +156,8 @@ impl CbsCore {
             ConflictClass::NonCardinal
         };
         let split = self.split_for(id, c, class);
-        if self.splits.len() == self.splits.capacity()
-            && 2 * self.memo_bytes() > self.split_memo_limit
-        {
-            // Full, and growing would double it past its share: start it afresh (a split is
-            // a function of its key, so only time is lost, and the tree keeps the memory).
-            self.splits = Default::default();
-        }
-        self.splits.insert(key, split);
+        // A split is a function of its key, and the split itself holds nothing outside it.
+        self.splits.insert(key, split, 0);
         split
     }
 

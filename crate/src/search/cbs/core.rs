@@ -6,6 +6,7 @@
 
 use super::choose::{Reasoning, Split};
 use super::conflict::{all_conflicts, updated_conflicts, Conflict, ConflictClass};
+use super::memo::{map_bytes, CappedMemo};
 use super::tree::{AgentPath, ConstraintTree, CtNode};
 use super::CbsOptions;
 use crate::fast_hash::{FastHasher, FastMap};
@@ -28,10 +29,11 @@ const PAIR_SEARCH_NODES: u64 = 16;
 /// map on a 32 × 32 grid.
 const DISTANCE_MEMO_BYTES: u64 = 4 << 20;
 
-/// The most the memo of conflict splits may take (it counts against the search's memory
-/// limit with the tree): a quarter of the limit. On a crowded map it holds millions of
-/// splits, and it doubled past the limit while the tree still had room (8x8, 20 robots).
-const SPLIT_MEMO_BYTES: u64 = SEARCH_MEMORY_LIMIT / 4;
+/// The most the memo of conflict splits may take, and the most the memo of MDDs may (each
+/// counts against the search's memory limit with the tree and the other tables): a quarter
+/// of the limit each. On a crowded map the splits memo holds millions of splits, and it
+/// doubled past the limit while the tree still had room (8x8, 20 robots).
+const MEMO_BYTES: u64 = SEARCH_MEMORY_LIMIT / 4;
 
 /// The WDG weight of a pair that has no joint plan: larger than any real extra cost, small
 /// enough that sums over a thousand robots cannot overflow.
@@ -114,7 +116,8 @@ pub(crate) struct CbsCore {
     pub frontier: Box<dyn Frontier>,
     pub low: SpaceTimeSearch,
     mdd_builder: MddBuilder,
-    mdds: FastMap<(usize, u32), Rc<Mdd>>,
+    /// Each path's MDD, by (robot, path origin), capped at [`MEMO_BYTES`].
+    pub(super) mdds: CappedMemo<(usize, u32), Rc<Mdd>>,
     /// WDG edge weights, by (robots, constraint sets): the same pair under the same
     /// constraints recurs in many branches (CBS resolves the same conflicts in different
     /// orders), and there its two-robot search has the same answer (CBSH2-RTC's lookup
@@ -135,10 +138,8 @@ pub(crate) struct CbsCore {
     /// The split (with its class) found for a conflict between two paths, by (conflict,
     /// path serials): a conflict between two paths no split replanned is classified and
     /// reasoned about once, not at every node below (as CBSH2-RTC copies the parent's
-    /// classified conflicts).
-    pub(super) splits: FastMap<(Conflict, u32, u32), Split>,
-    /// The most `splits` may take: [`SPLIT_MEMO_BYTES`] (tests set less).
-    pub(super) split_memo_limit: u64,
+    /// classified conflicts). Capped at [`MEMO_BYTES`].
+    pub(super) splits: CappedMemo<(Conflict, u32, u32), Split>,
     /// The serial the next path gets.
     next_serial: u32,
     /// Steps from every cell to a cell, by that cell (corridor reasoning's travel times ask
@@ -166,14 +167,13 @@ impl CbsCore {
             frontier,
             low: SpaceTimeSearch::default(),
             mdd_builder: MddBuilder::default(),
-            mdds: FastMap::default(),
+            mdds: CappedMemo::new(MEMO_BYTES),
             pair_weights: FastMap::default(),
             dependencies: FastMap::default(),
             constraint_sets: FastMap::default(),
             set_ids: FastMap::default(),
             shortest: FastMap::default(),
-            splits: FastMap::default(),
-            split_memo_limit: SPLIT_MEMO_BYTES,
+            splits: CappedMemo::new(MEMO_BYTES),
             next_serial: 0,
             distances: Rc::default(),
             statistics: Statistics::default(),
@@ -207,10 +207,23 @@ impl CbsCore {
         }))
     }
 
-    /// Bytes the split memo's buckets hold (entries and control bytes, 7/8 full at most).
-    pub(super) fn memo_bytes(&self) -> u64 {
-        let entry = std::mem::size_of::<((Conflict, u32, u32), Split)>() + 1;
-        (self.splits.capacity() * entry * 8 / 7) as u64
+    /// Bytes the memo tables hold, counted with the tree against the memory limit.
+    fn memo_bytes(&self) -> u64 {
+        // A set id's entry in `set_ids` is a vector that almost always holds one id: its
+        // first push allocates room for four (32 bytes).
+        let set_id_lists = self.set_ids.len() as u64 * 32;
+        let distances =
+            self.distances.borrow().len() as u64 * self.instance.grid.cell_count() as u64 * 4;
+        self.splits.bytes()
+            + self.mdds.bytes()
+            + map_bytes(&self.pair_weights)
+            + map_bytes(&self.dependencies)
+            + map_bytes(&self.constraint_sets)
+            + map_bytes(&self.set_ids)
+            + set_id_lists
+            + map_bytes(&self.shortest)
+            + map_bytes(&self.distances.borrow())
+            + distances
     }
 
     /// Steps from every cell to `target`, memoised up to [`DISTANCE_MEMO_BYTES`].
@@ -290,7 +303,8 @@ impl CbsCore {
             &constraints,
             path.cost() as u32,
         ));
-        self.mdds.insert((agent, path.origin), Rc::clone(&mdd));
+        self.mdds
+            .insert((agent, path.origin), Rc::clone(&mdd), mdd.bytes());
         mdd
     }
 
@@ -456,8 +470,11 @@ impl CbsCore {
         if self.optimal() {
             // The pair search's root has these paths under these constraints: their MDDs
             // are the ones this search built already.
-            sub.mdds.insert((0, 0), self.mdd(id, a));
-            sub.mdds.insert((1, 0), self.mdd(id, b));
+            for (local, robot) in [(0, a), (1, b)] {
+                let mdd = self.mdd(id, robot);
+                // Shared with this search's memo, which counts it.
+                sub.mdds.insert((local, 0), mdd, 0);
+            }
         }
         let given = self.optimal().then(|| {
             [&pa, &pb]
@@ -569,7 +586,7 @@ impl CbsCore {
         }
         let n = self.tree.len();
         if let Err(too_big) = budget::check(
-            || format!("the constraint tree ({n} nodes so far)"),
+            || format!("the constraint tree and its memo tables ({n} nodes so far)"),
             self.tree.bytes + self.memo_bytes(),
             &self.instance.grid,
             None,

@@ -26,6 +26,7 @@ mod choose;
 mod conflict;
 pub(crate) mod core;
 mod corridor;
+mod memo;
 mod narration;
 mod rectangle;
 pub(crate) mod tree;
@@ -417,14 +418,15 @@ mod tests {
         Rc::new(SearchInstance::new(&read_scenario(yaml).unwrap()).unwrap())
     }
 
-    /// A split memo that may hold almost nothing is started afresh whenever it fills, and
-    /// the search is the same: the memo only saves time.
+    /// Split and MDD memos that may hold almost nothing are started afresh whenever they
+    /// fill, and the search is the same: the memos only save time.
     #[test]
-    fn a_split_memo_started_afresh_when_full_changes_nothing_but_its_size() {
+    fn memos_started_afresh_when_full_change_nothing_but_their_size() {
         let options = CbsOptions::all_improvements();
         let mut roomy = Cbs::new(crowded(), options);
         let mut cramped = Cbs::new(crowded(), options);
-        cramped.core.split_memo_limit = 0;
+        cramped.core.splits.set_limit(0);
+        cramped.core.mdds.set_limit(0);
         let (a, b) = (roomy.run_to_end(), cramped.run_to_end());
         let (Outcome::Solved(a), Outcome::Solved(b)) = (&a, &b) else {
             panic!("{a:?} / {b:?}");
@@ -444,5 +446,7 @@ mod tests {
             "{}",
             cramped.core.splits.len()
         );
+        assert!(roomy.core.mdds.len() > 100, "{}", roomy.core.mdds.len());
+        assert!(cramped.core.mdds.len() < 8, "{}", cramped.core.mdds.len());
     }
 }
