@@ -99,10 +99,12 @@ const WORKLOADS = [
     },
   },
   {
-    name: 'compare: all five planners',
+    name: 'compare: all five, 10 000 samples per stage',
     setup: async (page) => {
       await showMode(page, 'compare');
       await page.click('#compare-cbs-rrt');
+      // Five times the default, so the comparison runs for seconds rather than a few frames.
+      await page.fill('#compare-samples', '10000');
     },
     work: async (page) => {
       await page.click('#compare-run');

@@ -4,9 +4,10 @@
 //! starts, fetch points, goals, paths, trees). The clock is passed in, since library code
 //! never reads one (`Instant` natively, `performance.now()` in the browser).
 
+use super::alone::PlanAlone;
 use super::ccbs::{Ccbs, Progress};
 use super::geometry::Point;
-use super::{cbs_result, cbs_search, plan, ContinuousAlgo, Params, PlanFailure, Stats};
+use super::{alone_search, cbs_result, cbs_search, ContinuousAlgo, Params, PlanFailure, Stats};
 use crate::palette::robot_colour;
 use crate::plan::Plan;
 use crate::scenario::Scenario;
@@ -38,7 +39,8 @@ pub fn compare(
 
 /// The comparison as a stepper, so that the page can spread it over frames: one step is one
 /// piece of one planner's work — a CBS planner's roadmap piece, low-level search or node
-/// ([`Ccbs::advance`]), or a whole RRT / RRT* plan (robots planned alone, quick) — and the
+/// ([`Ccbs::advance`]), or [`SAMPLES_PER_PIECE`] tree samples of RRT / RRT* planning each
+/// robot alone ([`PlanAlone`]; a whole plan at 10 000 samples per stage was a 100 ms frame) — and the
 /// step that finishes a planner carries its [`Entry`]. A planner's time is the sum of its
 /// steps' times on the clock `C` (the page's frames in between are not counted), so it
 /// matches what [`compare`] measures in one go. The clock only measures: what is planned
@@ -46,12 +48,37 @@ pub fn compare(
 pub struct Comparison<C> {
     scenario: Scenario,
     pending: VecDeque<ContinuousAlgo>,
-    /// The CBS planner being stepped, with the time spent on it so far.
-    current: Option<(ContinuousAlgo, Ccbs, f64)>,
+    /// The planner being stepped, with the time spent on it so far.
+    current: Option<(ContinuousAlgo, Search, f64)>,
     entries: Vec<Entry>,
     params: Params,
     seed: u64,
     clock: C,
+}
+
+/// Tree samples in one piece of RRT / RRT* work: a fraction of a millisecond, so a frame's
+/// budget is kept, and few enough clock reads that they do not add to the time measured.
+const SAMPLES_PER_PIECE: u64 = 64;
+
+/// A planner's search, stepped.
+enum Search {
+    /// The CBS planners: the robots planned together.
+    Together(Box<Ccbs>),
+    /// RRT and RRT*: each robot on its own.
+    Alone(Box<PlanAlone>),
+}
+
+impl Search {
+    /// One piece of work; the planner's result once it has finished.
+    fn advance(&mut self, scenario: &Scenario) -> Option<Result<(Plan, Stats), PlanFailure>> {
+        match self {
+            Search::Together(cbs) => match cbs.advance() {
+                Progress::Step(Step::Finished(outcome)) => Some(cbs_result(scenario, cbs, outcome)),
+                Progress::Step(Step::Working(_)) | Progress::Partial => None,
+            },
+            Search::Alone(alone) => alone.run_steps(SAMPLES_PER_PIECE),
+        }
+    }
 }
 
 impl<C: FnMut() -> f64> Comparison<C> {
@@ -110,16 +137,13 @@ impl<C: FnMut() -> f64> Stepper for Comparison<C> {
 
     fn step(&mut self) -> Step<Option<Entry>, Vec<Entry>> {
         let started = (self.clock)();
-        if let Some((algo, mut cbs, spent)) = self.current.take() {
-            let progress = cbs.advance();
+        if let Some((algo, mut search, spent)) = self.current.take() {
+            let finished = search.advance(&self.scenario);
             let spent = spent + (self.clock)() - started;
-            return match progress {
-                Progress::Step(Step::Finished(outcome)) => {
-                    let result = cbs_result(&self.scenario, &cbs, outcome);
-                    Step::Working(Some(self.record(algo, spent, result)))
-                }
-                Progress::Step(Step::Working(_)) | Progress::Partial => {
-                    self.current = Some((algo, cbs, spent));
+            return match finished {
+                Some(result) => Step::Working(Some(self.record(algo, spent, result))),
+                None => {
+                    self.current = Some((algo, search, spent));
                     Step::Working(None)
                 }
             };
@@ -127,22 +151,19 @@ impl<C: FnMut() -> f64> Stepper for Comparison<C> {
         let Some(algo) = self.pending.pop_front() else {
             return Step::Finished(self.entries.clone());
         };
-        match algo.stage_choice() {
-            Some(choice) => match cbs_search(&self.scenario, &choice, &self.params, self.seed) {
-                Ok(cbs) => {
-                    self.current = Some((algo, cbs, (self.clock)() - started));
-                    Step::Working(None)
-                }
-                Err(failure) => {
-                    let spent = (self.clock)() - started;
-                    Step::Working(Some(self.record(algo, spent, Err(failure))))
-                }
-            },
-            None => {
-                let result = plan(&self.scenario, &algo, &self.params, self.seed);
-                let spent = (self.clock)() - started;
-                Step::Working(Some(self.record(algo, spent, result)))
+        let search = match algo.stage_choice() {
+            Some(choice) => cbs_search(&self.scenario, &choice, &self.params, self.seed)
+                .map(|cbs| Search::Together(Box::new(cbs))),
+            None => alone_search(&self.scenario, &algo, &self.params, self.seed)
+                .map(|alone| Search::Alone(Box::new(alone))),
+        };
+        let spent = (self.clock)() - started;
+        match search {
+            Ok(search) => {
+                self.current = Some((algo, search, spent));
+                Step::Working(None)
             }
+            Err(failure) => Step::Working(Some(self.record(algo, spent, Err(failure)))),
         }
     }
 }
@@ -334,6 +355,7 @@ fn xml_escape(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::continuous::plan;
     use crate::continuous::test_support::lab_grid;
     use crate::grid::Cell;
     use crate::scenario::Agent;
@@ -354,17 +376,23 @@ mod tests {
         let algos = [ContinuousAlgo::CbsRrt, ContinuousAlgo::Rrt];
         let mut comparison = Comparison::new(scenario.clone(), &algos, params, 3, || 0.0);
         assert_eq!(comparison.pending().count(), 2);
-        let (mut steps, mut finished) = (0, Vec::new());
+        // The steps each planner took, and the planners in the order they finished.
+        let (mut steps, mut finished) = (vec![0], Vec::new());
         let entries = loop {
+            *steps.last_mut().unwrap() += 1;
             match comparison.step() {
-                Step::Working(Some(entry)) => finished.push(entry.algo.clone()),
+                Step::Working(Some(entry)) => {
+                    finished.push(entry.algo.clone());
+                    steps.push(0);
+                }
                 Step::Working(None) => {}
                 Step::Finished(entries) => break entries,
             }
-            steps += 1;
         };
-        // CBS over RRT took many pieces (roadmaps, low-level searches, nodes), not one.
-        assert!(steps > 4, "{steps} steps");
+        // CBS over RRT took many pieces (roadmaps, low-level searches, nodes), not one; RRT
+        // a piece per 64 of its 2 × 600 tree samples (two robots, one stage each).
+        assert!(steps[0] > 4, "{steps:?} steps");
+        assert_eq!(steps[1], (2 * 600usize).div_ceil(64), "{steps:?} steps");
         assert_eq!(finished, algos);
         assert_eq!(comparison.pending().count(), 0);
         for (entry, algo) in entries.iter().zip(&algos) {

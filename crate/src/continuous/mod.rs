@@ -6,6 +6,7 @@
 //! [`Plan`] whose waypoints are at whole time steps, one per step, and whose linear
 //! interpolation is exactly the motion that was checked.
 
+pub mod alone;
 pub mod bench;
 pub mod bench_ccbs;
 pub mod ccbs;
@@ -30,6 +31,7 @@ pub mod workspace;
 
 use crate::plan::{AgentPlan, Coords, Plan, Waypoint};
 use crate::scenario::{Problem, Scenario};
+use alone::PlanAlone;
 use ccbs::{CbsFailure, CbsSolution, Ccbs, CcbsOptions, CcbsSetup};
 use geometry::Point;
 use hybrid::{StageChoice, StagePlanner};
@@ -37,8 +39,8 @@ use roadmap::GridMoves;
 use serde::Serialize;
 use std::fmt;
 use std::sync::Arc;
-use task::{StageFailure, TaskSearch};
-use tree::{derive_seed, TreeAlgo, TreeParams};
+use task::StageFailure;
+use tree::{TreeAlgo, TreeParams};
 use workspace::Workspace;
 
 use crate::stepper::Stepper;
@@ -382,27 +384,39 @@ pub fn plan_within(
     keep_going: &mut dyn FnMut() -> bool,
 ) -> Result<(Plan, Stats), PlanFailure> {
     let Some(choice) = algo.stage_choice() else {
-        check_inputs(scenario, params)?;
-        let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
-        let tree_algo = if *algo == ContinuousAlgo::Rrt {
-            TreeAlgo::Rrt
-        } else {
-            TreeAlgo::RrtStar
-        };
-        return plan_independently(
-            scenario,
-            &ws,
-            tree_algo,
-            params,
-            seed,
-            algo.name(),
-            keep_going,
-        );
+        let mut alone = alone_search(scenario, algo, params, seed)?;
+        // Samples are cheap: ask every few dozen.
+        return drive(&mut alone, 64, keep_going).ok_or(PlanFailure::Stopped)?;
     };
     let mut cbs = cbs_search(scenario, &choice, params, seed)?;
     // A constraint-tree node replans a robot: ask before each one.
     let outcome = drive(&mut cbs, 1, keep_going).ok_or(PlanFailure::Stopped)?;
     cbs_result(scenario, &cbs, outcome)
+}
+
+/// The search of a planner that plans each robot on its own (`rrt`, `rrt-star`: any
+/// `algo` without a stage choice), for drivers that step it (the playground's comparator).
+pub fn alone_search(
+    scenario: &Scenario,
+    algo: &ContinuousAlgo,
+    params: &Params,
+    seed: u64,
+) -> Result<PlanAlone, PlanFailure> {
+    check_inputs(scenario, params)?;
+    let ws = Arc::new(Workspace::new(&scenario.grid, params.radius));
+    let tree_algo = if *algo == ContinuousAlgo::Rrt {
+        TreeAlgo::Rrt
+    } else {
+        TreeAlgo::RrtStar
+    };
+    Ok(PlanAlone::new(
+        scenario,
+        ws,
+        tree_algo,
+        params,
+        seed,
+        algo.name(),
+    ))
 }
 
 /// The plan and figures of a finished continuous CBS search `cbs` of `scenario` (its
@@ -500,69 +514,6 @@ fn drive<S: Stepper>(
             return None;
         }
     }
-}
-
-fn plan_independently(
-    scenario: &Scenario,
-    ws: &Arc<Workspace>,
-    algo: TreeAlgo,
-    params: &Params,
-    seed: u64,
-    name: &'static str,
-    keep_going: &mut dyn FnMut() -> bool,
-) -> Result<(Plan, Stats), PlanFailure> {
-    let tree_params = params.tree_params(ws);
-    let mut stats = Stats::default();
-    let mut motions = Vec::new();
-    for (i, agent) in scenario.agents.iter().enumerate() {
-        let stops = agent_stops(scenario, i);
-        let mut search = TaskSearch::new(
-            ws.clone(),
-            algo,
-            tree_params,
-            &stops,
-            derive_seed(seed, &[i as u64, 0]),
-        );
-        // Samples are cheap: ask every few dozen.
-        let outcome = drive(&mut search, 64, keep_going).ok_or(PlanFailure::Stopped)?;
-        for (k, s) in search.stages().iter().enumerate() {
-            stats.samples += s.samples_done() as u64;
-            stats.nodes += s.tree().len() as u64;
-            stats.trees.push(TreeSnapshot {
-                agent: i,
-                stage: k,
-                edges: s.tree().edges().collect(),
-            });
-        }
-        let paths = outcome.map_err(|failure| PlanFailure::NoPath {
-            agent: agent.name.to_string(),
-            failure,
-        })?;
-        let path = join_stages(&paths);
-        stats.path_length += geometry::polyline_length(&path);
-        stats.turning += geometry::total_turning(&path);
-        motions.push(motion::timed_positions(&path, params.speed));
-    }
-    let min_dist = 2.0 * params.radius;
-    for a in 0..motions.len() {
-        if !keep_going() {
-            return Err(PlanFailure::Stopped);
-        }
-        for b in a + 1..motions.len() {
-            if let Some((t, distance)) =
-                motion::first_close_approach(&motions[a], &motions[b], min_dist)
-            {
-                return Err(PlanFailure::Collision {
-                    a: scenario.agents[a].name.to_string(),
-                    b: scenario.agents[b].name.to_string(),
-                    t,
-                    distance,
-                    algo: name,
-                });
-            }
-        }
-    }
-    Ok((plan_from_motions(scenario, &motions), stats))
 }
 
 /// One polyline through all stages (each stage starts where the previous one ended).
