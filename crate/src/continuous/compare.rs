@@ -39,7 +39,7 @@ pub fn compare(
 
 /// The comparison as a stepper, so that the page can spread it over frames: one step is one
 /// piece of one planner's work — a CBS planner's roadmap piece, low-level search or node
-/// ([`Ccbs::advance`]), or [`SAMPLES_PER_PIECE`] tree samples of RRT / RRT* planning each
+/// ([`Ccbs::advance`]), or 64 tree samples of RRT / RRT* planning each
 /// robot alone ([`PlanAlone`]; a whole plan at 10 000 samples per stage was a 100 ms
 /// frame) — and the step that finishes a planner carries its [`Entry`]. A planner's time is
 /// the sum of its steps' times on the clock `C` (the page's frames in between are not
