@@ -403,6 +403,7 @@ test('EECBS with w = 1.5: the slider, the focal list, the bound and ratio on the
   // Two rooms' optimal sum of costs is 44 (lab cost 48 in the test above): the plan is
   // within w of it, and the bound is at most it.
   assert.ok(soc <= 1.5 * 44 && bound <= 44, `sum of costs ${soc}, bound ${bound}`);
+  await screenshot(page, '36-eecbs-solved');
   const file = await download(page, '[data-cmd=export-plan]', 'eecbs_output.yaml');
   const written = fs.readFileSync(file, 'utf8');
   assert.match(written, new RegExp(`lower_bound: ${bound}\\n`));
