@@ -141,11 +141,7 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
             if current {
                 <p class="planner-progress" aria-live="off">
                     <span data-stat="expansions">{ p.expansions }</span>
-                    { match p.algorithm {
-                        Algorithm::Cbs | Algorithm::Eecbs => " CT nodes expanded · ",
-                        Algorithm::SpaceTimeAstar => " expansions · ",
-                        Algorithm::Astar | Algorithm::CbsStaged | Algorithm::Prioritised => " steps · ",
-                    } }
+                    { counted(p.algorithm, p.expansions) }
                     <span data-stat="planning-ms">{ format!("{:.0}", p.elapsed_ms) }</span>{ " ms" }
                 </p>
             }
@@ -156,6 +152,22 @@ pub fn PlannerPanel(props: &PlannerPanelProps) -> Html {
                 <p class="note" data-outcome="blocked">{ why }</p>
             }
         </section>
+    }
+}
+
+/// What `algorithm` counts in its progress line, as many as `n`.
+fn counted(algorithm: Algorithm, n: u64) -> &'static str {
+    let (one, many) = match algorithm {
+        Algorithm::Cbs | Algorithm::Eecbs => (" CT node expanded · ", " CT nodes expanded · "),
+        Algorithm::SpaceTimeAstar => (" expansion · ", " expansions · "),
+        Algorithm::Astar | Algorithm::CbsStaged | Algorithm::Prioritised => {
+            (" step · ", " steps · ")
+        }
+    };
+    if n == 1 {
+        one
+    } else {
+        many
     }
 }
 
