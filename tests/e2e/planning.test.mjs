@@ -167,13 +167,24 @@ test('the staged plan of the lab pair: its seam conflict marked on the timeline 
 });
 
 // Issue 14: the same CBS in the page as natively. The page times one benchmark instance
-// (32 × 32, 40 robots) three times in a worker of its own; the nodes it expands must be the
+// (32 × 32, 40 robots) three times in a worker of its own (after one timing stopped early, so
+// a stopped worker's last words are seen to change nothing); the nodes it expands must be the
 // native run's, and the fastest of three runs each way is printed side by side (a
 // measurement, not an assertion).
 test('CBS on a benchmark instance in this browser: the native run\'s nodes, and its time next to native', async () => {
   const page = await openPlayground(browser.context, server.url);
+  // A timing runs for seconds: it can be stopped, and started again afresh.
   await page.click('[data-cmd=time-benchmark]');
   await page.locator('.speed .progress').waitFor();
+  assert.match(await page.locator('.speed .progress').innerText(), /^run 1 of 3: /);
+  await page.click('[data-cmd=stop-benchmark]');
+  await eventually(async () => assert.match(await page.locator('.speed .progress').innerText(), /^Stopped during run [123] of 3\.$/));
+  // What the stopped run's worker still sends changes nothing.
+  await page.waitForTimeout(300);
+  assert.match(await page.locator('.speed .progress').innerText(), /^Stopped during run/);
+  assert.equal(await page.locator('.speed-result').count(), 0);
+  await page.click('[data-cmd=time-benchmark]');
+  await page.locator('.speed [role=status]').waitFor();
   assert.match(await page.locator('.speed .progress').innerText(), /^run 1 of 3: /);
   const result = page.locator('.speed-result');
   await result.waitFor({ timeout: 120000 });

@@ -2,13 +2,13 @@
 //! cbs`) on one instance of the benchmark set — 32 × 32 with 20 % walls and 40 robots,
 //! `map_32by32_obst204_agents40_ex10.yaml`, compiled in — in a Web Worker of its own, the
 //! planner worker (`planner_worker`) that the planner panel uses, at Run pace. It runs the
-//! instance [`RUNS`] times back to back and shows each run and the fastest: the first also
-//! pays for the browser's warm-up of the code (it was the slowest by 3–32 % in
-//! docs/planners.md's session 8), as criterion warms up before it times. A run's time is the
-//! session's planning time (setting the search up and its slices, not the yields between
-//! them), so it compares with what `planlab bench --filter agents40_ex10` prints natively;
-//! the nodes expanded must be the native run's exactly (the e2e test checks both,
-//! docs/planners.md has the figures).
+//! instance [`RUNS`] times back to back (Stop ends it; the worker stays for the next timing)
+//! and shows each run and the fastest: the first also pays for the browser's warm-up of the
+//! code (it was the slowest by 3–32 % in docs/planners.md's session 8), as criterion warms up
+//! before it times. A run's time is the session's planning time (setting the search up and
+//! its slices, not the yields between them), so it compares with what `planlab bench
+//! --filter agents40_ex10` prints natively; the nodes expanded must be the native run's
+//! exactly (the e2e test checks both, docs/planners.md has the figures).
 //!
 //! Its own worker, not the page's thread (where it ran until session 9) nor the planner
 //! panel's worker: between the page's frame-sized slices the browser drew, and the run came
@@ -45,6 +45,10 @@ enum Timing {
         nodes: u64,
         ms: f64,
     },
+    /// Stopped by the user during this run.
+    Stopped {
+        run: u64,
+    },
     /// Every run's planning time in ms, and what each found (the same every run).
     Done {
         runs: Vec<f64>,
@@ -57,53 +61,71 @@ enum Timing {
 /// The worker (spawned at the first timing, kept for the next), the run under way and the
 /// runs done.
 struct Bench {
-    link: Option<Link>,
+    link: Link,
     scenario: Scenario,
+    /// The worker's id of the run under way (or of the last one): ids are never used twice,
+    /// so what the worker still says of a stopped timing is told apart.
     run: u64,
+    /// Whether `run` is under way (not stopped, failed or done).
+    listening: bool,
     done: Vec<f64>,
 }
 
 impl Bench {
-    /// Asks the worker for run `run`, a fresh search as `planlab bench --algo cbs` runs it
+    /// Asks the worker for the next run, a fresh search as `planlab bench --algo cbs` runs it
     /// (so the node counts can be compared).
-    fn start(&mut self, run: u64) -> Timing {
-        self.run = run;
+    fn start_next(&mut self) -> Timing {
+        self.run += 1;
+        self.listening = true;
         let options = PlannerOptions {
             cbs: CbsOptions::all_improvements(),
             ..PlannerOptions::default()
         };
-        if let Some(link) = &self.link {
-            link.send(Request::Start {
-                run,
-                scenario: self.scenario.clone(),
-                algorithm: Algorithm::Cbs,
-                options,
-                pace: Pace::Run,
-            });
-        }
+        self.link.send(Request::Start {
+            run: self.run,
+            scenario: self.scenario.clone(),
+            algorithm: Algorithm::Cbs,
+            options,
+            pace: Pace::Run,
+        });
         Timing::Running {
-            run,
+            run: self.ordinal(),
             nodes: 0,
             ms: 0.0,
         }
     }
 
+    /// The run under way, counted from 1 within this timing.
+    fn ordinal(&self) -> u64 {
+        self.done.len() as u64 + 1
+    }
+
+    /// Tells the worker to forget the run under way; what it still says of it is not heard.
+    fn stop(&mut self) -> Timing {
+        self.link.send(Request::Reset);
+        self.listening = false;
+        Timing::Stopped {
+            run: self.ordinal(),
+        }
+    }
+
     /// What the worker's `update` changes: the progress, or the next run, or the end.
     fn heard(&mut self, update: &Update) -> Option<Timing> {
-        if update.run != self.run {
+        if !self.listening || update.run != self.run {
             return None;
         }
         Some(match &update.finished {
             None => Timing::Running {
-                run: self.run,
+                run: self.ordinal(),
                 nodes: update.expansions,
                 ms: update.elapsed_ms,
             },
             Some(Finished::Solved { statistics, .. }) => {
                 self.done.push(update.elapsed_ms);
                 if self.done.len() < RUNS {
-                    self.start(self.run + 1)
+                    self.start_next()
                 } else {
+                    self.listening = false;
                     Timing::Done {
                         runs: std::mem::take(&mut self.done),
                         nodes: statistics.high_level_expanded,
@@ -111,7 +133,10 @@ impl Bench {
                     }
                 }
             }
-            Some(Finished::Failed(why)) => Timing::Failed(why.clone()),
+            Some(Finished::Failed(why)) => {
+                self.listening = false;
+                Timing::Failed(why.clone())
+            }
         })
     }
 }
@@ -129,25 +154,38 @@ pub fn SpeedPanel() -> Html {
                 Err(e) => return timing.set(Some(Timing::Failed(e.to_string()))),
             };
             let mut held = bench.borrow_mut();
-            let link = held
-                .take()
-                .and_then(|b| b.link)
-                .unwrap_or_else(|| spawn_worker(Rc::downgrade(&bench), timing.clone()));
+            // The worker, and its run ids, carry on from the last timing.
+            let (link, run) = match held.take() {
+                Some(last) => (last.link, last.run),
+                None => (spawn_worker(Rc::downgrade(&bench), timing.clone()), 0),
+            };
             let fresh = held.insert(Bench {
-                link: Some(link),
+                link,
                 scenario,
-                run: 0,
+                run,
+                listening: false,
                 done: Vec::new(),
             });
-            timing.set(Some(fresh.start(1)));
+            timing.set(Some(fresh.start_next()));
+        })
+    };
+    let on_stop = {
+        let (timing, bench) = (timing.clone(), bench.clone());
+        Callback::from(move |_: MouseEvent| {
+            if let Some(b) = bench.borrow_mut().as_mut() {
+                timing.set(Some(b.stop()));
+            }
         })
     };
     html! {
         <section class="panel speed" aria-label="Speed in this browser">
             <div class="panel-head">
                 <h2>{ "Speed in this browser" }</h2>
-                <button class="small" data-cmd="time-benchmark" onclick={on_time} disabled={running}>
-                    { "Time CBS on a benchmark" }</button>
+                if running {
+                    <button class="small" data-cmd="stop-benchmark" onclick={on_stop}>{ "Stop" }</button>
+                } else {
+                    <button class="small" data-cmd="time-benchmark" onclick={on_time}>{ "Time CBS on a benchmark" }</button>
+                }
             </div>
             <p class="note">{ format!("Optimal CBS (every improvement) on {INSTANCE_NAME}: 32 × 32, 40 robots, \
                                       {RUNS} runs in a worker; compare with planlab bench natively (docs/planners.md).") }</p>
@@ -155,6 +193,9 @@ pub fn SpeedPanel() -> Html {
                 None => html! {},
                 Some(Timing::Running { run, nodes, ms }) => html! {
                     <p class="progress" role="status">{ format!("run {run} of {RUNS}: {nodes} nodes expanded, {ms:.0} ms so far") }</p>
+                },
+                Some(Timing::Stopped { run }) => html! {
+                    <p class="progress" data-stopped="true">{ format!("Stopped during run {run} of {RUNS}.") }</p>
                 },
                 Some(Timing::Done { runs, nodes, sum_of_costs }) => {
                     let fastest = runs.iter().copied().fold(f64::INFINITY, f64::min);
