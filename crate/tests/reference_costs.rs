@@ -1,7 +1,8 @@
 //! Every benchmark instance the reference optimal CBS solved must get exactly its
 //! reference sum of costs, with a plan that passes the independent checker, with the
-//! library's default options and with the command line's (every reasoning switch on); EECBS with
-//! w = 1.2 must stay within 1.2 × that optimum, with a proven bound at most the optimum.
+//! library's default options, with the command line's (every reasoning switch on) and with
+//! each reasoning switch alone; EECBS with w = 1.2 must stay within 1.2 × that optimum, with
+//! a proven bound at most the optimum.
 //! Run with `cargo test --release --test reference_costs` (ignored in debug builds).
 
 use planlab::check::check_grid_plan;
@@ -45,6 +46,46 @@ fn reference_instances() -> impl Iterator<Item = ReferenceInstance> {
     })
 }
 
+/// The library's defaults, the command line's (every reasoning switch on), and each
+/// reasoning switch alone: on the defaults' search (conflict prioritisation, bypass, the WDG)
+/// with every other reasoning off (shared target reasoning with target reasoning, which it
+/// extends).
+fn option_sets() -> Vec<CbsOptions> {
+    let bare = CbsOptions {
+        target_reasoning: false,
+        shared_target_reasoning: false,
+        rectangle_reasoning: false,
+        corridor_reasoning: false,
+        pseudo_corridor_reasoning: false,
+        ..CbsOptions::default()
+    };
+    vec![
+        CbsOptions::default(),
+        CbsOptions::all_improvements(),
+        CbsOptions {
+            target_reasoning: true,
+            ..bare
+        },
+        CbsOptions {
+            target_reasoning: true,
+            shared_target_reasoning: true,
+            ..bare
+        },
+        CbsOptions {
+            rectangle_reasoning: true,
+            ..bare
+        },
+        CbsOptions {
+            corridor_reasoning: true,
+            ..bare
+        },
+        CbsOptions {
+            pseudo_corridor_reasoning: true,
+            ..bare
+        },
+    ]
+}
+
 #[test]
 #[cfg_attr(debug_assertions, ignore = "slow in debug: run with --release")]
 fn every_reference_instance_gets_its_optimal_cost() {
@@ -58,7 +99,7 @@ fn every_reference_instance_gets_its_optimal_cost() {
         instance,
     } in reference_instances()
     {
-        for options in [CbsOptions::default(), CbsOptions::all_improvements()] {
+        for options in option_sets() {
             let mut cbs = Cbs::new(Rc::clone(&instance), options);
             // A generous guard so one regression cannot hang the suite.
             match run_with_time_limit(&mut cbs, Duration::from_secs(60)) {
