@@ -212,8 +212,8 @@ impl CbsCore {
         // A set id's entry in `set_ids` is a vector that almost always holds one id: its
         // first push allocates room for four (32 bytes).
         let set_id_lists = self.set_ids.len() as u64 * 32;
-        let distances =
-            self.distances.borrow().len() as u64 * self.instance.grid.cell_count() as u64 * 4;
+        let distances = self.distances.borrow();
+        let distance_maps = distances.len() as u64 * self.instance.grid.cell_count() as u64 * 4;
         self.splits.bytes()
             + self.mdds.bytes()
             + map_bytes(&self.pair_weights)
@@ -222,8 +222,8 @@ impl CbsCore {
             + map_bytes(&self.set_ids)
             + set_id_lists
             + map_bytes(&self.shortest)
-            + map_bytes(&self.distances.borrow())
-            + distances
+            + map_bytes(&distances)
+            + distance_maps
     }
 
     /// Steps from every cell to `target`, memoised up to [`DISTANCE_MEMO_BYTES`].
