@@ -9,7 +9,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import {
   sharedPlayground, scratchDir, openPlayground, screenshot, showMode, clickCell, dragCells, walls, eventually,
-  startFrames, stopFrames, corridorWithPlainCbs,
+  startFrames, stopFrames, corridorWithPlainCbs, ctGeometry, clickCtNode,
 } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
@@ -52,19 +52,21 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
   // Watch CBS node by node: the root, then splits.
   await showMode(page, 'grid');
   for (let i = 0; i < 3; i++) await page.click('[data-cmd=plan-step]');
-  await eventually(async () => assert.ok((await page.locator('.ct-node').count()) >= 3));
-  assert.ok(await page.locator('.ct-node.expanded').count() === 1, 'the node expanded last is highlighted');
-  assert.ok(await page.locator('.ct-constraint').count() >= 2, 'edges carry their constraints');
+  await eventually(async () => assert.ok((await ctGeometry(page)).boxes.length >= 3));
+  const stepped = await ctGeometry(page);
+  assert.equal(stepped.boxes.filter((b) => b.expanded).length, 1, 'the node expanded last is highlighted');
+  assert.ok(stepped.boxes.filter((b) => b.constraint).length >= 2, 'edges carry their constraints');
   assert.match(await page.locator('.node-conflict').innerText(), /split on: robots 1 and 2 (both at|swap)/);
   assert.equal(await page.locator('.conflict-mark').count(), 1, 'the conflict is marked on the grid');
   assert.equal(await page.locator('.node-path').count(), 2);
   await screenshot(page, '30-cbs-stepping');
   // Clicking the root shows the root's paths and its conflict; it has no constraints.
-  await page.locator('.ct-node[data-node="0"]').click();
+  await clickCtNode(page, 0);
   await eventually(async () => assert.match(await page.locator('.node-details').innerText(), /Node 0/));
   assert.match(await page.locator('.node-details').innerText(), /no constraints/);
-  const child = page.locator('.ct-node').nth(1);
-  await child.click();
+  assert.ok((await ctGeometry(page)).boxes.find((b) => b.id === 0).shown, 'the picked node is filled');
+  const child = stepped.boxes[1].id;
+  await clickCtNode(page, child);
   await eventually(async () => assert.ok((await page.locator('.constraints li').count()) >= 1));
   // The child's low-level search: the replanned robot's space-time A* under the child's
   // constraints, its cells coloured as the A* view colours them. None before the button.
@@ -74,10 +76,10 @@ test('draw, place two robots with fetch points, step CBS nodes, run, play back, 
   assert.match(await page.locator('.node-search').innerText(), /robot [12]'s search: [1-9]\d* states expanded/);
   await screenshot(page, '30b-cbs-node-search');
   // Picking another node clears it.
-  await page.locator('.ct-node[data-node="0"]').click();
+  await clickCtNode(page, 0);
   await eventually(async () => assert.equal(await page.locator('rect.closed').count(), 0));
   assert.equal(await page.locator('.show-search').count(), 0, 'the root replanned no single robot');
-  await child.click();
+  await clickCtNode(page, child);
 
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 20000 });
@@ -164,27 +166,27 @@ test('the page answers while a long CBS runs: clicks, Pause; frame times reporte
 });
 
 // Issue 11: the constraint tree of a 100+-node plain-CBS run is readable. Three robots in a
-// 6 × 3 corridor with one passing pocket; plain CBS solves it after 76 expansions (153 nodes,
-// all drawn). The tree is checked from the laid-out geometry the SVG carries.
+// 6 × 3 corridor with one passing pocket; plain CBS solves it after 76 expansions (147 nodes,
+// all drawn). The tree is checked from what its canvas reports having drawn.
 test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the expanding node, keyboard inspect', async () => {
   const page = await openPlayground(browser.context, server.url);
   await corridorWithPlainCbs(page, 6, 3, [[0, 4], [5, 1], [2, 5]]);
 
-  // The box follows the node being expanded: after each of a run of single steps, the
-  // ringed node lies inside the scroll box.
-  const expandedInView = () => page.evaluate(() => {
-    const box = document.querySelector('.ct-tree').getBoundingClientRect();
-    const node = document.querySelector('.ct-node.expanded rect').getBoundingClientRect();
-    return { inside: node.left >= box.left && node.right <= box.right && node.top >= box.top && node.bottom <= box.bottom,
-      box: [box.left, box.right, box.top, box.bottom], node: [node.left, node.right, node.top, node.bottom] };
-  });
+  // The view follows the node being expanded: after each of a run of single steps, the
+  // ringed node lies inside the canvas.
+  const expandedInView = async () => {
+    const geo = await ctGeometry(page);
+    const node = geo.boxes.find((b) => b.expanded);
+    return { inside: node.x >= 0 && node.x + node.w <= geo.width && node.y >= 0 && node.y + node.h <= geo.height,
+      canvas: [geo.width, geo.height], node: [node.id, node.x, node.y, node.w, node.h] };
+  };
   for (let i = 0; i < 40; i++) {
     await page.click('[data-cmd=plan-step]');
     // Every step is told in words beside the tree: the node expanded, the conflict, what
     // each child forbids and the cost it came to.
     await eventually(async () => {
       const told = await page.locator('.ct-narration').innerText();
-      const id = await page.locator('.ct-node.expanded').getAttribute('data-node');
+      const id = (await ctGeometry(page)).boxes.find((b) => b.expanded)?.id;
       if (i === 0) assert.match(told, /^Last step: Node 0, the root: every robot planned alone/);
       else assert.match(told, new RegExp(`^Last step: Node ${id} \\(cost \\d+.*\\) is expanded: robot \\d+ (and robot \\d+ both want|moves).*Child A .*(replans: cost \\d+ → \\d+|pruned)`, 's'));
     });
@@ -197,50 +199,34 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   }
   await page.click('[data-cmd=plan-run]');
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
-  // The boxes are drawn a batch per frame.
   await eventually(async () => {
-    const count = await page.locator('.ct-node').count();
-    assert.ok(count >= 100, `only ${count} nodes drawn`);
+    const geo = await ctGeometry(page);
+    assert.ok(geo.boxes.length >= 100, `only ${geo.boxes.length} nodes drawn`);
     const seen = await expandedInView();
     assert.ok(seen.inside, `the last expanded node is out of view ${JSON.stringify(seen)}`);
-    assert.equal(await page.locator('.ct-node.solution').count(), 1, 'the solution node is marked');
+    assert.equal(geo.boxes.filter((b) => b.solution).length, 1, 'the solution node is marked');
   });
-  assert.match(await page.locator('.ct-node.solution').getAttribute('aria-label'), /0 conflicts \(the solution\)/);
 
-  // Geometry, in SVG units: every box, every edge, every label's box. A node's group is
-  // placed by its transform (a translation), its box and labels drawn around (0, 0).
-  const geo = await page.evaluate(() => {
-    const placed = (g) => { const m = g.transform.baseVal.consolidate()?.matrix; return [m?.e ?? 0, m?.f ?? 0]; };
-    return {
-      boxes: [...document.querySelectorAll('.ct-node')].map((g) => {
-        const r = g.querySelector('rect');
-        const [x, y, w, h] = ['x', 'y', 'width', 'height'].map((a) => Number(r.getAttribute(a)));
-        const [dx, dy] = placed(g);
-        return { id: g.dataset.node, x: x + dx, y: y + dy, w, h, head: g.querySelector('text').textContent };
-      }),
-      edges: [...document.querySelectorAll('.ct-edge')].map((l) => ({
-        from: l.dataset.from, to: l.dataset.to, ...Object.fromEntries(['x1', 'y1', 'x2', 'y2'].map((a) => [a, Number(l.getAttribute(a))])),
-      })),
-      labels: [...document.querySelectorAll('.ct-node')].map((g) => {
-        const t = g.querySelector('.ct-constraint');
-        if (!t) return null;
-        const b = t.getBBox();
-        const r = g.querySelector('rect');
-        return { id: g.dataset.node, l: b.x, r: b.x + b.width, bl: Number(r.getAttribute('x')), br: Number(r.getAttribute('x')) + Number(r.getAttribute('width')) };
-      }).filter(Boolean),
-    };
-  });
+  // Geometry, in CSS px: every box, every edge, every label's measured extent.
+  const geo = await ctGeometry(page);
+  const eps = 0.01 * geo.scale;
+  assert.match(geo.boxes.find((b) => b.solution).title, /0 conflicts \(the solution\)/);
   assert.equal(geo.edges.length, geo.boxes.length - 1, 'one edge per child');
   geo.boxes.forEach((b) => assert.match(b.head, new RegExp(`^#${b.id} · \\d+`), 'each box names its node id and cost'));
   for (let i = 0; i < geo.boxes.length; i++) {
     for (let j = i + 1; j < geo.boxes.length; j++) {
       const [a, b] = [geo.boxes[i], geo.boxes[j]];
-      const apart = a.x + a.w <= b.x || b.x + b.w <= a.x || a.y + a.h <= b.y || b.y + b.h <= a.y;
+      const apart = a.x + a.w <= b.x + eps || b.x + b.w <= a.x + eps || a.y + a.h <= b.y + eps || b.y + b.h <= a.y + eps;
       assert.ok(apart, `boxes #${a.id} and #${b.id} overlap`);
     }
   }
-  // Each constraint label fits inside its own box, so sibling labels cannot run together.
-  for (const l of geo.labels) assert.ok(l.l >= l.bl - 0.01 && l.r <= l.br + 0.01, `label of #${l.id} spills out of its box`);
+  // Each constraint label fits inside its own box, so sibling labels cannot run together;
+  // none had to be squeezed to fit.
+  assert.equal(geo.labels.length, geo.boxes.length - 1, 'every child box has its constraint written');
+  for (const l of geo.labels) {
+    assert.ok(l.l >= l.bl - eps && l.r <= l.br + eps, `label of #${l.id} spills out of its box`);
+    assert.equal(l.squeezed, false, `label of #${l.id} is squeezed into its box`);
+  }
   const cross = (e, f) => {
     const side = (p, q, r) => Math.sign((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]));
     const [p1, p2, q1, q2] = [[e.x1, e.y1], [e.x2, e.y2], [f.x1, f.y1], [f.x2, f.y2]];
@@ -259,7 +245,7 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
     const xs = children.map((c) => c.x + c.w / 2);
     const mid = (Math.min(...xs) + Math.max(...xs)) / 2;
     const p = byId[parent];
-    assert.ok(Math.abs(p.x + p.w / 2 - mid) < 0.01, `#${parent} is not centred over its children`);
+    assert.ok(Math.abs(p.x + p.w / 2 - mid) < eps, `#${parent} is not centred over its children`);
     children.forEach((c) => assert.ok(c.y > p.y + p.h, `#${c.id} is not below #${parent}`));
   }
   await page.locator('.ct-legend').waitFor();
@@ -267,70 +253,82 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
   await page.locator('.ct-panel').scrollIntoViewIfNeeded();
   await screenshot(page, '33-cbs-tidy-tree');
 
-  // Fit: the whole drawn tree in the box; + and − zoom by a quarter.
+  // Fit: the whole tree in the canvas, filling it one way; + and − zoom by a quarter.
   await page.click('[data-cmd=ct-fit]');
   await eventually(async () => {
-    const fit = await page.evaluate(() => {
-      const box = document.querySelector('.ct-tree');
-      const svg = box.querySelector('svg').getBoundingClientRect();
-      return { w: svg.width, h: svg.height, cw: box.clientWidth, ch: box.clientHeight };
-    });
-    assert.ok(fit.w <= fit.cw + 1 && fit.h <= fit.ch + 1, `fitted tree ${fit.w}×${fit.h} in a ${fit.cw}×${fit.ch} box`);
-    assert.ok(fit.w >= fit.cw - 2 || fit.h >= fit.ch - 2, 'Fit fills the box one way');
+    const fit = await ctGeometry(page);
+    const left = Math.min(...fit.boxes.map((b) => b.x));
+    const right = Math.max(...fit.boxes.map((b) => b.x + b.w));
+    const top = Math.min(...fit.boxes.map((b) => b.y));
+    const bottom = Math.max(...fit.boxes.map((b) => b.y + b.h));
+    assert.ok(left >= -1 && top >= -1 && right <= fit.width + 1 && bottom <= fit.height + 1,
+      `fitted tree [${left}, ${right}] × [${top}, ${bottom}] in a ${fit.width}×${fit.height} canvas`);
+    assert.ok(right - left >= fit.width - 2 || bottom - top >= 0.8 * fit.height, 'Fit fills the canvas one way');
   });
   await screenshot(page, '33b-cbs-tree-fitted');
   const zoomOf = async () => Number(await page.locator('.ct-zoom .zoom-value').getAttribute('data-zoom'));
   const fitted = await zoomOf();
   await page.click('[data-cmd=ct-zoom-in]');
   await eventually(async () => assert.ok(Math.abs(await zoomOf() - fitted * 1.25) < 0.002));
-  // Dragging the box pans it (towards whichever side has more to show), and the drag is
-  // not taken for a click on the node under it.
+  // Dragging pans the tree by as much, and the drag is not taken for a click on the node
+  // under it.
   await page.click('[data-cmd=ct-zoom-in]');
   await page.click('[data-cmd=ct-zoom-in]');
-  const scrollOf = () => page.evaluate(() => {
-    const b = document.querySelector('.ct-tree');
-    return { left: b.scrollLeft, room: b.scrollWidth - b.clientWidth };
-  });
-  const box = await page.locator('.ct-tree').boundingBox();
-  const before = await scrollOf();
-  assert.ok(before.room >= 200, `zoomed in, the tree is ${before.room} px wider than its box`);
+  const box = await page.locator('.ct-tree canvas').boundingBox();
+  const rootAt = async () => (await ctGeometry(page)).boxes.find((b) => b.id === 0).x;
+  const before = await rootAt();
   const details = await page.locator('.node-details').innerText();
-  const dx = before.left > before.room / 2 ? 150 : -150;
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   await page.mouse.down();
-  await page.mouse.move(box.x + box.width / 2 + dx, box.y + box.height / 2, { steps: 6 });
+  await page.mouse.move(box.x + box.width / 2 + 150, box.y + box.height / 2, { steps: 6 });
   await page.mouse.up();
-  const after = await scrollOf();
-  assert.ok(Math.abs(after.left - (before.left - dx)) <= 2, `a ${dx} px drag scrolled from ${before.left} to ${after.left}`);
+  await eventually(async () => assert.ok(Math.abs(await rootAt() - (before + 150)) <= 1, `a 150 px drag moved the root from ${before} to ${await rootAt()}`));
   assert.equal(await page.locator('.node-details').innerText(), details, 'a pan picks no node');
-  await page.click('[data-cmd=ct-zoom-out]');
-  await page.click('[data-cmd=ct-zoom-out]');
   // Folding a subtree hides its nodes (the button says how many) and unfolding shows them.
-  const drawn = await page.locator('.ct-node').count();
-  const fold = page.locator('.ct-fold[data-node="1"]');
-  const hidden = Number(await fold.getAttribute('data-hidden'));
-  assert.ok(hidden >= 1, 'node 1 has a subtree');
-  await fold.click();
-  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), drawn - hidden));
-  assert.equal(await page.locator('.ct-fold.folded[data-node="1"]').count(), 1);
-  await page.locator('.ct-fold[data-node="1"]').press('Enter');
-  await eventually(async () => assert.equal(await page.locator('.ct-node').count(), drawn));
-  await page.click('[data-cmd=ct-zoom-out]');
-
-  // Keyboard: Tab reaches the nodes (role button, a visible focus ring); Enter and Space
-  // inspect the focused one.
-  const node = page.locator('.ct-node[data-node="3"]');
-  assert.equal(await node.getAttribute('role'), 'button');
-  await node.focus();
-  await page.keyboard.press('Enter');
-  await eventually(async () => assert.match(await page.locator('.node-details').innerText(), /Node 3/));
+  // At 100 % (the zoom value's button), the keyboard brings node 1 into view (Home, then
+  // down to the root's first child), and + unfolds the node under the cursor.
+  await page.click('[data-cmd=ct-zoom-reset]');
+  await eventually(async () => assert.equal(await zoomOf(), 1));
+  await page.focus('[data-cmd=ct-fit]');
   await page.keyboard.press('Tab');
-  const next = await page.evaluate(() => document.activeElement.dataset.node);
-  assert.equal(next, '4', 'Tab moves to the next node');
-  const ring = await page.evaluate(() => getComputedStyle(document.querySelector('.ct-node[data-node="4"] rect')).strokeWidth);
-  assert.ok(parseFloat(ring) >= 0.15, `the focused node's ring is ${ring}`);
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowDown');
+  const drawn = (await ctGeometry(page)).boxes.length;
+  const hidden = (await ctGeometry(page)).folds.find((f) => f.node === 1)?.hidden;
+  assert.ok(hidden >= 1, 'node 1 has a subtree');
+  await eventually(() => clickCtNode(page, 1, { fold: true }));
+  await eventually(async () => assert.equal((await ctGeometry(page)).boxes.length, drawn - hidden));
+  assert.equal((await ctGeometry(page)).folds.find((f) => f.node === 1).folded, true);
+  await page.keyboard.press('+');
+  await eventually(async () => assert.equal((await ctGeometry(page)).boxes.length, drawn));
+
+  // Keyboard: Tab reaches the tree (one stop, after the zoom buttons); the arrow keys move
+  // a ringed cursor (up: parent, down: first child, left and right: the row), Enter and
+  // Space show the node under it, and the page's own arrow keys (play back) stay still.
+  await page.focus('[data-cmd=ct-fit]');
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => document.activeElement?.tagName), 'CANVAS');
+  const cursor = () => page.evaluate(() => document.querySelector('.ct-tree canvas').dataset.cursor);
+  const time = await page.locator('.timeline').innerText();
+  await page.keyboard.press('Home');
+  await eventually(async () => assert.equal(await cursor(), '0'));
+  await page.keyboard.press('ArrowDown');
+  await eventually(async () => assert.equal(await cursor(), '1'));
+  await page.keyboard.press('ArrowRight');
+  await eventually(async () => assert.equal(await cursor(), '2'));
+  await page.keyboard.press('Enter');
+  await eventually(async () => assert.match(await page.locator('.node-details').innerText(), /Node 2\b/));
+  const ringed = (await ctGeometry(page)).boxes.filter((b) => b.ring).map((b) => b.id);
+  assert.deepEqual(ringed, [2], 'the cursor is ringed in the focus colour');
+  assert.match(await page.locator('.ct-tree [aria-live]').innerText(), /node 2: cost \d+/);
+  await page.keyboard.press('ArrowDown');
+  await eventually(async () => assert.notEqual(await cursor(), '2'));
+  const below = await cursor();
   await page.keyboard.press(' ');
-  await eventually(async () => assert.match(await page.locator('.node-details').innerText(), /Node 4/));
+  await eventually(async () => assert.match(await page.locator('.node-details').innerText(), new RegExp(`Node ${below}\\b`)));
+  await page.keyboard.press('ArrowUp');
+  await eventually(async () => assert.equal(await cursor(), '2'));
+  assert.equal(await page.locator('.timeline').innerText(), time, 'the tree\'s arrow keys are not play back\'s');
   await page.locator('.ct-panel').scrollIntoViewIfNeeded();
   await screenshot(page, '33b-cbs-tree-keyboard');
   assert.deepEqual(page.pageErrors, []);
@@ -353,8 +351,7 @@ test('two rooms, one door: classic CBS and every improvement, one click each, an
   // As planlab plan with the same switches off: 255 expansions, cost 48.
   assert.equal(await page.locator('[data-stat=expansions]').innerText(), '255');
   assert.match(await page.locator('[data-outcome=solved]').innerText(), /lab cost 48/);
-  // The boxes are drawn a batch per frame.
-  await eventually(async () => assert.ok((await page.locator('.ct-node').count()) >= 100, 'a tree worth showing'));
+  await eventually(async () => assert.ok((await ctGeometry(page)).boxes.length >= 100, 'a tree worth showing'));
   await screenshot(page, '34-two-rooms-classic-cbs');
   // Every improvement on: the same cost from far fewer nodes.
   await page.click('[data-cmd=cbs-improved]');

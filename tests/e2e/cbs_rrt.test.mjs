@@ -9,7 +9,7 @@ import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { sharedPlayground, openPlayground, screenshot, showMode, eventually, repoRoot } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, showMode, eventually, repoRoot, ctGeometry, clickCtNode } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -43,14 +43,16 @@ test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish
   }
   assert.ok(!(await page.locator('#ccbs-step').isDisabled()), 'the split is not yet the plan');
   const shown = await nodesShown(page);
-  assert.equal(await page.locator(`${panel} .ct-node`).count(), shown);
-  assert.equal(await page.locator(`${panel} .ct-node.expanded`).count(), 1, 'the node expanded last is ringed');
-  assert.equal(await page.locator(`${panel} .ct-constraint`).count(), shown - 1, 'each edge carries its constraint');
-  assert.match(await page.locator(`${panel} .ct-constraint`).nth(0).textContent(), /^R\d+ (∉|↛) \(\d+\.\d, \d+\.\d\)/);
+  const tree = await ctGeometry(page, panel);
+  assert.equal(tree.boxes.length, shown);
+  assert.equal(tree.boxes.filter((b) => b.expanded).length, 1, 'the node expanded last is ringed');
+  const constraints = tree.boxes.filter((b) => b.constraint).map((b) => b.constraint);
+  assert.equal(constraints.length, shown - 1, 'each edge carries its constraint');
+  assert.match(constraints[0], /^R\d+ (∉|↛) \(\d+\.\d, \d+\.\d\)/);
   await screenshot(page, 'cbs-rrt-stepped');
 
   // The root: every robot's path, its conflict marked on the node's arena, no constraints.
-  await page.locator(`${panel} .ct-node[data-node="0"]`).click();
+  await clickCtNode(page, 0, { scope: panel });
   await eventually(async () => assert.equal(await page.locator(`${panel} svg.ccbs-arena`).getAttribute('data-node'), '0'));
   const details = page.locator(`${panel} .ccbs-details`);
   assert.match(await details.innerText(), /Node 0/);
@@ -63,7 +65,7 @@ test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish
   await screenshot(page, 'cbs-rrt-root');
 
   // A child: its constraints (one, or a multi-constraint's several), drawn and listed.
-  await page.locator(`${panel} .ct-node[data-node="1"]`).click();
+  await clickCtNode(page, 1, { scope: panel });
   await eventually(async () => assert.match(await details.innerText(), /Node 1/));
   assert.match(await details.innerText(), /child of node 0/);
   const listed = await page.locator(`${panel} .ccbs-details .constraints li`).count();

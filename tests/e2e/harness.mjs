@@ -7,6 +7,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { before, after } from 'node:test';
+import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -263,4 +264,32 @@ export async function stopFrames(page) {
     window.frameObserver.disconnect();
     return { gaps: window.frameGaps, longTasks: window.longTasks };
   });
+}
+
+/** What the constraint tree's canvas (in `scope`, a CSS selector) drew last, as its
+ * `ctGeometry()` reports it (components/ct_tree/canvas.rs `Drawn`): the canvas's size, the
+ * scale, every box, edge and fold button in CSS px from the canvas's top-left corner, and
+ * where each constraint line's measured text starts and ends. */
+export async function ctGeometry(page, scope = '') {
+  return JSON.parse(await page.evaluate((s) => document.querySelector(`${s} .ct-tree canvas`).ctGeometry(), scope));
+}
+
+/** Clicks where the tree's canvas drew node `id`'s box (or, with `fold`, its fold
+ * button); it must be in view. */
+export async function clickCtNode(page, id, { scope = '', fold = false } = {}) {
+  await page.locator(`${scope} .ct-tree canvas`).scrollIntoViewIfNeeded();
+  const geo = await ctGeometry(page, scope);
+  const canvas = await page.locator(`${scope} .ct-tree canvas`).boundingBox();
+  let at;
+  if (fold) {
+    const f = geo.folds.find((f) => f.node === Number(id));
+    assert.ok(f, `node ${id} has no fold button`);
+    at = [f.x, f.y];
+  } else {
+    const b = geo.boxes.find((b) => b.id === Number(id));
+    assert.ok(b, `node ${id} is not drawn`);
+    at = [b.x + b.w / 2, b.y + b.h / 2];
+  }
+  assert.ok(at[0] >= 0 && at[0] <= geo.width && at[1] >= 0 && at[1] <= geo.height, `node ${id} is out of view`);
+  await page.mouse.click(canvas.x + at[0], canvas.y + at[1]);
 }

@@ -193,10 +193,13 @@ test('keyboard only: edit a wall, plan, step the constraint tree, inspect a node
   await page.keyboard.press('Enter');
   await tabTo(page, () => document.activeElement?.dataset.cmd === 'plan-step', 'Step');
   for (let i = 0; i < 3; i++) await page.keyboard.press('Enter');
-  await page.waitForFunction(() => document.querySelectorAll('.ct-node').length >= 3);
+  await page.waitForFunction(() => JSON.parse(document.querySelector('.ct-tree canvas')?.ctGeometry() ?? '{"boxes": []}').boxes.length >= 3);
   assert.match(await page.locator('.ct-narration').innerText(), /^Last step: Node \d/);
-  // Inspect a node of the tree: Tab to it, Enter.
-  await tabTo(page, () => document.activeElement?.classList.contains('ct-node') && document.activeElement.dataset.node === '1', 'tree node 1');
+  // Inspect a node of the tree: Tab to the tree, Home (the root), ArrowDown (its first
+  // child), Enter.
+  await tabTo(page, () => document.activeElement?.matches('.ct-tree canvas'), 'the constraint tree');
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowDown');
   await page.keyboard.press('Enter');
   await page.waitForFunction(() => /Node 1\b/.test(document.querySelector('.node-details')?.innerText ?? ''));
   // Run to the end (Shift+Tab back to Run) unless the steps already found the plan, then
@@ -212,6 +215,8 @@ test('keyboard only: edit a wall, plan, step the constraint tree, inspect a node
   }
   await page.locator('[data-outcome=solved]').waitFor({ timeout: 30000 });
   await page.locator('.timeline').waitFor();
+  // While the tree has focus its arrow keys move its cursor: Shift+Tab leaves it first.
+  if (await page.evaluate(() => document.activeElement?.matches('.ct-tree canvas'))) await page.keyboard.press('Shift+Tab');
   for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
   await page.waitForFunction(() => /^t = 3\.0 /.test(document.querySelector('.timeline .time').innerText));
   await screenshot(page, 'keyboard-only-run');

@@ -11,6 +11,7 @@ mod stage;
 use crate::browser;
 use crate::components::comparator_panel::ComparatorPanel;
 use crate::components::continuous_cbs_panel::ContinuousCbsPanel;
+use crate::components::ct_tree::grid_ct_nodes;
 use crate::components::files_panel::FilesPanel;
 use crate::components::grid_view::{GridView, SearchedCells};
 use crate::components::help_overlay::{HelpAction, HelpOverlay, HelpVisible};
@@ -77,6 +78,12 @@ pub fn App(props: &AppProps) -> Html {
     let playback = use_reducer(Playback::default);
     let planner = use_reducer(Planner::default);
     let planner_current = planner.scenario.as_deref() == Some(&*editor.scenario);
+    // The constraint tree as drawn, made again only when the worker sent nodes (not for
+    // every frame of play back or every update of the search below the drawn part).
+    let ct_nodes = use_memo(
+        (editor.scenario.clone(), planner.drawn_tree.clone()),
+        |(scenario, tree)| Rc::new(grid_ct_nodes(scenario, tree)),
+    );
     // A plan belongs to the scenario it was made for: shown only while that scenario is on
     // screen (an edit hides it, undoing the edit shows it again).
     let shown_plan = playback
@@ -196,9 +203,7 @@ pub fn App(props: &AppProps) -> Html {
                         let d = planner.dispatcher();
                         Callback::from(move |a: PlannerAction| d.dispatch(a))
                     }} />
-                    if planner_current {
-                        { stage::ct_panel(&planner, &editor.scenario) }
-                    }
+                    { stage::ct_panel(&planner, &editor.scenario, planner_current.then(|| (*ct_nodes).clone())) }
                     <ContinuousCbsPanel scenario={editor.scenario.clone()} on_plan={{
                         let play = playback.dispatcher();
                         Callback::from(move |(plan, scenario)| play.dispatch(PlaybackAction::Show {

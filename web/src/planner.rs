@@ -13,6 +13,7 @@ use planlab::search::cbs::BanView;
 use planlab::search::outcome::Statistics;
 use planlab::search::planner::{Algorithm, PlannerOptions};
 use planlab::search::watch::{NodeSearch, TreeNode};
+use std::cmp::Ordering;
 use std::fmt;
 use std::rc::Rc;
 use yew::{AttrValue, Reducible};
@@ -110,8 +111,9 @@ pub struct Planner {
     /// (see `node_search`).
     pub closed: Rc<Vec<Cell>>,
     pub open: Rc<Vec<Cell>>,
-    /// The first [`DRAWN_NODES`] nodes of the core's tree, sent again only when one of them
-    /// changes, so the tree view is not redrawn for work deeper down.
+    /// The first [`DRAWN_NODES`] nodes of the core's tree, as far as the worker has sent
+    /// them: it sends new nodes in batches and changed ones again, so the tree view is not
+    /// redrawn for work deeper down.
     pub drawn_tree: Rc<Vec<TreeNode>>,
     tree_len: usize,
     /// The CBS node expanded last; the node picked.
@@ -283,8 +285,17 @@ impl Planner {
             solution: update.solution,
             ..self.clone()
         };
-        if let Some(tree) = &update.tree {
-            next.drawn_tree = Rc::new(tree.clone());
+        if !update.tree.is_empty() {
+            let tree = Rc::make_mut(&mut next.drawn_tree);
+            for node in &update.tree {
+                let id = node.view.id as usize;
+                match id.cmp(&tree.len()) {
+                    Ordering::Less => tree[id] = node.clone(),
+                    Ordering::Equal => tree.push(node.clone()),
+                    // The worker sends new nodes in order, after those the page has.
+                    Ordering::Greater => {}
+                }
+            }
         }
         match &update.finished {
             Some(Finished::Solved {

@@ -18,10 +18,17 @@ use planlab::search::planner::{self as front, Algorithm, PlanEvent, PlannerOptio
 use planlab::search::watch::{NodeSearch, TreeNode};
 use planlab::stepper::{Step, Stepper};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
 
-/// Constraint-tree nodes drawn at most: the top of the tree, where the teaching happens. A
-/// long search goes on below without the tree being sent (and redrawn) again.
-pub const DRAWN_NODES: usize = 160;
+/// Constraint-tree nodes drawn at most: the top of the tree, where the teaching happens (a
+/// thousand boxes are a few milliseconds of canvas). A long search goes on below without
+/// the tree being sent (and redrawn) again.
+pub const DRAWN_NODES: usize = 1000;
+
+/// New drawn nodes sent in one update at most: 200 nodes are about 45 KB of JSON, a few
+/// milliseconds for the page to read, so a tree that appears whole (a slice of Run makes
+/// thousands of nodes) reaches the page over several updates rather than in one long frame.
+pub const TREE_NODES_PER_UPDATE: u32 = 200;
 
 /// Time one slice of Run spends on steps before the session looks at its messages again,
 /// in ms: short enough that Pause and a click on the tree are answered at once, long
@@ -94,8 +101,10 @@ pub struct Update {
     pub elapsed_ms: f64,
     /// Constraint-tree nodes so far.
     pub tree_len: usize,
-    /// The first [`DRAWN_NODES`] nodes, when one of them changed since the last update.
-    pub tree: Option<Vec<TreeNode>>,
+    /// Drawn nodes (the first [`DRAWN_NODES`]) new or changed since the last update, by
+    /// id: the page puts each at its id, a new one just after the last it has (at most
+    /// [`TREE_NODES_PER_UPDATE`] new ones an update).
+    pub tree: Vec<TreeNode>,
     /// The CBS node expanded last.
     pub expanded: Option<u32>,
     /// The last CBS step in plain words (the core's [`CbsEvent::narrate`]).
@@ -120,14 +129,15 @@ pub struct Update {
 }
 
 impl Update {
-    /// This update with what `older` brought that this one leaves out (the drawn tree, the
-    /// end), so a page that renders only the newest of several updates misses nothing.
+    /// This update with what `older` brought that this one leaves out (the drawn nodes it
+    /// sent, the end), so a page that renders only the newest of several updates misses
+    /// nothing.
     pub fn after(self, older: Update) -> Update {
         if older.run != self.run {
             return self;
         }
         Update {
-            tree: self.tree.or(older.tree),
+            tree: older.tree.into_iter().chain(self.tree).collect(),
             finished: self.finished.or(older.finished),
             ..self
         }
@@ -153,15 +163,29 @@ pub struct PlannerSession {
     paths_of: Option<u32>,
     /// A CBS node's low-level search, shown on request; A*'s cells come from the planner.
     node_search: Option<NodeSearch>,
-    /// A drawn node changed since the last update.
-    tree_changed: bool,
+    /// How many drawn nodes the page has been sent (ids `0..sent`).
+    sent: u32,
+    /// Nodes the page has that changed since the last update.
+    touched: BTreeSet<u32>,
     finished: Option<Finished>,
 }
 
 impl PlannerSession {
-    /// Whether the session has steps to take without being asked (Watch or Run, not done).
+    /// Whether the session has work to do without being asked: steps to take (Watch or
+    /// Run, not done), or drawn nodes the page has not been sent yet.
     pub fn is_working(&self) -> bool {
+        self.is_stepping() || self.tree_behind()
+    }
+
+    fn is_stepping(&self) -> bool {
         self.search.is_some() && !self.done && self.pace != Pace::Paused
+    }
+
+    /// The drawn nodes the page still lacks.
+    fn tree_behind(&self) -> bool {
+        self.search
+            .as_ref()
+            .is_some_and(|s| (self.sent as usize) < s.tree_len().min(DRAWN_NODES))
     }
 
     pub fn pace(&self) -> Pace {
@@ -205,7 +229,7 @@ impl PlannerSession {
     /// One tick of work at the session's pace: Watch takes its steps (within a frame's
     /// budget, as the page did), Run steps for [`RUN_SLICE_MS`].
     pub fn work(&mut self, clock: &mut dyn FnMut() -> f64) {
-        if !self.is_working() {
+        if !self.is_stepping() {
             return;
         }
         match self.pace {
@@ -260,17 +284,14 @@ impl PlannerSession {
         let Some(search) = self.search.as_mut() else {
             return;
         };
-        let (expansions, expanded, tree_changed) = (
-            &mut self.expansions,
-            &mut self.expanded,
-            &mut self.tree_changed,
-        );
+        let (expansions, expanded, touched) =
+            (&mut self.expansions, &mut self.expanded, &mut self.touched);
         // Only the slice's last CBS step is told: a slice may take thousands.
         let mut last_step = None;
         let mut outcome = None;
         let slice = run_slice(max_steps, budget_ms, clock, || match search.step() {
             Step::Working(event) => {
-                record(&event, expansions, expanded, tree_changed);
+                record(&event, expansions, expanded, touched);
                 if let PlanEvent::Cbs(step) = event {
                     last_step = Some(step);
                 }
@@ -318,8 +339,8 @@ impl PlannerSession {
         }
     }
 
-    /// What the views show now. The tree is fetched only when a drawn node changed, and
-    /// the end is sent once.
+    /// What the views show now. Of the drawn tree, only what the page lacks or what changed
+    /// is sent, and the end is sent once.
     pub fn update(&mut self) -> Update {
         let mut update = Update {
             run: self.run,
@@ -334,9 +355,16 @@ impl PlannerSession {
         };
         if let Some(search) = &self.search {
             update.tree_len = search.tree_len();
-            if std::mem::take(&mut self.tree_changed) {
-                update.tree = Some(search.tree_top(DRAWN_NODES));
-            }
+            let touched = std::mem::take(&mut self.touched);
+            let drawn = search.tree_len().min(DRAWN_NODES) as u32;
+            let sending = drawn.min(self.sent + TREE_NODES_PER_UPDATE);
+            update.tree = touched
+                .into_iter()
+                .filter(|&id| id < self.sent)
+                .chain(self.sent..sending)
+                .filter_map(|id| search.tree_node(id))
+                .collect();
+            self.sent = sending;
             update.shown = self.picked.or(self.expanded).and_then(|id| {
                 Some(ShownNode {
                     node: search.tree_node(id)?,
@@ -358,13 +386,13 @@ impl PlannerSession {
     }
 }
 
-/// Counts one step's work, and notes the constraint-tree node it expanded and whether it
-/// touched a node that is drawn.
+/// Counts one step's work, and notes the constraint-tree node it expanded and the drawn
+/// nodes it touched.
 fn record(
     event: &PlanEvent,
     expansions: &mut u64,
     expanded: &mut Option<u32>,
-    tree_changed: &mut bool,
+    touched: &mut BTreeSet<u32>,
 ) {
     let PlanEvent::Cbs(event) = event else {
         *expansions += 1;
@@ -378,5 +406,5 @@ fn record(
         }
     };
     *expanded = Some(node.id);
-    *tree_changed |= event.nodes().any(|id| (id as usize) < DRAWN_NODES);
+    touched.extend(event.nodes().filter(|&id| (id as usize) < DRAWN_NODES));
 }

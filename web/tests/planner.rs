@@ -13,7 +13,7 @@ use planlab::stepper::Stepper;
 use planlab_web::browser::now_ms;
 use planlab_web::planner::{Mode, Planner, PlannerAction, DRAWN_NODES};
 use planlab_web::planner_worker::Json;
-use planlab_web::session::{Pace, PlannerSession, Request, Update};
+use planlab_web::session::{Pace, PlannerSession, Request, Update, TREE_NODES_PER_UPDATE};
 use serde::{de::DeserializeOwned, Serialize};
 use std::rc::Rc;
 use wasm_bindgen_test::*;
@@ -40,6 +40,29 @@ fn room() -> Scenario {
     let mut grid = Grid::new(5, 5).unwrap();
     grid.set_blocked(Cell::new(2, 2), true);
     Scenario::new(grid, vec![Agent::new(1, Cell::new(0, 2), Cell::new(4, 2))])
+}
+
+/// Four robots trading places in a 9 × 3 corridor with one passing pocket: classic CBS's
+/// tree grows by thousands of nodes a slice.
+fn long_corridor() -> Scenario {
+    let mut grid = Grid::new(9, 3).unwrap();
+    for x in 0..9 {
+        grid.set_blocked(Cell::new(x, 0), true);
+        if x != 4 {
+            grid.set_blocked(Cell::new(x, 2), true);
+        }
+    }
+    let robot =
+        |name: i64, from: i32, to: i32| Agent::new(name, Cell::new(from, 1), Cell::new(to, 1));
+    Scenario::new(
+        grid,
+        vec![
+            robot(1, 0, 8),
+            robot(2, 8, 0),
+            robot(3, 1, 7),
+            robot(4, 7, 1),
+        ],
+    )
 }
 
 /// Plain CBS, so the tree has more than a root.
@@ -101,7 +124,7 @@ fn run(algorithm: Algorithm, options: PlannerOptions, scenario: &Scenario) -> Be
         Mode::Running,
     ));
     for _ in 0..10_000 {
-        if bench.page.result.is_some() {
+        if bench.page.result.is_some() && !bench.session.is_working() {
             return bench;
         }
         bench.tick();
@@ -230,7 +253,7 @@ fn the_page_takes_nothing_from_an_older_search_and_the_tree_and_plan_come_once()
 
     let mut bench = run(Algorithm::Cbs, plain(), &corridor());
     let again = bench.session.update();
-    assert_eq!(again.tree, None, "no drawn node changed since");
+    assert!(again.tree.is_empty(), "no drawn node changed since");
     assert_eq!(again.finished, None, "the end is sent once");
     assert_eq!(again.solution, bench.page.solution);
 }
@@ -243,9 +266,9 @@ fn an_update_rendered_in_place_of_older_ones_keeps_their_tree_and_end() {
     // A clock that stands still: the slice runs to the end.
     bench.session.work(&mut || 0.0);
     let last_slice = bench.session.update();
-    assert!(last_slice.tree.is_some() && last_slice.finished.is_some());
+    assert!(!last_slice.tree.is_empty() && last_slice.finished.is_some());
     let newest = bench.session.handle(Request::Pick(0), &mut now_ms).unwrap();
-    assert!(newest.tree.is_none() && newest.finished.is_none());
+    assert!(newest.tree.is_empty() && newest.finished.is_none());
     let merged = newest.clone().after(last_slice.clone());
     assert_eq!(merged.tree, last_slice.tree);
     assert_eq!(merged.finished, last_slice.finished);
@@ -316,4 +339,53 @@ fn a_worker_that_never_answers_is_reported_and_one_that_answers_is_not() {
     assert_eq!(bench.page.awaiting_worker(), None);
     let (after, _) = bench.page.apply(PlannerAction::WorkerSilent(run));
     assert!(after.result.is_none());
+}
+
+#[wasm_bindgen_test]
+fn a_tree_made_faster_than_it_is_sent_reaches_the_page_in_batches_and_whole() {
+    let options = PlannerOptions {
+        cbs: CbsOptions::classic(),
+        ..PlannerOptions::default()
+    };
+    let s = long_corridor();
+    let mut bench = Bench::default();
+    bench.act(PlannerAction::Choose(Algorithm::Cbs, options));
+    bench.act(PlannerAction::Start(Rc::new(s.clone()), Mode::Running));
+    // Run until the core's tree is past what the page draws, then pause: the tree is still
+    // being sent, a batch an update.
+    let mut batches = 0;
+    let mut tick = |bench: &mut Bench| {
+        bench.session.work(&mut now_ms);
+        let update = bench.session.update();
+        let had = bench.page.drawn_tree.len() as u32;
+        let new = update.tree.iter().filter(|n| n.view.id >= had).count() as u32;
+        assert!(
+            new <= TREE_NODES_PER_UPDATE,
+            "{new} new nodes in one update"
+        );
+        batches += usize::from(new > 0);
+        bench.deliver(update);
+    };
+    for _ in 0..1_000 {
+        if bench.page.tree_len() > 2 * DRAWN_NODES {
+            break;
+        }
+        tick(&mut bench);
+    }
+    assert!(
+        bench.page.tree_len() > 2 * DRAWN_NODES,
+        "the tree grew past the drawn part"
+    );
+    bench.act(PlannerAction::SetMode(Mode::Paused));
+    while bench.session.is_working() {
+        tick(&mut bench);
+    }
+    assert!(batches >= DRAWN_NODES / TREE_NODES_PER_UPDATE as usize);
+    // The page has the core's top of the tree, as a search stepped as often would have.
+    let mut core = planner(&s, Algorithm::Cbs, options).unwrap();
+    for _ in 0..=bench.page.expansions {
+        core.step();
+    }
+    assert_eq!(core.tree_len(), bench.page.tree_len());
+    assert_eq!(*bench.page.drawn_tree, core.tree_top(DRAWN_NODES));
 }

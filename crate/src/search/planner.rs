@@ -90,6 +90,11 @@ impl Algorithm {
         }
     }
 
+    /// Whether the planner's steps grow a constraint tree (CBS and EECBS do).
+    pub fn grows_tree(self) -> bool {
+        matches!(self, Algorithm::Cbs | Algorithm::Eecbs)
+    }
+
     /// The planner of [`Algorithm::ALL`] with this name.
     pub fn from_name(name: &str) -> Option<Algorithm> {
         Algorithm::ALL.into_iter().find(|a| a.name() == name)
