@@ -263,7 +263,7 @@ test('a 100+-node plain-CBS tree: tidy (no overlaps, no crossings), follows the 
     const bottom = Math.max(...fit.boxes.map((b) => b.y + b.h));
     assert.ok(left >= -1 && top >= -1 && right <= fit.width + 1 && bottom <= fit.height + 1,
       `fitted tree [${left}, ${right}] × [${top}, ${bottom}] in a ${fit.width}×${fit.height} canvas`);
-    assert.ok(right - left >= fit.width - 2 || bottom - top >= 0.8 * fit.height, 'Fit fills the canvas one way');
+    assert.ok(right - left >= fit.width - 2 || bottom - top >= 0.75 * fit.height, 'Fit fills the canvas one way');
   });
   await screenshot(page, '33b-cbs-tree-fitted');
   const zoomOf = async () => Number(await page.locator('.ct-zoom .zoom-value').getAttribute('data-zoom'));

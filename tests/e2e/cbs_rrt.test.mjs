@@ -65,7 +65,10 @@ test('cbs-rrt-star on the final challenge: step the tree, inspect a node, finish
   await screenshot(page, 'cbs-rrt-root');
 
   // A child: its constraints (one, or a multi-constraint's several), drawn and listed.
-  await clickCtNode(page, 1, { scope: panel });
+  // The tree's box is narrow here: the keyboard brings the root's first child into view
+  // (the click on the root gave the tree focus), then a click picks it.
+  await page.keyboard.press('ArrowDown');
+  await eventually(() => clickCtNode(page, 1, { scope: panel }));
   await eventually(async () => assert.match(await details.innerText(), /Node 1/));
   assert.match(await details.innerText(), /child of node 0/);
   const listed = await page.locator(`${panel} .ccbs-details .constraints li`).count();

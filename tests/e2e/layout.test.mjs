@@ -5,7 +5,7 @@
 // text sizes. Screenshots of every mode at both sizes land in tests/e2e/screenshots/.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { sharedPlayground, openPlayground, screenshot, showMode, eventually } from './harness.mjs';
+import { sharedPlayground, openPlayground, screenshot, showMode, eventually, ctGeometry } from './harness.mjs';
 
 const { server, browser } = sharedPlayground();
 
@@ -155,6 +155,12 @@ test('presentation mode: text of at least 18 px at 1920×1080, editing hidden, k
       return found;
     });
     assert.deepEqual(small, [], `${mode}: text under 18 px`);
+    if (mode === 'grid') {
+      // The constraint tree's canvas writes its boxes at the sizes it reports.
+      const tree = await ctGeometry(page);
+      assert.ok(tree.boxes.some((b) => b.text), 'the tree\'s boxes are written');
+      assert.ok(tree.label_px >= 18 && tree.head_px >= 18, `tree text at ${tree.label_px} and ${tree.head_px} px`);
+    }
     await screenshot(page, `present-1920-${mode}`);
   }
   await page.keyboard.press('Shift+Digit2');

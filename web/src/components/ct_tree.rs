@@ -17,7 +17,7 @@ mod tests;
 
 pub use details::{ban_text, conflict_text, NodeDetails};
 
-use canvas::{draw, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT};
+use canvas::{draw, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT, TOP_ROOM_PX};
 use input::{use_geometry_report, use_measured, use_pointer, use_wheel, Measured};
 use planlab::scenario::Scenario;
 use planlab::search::watch::TreeNode;
@@ -145,9 +145,10 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     }
     let scale = PX_PER_UNIT * *zoom * page_scale;
     let mut view = View {
-        origin: origin
-            .borrow()
-            .unwrap_or(((scene.width - size.0 / scale) / 2.0, 0.0)),
+        origin: origin.borrow().unwrap_or((
+            (scene.width - size.0 / scale) / 2.0,
+            -TOP_ROOM_PX.min(size.1 / 3.0) / scale,
+        )),
         scale,
     };
     // Follow the node being expanded (the root before any), or the keyboard cursor when it
@@ -320,7 +321,11 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
             format!("{}{solution}. {}", n.title, n.constraint)
         })
         .unwrap_or_default();
-    let natural = format!("--ct-natural: {:.0}px", scene.height * scale + 2.0);
+    // As high as the tree at this zoom, with the zoom buttons' band above it.
+    let natural = format!(
+        "--ct-natural: {:.0}px",
+        scene.height * scale + TOP_ROOM_PX + 2.0
+    );
     html! {
         <div class="ct-tree-wrap">
         if !scene.nodes.is_empty() {

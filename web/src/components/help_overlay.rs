@@ -30,6 +30,14 @@ pub fn key_table() -> Vec<(String, &'static str)> {
             "Enter, Space (grid focused)".to_owned(),
             "apply the tool at the cursor",
         ),
+        (
+            "Arrow keys, Home (tree focused)".to_owned(),
+            "move the constraint tree's cursor: parent, first child, row; the root",
+        ),
+        (
+            "Enter, Space, - + (tree focused)".to_owned(),
+            "show the node under the cursor; fold, unfold its subtree",
+        ),
         ("Space".to_owned(), "play or pause the plan"),
         ("← →".to_owned(), "step the plan back or forward"),
         ("↑ ↓".to_owned(), "play faster or slower"),

@@ -212,7 +212,8 @@ impl View {
 
     /// This view moved as little as needed to show the point (`x`, `y`) of the layout with
     /// `margin` units of room around it on a canvas of `size` CSS px: a scene that fits
-    /// across (or down) is centred that way instead, so it never sits in a corner.
+    /// across is centred, one that fits down sits at the top, so it never sits in a corner.
+    /// The band under the zoom buttons ([`TOP_ROOM_PX`]) is left out of view.
     pub fn showing(
         &self,
         scene: &Scene,
@@ -236,28 +237,45 @@ impl View {
                 origin
             }
         };
+        let top = top_room(size) / self.scale;
         View {
             origin: (
                 axis(x, self.origin.0, scene.width, size.0, true),
-                axis(y, self.origin.1, scene.height, size.1, false),
+                axis(
+                    y,
+                    self.origin.1 + top,
+                    scene.height,
+                    size.1 - top_room(size),
+                    false,
+                ) - top,
             ),
             scale: self.scale,
         }
     }
 
-    /// The view that shows the whole scene, as large as fits (within `scales`), centred.
+    /// The view that shows the whole scene below the zoom buttons' band, as large as fits
+    /// (within `scales`), centred.
     pub fn fitting(scene: &Scene, size: (f64, f64), scales: (f64, f64)) -> View {
+        let top = top_room(size);
         let scale = (size.0 / scene.width)
-            .min(size.1 / scene.height)
+            .min((size.1 - top) / scene.height)
             .clamp(scales.0, scales.1);
         View {
             origin: (
                 (scene.width - size.0 / scale) / 2.0,
-                (scene.height - size.1 / scale) / 2.0,
+                (scene.height - (size.1 - top) / scale) / 2.0 - top / scale,
             ),
             scale,
         }
     }
+}
+
+/// The band at the canvas's top that the zoom buttons cover (CSS px): no node is placed
+/// under it when the view follows one or fits the tree. At most a third of a small canvas.
+pub const TOP_ROOM_PX: f64 = 40.0;
+
+fn top_room(size: (f64, f64)) -> f64 {
+    TOP_ROOM_PX.min(size.1 / 3.0)
 }
 
 /// What a box shows besides the node itself.

@@ -1,7 +1,7 @@
 //! The constraint tree's scene, view and picture, in headless Chromium (the front end's
 //! unit tests run there: a plain #[test] is never run on wasm32).
 
-use super::canvas::{draw, hit, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT};
+use super::canvas::{draw, hit, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT, TOP_ROOM_PX};
 use super::CtNode;
 use std::collections::BTreeSet;
 use wasm_bindgen::JsCast;
@@ -77,24 +77,28 @@ fn the_view_moves_only_for_a_point_out_of_view_and_centres_what_fits() {
         origin: (0.0, 0.0),
         scale: 40.0,
     };
-    // In view (with room): it stays.
-    assert_eq!(view.showing(&scene, (4.0, 2.0), 2.0, size), view);
+    // In view (with room): it stays across; down, the scene fits under the zoom buttons'
+    // band, so it is placed just below it.
+    let top = TOP_ROOM_PX / 40.0;
+    let stays = view.showing(&scene, (4.0, 2.0), 2.0, size);
+    assert_eq!(stays.origin, (0.0, -top));
     // Far right: centred on it.
     let last = scene.nodes.last().unwrap();
     let moved = view.showing(&scene, (last.x, last.y), 2.0, size);
     assert!((moved.origin.0 - (last.x - 5.0)).abs() < 1e-9);
-    // The scene is 3.85 units high: it fits down the 5 units, so it stays at the top.
-    assert_eq!(moved.origin.1, 0.0);
+    // The scene is 3.85 units high: it fits down the 4 units below the band.
+    assert_eq!(moved.origin.1, -top);
     // A scene narrower than the canvas is centred across.
     let small = Scene::new(&tree()[..1], &BTreeSet::new());
     let centred = view.showing(&small, (small.nodes[0].x, small.nodes[0].y), 2.0, size);
     assert!((centred.origin.0 - (small.width - 10.0) / 2.0).abs() < 1e-9);
     // Fit: the whole scene, centred, as large as fits.
     let fitted = View::fitting(&scene, size, (0.01, 3.0 * 40.0));
-    let (left, top) = fitted.to_screen((0.0, 0.0));
+    let (left, upper) = fitted.to_screen((0.0, 0.0));
     let (right, bottom) = fitted.to_screen((scene.width, scene.height));
-    assert!(left >= -1e-9 && top >= -1e-9 && right <= 400.0 + 1e-9 && bottom <= 200.0 + 1e-9);
-    assert!((right - left - 400.0).abs() < 1e-9 || (bottom - top - 200.0).abs() < 1e-9);
+    assert!(left >= -1e-9 && upper >= TOP_ROOM_PX - 1e-9);
+    assert!(right <= 400.0 + 1e-9 && bottom <= 200.0 + 1e-9);
+    assert!((right - left - 400.0).abs() < 1e-9 || (bottom - upper - 160.0).abs() < 1e-9);
     // Zooming keeps the point under the pointer where it is.
     let zoomed = view.zoomed(80.0, (100.0, 50.0));
     let (a, b) = (
