@@ -17,7 +17,7 @@ mod tests;
 
 pub use details::{ban_text, conflict_text, NodeDetails};
 
-use canvas::{draw, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT, TOP_ROOM_PX};
+use canvas::{draw, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT};
 use input::{use_geometry_report, use_measured, use_pointer, use_wheel, Measured};
 use planlab::scenario::Scenario;
 use planlab::search::watch::TreeNode;
@@ -147,7 +147,7 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     let mut view = View {
         origin: origin.borrow().unwrap_or((
             (scene.width - size.0 / scale) / 2.0,
-            -TOP_ROOM_PX.min(size.1 / 3.0) / scale,
+            -canvas::top_room(size) / scale,
         )),
         scale,
     };
@@ -324,7 +324,7 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
     // As high as the tree at this zoom, with the zoom buttons' band above it.
     let natural = format!(
         "--ct-natural: {:.0}px",
-        scene.height * scale + TOP_ROOM_PX + 2.0
+        scene.height * scale + canvas::TOP_ROOM_PX + 2.0
     );
     html! {
         <div class="ct-tree-wrap">

@@ -274,7 +274,8 @@ impl View {
 /// under it when the view follows one or fits the tree. At most a third of a small canvas.
 pub const TOP_ROOM_PX: f64 = 40.0;
 
-fn top_room(size: (f64, f64)) -> f64 {
+/// [`TOP_ROOM_PX`] on a canvas of `size`.
+pub fn top_room(size: (f64, f64)) -> f64 {
     TOP_ROOM_PX.min(size.1 / 3.0)
 }
 
