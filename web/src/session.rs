@@ -181,7 +181,7 @@ impl PlannerSession {
         self.search.is_some() && !self.done && self.pace != Pace::Paused
     }
 
-    /// The drawn nodes the page still lacks.
+    /// Whether the page still lacks some of the drawn nodes.
     fn tree_behind(&self) -> bool {
         self.search
             .as_ref()

@@ -36,7 +36,8 @@ pub struct CtNode {
     pub cost: u64,
     /// Written in the node's box under its cost: the constraint that made this node.
     pub constraint: String,
-    /// The node's tooltip.
+    /// The node in a few words ("node 4: cost 12, 2 conflicts"), announced when the
+    /// keyboard cursor reaches it.
     pub title: String,
     /// Whether the node has been split on a conflict.
     pub split: bool,
@@ -56,8 +57,11 @@ pub fn grid_ct_nodes(scenario: &Scenario, tree: &[TreeNode]) -> Vec<CtNode> {
                 .map(|(agent, ban)| ban_text(scenario, *agent, ban))
                 .unwrap_or_default(),
             title: format!(
-                "node {}: cost {}, {} conflicts",
-                n.view.id, n.view.cost, n.view.conflicts
+                "node {}: cost {}, {} conflict{}",
+                n.view.id,
+                n.view.cost,
+                n.view.conflicts,
+                if n.view.conflicts == 1 { "" } else { "s" }
             ),
             split: n.conflict.is_some(),
         })

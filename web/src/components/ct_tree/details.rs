@@ -29,6 +29,7 @@ pub fn ban_text(scenario: &Scenario, agent: usize, ban: &BanView) -> String {
     }
 }
 
+/// A node's conflict in words: "robots 1 and 2 both at (3, 4) at t = 5".
 pub fn conflict_text(scenario: &Scenario, c: &ConflictView) -> String {
     let name = |i: usize| {
         scenario
