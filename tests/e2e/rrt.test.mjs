@@ -10,20 +10,21 @@ import { sharedPlayground, openPlayground, screenshot, showMode, eventually } fr
 
 const { server, browser } = sharedPlayground();
 
-/** Edges drawn in every stage's tree: one `M` per edge in each path's d, checked against the
- * data-edges count the panel writes. */
+/** Edges in every stage's tree: the counts the trees' canvas holds (data-edges), checked
+ * against the edges its last paint stroked (data-drawn). */
 async function treeEdges(page) {
-  return page.locator('svg.rrt-tree path.tree-edges').evaluateAll((paths) =>
-    paths.reduce((n, p) => {
-      const drawn = (p.getAttribute('d').match(/M/g) ?? []).length;
-      if (drawn !== Number(p.dataset.edges)) throw new Error(`stage ${p.dataset.stage}: ${drawn} drawn, data-edges ${p.dataset.edges}`);
-      return n + drawn;
-    }, 0),
-  );
+  const canvas = page.locator('.rrt-arena canvas.tree-edges');
+  return eventually(async () => {
+    const [edges, drawn] = await Promise.all([canvas.getAttribute('data-edges'), canvas.getAttribute('data-drawn')]);
+    const total = edges.split(',').reduce((n, e) => n + Number(e), 0);
+    assert.equal(Number(drawn), total, `${drawn} edges stroked, data-edges ${edges}`);
+    return total;
+  });
 }
 
+/** A hash of every edge of every stage's tree (the canvas's data-shape). */
 async function treeShape(page) {
-  return page.locator('svg.rrt-tree path.tree-edges').evaluateAll((paths) => paths.map((p) => p.getAttribute('d')).join('|'));
+  return page.locator('.rrt-arena canvas.tree-edges').getAttribute('data-shape');
 }
 
 async function samplesShown(page) {
@@ -53,9 +54,16 @@ test('stepping grows the tree: 100 samples, then 100 more', async () => {
   // steps run into the walls), and every node but a root hangs on one edge.
   assert.ok(after100 > 0 && after100 <= 100, `${after100} edges after 100 samples`);
   assert.equal(after100, (await nodesShown(page)) - 2, 'edges = nodes − one root per stage');
-  // The markers are drawn over the tree, not covered by it.
-  assert.ok(await page.locator('svg.rrt-tree').evaluate((svg) =>
-    svg.querySelector('path.tree-edges').compareDocumentPosition(svg.querySelector('g.stops')) & Node.DOCUMENT_POSITION_FOLLOWING));
+  // The markers are drawn over the tree, not covered by it: the trees' canvas lies under the
+  // SVG of walls and stops, in the same square.
+  const layers = await page.evaluate(() => {
+    const canvas = document.querySelector('.rrt-arena canvas.tree-edges');
+    const svg = document.querySelector('.rrt-arena svg.rrt-tree');
+    const [c, v] = [canvas.getBoundingClientRect(), svg.getBoundingClientRect()];
+    return { under: !!(canvas.compareDocumentPosition(svg) & Node.DOCUMENT_POSITION_FOLLOWING) && !!svg.querySelector('g.stops'),
+      same: [c.left - v.left, c.top - v.top, c.width - v.width, c.height - v.height].every((d) => Math.abs(d) < 0.5) };
+  });
+  assert.deepEqual(layers, { under: true, same: true });
   await page.click('#rrt-step');
   await eventually(async () => assert.equal(await samplesShown(page), 101));
   assert.equal(await page.locator('svg.rrt-tree circle.last-sample').count(), 1);

@@ -177,17 +177,14 @@ async fn the_mounted_panel_steps_when_its_button_is_pressed() {
     button.click();
     yew::scheduler::flush().await;
     assert_eq!(text(".rrt-status .samples"), "100 samples");
-    let edges: u32 = (0..2)
-        .filter_map(|k| {
-            root.query_selector(&format!("path.tree-edges[data-stage=\"{k}\"]"))
-                .unwrap()
-        })
-        .map(|p| {
-            p.get_attribute("data-edges")
-                .unwrap()
-                .parse::<u32>()
-                .unwrap()
-        })
+    let edges: u32 = root
+        .query_selector("canvas.tree-edges")
+        .unwrap()
+        .unwrap()
+        .get_attribute("data-edges")
+        .unwrap()
+        .split(',')
+        .map(|n| n.parse::<u32>().unwrap())
         .sum();
     assert!(edges > 0 && edges <= 100, "{edges} edges");
     root.remove();

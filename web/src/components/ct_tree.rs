@@ -17,8 +17,9 @@ mod tests;
 
 pub use details::{ban_text, conflict_text, NodeDetails};
 
+use crate::components::widgets::canvas::{use_measured, Measured};
 use canvas::{draw, Drawn, Hit, Marks, Scene, Towards, View, BOX_HEIGHT};
-use input::{use_geometry_report, use_measured, use_pointer, use_wheel, Measured};
+use input::{use_geometry_report, use_pointer, use_wheel};
 use planlab::scenario::Scenario;
 use planlab::search::watch::TreeNode;
 use std::collections::BTreeSet;
@@ -111,7 +112,15 @@ const KEYS_HELP: &str = "Arrow keys move between nodes (up: parent, down: first 
 #[function_component]
 pub fn CtTree(props: &CtTreeProps) -> Html {
     let canvas = use_node_ref();
-    let Measured { size, page_scale } = use_measured(&canvas);
+    let Measured { size, page_scale } = use_measured(&canvas, Some("--ct-scale"));
+    {
+        let canvas = canvas.clone();
+        use_effect_with((), move |_| {
+            if let Some(el) = canvas.cast::<HtmlCanvasElement>() {
+                canvas::find_fonts(&el);
+            }
+        });
+    }
     let zoom = use_state(|| 1.0f64);
     let folded = use_state(BTreeSet::<u32>::new);
     // The layout point at the canvas's top-left (`None` until the view is first placed): a

@@ -8,6 +8,7 @@
 mod controls;
 mod cost_plot;
 pub mod session;
+mod tree_edges;
 mod tree_view;
 
 use crate::browser::now_ms;

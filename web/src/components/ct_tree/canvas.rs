@@ -9,10 +9,10 @@
 //! what `ctGeometry()` on the canvas reports to the end-to-end tests.
 
 use crate::components::ct_tree::CtNode;
+use crate::components::widgets::canvas::{context, fresh_context};
 use crate::tree_layout::tidy_layout;
 use serde::Serialize;
 use std::collections::BTreeSet;
-use wasm_bindgen::JsCast;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 /// A node box's height, in layout units (its width is made to fit its text).
@@ -376,11 +376,6 @@ pub fn hit(drawn: &Drawn, (x, y): (f64, f64)) -> Option<Hit> {
     })
 }
 
-/// The canvas's 2-D context, if it has one.
-pub fn context(canvas: &HtmlCanvasElement) -> Option<CanvasRenderingContext2d> {
-    canvas.get_context("2d").ok()??.dyn_into().ok()
-}
-
 fn font(weight: u32, px: f64) -> String {
     format!("{weight} {px:.2}px {FONT}")
 }
@@ -413,12 +408,6 @@ pub fn draw(
     view: &View,
     marks: &Marks,
 ) -> Drawn {
-    let dpr = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
-    let (device_w, device_h) = ((width * dpr).round() as u32, (height * dpr).round() as u32);
-    if canvas.width() != device_w || canvas.height() != device_h {
-        canvas.set_width(device_w);
-        canvas.set_height(device_h);
-    }
     let s = view.scale;
     let mut drawn = Drawn {
         width,
@@ -486,9 +475,7 @@ pub fn draw(
             });
         }
     }
-    if let Some(ctx) = context(canvas) {
-        let _ = ctx.set_transform(dpr, 0.0, 0.0, dpr, 0.0, 0.0);
-        ctx.clear_rect(0.0, 0.0, width, height);
+    if let Some(ctx) = fresh_context(canvas, (width, height)) {
         paint(&ctx, &drawn);
     }
     drawn

@@ -1,6 +1,6 @@
-//! The constraint-tree canvas's input and output beyond painting: its size as it changes,
-//! the pointer (drag to pan, click to pick or fold), the wheel (pan, Ctrl to zoom), and
-//! `ctGeometry()`, what was drawn, for the end-to-end tests.
+//! The constraint-tree canvas's input and output beyond painting: the pointer (drag to
+//! pan, click to pick or fold), the wheel (pan, Ctrl to zoom), and `ctGeometry()`, what was
+//! drawn, for the end-to-end tests.
 
 use super::canvas::{self, Drawn, Hit, View};
 use super::{PAN_SLOP_PX, ZOOM_RANGE};
@@ -11,65 +11,6 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 use yew::prelude::*;
-
-/// The canvas's CSS size, and how much the page enlarges the tree beyond its zoom (the
-/// stylesheet's `--ct-scale`, which presentation mode sets).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Measured {
-    pub size: (f64, f64),
-    pub page_scale: f64,
-}
-
-/// The element's [`Measured`], kept up to date by a `ResizeObserver` (a mode switch, the
-/// window, presentation mode): a canvas must be painted again when its box changes. Read
-/// when the box changes, not on every render, so painting never forces a layout.
-#[hook]
-pub fn use_measured(node: &NodeRef) -> Measured {
-    let measured = use_state_eq(|| Measured {
-        size: (0.0, 0.0),
-        page_scale: 1.0,
-    });
-    {
-        let (node, measured) = (node.clone(), measured.clone());
-        use_effect_with((), move |_| {
-            let measure = {
-                let node = node.clone();
-                Closure::<dyn Fn()>::new(move || {
-                    if let Some(el) = node.cast::<web_sys::Element>() {
-                        measured.set(Measured {
-                            size: (f64::from(el.client_width()), f64::from(el.client_height())),
-                            page_scale: page_scale(&el),
-                        });
-                    }
-                })
-            };
-            let observer = web_sys::ResizeObserver::new(measure.as_ref().unchecked_ref()).ok();
-            if let (Some(observer), Some(el)) = (&observer, node.cast::<web_sys::Element>()) {
-                observer.observe(&el);
-            }
-            if let Some(el) = node.cast::<HtmlCanvasElement>() {
-                canvas::find_fonts(&el);
-            }
-            move || {
-                if let Some(observer) = observer {
-                    observer.disconnect();
-                }
-                drop(measure);
-            }
-        });
-    }
-    *measured
-}
-
-/// The stylesheet's `--ct-scale` on `el`, 1 if it has none.
-fn page_scale(el: &web_sys::Element) -> f64 {
-    web_sys::window()
-        .and_then(|w| w.get_computed_style(el).ok()?)
-        .and_then(|style| style.get_property_value("--ct-scale").ok())
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .filter(|s| s.is_finite() && *s > 0.0)
-        .unwrap_or(1.0)
-}
 
 /// Puts `ctGeometry()` on the canvas: what was drawn last as JSON (every box, edge and fold
 /// button in CSS px from the canvas's corner, and each constraint line's measured extent),
@@ -92,7 +33,7 @@ pub fn use_geometry_report(canvas: &NodeRef, drawn: &Rc<RefCell<Drawn>>) {
 /// [`Drawn`] as JSON, with `labels`: where each box's constraint line starts and ends as
 /// the canvas measures it (drawn no wider than the box leaves room for).
 fn geometry_json(canvas: &HtmlCanvasElement, drawn: &Drawn) -> String {
-    let ctx = canvas::context(canvas);
+    let ctx = crate::components::widgets::canvas::context(canvas);
     if let Some(ctx) = &ctx {
         ctx.set_font(&canvas::label_font(drawn.label_px));
     }

@@ -1,21 +1,19 @@
-//! The growing tree as SVG, y up like the grid: walls, the robot's stops, every stage's tree
-//! (the stage being grown darker), the edges RRT* just rewired (new edge solid vermillion,
-//! the edge it replaced dashed), the best path so far in bold and the last sample.
-//!
-//! Each stage's tree is one `<path>` (one `M…L…` per edge, counted in `data-edges`): ten
-//! thousand separate elements would make every animation frame slow to draw.
+//! The growing tree, y up like the grid: every stage's tree (the stage being grown darker)
+//! on a canvas ([`TreeEdges`]), and over it in SVG the walls, the robot's stops, the edges
+//! RRT* just rewired (new edge solid vermillion, the edge it replaced dashed), the best path
+//! so far in bold and the last sample.
 
 use super::session::RrtSession;
-use crate::components::grid_view::{FLOOR, WALL};
+use super::tree_edges::{view_box, StageEdges, TreeEdges};
+use crate::components::grid_view::WALL;
 use crate::components::marker::{Marker, Role};
 use crate::palette::robot_style;
 use planlab::continuous::geometry::Point;
 use planlab::scenario::Scenario;
 use std::fmt::Write;
+use std::rc::Rc;
 use yew::prelude::*;
 
-const TREE: &str = "#7d8ba0";
-const OLD_STAGE_TREE: &str = "#b9c1cc";
 const REWIRED: &str = "#D55E00";
 const SAMPLE: &str = "#1f2630";
 
@@ -46,22 +44,13 @@ pub fn tree_view(scenario: &Scenario, session: &RrtSession) -> Html {
         })
         .collect();
 
-    let trees: Html = search
+    let trees: Vec<StageEdges> = search
         .stages()
         .iter()
         .enumerate()
-        .map(|(k, stage)| {
-            let mut d = String::new();
-            let mut edges = 0usize;
-            for (a, b) in stage.tree().edges() {
-                segment(&mut d, h, a, b);
-                edges += 1;
-            }
-            let colour = if k == current { TREE } else { OLD_STAGE_TREE };
-            html! {
-                <path class="tree-edges" data-stage={k.to_string()} data-edges={edges.to_string()}
-                      d={d} stroke={colour} stroke-width="1" vector-effect="non-scaling-stroke" fill="none" />
-            }
+        .map(|(k, stage)| StageEdges {
+            edges: stage.tree().edges().collect(),
+            current: k == current,
         })
         .collect();
 
@@ -130,14 +119,17 @@ pub fn tree_view(scenario: &Scenario, session: &RrtSession) -> Html {
         (current + 1).min(search.stages().len()),
         search.stages().len()
     );
+    let (left, top, width, tall) = view_box((w, h));
     html! {
+        <div class="rrt-arena">
+        <TreeEdges stages={Rc::new(trees)} arena={(w, h)} />
         <svg class="rrt-tree" role="img" aria-label={label}
-             viewBox={format!("-0.7 -0.7 {:.1} {:.1}", w + 0.4, h + 0.4)}
+             viewBox={format!("{left:.1} {top:.1} {width:.1} {tall:.1}")}
              preserveAspectRatio="xMidYMid meet">
-            <rect x="-0.5" y="-0.5" width={w.to_string()} height={h.to_string()} fill={FLOOR}
+            // The floor is the canvas's, under the trees; the SVG draws the arena's edge.
+            <rect x="-0.5" y="-0.5" width={w.to_string()} height={h.to_string()} fill="none"
                   stroke={WALL} stroke-width="0.06" />
             { walls }
-            { trees }
             <path class="rewired-old" d={old_edges} stroke={REWIRED} stroke-width="1.5" stroke-dasharray="3 3"
                   vector-effect="non-scaling-stroke" fill="none" opacity="0.7" />
             <path class="rewired" data-edges={rewired.to_string()} d={new_edges} stroke={REWIRED}
@@ -148,6 +140,7 @@ pub fn tree_view(scenario: &Scenario, session: &RrtSession) -> Html {
             <g class="stops" opacity="0.85">{ stops }</g>
             { last }
         </svg>
+        </div>
     }
 }
 

@@ -2,4 +2,5 @@
 //! from another.
 
 pub mod arena;
+pub mod canvas;
 pub mod slider;
