@@ -315,7 +315,6 @@ fn ct_nodes(scenario: &Scenario, nodes: &[CbsNode]) -> Vec<CtNode> {
                     "has a conflict"
                 }
             ),
-            split: !n.conflicts.is_empty(),
         })
         .collect()
 }

@@ -40,8 +40,6 @@ pub struct CtNode {
     /// The node in a few words ("node 4: cost 12, 2 conflicts"), announced when the
     /// keyboard cursor reaches it.
     pub title: String,
-    /// Whether the node has been split on a conflict.
-    pub split: bool,
 }
 
 /// The grid CBS tree's nodes as drawn.
@@ -64,7 +62,6 @@ pub fn grid_ct_nodes(scenario: &Scenario, tree: &[TreeNode]) -> Vec<CtNode> {
                 n.view.conflicts,
                 if n.view.conflicts == 1 { "" } else { "s" }
             ),
-            split: n.conflict.is_some(),
         })
         .collect()
 }

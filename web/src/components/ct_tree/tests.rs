@@ -21,7 +21,6 @@ fn tree() -> Vec<CtNode> {
             cost: 10 + id as u64,
             constraint: parent.map_or_else(String::new, |_| format!("R1 ∉ (0, {id}) @{id}")),
             title: format!("node {id}"),
-            split: matches!(id, 0 | 1 | 3),
         })
         .collect()
 }
@@ -68,7 +67,6 @@ fn the_view_moves_only_for_a_point_out_of_view_and_centres_what_fits() {
             cost: 1,
             constraint: "R1 ∉ (1, 2) @3".into(),
             title: String::new(),
-            split: id == 0,
         })
         .collect();
     let scene = Scene::new(&wide, &BTreeSet::new());
