@@ -361,6 +361,9 @@ pub fn CtTree(props: &CtTreeProps) -> Html {
                     onpointerup={pointer.up} onpointercancel={pointer.cancel}
                     {onkeydown} {onfocus} {onblur} />
             <p class="visually-hidden" aria-live="polite">{ announced }</p>
+            if scene.nodes.is_empty() {
+                <p class="ct-empty">{ "No tree yet: Step expands the root, Run grows the whole tree." }</p>
+            }
         </div>
             <p class="note ct-legend">
                 { "Box: #node · cost (the robots' path lengths summed); under it, the constraint that made it: \
